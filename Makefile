@@ -5,7 +5,8 @@ PYTHON ?= python3
 VENV ?= .venv
 VBIN := $(VENV)/bin
 STAMP := $(VENV)/.glshade-installed
-SOURCES := pyproject.toml $(wildcard glshade/*.py) $(wildcard glshade/scenes/*) $(wildcard shaders/*)
+SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/scenes/*) \
+           $(wildcard shaders/*)
 PYTEST_ARGS ?=
 
 .PHONY: demo test bench system clean
@@ -22,9 +23,11 @@ $(STAMP): $(SOURCES)
 	touch $(STAMP)
 
 demo: system $(STAMP)
-	$(VBIN)/python -m glshade.demo --out out
+	$(VBIN)/python -m glshade.compare.demo --out out
 
+# the import walls first (pyproject.toml [tool.importlinter], docs/architecture.md), then pytest
 test: system $(STAMP)
+	$(VBIN)/lint-imports --no-cache
 	GLSHADE_EXPECT_INSTALLED=1 $(VBIN)/pytest $(PYTEST_ARGS)
 
 # speed bench, then the accuracy sweep (issue 4; its plot and FLIP packages come with the
@@ -32,7 +35,7 @@ test: system $(STAMP)
 bench: system $(STAMP)
 	mkdir -p docs/bench
 	$(VBIN)/python -m glshade.bench -o docs/bench/speed.md
-	$(VBIN)/python -m glshade.bench_accuracy --preset full --out docs/bench
+	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
 
 clean:
 	rm -rf $(VENV) out build dist

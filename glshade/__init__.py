@@ -1,23 +1,73 @@
 """glshade: headless OpenGL Gouraud / Phong / flat shading, cross-checked against a float64
-NumPy reference that follows GL's own rasterisation rules."""
-from .advise import advise
-from .diff import DiffReport, assert_close, diff
-from .errors import ClosedError, EGLError, GlshadeError, SceneError, ShaderError
-from .frame import Frame, quantize
-from .mesh import Mesh, MeshWarning, load_mesh
-from .primitives import cube, icosphere, plane, torus, uv_sphere
-from .reference import render_reference
-from .render import render
-from .renderer import Renderer
-from .scene import Camera, DirectionalLight, Material, PointLight, Scene, SpotLight
-from .variant import VariantKey, variant_key
+NumPy reference that follows GL's own rasterisation rules.
 
-__version__ = "0.1.0"
+The public names below load on first use, so ``import glshade`` is cheap and never imports
+moderngl: the GL backend (and its EGL stack) loads only when a :class:`Renderer` is made, and
+``render(scene, backend="reference")`` works where moderngl is missing.
+"""
+from __future__ import annotations
 
-__all__ = [
-    "Camera", "ClosedError", "DiffReport", "DirectionalLight", "EGLError", "Frame",
-    "GlshadeError", "Material", "Mesh", "MeshWarning", "PointLight", "Renderer", "Scene",
-    "SceneError", "ShaderError", "SpotLight", "VariantKey", "advise", "assert_close", "cube",
-    "diff", "icosphere", "load_mesh", "plane", "quantize", "render", "render_reference", "torus",
-    "uv_sphere", "variant_key",
-]
+import importlib
+from typing import TYPE_CHECKING
+
+from glshade.version import __version__
+
+# ``diff`` and ``render`` are both a submodule and a function: bind the functions now, so a
+# later import of the submodule cannot shadow them (both modules are light: NumPy only).
+from glshade.diff import diff  # noqa: E402
+from glshade.render import render  # noqa: E402
+
+_LAZY = {
+    "Camera": "glshade.model.camera",
+    "ClosedError": "glshade.model.errors", "EGLError": "glshade.model.errors",
+    "GlshadeError": "glshade.model.errors", "SceneError": "glshade.model.errors",
+    "ShaderError": "glshade.model.errors",
+    "DirectionalLight": "glshade.model.lights", "PointLight": "glshade.model.lights",
+    "SpotLight": "glshade.model.lights",
+    "Material": "glshade.model.material",
+    "Mesh": "glshade.model.mesh", "MeshWarning": "glshade.model.mesh",
+    "Scene": "glshade.model.scene",
+    "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
+    "plane": "glshade.model.primitives", "torus": "glshade.model.primitives",
+    "uv_sphere": "glshade.model.primitives",
+    "load_mesh": "glshade.io.meshfile",
+    "VariantKey": "glshade.plan.variant", "variant_key": "glshade.plan.variant",
+    "Renderer": "glshade.gl.renderer",
+    "render_reference": "glshade.reference.renderer",
+    "Frame": "glshade.frame", "quantize": "glshade.frame",
+    "DiffReport": "glshade.diff", "assert_close": "glshade.diff",
+    "advise": "glshade.accuracy.advise",
+}
+
+__all__ = sorted([*_LAZY, "diff", "render"])
+
+
+def __getattr__(name: str):
+    """Import the module that defines public ``name`` on first access, and cache it here."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'glshade' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+if TYPE_CHECKING:  # for type checkers and IDEs; never executed
+    from glshade.accuracy.advise import advise
+    from glshade.diff import DiffReport, assert_close
+    from glshade.frame import Frame, quantize
+    from glshade.gl.renderer import Renderer
+    from glshade.io.meshfile import load_mesh
+    from glshade.model.camera import Camera
+    from glshade.model.errors import ClosedError, EGLError, GlshadeError, SceneError, ShaderError
+    from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+    from glshade.model.material import Material
+    from glshade.model.mesh import Mesh, MeshWarning
+    from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
+    from glshade.model.scene import Scene
+    from glshade.plan.variant import VariantKey, variant_key
+    from glshade.reference.renderer import render_reference

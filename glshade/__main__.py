@@ -1,6 +1,6 @@
 """``python -m glshade``: the ``glshade`` command."""
 import sys
 
-from .cli import main
+from glshade.cli.main import main
 
 sys.exit(main())

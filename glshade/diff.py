@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .frame import Frame, atomic_write, quantize
+from glshade.frame import Frame, atomic_write, quantize
 
 
 @dataclass(frozen=True)
@@ -144,7 +144,7 @@ def _as_image(x, mask):
     return quantize(arr), arr.astype(np.float64), m
 
 
-def _interior(mask: np.ndarray) -> np.ndarray:
+def interior_pixels(mask: np.ndarray) -> np.ndarray:
     """Pixels whose 8 neighbours are all covered (outside the image counts as covered)."""
     p = np.pad(mask, 1, constant_values=True)
     h, w = mask.shape
@@ -167,7 +167,7 @@ def diff(a, b, *, mask_a=None, mask_b=None) -> DiffReport:
     err = np.abs(qa.astype(np.int32) - qb.astype(np.int32)).max(axis=2)
     err = np.where(ma & mb, err, 0)
     both = ma & mb & ~amb
-    interior = _interior(ma) & _interior(mb) & both
+    interior = interior_pixels(ma) & interior_pixels(mb) & both
     silhouette = both & ~interior
     worst = {}
     if both.any():

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import GlshadeError
+from glshade.model.errors import GlshadeError
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:

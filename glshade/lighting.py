@@ -122,8 +122,8 @@ def shade(P, N, V, c, material, lights, key):
     """Outgoing intensity I (..., 3) at points P with unit normals N, view directions V.
 
     P, N, V: (..., 3); c: (..., 3) per-point colour multiplying ka and kd.
-    material: :class:`glshade.lightset.MaterialTerms`; lights: :class:`glshade.lightset.LightSet`
-    (eye-relative positions); key: :class:`glshade.variant.VariantKey` -- terms the key
+    material: :class:`glshade.plan.lightset.MaterialTerms`; lights: :class:`glshade.plan.lightset.LightSet`
+    (eye-relative positions); key: :class:`glshade.plan.variant.VariantKey` -- terms the key
     leaves out are skipped here exactly as the GLSL ``#if`` blocks skip them.
     """
     P, N, V, c = (np.asarray(a, dtype=np.float64) for a in (P, N, V, c))

@@ -1,11 +1,13 @@
 """``glshade.render``: one call, either backend."""
 from __future__ import annotations
 
-from .frame import Frame
-from .reference import render_reference
-from .renderer import Renderer
-from .scene import Scene
-from .validate import choice
+from typing import TYPE_CHECKING
+
+from glshade.model.validate import choice
+
+if TYPE_CHECKING:
+    from glshade.frame import Frame
+    from glshade.model.scene import Scene
 
 BACKENDS = ("gl", "reference")
 
@@ -17,8 +19,12 @@ def render(scene: Scene, shading: str = "phong", size=(512, 512), backend: str =
     closes an EGL context each time it uses the GL backend."""
     choice(backend, "backend", BACKENDS)
     if backend == "reference":
+        from glshade.reference.renderer import render_reference
+
         if samples != 1:
             choice(str(samples), "samples (the reference backend has no MSAA)", ("1",))
         return render_reference(scene, shading, size, **options)
+    from glshade.gl.renderer import Renderer  # loads moderngl: only the GL backend needs it
+
     with Renderer(size=size, device=device, samples=samples) as renderer:
         return renderer.render(scene, shading, **options)

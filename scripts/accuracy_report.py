@@ -1,4 +1,4 @@
-"""Aggregate GL-vs-reference accuracy over the test matrix (tests/test_gl_vs_reference.py).
+"""Aggregate GL-vs-reference accuracy over the test matrix (tests/reference/test_gl_vs_reference.py).
 
 Usage: .venv/bin/python scripts/accuracy_report.py > docs/accuracy.md
 Prints a Markdown table per shading: renders, interior / silhouette pixels, pixels at 1 and

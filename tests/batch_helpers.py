@@ -1,4 +1,4 @@
-"""Manifests, process handling and output checks shared by the tests/test_batch*.py files."""
+"""Manifests, process handling and output checks shared by the tests/batch/test_batch*.py files."""
 import json
 import os
 import signal
@@ -9,7 +9,7 @@ from pathlib import Path
 
 from PIL import Image
 
-from glshade import batch_store
+from glshade.batch import store as batch_store
 
 SCENE = {"meshes": [{"primitive": "icosphere", "subdivisions": 3, "material": "gold"}],
          "lights": [{"kind": "point", "position": [2, 2, 3]}],

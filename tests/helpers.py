@@ -1,10 +1,11 @@
 """Scene builders for the GL-vs-reference tests."""
+import os
 from pathlib import Path
 
 import numpy as np
 
 import glshade as gs
-from glshade.transforms import translation
+from glshade.plan.transforms import translation
 
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 
@@ -100,3 +101,9 @@ def moved(scene_, offset):
     cam = gs.Camera(**{**cam.__dict__, "eye": tuple(np.add(cam.eye, off)),
                        "target": tuple(np.add(cam.target, off))})
     return scene_.replace(meshes=meshes, lights=lights, camera=cam)
+
+
+def rss_mib() -> float:
+    """Resident set size of this process in MiB (Linux /proc)."""
+    with open(f"/proc/{os.getpid()}/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20

@@ -1,0 +1,3 @@
+"""Batch rendering: JSON Lines manifests, sweeps, the local and Dask engines, workers and the
+resumable output store.
+"""

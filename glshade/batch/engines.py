@@ -1,0 +1,204 @@
+"""Where batch jobs run: ``local`` (a pool of worker processes) or ``dask`` (Dask
+distributed).  Each engine is ``run(jobs, workers, config, collect, replan, scheduler=None)
+-> restarts``: it calls ``collect(JobResult)`` once per finished job and keeps at most a few
+jobs per worker in flight, so a manifest of millions of lines never sits in a queue whole.
+
+Processes are never forked from the batch process (forking a process that holds an EGL
+context or a driver's threads is unsafe): they come from a fork server that has imported
+glshade and nothing of GL (:func:`_context`), and each worker makes its own context in the
+one thread that uses it.  A local worker that dies (SIGKILL, out of memory) breaks the pool:
+the pool is rebuilt, the outputs are checked again (``replan``), and the rest goes on, at
+most ``MAX_RESTARTS`` times.  Dask reschedules the tasks of a lost worker itself.
+"""
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from itertools import islice
+
+from glshade.batch import store as batch_store
+from glshade.batch.worker import JobResult, init_local_worker, run_job
+from glshade.model.errors import GlshadeError
+from glshade.io.outputs import UsageError
+
+MAX_RESTARTS = 3
+PER_WORKER = 4  # jobs in flight per worker
+
+
+def engine(name: str):
+    """The run function of engine ``name``; UsageError for ray or a missing dask."""
+    if name == "local":
+        return run_local
+    if name == "dask":
+        _distributed()
+        return run_dask
+    if name == "ray":
+        raise UsageError("--engine ray: glshade's distributed engine is Dask (pure-Python "
+                         "wheels, a small install, an in-process LocalCluster for CI; see the "
+                         "README's Batch rendering section); use --engine dask")
+    raise UsageError(f"--engine: {name!r} is not one of local, dask")
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError as exc:
+        raise UsageError(f"--engine dask needs Dask distributed, which is not installed "
+                         f"({exc}); install it with: pip install 'glshade[dask]'") from None
+    return distributed
+
+
+def run_local(jobs, workers: int, config, collect, replan, scheduler=None) -> int:
+    """Run ``jobs`` on ``workers`` processes; returns the number of pool restarts.
+
+    Called from a script, that script must guard its top level with ``if __name__ ==
+    "__main__":`` (new processes import the main module, as with any multiprocessing pool)."""
+    if scheduler is not None:
+        raise UsageError("--scheduler: only for --engine dask")
+    pending = {j.line: j for j in jobs}
+
+    def finished(result: JobResult) -> None:
+        pending.pop(result.line, None)
+        collect(result)
+
+    restarts = 0
+    while pending:
+        before = len(pending)
+        broken = _local_pass(list(pending.values()), workers, config, finished)
+        if broken is None:
+            break
+        if restarts == 0 and len(pending) == before:  # no job came back: workers cannot start
+            raise GlshadeError(f"the worker processes died before finishing any job ("
+                               f"{broken}); see the messages above, or run with --workers 1 "
+                               "--debug")
+        restarts += 1
+        rest = replan(list(pending.values()))  # some may have finished before the crash
+        pending = {j.line: j for j in rest}
+        if pending and restarts > MAX_RESTARTS:
+            for job in rest:
+                _give_up(job, f"worker processes died {restarts} times", collect)
+            break
+    return restarts
+
+
+def _context():
+    """The ``forkserver`` start method (spawn where there is none): workers are forked from
+    a server process that imported glshade but never touched GL, so each new worker starts in
+    milliseconds without inheriting a context or driver threads from the batch process."""
+    try:
+        ctx = multiprocessing.get_context("forkserver")
+    except ValueError:
+        return multiprocessing.get_context("spawn")
+    ctx.set_forkserver_preload(["glshade.batch.worker", "glshade.io.scenefile",
+                                "glshade.gl.renderer"])
+    return ctx
+
+
+def _local_pass(jobs, workers: int, config, collect):
+    """One pool over ``jobs``: None when all finished, else the BrokenProcessPool (a worker
+    died)."""
+    ctx = _context()
+    indices = ctx.Queue()
+    for i in range(workers):
+        indices.put(i)
+    pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=init_local_worker,
+                               initargs=(indices, os.getpid()))
+    queue, inflight, broken = iter(jobs), {}, None
+    try:  # the pool is shut down on every way out: no worker outlives the pass
+        for job in islice(queue, workers * PER_WORKER):
+            broken = broken or _submit(pool, job, config, inflight)
+        while inflight and not broken:
+            done, _ = wait(inflight, return_when=FIRST_COMPLETED)
+            for future in done:
+                job = inflight.pop(future)
+                try:
+                    collect(future.result())
+                except BrokenProcessPool as exc:
+                    broken = exc
+                    continue
+                except Exception as exc:  # e.g. a result that cannot be unpickled
+                    _give_up(job, f"{type(exc).__name__}: {exc}", collect)
+                job = next(queue, None)
+                if job is not None and not broken:
+                    broken = _submit(pool, job, config, inflight)
+    except BaseException:  # Ctrl-C: local workers ignore SIGINT, the jobs in flight finish
+        _drain(pool, inflight, collect)
+        raise
+    _drain(pool, inflight, collect)
+    return broken
+
+
+def _submit(pool, job, config, inflight: dict):
+    """Submit ``job``; the BrokenProcessPool if the pool is already broken, else None."""
+    try:
+        inflight[pool.submit(run_job, job, config)] = job
+    except BrokenProcessPool as exc:
+        return exc
+    return None
+
+
+def _drain(pool, inflight, collect) -> None:
+    """Shut ``pool`` down (queued jobs cancelled, running ones finished) and collect the
+    results that came back."""
+    pool.shutdown(wait=True, cancel_futures=True)
+    for future in inflight:
+        if future.done() and not future.cancelled() and future.exception() is None:
+            collect(future.result())
+
+
+def _give_up(job, reason: str, collect) -> None:
+    error = f"not rendered: {reason}"
+    batch_store.record_failed(job, error, "parent")
+    collect(JobResult(line=job.line, output=job.output, status="failed", worker="parent",
+                      pid=os.getpid(), device=None, error=error))
+
+
+def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int:
+    """Run ``jobs`` as Dask tasks: on a LocalCluster of ``workers`` processes with one thread
+    each, or on the cluster at ``scheduler``.  Returns 0 (Dask retries lost tasks itself)."""
+    distributed = _distributed()
+    cluster = None
+    if scheduler is None:
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                           processes=True, dashboard_address=None,
+                                           silence_logs=logging.ERROR)
+    client = distributed.Client(cluster if cluster is not None else scheduler)
+    try:
+        if cluster is not None:
+            client.wait_for_workers(workers)
+        window = PER_WORKER * max(len(client.scheduler_info()["workers"]), workers)
+        _dask_loop(client, distributed, iter(jobs), window, config, collect)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return 0
+
+
+def _dask_loop(client, distributed, queue, window: int, config, collect) -> None:
+    by_key, completed = {}, distributed.as_completed()
+
+    def submit(job) -> None:
+        future = client.submit(run_job, job, config, pure=False,
+                               key=f"glshade-job-{job.line}-{job.hash[:12]}")
+        by_key[future.key] = (future, job)
+        completed.add(future)
+
+    for job in islice(queue, window):
+        submit(job)
+    try:
+        for future in completed:
+            job = by_key.pop(future.key)[1]
+            try:
+                collect(future.result())
+            except Exception as exc:  # KilledWorker and the like: the job is lost, not the run
+                _give_up(job, f"Dask: {type(exc).__name__}: {exc}", collect)
+            nxt = next(queue, None)
+            if nxt is not None:
+                submit(nxt)
+    except KeyboardInterrupt:
+        client.cancel([f for f, _ in by_key.values()])
+        raise

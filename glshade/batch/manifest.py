@@ -1,0 +1,235 @@
+"""Batch job manifests: JSON Lines, one job per line, validated whole before anything renders.
+
+A line is an object: ``scene`` (a scene file, relative to the manifest's folder, or an inline
+scene table), ``output`` (``.png`` or ``.npy``, relative to the manifest's folder; missing
+folders are created) and optional overrides: ``camera`` (keys merged into the scene's camera),
+``lights`` (replace the scene's), ``material`` (a preset name or table, for every mesh),
+``ambient``, ``background``, ``shading`` (flat, gouraud, phong, auto; default phong), ``size``
+([width, height]; default the scene's, else 512x512), ``srgb`` and ``bits`` (8 or 16).
+
+Errors give the manifest line (``jobs.jsonl:3: camera.fov_y: ...``); every line is checked
+and the errors are reported together.  Each job gets a hash of everything that decides its
+pixels: the merged scene data, the bytes of its mesh files, the render options and the
+glshade version (the resume check of ``glshade batch``).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from glshade.model.errors import GlshadeError, SceneError
+from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
+from glshade.model.validate import check_size
+from glshade.model.scene import SHADINGS
+from glshade.io.scenefile import (DuplicateKeyError, build_scene, no_duplicate_keys, parse_text,
+                                  read_text)
+from glshade.io.schema import Table, fail
+
+OVERRIDES = ("camera", "lights", "material", "ambient", "background")
+LINE_KEYS = ("scene", "output", "shading", "size", "srgb", "bits") + OVERRIDES
+OUTPUT_SUFFIXES = (".png", ".npy")
+MAX_REPORTED = 20
+
+
+class ManifestError(GlshadeError):
+    """An invalid manifest; ``errors`` lists every problem as ``FILE:LINE: message``."""
+
+    def __init__(self, errors: list[str]):
+        self.errors = errors
+        more = len(errors) - MAX_REPORTED
+        text = "\n  ".join(errors[:MAX_REPORTED]) + (f"\n  ... and {more} more" if more > 0
+                                                     else "")
+        super().__init__(f"{len(errors)} invalid job line(s); nothing was rendered:\n  {text}"
+                         if len(errors) > 1 else errors[0])
+
+
+@dataclass(frozen=True)
+class Job:
+    """One fully resolved job (picklable; what a worker needs and nothing more).
+
+    line: 1-based manifest line.  output: absolute image path.  scene: the merged scene data
+    (parsed TOML / JSON).  base: absolute folder that mesh paths resolve against.
+    mesh_files: SHA-256 per mesh (None for primitives).  size: (width, height) in pixels.
+    hash: SHA-256 hex of the resolved job (see :func:`job_hash`).
+    """
+
+    line: int
+    output: str
+    scene: dict
+    base: str
+    mesh_files: tuple
+    shading: str
+    size: tuple
+    srgb: bool
+    bits: int
+    hash: str
+
+
+def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bits: int,
+             suffix: str) -> str:
+    """SHA-256 hex of a resolved job: scene data, mesh file hashes, options, glshade version."""
+    from glshade.version import __version__
+
+    payload = {"glshade": __version__, "scene": scene, "mesh_files": list(mesh_files),
+               "shading": shading, "size": list(size), "srgb": srgb, "bits": bits,
+               "format": suffix}
+    return hashlib.sha256(canonical(payload).encode()).hexdigest()
+
+
+def load_manifest(path) -> list[Job]:
+    """Every job of the manifest at ``path``; ManifestError listing each bad line."""
+    path = Path(path)
+    if not path.is_file():
+        raise ManifestError([f"{path}: no such manifest file"])
+    resolver = _Resolver(path)
+    jobs, errors, seen = [], [], {}
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            job = resolver.job(n, line)
+        except SceneError as exc:
+            errors.append(_located(path, n, str(exc)))
+            continue
+        key = os.path.normcase(job.output)
+        if key in seen:
+            errors.append(f"{path}:{n}: output: {job.output} is also the output of line "
+                          f"{seen[key]}; each job needs its own file")
+            continue
+        seen[key] = n
+        jobs.append(job)
+    if errors:
+        raise ManifestError(errors)
+    if not jobs:
+        raise ManifestError([f"{path}: no jobs (one JSON object per line)"])
+    return jobs
+
+
+def _located(path: Path, n: int, message: str) -> str:
+    """``FILE:LINE: message``; a JSON syntax error keeps its column (``FILE:LINE:COL:``)."""
+    m = re.match(r"^(\d+):(\d+): (JSON syntax error: .*)$", message, re.S)
+    return f"{path}:{n}:{m.group(2)}: {m.group(3)}" if m else f"{path}:{n}: {message}"
+
+
+class _Resolver:
+    """Turns manifest lines into Jobs; scene files are parsed once, meshes built once."""
+
+    def __init__(self, manifest: Path):
+        self.manifest = manifest
+        self.folder = manifest.parent.resolve()
+        self.meshes = MeshCache()
+        self._scenes: dict[Path, dict] = {}
+
+    def job(self, n: int, line: str) -> Job:
+        t = Table(_parse_line(line), "", LINE_KEYS)
+        t.require("scene", "a scene file (.toml or .json) or an inline scene table")
+        t.require("output", "the image to write (.png or .npy)")
+        data, scene_path, label = self._scene(t.raw("scene"))
+        merged = merge_overrides(data, t)
+        shading = t.choice("shading", SHADINGS + ("auto",), "phong")
+        srgb = t.boolean("srgb", False)
+        bits = t.raw("bits", 8)
+        if bits not in (8, 16) or isinstance(bits, bool):
+            raise fail("bits", f"must be 8 or 16, got {bits!r}")
+        try:
+            sf = build_scene(merged, scene_path, build=self.meshes.build)
+        except SceneError as exc:
+            raise SceneError(_blame(str(exc), t, label)) from None
+        size = _line_size(t) or sf.size or (512, 512)
+        output = self._output(t, sf.inputs + (self.manifest.resolve(),))
+        base = scene_path.parent.resolve()
+        digests = mesh_digests(merged, base)
+        return Job(line=n, output=str(output), scene=merged, base=str(base), mesh_files=digests,
+                   shading=shading, size=size, srgb=srgb, bits=bits,
+                   hash=job_hash(merged, digests, shading, size, srgb, bits, output.suffix))
+
+    def _scene(self, value) -> tuple[dict, Path, str]:
+        """(scene data, path mesh files resolve from, label for its errors)."""
+        if isinstance(value, dict):
+            return value, self.manifest, "scene."
+        if not isinstance(value, str) or not value:
+            raise fail("scene", f"expected a scene file path or a table, got {value!r}")
+        path = self.folder / value
+        if path not in self._scenes:
+            self._scenes[path] = parse_text(read_text(path), path)
+        return self._scenes[path], path, f"{value}: "
+
+    def _output(self, t: Table, inputs: tuple) -> Path:
+        value = t.raw("output")
+        if not isinstance(value, str) or not value:
+            raise fail("output", f"expected a file path (string), got {value!r}")
+        path = Path(os.path.abspath(self.folder / value))
+        if path.suffix.lower() not in OUTPUT_SUFFIXES:
+            raise fail("output", f"{value}: unsupported extension {path.suffix or '(none)'!r};"
+                                 " use .png or .npy")
+        exists = path.exists()
+        if exists and path.is_dir():
+            raise fail("output", f"{value}: is a folder")
+        resolved = Path(os.path.realpath(path)) if exists or path.is_symlink() else path
+        for source in inputs:  # already resolved by build_scene
+            if resolved == source or (exists and os.path.samefile(path, source)):
+                raise fail("output", f"{value}: is an input of this job (the manifest, a scene"
+                                     " or a mesh file); choose another name")
+        return path
+
+
+def _parse_line(line: str) -> dict:
+    try:
+        data = json.loads(line, object_pairs_hook=no_duplicate_keys)
+    except json.JSONDecodeError as exc:
+        raise SceneError(f"1:{exc.colno}: JSON syntax error: {exc.msg}") from None
+    except DuplicateKeyError as exc:
+        raise SceneError(f"JSON: duplicate key {exc.args[0]!r}") from None
+    if not isinstance(data, dict):
+        raise SceneError("expected a JSON object per line (scene, output and overrides), got "
+                         f"{type(data).__name__}")
+    return data
+
+
+def _line_size(t: Table):
+    value = t.raw("size")
+    if value is None:
+        return None
+    if not isinstance(value, list) or len(value) != 2 or \
+            not all(isinstance(x, int) and not isinstance(x, bool) for x in value):
+        raise fail("size", f"expected [width, height] in pixels, got {value!r}")
+    try:
+        return check_size(value)
+    except SceneError as exc:
+        raise fail("size", str(exc).removeprefix("size: ")) from None
+
+
+def merge_overrides(scene: dict, t: Table) -> dict:
+    """``scene`` data with the line's overrides applied: ``camera`` keys merged, ``lights`` /
+    ``ambient`` / ``background`` replaced, ``material`` set on every mesh.  Only what changes
+    is copied; the rest is shared with ``scene`` (so a million jobs of one scene file hold
+    one copy of it), and nothing is ever modified in place."""
+    merged = dict(scene)
+    if t.has("camera"):
+        camera = t.raw("camera")
+        if not isinstance(camera, dict):
+            raise fail("camera", f"expected a table of camera keys, got {camera!r}")
+        base = merged.get("camera", {})
+        merged["camera"] = {**(base if isinstance(base, dict) else {}), **camera}
+    for key in ("lights", "ambient", "background"):
+        if t.has(key):
+            merged[key] = t.raw(key)
+    meshes = merged.get("meshes")
+    if t.has("material") and isinstance(meshes, list):
+        merged["meshes"] = [dict(m, material=t.raw("material")) if isinstance(m, dict) else m
+                            for m in meshes]
+    return merged
+
+
+def _blame(message: str, t: Table, label: str) -> str:
+    """Name where a scene error came from: this line's override (``camera.fov_y: ...``) or
+    the scene (``scene.toml: meshes[0].primitive: ...``, inline ``scene.meshes[0]...``)."""
+    head = re.split(r"[.\[:]", message, maxsplit=1)[0]
+    overridden = head in OVERRIDES and t.has(head)
+    if head == "meshes" and t.has("material") and ".material" in message.split(":")[0]:
+        return re.sub(r"^meshes\[\d+\]\.material", "material", message)  # set on all
+    return message if overridden else label + message

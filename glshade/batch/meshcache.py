@@ -1,0 +1,111 @@
+"""Meshes built once per process: a cache standing in for :func:`glshade.io.scenemesh.build_mesh`.
+
+``glshade batch`` renders thousands of jobs that share a few meshes.  Geometry (mesh file or
+generated primitive, transform, normals) is keyed by the mesh table without its material, the
+folder it resolves against and the SHA-256 of the mesh file's bytes, so a file edited between
+two jobs is read again and an unchanged one never is.  A material is then put on a shallow
+copy of the cached geometry (arrays shared, nothing recomputed); each (geometry, material)
+pair is kept too, so a renderer's GPU buffers, cached per Mesh object, stay uploaded.
+"""
+from __future__ import annotations
+
+import copy
+import functools
+import hashlib
+import json
+import os
+from collections import OrderedDict
+from pathlib import Path
+
+from glshade.model.mesh import Mesh
+from glshade.io.schema import Table
+from glshade.io.scenemesh import material_from_table, build_mesh
+
+_DIGESTS: dict[tuple, str] = {}
+
+
+def canonical(value) -> str:
+    """Compact JSON with sorted keys: equal data gives equal text (and so equal hashes)."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
+                      default=str)
+
+
+def file_digest(path) -> str:
+    """SHA-256 (hex) of a file's bytes, cached per (path, size, mtime in ns)."""
+    path = os.path.abspath(path)
+    st = os.stat(path)
+    key = (path, st.st_size, st.st_mtime_ns)
+    digest = _DIGESTS.get(key)
+    if digest is None:
+        h = hashlib.sha256()
+        with open(path, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+        digest = _DIGESTS[key] = h.hexdigest()
+    return digest
+
+
+@functools.lru_cache(maxsize=256)
+def _resolved(folder) -> str:
+    return str(Path(folder).resolve())
+
+
+def mesh_digests(scene: dict, base: Path) -> tuple:
+    """Per entry of ``scene["meshes"]``: the SHA-256 of its mesh file, or None (a primitive,
+    or a file that is not there -- validation reports that)."""
+    out = []
+    for item in scene.get("meshes", []) if isinstance(scene, dict) else []:
+        rel = item.get("file") if isinstance(item, dict) else None
+        path = Path(base) / rel if isinstance(rel, str) and rel else None
+        out.append(file_digest(path) if path is not None and path.is_file() else None)
+    return tuple(out)
+
+
+class MeshCache:
+    """A ``build(table, folder) -> (Mesh, mesh file or None)`` for
+    :func:`glshade.io.scenefile.build_scene` that keeps at most ``limit`` geometries and
+    ``limit`` dressed (geometry + material) meshes, least recently used dropped first.
+
+    ``loads`` counts geometries actually built (mesh files parsed or primitives generated).
+    """
+
+    def __init__(self, limit: int = 32):
+        self.limit = limit
+        self.loads = 0
+        self._geometry: OrderedDict = OrderedDict()
+        self._dressed: OrderedDict = OrderedDict()
+
+    def build(self, t: Table, base: Path) -> tuple[Mesh, Path | None]:
+        data = dict(t.data)
+        material = data.pop("material", None)
+        digest = None
+        if isinstance(data.get("file"), str) and (Path(base) / data["file"]).is_file():
+            digest = file_digest(Path(base) / data["file"])
+        key = (_resolved(base), canonical(data), digest)
+        geometry = self._get(self._geometry, key)
+        if geometry is None:
+            geometry = build_mesh(Table(data, t.path), base)
+            self.loads += 1
+            self._put(self._geometry, key, geometry)
+        dressed_key = (key, canonical(material))
+        dressed = self._get(self._dressed, dressed_key)
+        if dressed is None:
+            mesh, path = geometry
+            if material is not None:
+                mesh = copy.copy(mesh)  # shares the read-only arrays and cached normals
+                object.__setattr__(mesh, "material",
+                                   material_from_table(Table({"material": material}, t.path)))
+            dressed = (mesh, path)
+            self._put(self._dressed, dressed_key, dressed)
+        return dressed
+
+    def _get(self, table: OrderedDict, key):
+        value = table.get(key)
+        if value is not None:
+            table.move_to_end(key)
+        return value
+
+    def _put(self, table: OrderedDict, key, value) -> None:
+        table[key] = value
+        while len(table) > self.limit:
+            table.popitem(last=False)

@@ -1,0 +1,176 @@
+"""``glshade batch``: render a job manifest (:mod:`glshade.batch.manifest`) with a pool of workers,
+resumably.
+
+A run validates the whole manifest, removes temporary files an interrupted run left, skips
+jobs whose outputs verify (:func:`glshade.batch.store.verify`), and renders the rest on an
+engine (:mod:`glshade.batch.engines`): ``local`` (a process pool) or ``dask`` (a Dask
+LocalCluster, or a running cluster's scheduler).  A failing job is recorded in its sidecar
+and the batch goes on; Ctrl-C lets the jobs in flight finish, then stops.  The summary gives
+done / skipped / failed, images per second and each worker's time.
+"""
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+from glshade.batch import store as batch_store
+from glshade.batch.worker import JobResult, WorkerConfig
+from glshade.batch.manifest import load_manifest
+
+ENGINES = ("local", "dask", "ray")
+
+
+@dataclass
+class Summary:
+    """What a batch did.  wall_s: seconds from start (manifest read) to end.  first_s /
+    last_s: seconds from start to the first / last job result.  results: every JobResult."""
+
+    manifest: str
+    total: int
+    engine: str
+    workers: int
+    done: int = 0
+    skipped: int = 0
+    failed: int = 0
+    cleaned: int = 0
+    restarts: int = 0
+    interrupted: bool = False
+    wall_s: float = 0.0
+    first_s: float | None = None
+    last_s: float | None = None
+    results: list = field(default_factory=list)
+
+    def add(self, result: JobResult, elapsed: float) -> None:
+        self.results.append(result)
+        if result.status == "done":
+            self.done += 1
+        else:
+            self.failed += 1
+        self.first_s = elapsed if self.first_s is None else self.first_s
+        self.last_s = elapsed
+
+    @property
+    def images_per_s(self) -> float:
+        """Jobs rendered per second of wall time (worker start-up included)."""
+        return self.done / self.wall_s if self.wall_s > 0 else 0.0
+
+    @property
+    def steady_images_per_s(self) -> float:
+        """Jobs per second between the first and the last result (start-up excluded)."""
+        span = (self.last_s or 0) - (self.first_s or 0)
+        return (len(self.results) - 1) / span if span > 0 else 0.0
+
+    @property
+    def exit_code(self) -> int:
+        """130 interrupted, 1 some job failed, else 0."""
+        return 130 if self.interrupted else (1 if self.failed else 0)
+
+    def per_worker(self) -> dict[str, dict]:
+        """{worker: {pid, device, jobs, busy_s (wall), cpu_s (the worker process's CPU time,
+        all its threads, during its jobs), ms (median per stage), mesh_loads}}."""
+        out: dict[str, dict] = {}
+        for r in self.results:
+            if r.worker == "parent":  # given up without a worker (see batch_engines)
+                continue
+            w = out.setdefault(r.worker, {"pid": r.pid, "device": r.device, "jobs": 0,
+                                          "busy_s": 0.0, "cpu_s": 0.0, "mesh_loads": 0,
+                                          "_stages": {}})
+            w["jobs"] += 1
+            w["busy_s"] += sum(r.times.values())
+            w["cpu_s"] += r.cpu_s
+            w["mesh_loads"] = max(w["mesh_loads"], r.mesh_loads)
+            for stage, s in r.times.items():
+                w["_stages"].setdefault(stage, []).append(1e3 * s)
+        for w in out.values():
+            w["ms"] = {k: statistics.median(v) for k, v in w.pop("_stages").items()}
+        return dict(sorted(out.items()))
+
+    def text(self) -> str:
+        """The human summary printed at the end of ``glshade batch``."""
+        notes = [f"{self.engine} engine, {self.workers} worker(s)"]
+        if self.cleaned:
+            notes.append(f"{self.cleaned} temporary file(s) of an interrupted run removed")
+        if self.restarts:
+            notes.append(f"{self.restarts} pool restart(s) after a worker died")
+        head = ("interrupted: " if self.interrupted else "") + \
+            (f"{self.manifest}: {self.total} jobs: {self.done} done, {self.skipped} skipped, "
+             f"{self.failed} failed in {self.wall_s:.1f} s: {self.images_per_s:.2f} images/s "
+             f"({'; '.join(notes)})")
+        lines = [head]
+        for name, w in self.per_worker().items():
+            stages = ", ".join(f"{k} {v:.1f}" for k, v in w["ms"].items())
+            device = "default" if w["device"] is None else w["device"]
+            lines.append(f"  {name} (pid {w['pid']}, EGL device {device}): {w['jobs']} jobs, "
+                         f"{w['busy_s']:.1f} s busy, {w['cpu_s']:.1f} s CPU (median ms/job: "
+                         f"{stages}), "
+                         f"{w['mesh_loads']} mesh load(s)")
+        failed = [r for r in self.results if r.status != "done"]
+        for r in failed[:10]:
+            lines.append(f"  failed: {self.manifest}:{r.line} -> {r.output}: {r.error}")
+        if failed:
+            lines.append(f"  {len(failed)} failed job(s) listed in "
+                         f"{batch_store.failures_path(self.manifest)}; run again to retry them")
+        return "\n".join(lines)
+
+
+def plan(jobs, summary: Summary) -> list:
+    """The jobs still to render: temporaries of the outputs removed, verified ones counted
+    as skipped in ``summary``."""
+    summary.cleaned += batch_store.clean_temporaries(j.output for j in jobs)
+    with ThreadPoolExecutor(min(8, os.cpu_count() or 1)) as pool:  # decoding frees the GIL
+        finished = list(pool.map(batch_store.verify, jobs))
+    todo = [j for j, ok in zip(jobs, finished) if not ok]
+    summary.skipped += len(jobs) - len(todo)
+    return todo
+
+
+def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
+              progress: bool = True, scheduler: str | None = None) -> Summary:
+    """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
+
+    workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device
+    indices shared out as worker i -> devices[i % n] (None: the default device).  env: pairs
+    set in each worker before its first GL context.  scheduler: a Dask scheduler address
+    (engine "dask" only; default: a LocalCluster of ``workers`` processes).
+    """
+    from glshade.batch import engines as batch_engines
+
+    start = time.perf_counter()
+    run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
+    jobs = load_manifest(manifest)
+    summary = Summary(manifest=str(manifest), total=len(jobs), engine=engine, workers=workers)
+    todo = plan(jobs, summary)
+    bar = _bar(len(jobs), summary.skipped, progress)
+
+    def collect(result: JobResult) -> None:
+        summary.add(result, time.perf_counter() - start)
+        bar.update(1)
+        if result.status != "done":
+            bar.set_postfix(failed=summary.failed)
+
+    config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env))
+    try:
+        if todo:
+            summary.restarts = run(todo, workers, config, collect,
+                                   lambda rest: plan(rest, summary), scheduler=scheduler)
+    except KeyboardInterrupt:
+        summary.interrupted = True
+    finally:
+        bar.close()
+        summary.wall_s = time.perf_counter() - start
+        try:
+            batch_store.write_failures(manifest, summary.results)
+        except OSError as exc:  # a read-only manifest folder: the summary still lists them
+            print(f"glshade: warning: cannot write the failure list: {exc}", file=sys.stderr)
+    return summary
+
+
+def _bar(total: int, initial: int, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="img", desc="batch", file=sys.stderr,
+                disable=not enabled, dynamic_ncols=True)

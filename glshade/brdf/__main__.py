@@ -1,0 +1,6 @@
+"""``python -m glshade.brdf``."""
+import sys
+
+from glshade.brdf.command import main
+
+sys.exit(main())

@@ -1,0 +1,266 @@
+"""The glshade command (the same as: python -m glshade).
+
+Exit codes: 0 ok; 1 a comparison over its tolerance; 2 bad input or an environment that
+cannot render (the message on stderr names the file, field or option, and the fix; no
+traceback unless --debug); 3 an internal error (a bug: rerun with --debug).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+import traceback
+import warnings
+from pathlib import Path
+
+from glshade.model.errors import GlshadeError
+from glshade.io.outputs import UsageError, check_output, parse_size
+
+EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"}
+# commands that hand their arguments to a module's main(argv); `glshade NAME --help` is theirs
+TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on both backends"),
+         "advise": ("glshade.accuracy.advise",
+                    "which shading and tessellation meets an error budget"),
+         "brdf": ("glshade.brdf.command", "BRDF tables (reciprocity, albedo) and lobe plots")}
+
+
+def _size(text: str):
+    try:
+        return parse_size(text)
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--size: ")) from None
+
+
+def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show the traceback of an error")
+    if gl:
+        p.add_argument("--size", type=_size, metavar="WxH",
+                       help="image size in pixels (default: the scene file's size, else 512x512)")
+        p.add_argument("--srgb", action="store_true",
+                       help="sRGB-encode PNG pixels (default: linear, as the library)")
+        p.add_argument("--device", type=int, metavar="N", help="EGL device index")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every command; each sets ``run`` to its function."""
+    ap = argparse.ArgumentParser(prog="glshade", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog=__doc__.split("\n\n", 1)[1])
+    ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
+    ap.add_argument("--version", action="version", version=f"glshade {_version()}")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for add in (_add_render, _add_compare, _add_diff, _add_info, _add_presets, _add_bench,
+                _add_batch, _add_sweep, _add_tools):
+        add(sub)
+    return ap
+
+
+def _add_tools(sub) -> None:
+    for name, (module, text) in TOOLS.items():
+        t = sub.add_parser(name, help=f"{text} ({module}; options go to it)", add_help=False)
+        t.add_argument("args", nargs=argparse.REMAINDER)
+        t.set_defaults(run=lambda args, module=module: _run_module(module, args.args))
+
+
+def _run_module(module: str, argv) -> int:
+    result = importlib.import_module(module).main(argv)
+    return EXIT_OK if result is None else int(result)
+
+
+def _add_render(sub) -> None:
+    r = sub.add_parser("render", help="render a scene file to PNG / .npy (or a turntable GIF)")
+    r.add_argument("scene", help="scene file (.toml or .json)")
+    r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
+                   help="NAME.png or NAME.npy (float32 linear); repeat for both "
+                        "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
+    r.add_argument("--shading", choices=("flat", "gouraud", "phong"), default="phong")
+    r.add_argument("--backend", choices=("gl", "reference"), default="gl")
+    r.add_argument("--bits", type=int, choices=(8, 16), default=8, help="PNG bits per channel")
+    r.add_argument("--samples", type=int, default=1, metavar="N", help="MSAA samples (GL)")
+    r.add_argument("--turntable", type=int, metavar="N",
+                   help="N views around the camera target: numbered frames and an animated GIF")
+    r.add_argument("--fps", type=float, default=12.0, help="turntable GIF frame rate")
+    _common(r)
+    r.set_defaults(run=_render)
+
+
+def _add_compare(sub) -> None:
+    c = sub.add_parser("compare", help="labelled panel: Gouraud | Phong | |Gouraud - Phong|")
+    c.add_argument("scene", nargs="?",
+                   help="scene file (default: the built-in coarse / fine sphere pair)")
+    c.add_argument("-o", "--output", type=Path, default=Path("compare.png"), metavar="OUT.png")
+    c.add_argument("--reference", action="store_true",
+                   help="add the NumPy reference and its difference from GL; exit 1 if they "
+                        "differ beyond the accuracy targets")
+    c.add_argument("--repeats", type=int, default=5, help="warm frames timed per shading")
+    c.add_argument("--models", action="store_true",
+                   help="instead: Phong | Blinn | Cook-Torrance specular models side by side, "
+                        "Phong shading (default scene: one sphere; with --reference, "
+                        "|GL - reference| per model)")
+    _common(c)
+    c.set_defaults(run=_compare)
+
+
+def _add_diff(sub) -> None:
+    d = sub.add_parser("diff", help="compare two images or .npy frames; exit 1 over tolerance")
+    d.add_argument("a", metavar="A", help="image under test (.png 8-bit or .npy)")
+    d.add_argument("b", metavar="B", help="reference image (.png 8-bit or .npy)")
+    d.add_argument("--heatmap", type=Path, metavar="OUT.png", help="write an error heat-map")
+    d.add_argument("--tolerance", type=int, default=1, metavar="LEVELS",
+                   help="largest allowed per-pixel error in 8-bit levels (default 1)")
+    d.add_argument("--mask", nargs="+", metavar="MASK",
+                   help="pixels to compare (nonzero), .png or .npy: one for both images, or "
+                        "A's and B's coverage (then coverage mismatches fail)")
+    _common(d, gl=False)
+    d.set_defaults(run=_diff)
+
+
+def _add_info(sub) -> None:
+    i = sub.add_parser("info", help="EGL devices, GL renderer and limits, dependency versions")
+    i.add_argument("--device", type=int, metavar="N", help="EGL device index")
+    _common(i, gl=False)
+    i.set_defaults(run=_info)
+
+
+def _add_presets(sub) -> None:
+    p = sub.add_parser("presets", help="list the material presets and named colours")
+    _common(p, gl=False)
+    p.set_defaults(run=_presets)
+
+
+def _add_bench(sub) -> None:
+    b = sub.add_parser("bench", help="benchmarks: speed (glshade.bench.report) or accuracy "
+                                     "(glshade.bench.accuracy); options go to them")
+    b.add_argument("which", choices=tuple(BENCHES))
+    b.add_argument("args", nargs=argparse.REMAINDER, help="passed on (try: -h)")
+    b.set_defaults(run=_bench)
+
+
+def _add_batch(sub) -> None:
+    from glshade.cli import batch as batch_cli  # options and command in glshade.cli.batch
+
+    batch_cli.add_batch(sub, _common)
+
+
+def _add_sweep(sub) -> None:
+    from glshade.cli import batch as batch_cli
+
+    batch_cli.add_sweep(sub, _common)
+
+
+def _version() -> str:
+    from glshade.version import __version__
+
+    return __version__
+
+
+def _render(args) -> int:
+    from glshade.cli import render as cli_render
+
+    return cli_render.run(args)
+
+
+def _diff(args) -> int:
+    from glshade.cli import diff as cli_diff
+
+    return cli_diff.run(args)
+
+
+def _info(args) -> int:
+    from glshade.gl import info
+
+    return info.run(args)
+
+
+def _presets(args) -> int:
+    from glshade.model.presets import listing
+
+    print(listing())
+    return EXIT_OK
+
+
+def _compare(args) -> int:
+    from glshade.compare import shading as compare, models as compare_models
+    from glshade.io.scenefile import load_scene
+
+    module = compare_models if args.models else compare
+    sf = load_scene(args.scene or module.DEFAULT_SCENE)
+    out = check_output(args.output, sf.inputs, (".png",), "-o")
+    if args.repeats < 1:
+        raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")
+    c = module.run(sf.scene, args.size or sf.size or (512, 512), reference=args.reference,
+                   device=args.device, repeats=args.repeats)
+    title = "Phong vs Blinn vs Cook-Torrance" if args.models else "Gouraud vs Phong"
+    module.write_panel(c, out, srgb=args.srgb, title=f"{title}: {sf.path.name}")
+    print(module.summary(c))
+    print(f"  panel -> {out}")
+    problems = [f"{sh}: {'; '.join(rep.failures())}" for sh, rep in c.vs_reference.items()
+                if rep.failures()]
+    if problems:
+        print("FAIL: GL and the reference differ beyond the accuracy targets: "
+              + " | ".join(problems))
+        return EXIT_OVER_TOLERANCE
+    return EXIT_OK
+
+
+def _bench(args) -> int:
+    module = BENCHES[args.which]
+    try:
+        bench = importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name != module:
+            raise
+        raise UsageError(f"bench {args.which}: {module} is not part of this glshade "
+                         f"installation ({exc}); reinstall or update glshade") from None
+    result = bench.main(args.args)
+    return EXIT_OK if result is None else int(result)
+
+
+def main(argv=None) -> int:
+    """Run the command line ``argv`` (default: sys.argv[1:]); returns the exit code."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in TOOLS:   # everything after the name belongs to the tool, --help too
+        args = build_parser().parse_args(argv[:1])
+        args.args = argv[1:]
+    else:
+        args = build_parser().parse_args(argv)
+    debug = getattr(args, "debug", False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = _show_warning
+        try:
+            return args.run(args)
+        except BrokenPipeError:  # e.g. `glshade presets | head`: stop quietly
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_OK
+        except (GlshadeError, OSError) as exc:
+            if debug:
+                traceback.print_exc()
+            print(f"glshade: error: {_message(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            print("glshade: interrupted", file=sys.stderr)
+            return 130
+        except Exception as exc:  # a bug: say so, briefly, unless --debug
+            if debug:
+                traceback.print_exc()
+            print(f"glshade: internal error: {type(exc).__name__}: {exc} (rerun with --debug "
+                  "for the traceback and report it)", file=sys.stderr)
+            return EXIT_INTERNAL
+
+
+def _message(exc: Exception) -> str:
+    if isinstance(exc, OSError) and not isinstance(exc, GlshadeError) and exc.filename:
+        return f"{exc.filename}: {exc.strerror or exc}"
+    return str(exc)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"glshade: warning: {message}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,2 @@
+"""Side-by-side panels: Gouraud | Phong | difference, the specular models, and ``make demo``.
+"""

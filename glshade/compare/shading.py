@@ -1,0 +1,190 @@
+"""``glshade compare``: Gouraud against Phong on one scene, as one labelled panel and a short
+text summary; with ``reference=True`` also the NumPy reference of both and its difference
+from GL.
+
+Panel (row 1): Gouraud | Phong | |Gouraud - Phong| heat-map with a colour bar in 8-bit levels.
+Row 2 (reference): reference Gouraud | reference Phong | |GL - reference| (the larger of the
+two shadings' errors per pixel).  Every heat-map pixel is ``gs.diff(...).error`` coloured by
+:func:`glshade.compare.panel.heat_rgb`, scaled to that map's own maximum.
+"""
+from __future__ import annotations
+
+import statistics
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from glshade.diff import DiffReport, diff
+from glshade.frame import Frame, quantize
+from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
+from glshade.reference.renderer import render_reference
+from glshade.gl.renderer import Renderer
+from glshade.model.scene import Scene
+
+DEFAULT_SCENE = Path(__file__).resolve().parents[1] / "scenes" / "highlight_miss.toml"
+SHADINGS = ("gouraud", "phong")
+CAPTION_LINES, TITLE_LINES = 2, 2
+
+
+@dataclass
+class Comparison:
+    """Frames, timings and diffs of one comparison.
+
+    frames: {"gouraud", "phong"} -> GL Frame; references: same keys -> reference Frame (or
+    empty).  ms: per-frame milliseconds (GL: median of warm frames; reference: one frame).
+    gouraud_vs_phong: gs.diff(gouraud, phong).  vs_reference: shading -> gs.diff(GL, ref).
+    owner: (H, W) index of the mesh seen at each pixel, -1 for background.
+    """
+
+    scene: Scene
+    size: tuple[int, int]
+    renderer: str
+    frames: dict
+    ms: dict
+    gouraud_vs_phong: DiffReport
+    owner: np.ndarray
+    references: dict = field(default_factory=dict)
+    vs_reference: dict = field(default_factory=dict)
+
+    @property
+    def triangles(self) -> int:
+        return sum(m.triangle_count for m in self.scene.meshes)
+
+
+def run(scene: Scene, size, *, reference: bool = False, device: int | None = None,
+        repeats: int = 5) -> Comparison:
+    """Render ``scene`` with Gouraud and Phong (GL; ``repeats`` warm frames timed, median)
+    and, with ``reference``, with the NumPy reference too."""
+    frames, ms = {}, {}
+    with Renderer(size=size, device=device) as r:
+        for shading in SHADINGS:
+            frames[shading], ms[shading] = timed_render(r, scene, shading, repeats)
+        owner = _owners(r, scene)
+        name = r.info["GL_RENDERER"]
+    c = Comparison(scene, tuple(r.size), name, frames, ms,
+                   diff(frames["gouraud"], frames["phong"]), owner)
+    if reference:
+        for shading in SHADINGS:
+            t = time.perf_counter()
+            c.references[shading] = render_reference(scene, shading, c.size)
+            ms[f"reference {shading}"] = 1e3 * (time.perf_counter() - t)
+            c.vs_reference[shading] = diff(frames[shading], c.references[shading])
+    return c
+
+
+def timed_render(r: Renderer, scene: Scene, shading: str, repeats: int) -> tuple[Frame, float]:
+    """The first frame of ``scene`` (compiles and uploads) and the median ms of ``repeats``
+    more (at least one)."""
+    frame = r.render(scene, shading, depth=False)  # compile and upload; the frame shown
+    times = []
+    for _ in range(max(repeats, 1)):
+        t = time.perf_counter()
+        r.render(scene, shading, depth=False)
+        times.append(1e3 * (time.perf_counter() - t))
+    return frame, statistics.median(times)
+
+
+def _owners(r: Renderer, scene: Scene) -> np.ndarray:
+    """(H, W) int: which mesh is nearest at each pixel (each drawn alone), -1 where none."""
+    if len(scene.meshes) == 1:
+        return np.where(r.render(scene, "flat", depth=False).mask, 0, -1)
+    depths = np.stack([r.render(scene.replace(meshes=[m]), "flat", depth=True).depth
+                       for m in scene.meshes])
+    return np.where(np.isfinite(depths).any(axis=0), np.argmin(depths, axis=0), -1)
+
+
+def region_stats(error: np.ndarray, where: np.ndarray) -> dict:
+    """max, and % of the ``where`` pixels above 1 and 5 levels, of (H, W) ``error``."""
+    n = int(where.sum())
+    e = error[where]
+    return {"pixels": n, "max": int(e.max()) if n else 0,
+            "over_1": 100.0 * float((e > 1).sum()) / max(n, 1),
+            "over_5": 100.0 * float((e > 5).sum()) / max(n, 1)}
+
+
+def summary(c: Comparison) -> str:
+    """The text ``glshade compare`` prints: where the largest Gouraud-Phong difference is,
+    how big, what fraction of pixels differ by more than 1 and 5 levels (overall, per mesh)."""
+    gp = c.gouraud_vs_phong
+    covered = gp.mask_a | gp.mask_b
+    s = region_stats(gp.error, covered)
+    lines = [f"compare: {c.size[0]}x{c.size[1]}, {c.triangles} triangles, {c.renderer}"]
+    lines += [f"  {sh:8s} {c.ms[sh]:7.2f} ms/frame (GL, median of warm frames)"
+              for sh in SHADINGS]
+    w = gp.worst
+    where = "nowhere" if not w else f"at (row {w['row']}, col {w['col']})"
+    if w and c.owner[w["row"], w["col"]] >= 0:
+        where += f" on {c.scene.meshes[c.owner[w['row'], w['col']]].name}"
+    lines.append(f"  |Gouraud - Phong|: max {s['max']} levels {where}; of {s['pixels']} "
+                 f"covered pixels {s['over_1']:.2f} % differ by > 1 level, "
+                 f"{s['over_5']:.2f} % by > 5")
+    for i, mesh in enumerate(c.scene.meshes if len(c.scene.meshes) > 1 else ()):
+        m = region_stats(gp.error, c.owner == i)
+        lines.append(f"    {mesh.name} ({mesh.triangle_count} triangles): max {m['max']} "
+                     f"levels, {m['over_1']:.2f} % > 1, {m['over_5']:.2f} % > 5")
+    lines += [reference_line(shading, rep, c.ms["reference " + shading])
+              for shading, rep in c.vs_reference.items()]
+    return "\n".join(lines)
+
+
+def reference_line(name: str, rep: DiffReport, reference_ms: float) -> str:
+    """One summary line of a GL-vs-reference diff."""
+    return (f"  GL vs reference, {name}: interior max {rep.interior.max}, "
+            f"{rep.interior.at_1} px at 1 level; silhouette max {rep.silhouette.max}; "
+            f"{rep.coverage_mismatches} coverage mismatches; reference {reference_ms:.0f} ms")
+
+
+def cells(c: Comparison, srgb: bool = False) -> list[list[Cell]]:
+    """The panel's rows of cells (see the module docstring)."""
+    gp = c.gouraud_vs_phong
+    s = region_stats(gp.error, gp.mask_a | gp.mask_b)
+    row = [Cell(sh, quantize(c.frames[sh].color, srgb),
+                [f"{sh.capitalize()}, GL ({'per-vertex' if sh == 'gouraud' else 'per-fragment'}"
+                 " lighting)", f"{c.triangles} triangles, {c.ms[sh]:.2f} ms/frame"])
+           for sh in SHADINGS]
+    row.append(Cell("gouraud_vs_phong", heat_rgb(gp.error, s["max"], gp.mismatch & gp.mask_a,
+                                                 gp.mismatch & gp.mask_b),
+                    ["|Gouraud - Phong|, 8-bit levels", f"max {s['max']}, {s['over_1']:.1f} %"
+                     f" > 1, {s['over_5']:.1f} % > 5"], bar_top=s["max"]))
+    if not c.references:
+        return [row]
+    ref_row = []
+    for sh in SHADINGS:
+        rep = c.vs_reference[sh]
+        ref_row.append(Cell(f"reference {sh}", quantize(c.references[sh].color, srgb),
+                            [f"{sh.capitalize()}, NumPy reference, {c.ms['reference ' + sh]:.0f}"
+                             " ms", f"vs GL: max {max(rep.interior.max, rep.silhouette.max)}, "
+                             f"{rep.interior.at_1 + rep.silhouette.at_1} px at 1"]))
+    reps = list(c.vs_reference.values())
+    err = np.maximum.reduce([r.error for r in reps])
+    only_a = np.logical_or.reduce([r.mismatch & r.mask_a for r in reps])
+    only_b = np.logical_or.reduce([r.mismatch & r.mask_b for r in reps])
+    top = int(err.max())
+    ref_row.append(Cell("gl_vs_reference", heat_rgb(err, top, only_a, only_b),
+                        ["|GL - reference|, both shadings", f"max {top}, "
+                         f"{sum(r.coverage_mismatches for r in reps)} coverage mismatches"],
+                        bar_top=top))
+    return [row, ref_row]
+
+
+def panel_boxes(size, reference: bool) -> dict:
+    """{cell name: (x0, y0, x1, y1)} of each image in the panel of (width, height) ``size``
+    images (cell names: gouraud, phong, gouraud_vs_phong; reference gouraud, reference phong,
+    gl_vs_reference)."""
+    blank = np.zeros((size[1], size[0], 3), np.uint8)
+    names = [["gouraud", "phong", "gouraud_vs_phong"]]
+    if reference:
+        names.append(["reference gouraud", "reference phong", "gl_vs_reference"])
+    rows = [[Cell(n, blank, [""] * CAPTION_LINES, 0 if j == 2 else None)
+             for j, n in enumerate(r)] for r in names]
+    return layout(rows, TITLE_LINES)[1]
+
+
+def write_panel(c: Comparison, path, srgb: bool = False, title: str = "") -> dict:
+    """Write the panel PNG atomically; returns its image boxes (as :func:`panel_boxes`)."""
+    head = [title or "Gouraud vs Phong",
+            f"{c.size[0]}x{c.size[1]} per image, {c.renderer}, "
+            f"{'sRGB' if srgb else 'linear'} PNG"]
+    return write_panel_png(cells(c, srgb), head, path)

@@ -1,0 +1,186 @@
+"""The GL backend: a renderer owning one EGL context, its programs, uploads and target.
+
+Each frame: pick a program per mesh by variant key (compiled once), bind the mesh's cached
+buffers, write float64-composed uniforms as float32, draw, read back float colour.
+"""
+from __future__ import annotations
+
+import time
+import weakref
+
+import numpy as np
+
+from glshade.gl.context import GLContext
+from glshade.model.errors import ClosedError, SceneError
+from glshade.frame import CoverageFromAlpha, Frame
+from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
+from glshade.plan.lightset import light_block, material_terms
+from glshade.plan.draws import DrawPlan, plan_draws
+from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
+from glshade.model.scene import SHADINGS, Scene
+from glshade.gl.target import RenderTarget
+from glshade.plan.transforms import view_depth_from_window
+from glshade.gl.upload import MeshBuffers
+from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
+
+class Renderer:
+    """Headless GL renderer.
+
+    size: (width, height) in pixels.  device: EGL device index or None.  samples: MSAA sample
+    count, 1 (default) for aliased, pixel-exact output.  Use ``with Renderer(...) as r`` or call
+    :meth:`close`; meshes are uploaded on first use and reused while they are alive.
+    """
+
+    def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1):
+        check_size(size)  # before any GL call; the device's own limit is checked below
+        self._gl = GLContext(device)
+        ctx = self._gl.ctx
+        self.max_size = min(ctx.info["GL_MAX_TEXTURE_SIZE"], *ctx.info["GL_MAX_VIEWPORT_DIMS"])
+        self.size = check_size(size, self.max_size)
+        max_samples = ctx.info.get("GL_MAX_SAMPLES", 1)
+        if not isinstance(samples, int) or not 1 <= samples <= max_samples:
+            self.close()
+            raise SceneError(f"samples: must be an int in 1..{max_samples}, got {samples!r}")
+        self.samples = samples
+        self.programs = ProgramCache(ctx)
+        self._light_buffer = LightBuffer(ctx)
+        self._last = None   # (render arguments, plan, prepared draws) of the previous frame
+        self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
+        with ctx:
+            self._target = RenderTarget(ctx, self.size, samples)
+
+    @property
+    def info(self) -> dict:
+        """GL renderer, vendor, version and EGL device actually used."""
+        return dict(self._gl.info)
+
+    @property
+    def ctx(self):
+        """The moderngl.Context.  GL calls go to the *current* context: wrap direct moderngl
+        use in ``with renderer.ctx:`` when more than one renderer exists."""
+        return self._gl.ctx
+
+    def render(self, scene: Scene, shading: str = "phong", *, depth: bool = False,
+               cull: str = "auto", specialize: bool = True,
+               light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0) -> Frame:
+        """Draw ``scene`` and return a :class:`Frame`.
+
+        depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
+        cull: "auto" (back faces of closed meshes the camera is outside of), "none", "back",
+        "front".  specialize=False draws with the general program (every feature compiled in).
+        light_threshold: drop a light for a mesh if it cannot add this many 8-bit levels.
+        shading="auto" picks flat / gouraud / phong per mesh to stay within ``max_error``
+        levels of per-fragment lighting (``frame.choices`` says what and why).
+        """
+        ctx = self._gl.ctx
+        if not isinstance(scene, Scene):
+            raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
+        choice(shading, "shading", SHADINGS + ("auto",))
+        args = (scene, shading, cull, light_threshold, specialize, max_error)
+        with ctx:  # make this renderer's context current (several may exist), then restore
+            if self._last is None or self._last[0] != args:
+                self._last = None            # let the previous scene's meshes go first
+                plan = plan_draws(scene, shading, self.size, cull=cull,
+                                  light_threshold=light_threshold, specialize=specialize,
+                                  max_error=max_error)
+                self._last = (args, plan, self._prepare(scene, plan))
+            return self._render(ctx, scene, *self._last[1:], shading, depth)
+
+    def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
+        """Per draw: (program, uniform values, light block bytes, cull, vertex array) -- what a
+        repeated frame of the same scene needs, computed once."""
+        prepared = []
+        for draw in plan.draws:
+            program = self.programs.get(draw.key)
+            values = uniform_values(draw.transform,
+                                    material_terms(draw.mesh.material, scene.ambient))
+            vao = self._buffers(draw.mesh).vertex_array(draw.mesh, program, draw.key)
+            prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao))
+        return prepared
+
+    def _render(self, ctx, scene: Scene, plan: DrawPlan, prepared, shading: str,
+                depth: bool) -> Frame:
+        t0 = time.perf_counter()
+        self._target.begin(scene.background)
+        ctx.enable(ctx.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.front_face = "cw"  # counter-clockwise in the image: the framebuffer is flipped
+        self._draw_meshes(prepared)
+        keys = tuple(draw.key for draw in plan.draws)
+        self._target.finish()
+        ctx.finish()
+        t1 = time.perf_counter()
+        rgba = self._target.read_color()
+        # color is a view of the RGB channels (no copy); the array it views also holds alpha
+        frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3]),
+                      shading=shading, backend="gl", keys=keys, culling=plan.culling,
+                      choices=plan.choices)
+        t2 = time.perf_counter()
+        if depth:
+            eye_depth = view_depth_from_window(self._target.read_depth(), scene.camera)
+            frame.depth = np.where(frame.mask, eye_depth, np.inf).astype(np.float32)
+        frame.timings = {"draw_ms": 1e3 * (t1 - t0), "readback_ms": 1e3 * (t2 - t1),
+                         "depth_ms": 1e3 * (time.perf_counter() - t2)}
+        return frame
+
+    def _draw_meshes(self, prepared) -> None:
+        ctx = self._gl.ctx
+        for program, values, light_bytes, cull, vao in prepared:
+            write_uniforms(program, values)
+            self._light_buffer.bind_bytes(light_bytes)
+            if cull == "none":
+                ctx.disable(ctx.CULL_FACE)
+            else:
+                ctx.enable(ctx.CULL_FACE)
+                ctx.cull_face = cull
+            vao.render()
+
+    def _buffers(self, mesh) -> MeshBuffers:
+        """Cached GPU buffers of ``mesh``; buffers of meshes that no longer exist are freed."""
+        for mid in [k for k, (ref, _) in self._meshes.items() if ref() is None]:
+            self._meshes.pop(mid)[1].release()
+        entry = self._meshes.get(id(mesh))
+        if entry is None or entry[0]() is not mesh:
+            entry = (weakref.ref(mesh), MeshBuffers(self._gl.ctx))
+            self._meshes[id(mesh)] = entry
+        return entry[1]
+
+    @property
+    def uploaded_meshes(self) -> int:
+        return len(self._meshes)
+
+    def gl_objects(self) -> int:
+        """GL objects this renderer holds: programs, buffers, vertex arrays, framebuffer parts
+        (0 after :meth:`close`)."""
+        if self.closed:
+            return 0
+        return (len(self.programs) + self._light_buffer.object_count + self._target.object_count
+                + sum(buffers.object_count for _, buffers in self._meshes.values()))
+
+    @property
+    def closed(self) -> bool:
+        return self._gl.closed
+
+    def close(self) -> None:
+        """Free every GL object and the context; calling it again does nothing."""
+        if self._gl.closed:
+            return
+        self._last = None
+        with self._gl.ctx:
+            for _, buffers in self._meshes.values():
+                buffers.release()
+            self._meshes.clear()
+            if hasattr(self, "programs"):
+                self.programs.release()
+                self._light_buffer.release()
+            if hasattr(self, "_target"):
+                self._target.release()
+        self._gl.close()
+
+    def __enter__(self) -> "Renderer":
+        if self.closed:
+            raise ClosedError("this Renderer is closed; create a new one")
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

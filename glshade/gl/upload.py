@@ -1,0 +1,86 @@
+"""GPU copies of meshes: uploaded once per renderer, reused for every frame and variant.
+
+Positions are stored relative to the mesh origin (float64 subtraction first, then float32).
+Indexed buffers serve Gouraud and Phong; flat shading draws a de-indexed copy whose vertices
+carry their face's normal, centroid and mean colour, so one colour per face is computed.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from glshade.model.mesh import Mesh
+
+
+def _f4(a) -> bytes:
+    return np.ascontiguousarray(a, dtype=np.float32).tobytes()
+
+
+def _colors(mesh: Mesh) -> np.ndarray:
+    """(N, 3) vertex colours; ones for a mesh without them (the general program reads them)."""
+    return mesh.colors if mesh.colors is not None else np.ones_like(mesh.positions)
+
+
+def _active(program, content):
+    """Drop attributes the compiler removed (e.g. normals in an unlit, emissive-only draw)."""
+    return [entry for entry in content if program.get(entry[2], None) is not None]
+
+
+class MeshBuffers:
+    """Vertex/index buffers of one mesh in one context, and its vertex arrays per variant."""
+
+    def __init__(self, ctx):
+        self._ctx = ctx  # holds no reference to the mesh, so the renderer's cache can be weak
+        self._buffers: dict[str, object] = {}
+        self._vaos: dict[object, object] = {}
+
+    def _buffer(self, name: str, make) -> object:
+        if name not in self._buffers:
+            self._buffers[name] = self._ctx.buffer(make())
+        return self._buffers[name]
+
+    def vertex_array(self, mesh: Mesh, program, key):
+        """The moderngl VertexArray drawing ``mesh`` (always the same one) with ``program``."""
+        vao = self._vaos.get(key)
+        if vao is None:
+            vao = self._make_vao(mesh, program, key)
+            self._vaos[key] = vao
+        return vao
+
+    def _make_vao(self, m: Mesh, program, key):
+        local = m.positions - m.origin
+        if key.shading == "flat":
+            corners = m.faces.reshape(-1)
+            content = [
+                (self._buffer("flat_pos", lambda: _f4(local[corners])), "3f", "in_position"),
+                (self._buffer("flat_nrm", lambda: _f4(np.repeat(m.face_normals, 3, 0))), "3f",
+                 "in_normal"),
+                (self._buffer("flat_ctr", lambda: _f4(np.repeat(
+                    local[m.faces].mean(axis=1), 3, 0))), "3f", "in_centroid"),
+            ]
+            if key.vertex_colors:
+                content.append((self._buffer("flat_col", lambda: _f4(np.repeat(
+                    _colors(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_color"))
+            return self._ctx.vertex_array(program, _active(program, content))
+        content = [(self._buffer("pos", lambda: _f4(local)), "3f", "in_position"),
+                   (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
+        if key.vertex_colors:
+            content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
+        index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
+        return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,
+                                      index_element_size=4)
+
+    @property
+    def object_count(self) -> int:
+        return len(self._buffers) + len(self._vaos)
+
+    @property
+    def byte_size(self) -> int:
+        return sum(b.size for b in self._buffers.values())
+
+    def release(self) -> None:
+        for vao in self._vaos.values():
+            vao.release()
+        for buf in self._buffers.values():
+            buf.release()
+        self._vaos.clear()
+        self._buffers.clear()

@@ -1,0 +1,69 @@
+"""Mesh files: any format trimesh reads, parsed from the file's own bytes only."""
+from __future__ import annotations
+
+import io
+import warnings
+from pathlib import Path
+
+from glshade.model.errors import SceneError
+from glshade.model.material import Material
+from glshade.model.mesh import Mesh, MeshWarning
+
+
+def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
+    """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
+    Only the named file is read: materials, textures or other files it refers to are not."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"{path}: no such mesh file")
+    try:
+        tm = read_trimesh(path)
+    except SceneError as exc:
+        raise SceneError(f"{path}: {exc}") from None
+    kwargs.setdefault("name", path.stem)
+    return Mesh.from_trimesh(tm, material=material, **kwargs)
+
+
+def read_trimesh(path: Path):
+    """The ``trimesh.Trimesh`` in the file at ``path``, parsed from its bytes with a resolver
+    that refuses every file it refers to (an OBJ's mtllib, textures); warns if it asked."""
+    import trimesh
+
+    resolver = _RefuseAll()
+    try:
+        # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
+        tm = trimesh.load(io.BytesIO(path.read_bytes()), file_type=path.suffix.lower()[1:],
+                          process=False, resolver=resolver)
+        if isinstance(tm, trimesh.Scene):
+            tm = tm.to_mesh() if tm.geometry else None
+    except Exception as exc:  # trimesh raises many types; name the file and the cause
+        raise SceneError(f"trimesh could not read {path.name} ({type(exc).__name__}: "
+                         f"{exc})") from None
+    if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
+        raise SceneError(f"{path.name} contains no triangles")
+    if resolver.asked:
+        warnings.warn(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
+                      "reads only the mesh file it is given)", MeshWarning, stacklevel=3)
+    return tm
+
+
+class _RefuseAll:
+    """A trimesh resolver that reads nothing and remembers what was asked for."""
+
+    def __init__(self):
+        self.asked = []
+
+    def get(self, name):
+        self.asked.append(str(name))
+        raise OSError(f"glshade does not read files a mesh refers to ({name})")
+
+    __getitem__ = get
+
+    def namespaced(self, namespace):
+        return self
+
+    def keys(self):
+        return []
+
+    def write(self, name, data):
+        raise OSError("read-only")

@@ -1,0 +1,61 @@
+"""Command-line input and output checks shared by the ``glshade`` commands.
+
+Every output is checked before any work starts: a known extension, an existing folder, and
+never one of the command's inputs (the scene file, its mesh files, the images compared).
+Files themselves are written atomically by :func:`glshade.frame.atomic_write`.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from glshade.model.errors import GlshadeError
+
+
+class UsageError(GlshadeError):
+    """A bad command-line value; the message names the option."""
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"640x480"`` -> (640, 480); a single number means a square."""
+    parts = text.lower().split("x")
+    try:
+        w, h = (int(parts[0]), int(parts[-1])) if len(parts) in (1, 2) else (0, 0)
+    except ValueError:
+        w = h = 0
+    if w < 1 or h < 1:
+        raise UsageError(f"--size: expected WIDTHxHEIGHT in pixels (e.g. 640x480), got {text!r}")
+    return w, h
+
+
+def check_output(path, inputs, suffixes: tuple[str, ...], option: str) -> Path:
+    """``path`` as a Path if it may be written: suffix in ``suffixes``, its folder exists, and
+    it is none of ``inputs`` (compared resolved, and by inode where both exist)."""
+    path = Path(path)
+    if path.suffix.lower() not in suffixes:
+        raise UsageError(f"{option}: {path}: unsupported extension {path.suffix or '(none)'!r};"
+                         f" use {' or '.join(suffixes)}")
+    if not path.parent.is_dir():
+        raise UsageError(f"{option}: {path}: folder {path.parent} does not exist")
+    if path.is_dir():
+        raise UsageError(f"{option}: {path}: is a folder")
+    for source in inputs:
+        source = Path(source)
+        same = path.resolve() == source.resolve()
+        if not same and path.exists() and source.exists():
+            same = os.path.samefile(path, source)
+        if same:
+            raise UsageError(f"{option}: {path}: is an input of this command; "
+                             "glshade never overwrites its inputs, choose another name")
+    return path
+
+
+def distinct(paths: list[Path], option: str) -> list[Path]:
+    """``paths`` unless two name the same file."""
+    seen = set()
+    for p in paths:
+        key = p.resolve()
+        if key in seen:
+            raise UsageError(f"{option}: {p}: given twice")
+        seen.add(key)
+    return paths

@@ -1,0 +1,185 @@
+"""Scene files: TOML or JSON, one schema (README "Scene files"), read into a :class:`Scene`.
+
+Errors name the file, the field path and the problem (``scene.toml: lights[1].kind: 'spott'
+is not one of point, directional, spot``); syntax errors give line and column
+(``scene.toml:3:7: TOML syntax error: ...``).  A scene file is data only: nothing in it runs
+code, and the only files read are the scene file and the mesh files it names (a mesh's own
+references -- OBJ material libraries, textures, external glTF buffers -- are refused).
+"""
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+from glshade.model.errors import SceneError
+from glshade.model.validate import check_size
+from glshade.model.camera import PROJECTIONS, Camera
+from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+from glshade.model.material import SPECULAR_MODELS
+from glshade.model.scene import Scene
+from glshade.io.schema import Table, fail, prefixed
+from glshade.io.scenemesh import build_mesh
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+LIGHT_KINDS = {"point": PointLight, "directional": DirectionalLight, "spot": SpotLight}
+TOP_KEYS = ("camera", "meshes", "lights", "ambient", "background", "specular_model",
+            "two_sided", "size")
+CAMERA_KEYS = tuple(f.name for f in fields(Camera))
+MAX_SCENE_BYTES = 16 << 20
+
+
+class SceneFileError(SceneError):
+    """A scene file that cannot be read; the message starts with the file name."""
+
+
+@dataclass(frozen=True)
+class SceneFile:
+    """A loaded scene file.
+
+    scene: the validated Scene.  path: the scene file.  inputs: the scene file and every mesh
+    file it read, resolved (commands never write over them).  size: the file's default image
+    (width, height) in pixels, or None.
+    """
+
+    scene: Scene
+    path: Path
+    inputs: tuple[Path, ...]
+    size: tuple[int, int] | None
+
+
+def load_scene(path) -> SceneFile:
+    """Read a ``.toml`` or ``.json`` scene file; raises :class:`SceneFileError`."""
+    path = Path(path)
+    data = parse_text(read_text(path), path)
+    try:
+        return build_scene(data, path)
+    except SceneFileError:
+        raise
+    except SceneError as exc:
+        raise SceneFileError(f"{path}: {exc}") from None
+
+
+def read_text(path: Path) -> str:
+    """The file's UTF-8 text; SceneFileError if it is missing, too large or not text."""
+    if path.suffix.lower() not in (".toml", ".json"):
+        raise SceneFileError(f"{path}: unsupported scene file extension "
+                             f"{path.suffix or '(none)'!r}; use .toml or .json")
+    if not path.is_file():
+        raise SceneFileError(f"{path}: no such scene file")
+    if path.stat().st_size > MAX_SCENE_BYTES:
+        raise SceneFileError(f"{path}: larger than {MAX_SCENE_BYTES >> 20} MiB; "
+                             "put geometry in mesh files")
+    raw = path.read_bytes()
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+
+
+def parse_text(text: str, path: Path) -> dict:
+    """Parse TOML or JSON by the file's extension; syntax errors give FILE:LINE:COL."""
+    if path.suffix.lower() == ".json":
+        try:
+            return json.loads(text, object_pairs_hook=no_duplicate_keys)
+        except json.JSONDecodeError as exc:
+            raise SceneFileError(f"{path}:{exc.lineno}:{exc.colno}: JSON syntax error: "
+                                 f"{exc.msg}") from None
+        except DuplicateKeyError as exc:
+            raise SceneFileError(f"{path}: JSON: duplicate key {exc.args[0]!r}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        line, col, message = _toml_position(str(exc), text)
+        raise SceneFileError(f"{path}:{line}:{col}: TOML syntax error: {message}") from None
+
+
+class DuplicateKeyError(ValueError):
+    """A JSON object names the same key twice (``args[0]`` is the key)."""
+
+
+def no_duplicate_keys(pairs) -> dict:
+    """``json.loads`` object hook: a dict, or DuplicateKeyError for a repeated key."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise DuplicateKeyError(key)
+        out[key] = value
+    return out
+
+
+def _toml_position(message: str, text: str) -> tuple[int, int, str]:
+    """(line, column, message) from tomllib's "... (at line L, column C)" text."""
+    m = re.search(r"\s*\(at line (\d+), column (\d+)\)$", message)
+    if m:
+        return int(m.group(1)), int(m.group(2)), message[:m.start()]
+    m = re.search(r"\s*\(at end of document\)$", message)
+    lines = text.split("\n")
+    return len(lines), len(lines[-1]) + 1, message[:m.start()] if m else message
+
+
+def build_scene(data, path: Path, build=build_mesh) -> SceneFile:
+    """A SceneFile from parsed data; mesh paths resolve relative to ``path``'s folder.
+
+    build(table, folder) -> (Mesh, mesh file or None) makes each mesh (a cache may stand in
+    for :func:`glshade.io.scenemesh.build_mesh`, as ``glshade batch`` does)."""
+    root = Table(data, "", TOP_KEYS)
+    items = root.tables("meshes")
+    if not items:
+        raise fail("meshes", "the scene has no meshes; add at least one [[meshes]] table")
+    built = [build(t, path.parent) for t in items]
+    lights = [_light(t) for t in root.tables("lights")]
+    camera = _camera(root.table("camera", CAMERA_KEYS))
+    scene = Scene(meshes=[m for m, _ in built], lights=lights, camera=camera,
+                  ambient=root.vec3("ambient", (0.2, 0.2, 0.2), broadcast=True),
+                  background=root.vec3("background", (0.0, 0.0, 0.0), broadcast=True),
+                  specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
+                  two_sided=root.boolean("two_sided", False))
+    inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
+    return SceneFile(scene=scene, path=path, inputs=inputs, size=_size(root))
+
+
+def _size(root: Table) -> tuple[int, int] | None:
+    value = root.raw("size")
+    if value is None:
+        return None
+    if not isinstance(value, list) or len(value) != 2 or \
+            not all(isinstance(x, int) and not isinstance(x, bool) for x in value):
+        raise fail("size", f"expected [width, height] in pixels, got {value!r}")
+    return check_size(value)
+
+
+def _light(t: Table):
+    t.require("kind", f"one of {', '.join(LIGHT_KINDS)}")
+    cls = LIGHT_KINDS[t.choice("kind", tuple(LIGHT_KINDS))]
+    names = [f.name for f in fields(cls)]
+    t.only(["kind"] + names)
+    kwargs = {}
+    for f in fields(cls):
+        if not t.has(f.name):
+            continue
+        if isinstance(f.default, tuple):
+            kwargs[f.name] = t.vec3(f.name, broadcast=f.name == "intensity")
+        else:
+            kwargs[f.name] = t.number(f.name, f.default)
+    with prefixed(t.path):
+        return cls(**kwargs)
+
+
+def _camera(t: Table) -> Camera:
+    kwargs = {}
+    for f in fields(Camera):
+        if not t.has(f.name):
+            continue
+        if f.name == "projection":
+            kwargs[f.name] = t.choice(f.name, PROJECTIONS)
+        elif isinstance(f.default, tuple):
+            kwargs[f.name] = t.vec3(f.name)
+        else:
+            kwargs[f.name] = t.number(f.name, f.default)
+    return Camera(**kwargs)  # its messages already start with "camera."

@@ -1,0 +1,199 @@
+"""One ``[[meshes]]`` table of a scene file -> a :class:`Mesh`: geometry (a mesh file or a
+generated primitive), transform, material (presets) and the normals choice.
+
+Mesh files are read as bytes and parsed by trimesh with a resolver that refuses every other
+file, so a mesh cannot make glshade read its material library, textures or external buffers.
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from glshade.model import presets, primitives
+from glshade.model import validate as v
+from glshade.model.errors import SceneError
+from glshade.io.meshfile import read_trimesh
+from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
+from glshade.model.material import FRESNELS, Material
+from glshade.io.schema import Table, checked, fail, prefixed
+from glshade.plan.transforms import translation
+
+MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")
+NORMALS = ("file", "smooth", "faceted")
+COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")
+MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular", "shininess",
+                 "roughness", "ior", "fresnel")   # the last three: Cook-Torrance
+# primitive -> (function, {parameter: (kind, default, low, high)}); kind "int" or "positive"
+PRIMITIVES = {
+    "icosphere": (primitives.icosphere, {"subdivisions": ("int", 3, 0, 7),
+                                         "radius": ("positive", 1.0)}),
+    "uv_sphere": (primitives.uv_sphere, {"segments": ("int", 32, 3, 1024),
+                                         "rings": ("int", 16, 2, 512),
+                                         "radius": ("positive", 1.0)}),
+    "torus": (primitives.torus, {"major_radius": ("positive", 1.0),
+                                 "minor_radius": ("positive", 0.35),
+                                 "major_sections": ("int", 48, 3, 1024),
+                                 "minor_sections": ("int", 24, 3, 1024)}),
+    "cube": (primitives.cube, {"size": ("positive", 1.0)}),
+    "plane": (primitives.plane, {"size": ("positive", 2.0), "divisions": ("int", 1, 1, 1024)}),
+}
+
+
+def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
+    """The Mesh of table ``t`` and the mesh file it read (None for a primitive)."""
+    if t.has("file") == t.has("primitive"):
+        raise fail(t.path, "needs exactly one of file (a mesh file: "
+                           f"{', '.join('.' + f for f in MESH_FORMATS)}) or primitive "
+                           f"({', '.join(PRIMITIVES)})")
+    if t.has("file"):
+        t.only(COMMON_KEYS + ("file", "vertex_colors"))
+    else:
+        kind = t.choice("primitive", tuple(PRIMITIVES))
+        t.only(COMMON_KEYS + ("primitive",) + tuple(PRIMITIVES[kind][1]))
+    material = material_from_table(t)
+    model, model_key = _model_matrix(t)
+    normals = t.choice("normals", NORMALS)
+    name = t.raw("name")
+    if name is not None and not isinstance(name, str):
+        raise fail(t.field("name"), f"expected a string, got {name!r}")
+    with warnings.catch_warnings():
+        if normals in ("smooth", "faceted"):  # rebuilt below; warn once, about the result
+            warnings.simplefilter("ignore", MeshWarning)
+        with prefixed(t.path), _renamed("model_matrix", model_key):
+            if t.has("file"):
+                path = _mesh_path(t, base)
+                mesh = Mesh.from_trimesh(_read_trimesh(path, t.field("file")), material,
+                                         vertex_colors=t.boolean("vertex_colors", True),
+                                         model_matrix=model, name=name or path.stem)
+            else:
+                path = None
+                mesh = _primitive(t, kind, material, model, name)
+    with prefixed(t.path):
+        return _with_normals(mesh, normals, t.field("normals")), path
+
+
+def _primitive(t: Table, kind: str, material: Material, model, name) -> Mesh:
+    make, params = PRIMITIVES[kind]
+    kwargs = {}
+    for key, (ptype, default, *bounds) in params.items():
+        if ptype == "int":
+            kwargs[key] = t.integer(key, default, *bounds)
+        else:
+            kwargs[key] = t.number(key, default, minimum=0.0, strict_min=True)
+    if name is not None:
+        kwargs["name"] = name
+    return make(material=material, model_matrix=model, **kwargs)
+
+
+def _mesh_path(t: Table, base: Path) -> Path:
+    rel = t.raw("file")
+    field = t.field("file")
+    if not isinstance(rel, str) or not rel:
+        raise fail(field, f"expected a path (string), got {rel!r}")
+    path = base / rel
+    ext = path.suffix.lower().lstrip(".")
+    if ext not in MESH_FORMATS:
+        raise fail(field, f"unsupported mesh format {path.suffix or '(none)'!r}; use one of "
+                          f"{', '.join('.' + f for f in MESH_FORMATS)}")
+    if not path.is_file():
+        raise fail(field, f"no such file: {path}")
+    return path
+
+
+def _read_trimesh(path: Path, field: str):
+    """Parse the mesh file with :func:`glshade.model.mesh.read_trimesh`; errors name the field."""
+    try:
+        return read_trimesh(path)
+    except SceneError as exc:
+        raise fail(field, str(exc)) from None
+
+
+@contextlib.contextmanager
+def _renamed(old: str, new: str):
+    """Rename a field in SceneErrors raised inside (``model_matrix`` -> ``scale``)."""
+    try:
+        yield
+    except SceneError as exc:
+        if not str(exc).startswith(old + ":"):
+            raise
+        raise SceneError(new + str(exc)[len(old):]) from None
+
+
+def _with_normals(mesh: Mesh, choice: str | None, field: str) -> Mesh:
+    """Apply the ``normals`` choice: None keeps what the mesh has (given or area-weighted)."""
+    if choice is None:
+        return mesh
+    if choice == "file":
+        if mesh.normals_source != "given":
+            raise fail(field, f"'file' but {mesh.name} has no vertex normals; "
+                              "use smooth or faceted")
+        return mesh
+    keep = dict(material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name)
+    if choice == "smooth":
+        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, **keep)
+    corners = mesh.faces.reshape(-1)
+    colors = None if mesh.colors is None else mesh.colors[corners]
+    return Mesh(mesh.positions[corners], np.arange(len(corners)).reshape(-1, 3),
+                np.repeat(mesh.face_normals, 3, axis=0), colors, **keep)
+
+
+def _model_matrix(t: Table) -> tuple[np.ndarray, str]:
+    """(4, 4) object -> world and the key it came from: ``matrix`` (rows), or
+    T(translate) @ Rz @ Ry @ Rx (rotate, degrees about the world axes, x first) @ S(scale)."""
+    if t.has("matrix"):
+        given = [k for k in ("translate", "rotate", "scale") if t.has(k)]
+        if given:
+            raise fail(t.field("matrix"), f"cannot be combined with {', '.join(given)}; "
+                                          "use a matrix or translate / rotate / scale")
+        return checked(v.float_array, t.raw("matrix"), t.field("matrix"), (4, 4)), "matrix"
+    scale = t.vec3("scale", 1.0, broadcast=True)
+    if any(s == 0 for s in scale):
+        raise fail(t.field("scale"), f"must not be 0 in any component, got {scale}")
+    rx, ry, rz = (math.radians(a) for a in t.vec3("rotate", (0.0, 0.0, 0.0)))
+    m = translation(t.vec3("translate", (0.0, 0.0, 0.0)))
+    m = m @ _axis_rotation(2, rz) @ _axis_rotation(1, ry) @ _axis_rotation(0, rx)
+    return m @ np.diag(list(scale) + [1.0]), "scale"
+
+
+def _axis_rotation(axis: int, angle: float) -> np.ndarray:
+    """(4, 4) rotation by ``angle`` radians about world axis 0 (x), 1 (y) or 2 (z)."""
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    c, s = math.cos(angle), math.sin(angle)
+    m = np.eye(4)
+    m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+    return m
+
+
+def material_from_table(t: Table) -> Material:
+    """A Material from ``material = "preset"`` or a table of preset, color and overrides."""
+    value, field = t.raw("material"), t.field("material")
+    if value is None:
+        return Material()
+    if isinstance(value, str):
+        return presets.preset(checked(v.choice, value, field, tuple(presets.PRESETS)))
+    m = Table(value, field, MATERIAL_KEYS)
+    name = m.choice("preset", tuple(presets.PRESETS))
+    colour = m.raw("color")
+    if colour is not None and name is None:
+        raise fail(m.field("color"), "needs a preset (metal, plastic or planet) to say how "
+                                     "the colour is used")
+    if isinstance(colour, str):
+        colour = presets.COLOURS[checked(v.choice, colour, m.field("color"),
+                                                 tuple(presets.COLOURS))]
+    elif colour is not None:
+        colour = m.vec3("color", nonnegative=True, broadcast=True)
+    overrides = {k: m.vec3(k, nonnegative=True, broadcast=True)
+                 for k in ("emissive", "ambient", "diffuse", "specular") if m.has(k)}
+    if m.has("shininess"):
+        overrides["shininess"] = m.number("shininess", 0.0, minimum=0.0)
+    for key in ("roughness", "ior"):      # ranges checked by Material (prefixed below)
+        if m.has(key):
+            overrides[key] = m.number(key, 0.0)
+    if m.has("fresnel"):
+        overrides["fresnel"] = m.choice("fresnel", FRESNELS)
+    with prefixed(field):
+        return presets.preset(name, colour, **overrides) if name else Material(**overrides)

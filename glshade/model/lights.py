@@ -1,0 +1,90 @@
+"""Point, directional and spot lights: frozen, validated dataclasses (pure data, no GL).
+
+Positions and directions are world-space float64; intensities linear RGB.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Union
+
+from glshade.model import validate as v
+from glshade.model.errors import SceneError
+from glshade.model.material import Vec3
+
+
+def _attenuation(value) -> Vec3:
+    att = v.vec3(value, "attenuation", nonnegative=True)
+    if not any(att):
+        raise SceneError("attenuation: all three terms are 0; use (1, 0, 0) for no falloff "
+                         "or (0, 0, 1) for inverse-square")
+    return att
+
+
+@dataclass(frozen=True)
+class PointLight:
+    """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units."""
+
+    position: Vec3 = (0.0, 0.0, 5.0)
+    intensity: Vec3 = (1.0, 1.0, 1.0)
+    attenuation: Vec3 = (1.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "position", v.vec3(self.position, "position"))
+        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
+                                                     nonnegative=True, broadcast=True))
+        object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
+
+
+@dataclass(frozen=True)
+class DirectionalLight:
+    """Light from infinity; ``direction`` is the way the light travels (L = -direction)."""
+
+    direction: Vec3 = (0.0, 0.0, -1.0)
+    intensity: Vec3 = (1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "direction", _unit_direction(self.direction, "direction"))
+        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
+                                                     nonnegative=True, broadcast=True))
+
+
+@dataclass(frozen=True)
+class SpotLight:
+    """Point light limited to a cone (OpenGL 1.x): ``spot = max(-L.D, 0)^exponent`` inside
+    ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90."""
+
+    position: Vec3 = (0.0, 0.0, 5.0)
+    direction: Vec3 = (0.0, 0.0, -1.0)
+    intensity: Vec3 = (1.0, 1.0, 1.0)
+    attenuation: Vec3 = (1.0, 0.0, 0.0)
+    cutoff: float = 25.0
+    exponent: float = 8.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "position", v.vec3(self.position, "position"))
+        object.__setattr__(self, "direction", _unit_direction(self.direction, "direction"))
+        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
+                                                     nonnegative=True, broadcast=True))
+        object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
+        object.__setattr__(self, "cutoff", v.finite_float(self.cutoff, "cutoff",
+                                                          minimum=0.0, maximum=90.0))
+        object.__setattr__(self, "exponent", v.finite_float(self.exponent, "exponent",
+                                                            minimum=0.0))
+
+    @property
+    def cos_cutoff(self) -> float:
+        return math.cos(math.radians(self.cutoff))
+
+
+Light = Union[PointLight, DirectionalLight, SpotLight]
+
+
+def _unit_direction(value, name: str) -> Vec3:
+    d = v.vec3(value, name, nonzero=True)
+    scale = max(abs(x) for x in d)
+    d = tuple(x / scale for x in d)
+    n = math.sqrt(sum(x * x for x in d))
+    if not (n > 0 and math.isfinite(n)):
+        raise SceneError(f"{name}: cannot be normalised, got {d}")
+    return tuple(x / n for x in d)

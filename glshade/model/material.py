@@ -1,0 +1,53 @@
+"""The Phong / Cook-Torrance material: a frozen, validated dataclass (pure data, no GL).
+
+Colours are linear RGB triples; a scalar stands for a grey colour (``ambient=0.2`` means
+``(0.2, 0.2, 0.2)``).  Field paths in error messages are relative to the material.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from glshade.model import validate as v
+
+SPECULAR_MODELS = ("phong", "blinn", "cook-torrance")
+FRESNELS = ("exact", "schlick")
+# Smallest Beckmann roughness accepted.  GL evaluates in float32, where the N-H angle carries
+# ~2e-7 rad of rounding: the Beckmann exponent tan^2/m^2 then moves by ~4e-7 tan/m^2, so the
+# relative error of S grows like 1/m -- measured (tests/gl/test_twins.py) <= 4e-6 inside the lobe
+# for m >= 0.05 and 1.3e-4 at m = 1e-3, where the lobe (0.06 deg wide) is far below a pixel.
+ROUGHNESS_MIN = 1e-3
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Phong material: ``I = ke + ka*c*Ia + sum att*spot*Il*(kd*c*max(N.L,0) + ks*S)``.
+
+    emissive, ambient, diffuse, specular: (3,) linear RGB, >= 0.
+    shininess: Phong exponent ns >= 0 (0 means S = 1 wherever N.L > 0); phong and blinn only.
+    Cook-Torrance only (``Scene.specular_model="cook-torrance"``; ks then scales F*D*G/(4 N.V)):
+    roughness: Beckmann rms slope m >= 1e-3 (ROUGHNESS_MIN; 0.1 glossy, 0.6 rough);
+    ior: index of refraction > 1 of the dielectric (1.5 glass/plastic: F0 = 0.04), which sets
+    the Fresnel term; fresnel: "exact" (unpolarised dielectric) or "schlick" (F0 from ior).
+    """
+
+    emissive: Vec3 = (0.0, 0.0, 0.0)
+    ambient: Vec3 = (0.1, 0.1, 0.1)
+    diffuse: Vec3 = (0.6, 0.6, 0.6)
+    specular: Vec3 = (0.3, 0.3, 0.3)
+    shininess: float = 32.0
+    roughness: float = 0.3
+    ior: float = 1.5
+    fresnel: str = "exact"
+
+    def __post_init__(self):
+        for name in ("emissive", "ambient", "diffuse", "specular"):
+            object.__setattr__(self, name, v.vec3(getattr(self, name), name,
+                                                  nonnegative=True, broadcast=True))
+        object.__setattr__(self, "shininess", v.finite_float(self.shininess, "shininess",
+                                                             minimum=0.0))
+        object.__setattr__(self, "roughness", v.finite_float(self.roughness, "roughness",
+                                                             minimum=ROUGHNESS_MIN))
+        object.__setattr__(self, "ior", v.finite_float(self.ior, "ior", minimum=1.0,
+                                                       strict_min=True))
+        v.choice(self.fresnel, "fresnel", FRESNELS)

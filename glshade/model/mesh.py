@@ -1,0 +1,201 @@
+"""Triangle meshes: validated float64 geometry and normals (files are read by glshade.io.meshfile).
+
+Shapes: positions (N, 3) float64 object space; faces (F, 3) int64, counter-clockwise = front;
+normals (N, 3) unit (or zero where undefined); colors (N, 3) linear RGB multiplying ka and kd.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from glshade.model import validate as v
+from glshade.model.errors import SceneError
+from glshade.model.material import Material
+
+
+class MeshWarning(UserWarning):
+    """Suspicious but renderable geometry (zero normals, zero-area faces)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).
+
+    normals=None computes area-weighted vertex normals; ``normals_source`` says which was used.
+    Given normals are stored normalised (float64); zero-length ones stay zero (and warn).
+    Meshes compare by identity, so renderers can cache their GPU buffers.
+    """
+
+    positions: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    material: Material = field(default_factory=Material)
+    model_matrix: np.ndarray | None = None
+    name: str = "mesh"
+
+    def __post_init__(self):
+        pos = v.float_array(self.positions, "positions", (-1, 3))
+        if len(pos) == 0:
+            raise SceneError("positions: the mesh has no vertices")
+        faces = v.index_array(self.faces, "faces", len(pos))
+        if len(faces) == 0:
+            raise SceneError("faces: the mesh has no faces")
+        object.__setattr__(self, "positions", pos)
+        object.__setattr__(self, "faces", faces)
+        if not isinstance(self.material, Material):
+            raise SceneError(f"material: expected a glshade.Material, got "
+                             f"{type(self.material).__name__}")
+        object.__setattr__(self, "model_matrix", _model_matrix(self.model_matrix))
+        if self.colors is not None:
+            colors = v.float_array(self.colors, "colors", (len(pos), 3), nonnegative=True)
+            object.__setattr__(self, "colors", colors)
+        source = "given"
+        if self.normals is None:
+            normals, source = area_weighted_normals(pos, faces), "area-weighted"
+            normals.setflags(write=False)
+        else:
+            # unit length in float64 now: a 1e39 normal would be Inf in float32, a 1e-40 one
+            # a denormal GL flushes to 0; the shaders renormalise anyway
+            normals = safe_normalize_rows(v.float_array(self.normals, "normals", (len(pos), 3)))
+            normals.setflags(write=False)
+        object.__setattr__(self, "normals", normals)
+        object.__setattr__(self, "normals_source", source)
+        _warn_degenerate(self)
+
+    @classmethod
+    def from_trimesh(cls, tm, material: Material | None = None, *, vertex_colors: bool = True,
+                     model_matrix=None, name: str | None = None) -> "Mesh":
+        """Wrap a ``trimesh.Trimesh``; its vertex normals are used when the file supplied them.
+
+        Vertex colours stored as 8-bit (PLY, OBJ, GLB COLOR_0 as uint8) are taken as sRGB and
+        decoded to linear; pass ``vertex_colors=False`` to ignore them.
+        """
+        import trimesh
+
+        if isinstance(tm, trimesh.Scene):
+            tm = tm.to_mesh()
+        if not isinstance(tm, trimesh.Trimesh):
+            raise SceneError(f"mesh: expected a trimesh.Trimesh, got {type(tm).__name__}")
+        normals = None
+        if "vertex_normals" in tm._cache.cache:  # the file had normals; don't invent them
+            normals = np.asarray(tm.vertex_normals, dtype=np.float64)
+        colors = None
+        visual = getattr(tm, "visual", None)
+        if vertex_colors and getattr(visual, "kind", None) == "vertex":
+            colors = srgb_to_linear(np.asarray(visual.vertex_colors)[:, :3] / 255.0)
+        return cls(np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces),
+                   normals=normals, colors=colors, material=material or Material(),
+                   model_matrix=model_matrix, name=name or (tm.metadata.get("name") or "mesh"))
+
+    @cached_property
+    def origin(self) -> np.ndarray:
+        """(3,) float64 object-space bounding-box centre; GPU positions are stored relative to it."""
+        return 0.5 * (self.positions.min(axis=0) + self.positions.max(axis=0))
+
+    @cached_property
+    def local_corners(self) -> np.ndarray:
+        """(8, 3) corners of the bounding box in mesh-local coordinates (minus :attr:`origin`)."""
+        lo, hi = self.positions.min(axis=0) - self.origin, self.positions.max(axis=0) - self.origin
+        return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                         for z in (lo[2], hi[2])])
+
+    @cached_property
+    def bounding_sphere(self) -> tuple[np.ndarray, float]:
+        """(centre (3,), radius) in world units enclosing the transformed bounding box."""
+        corners = (self.local_corners + self.origin) @ self.model_matrix[:3, :3].T \
+            + self.model_matrix[:3, 3]
+        centre = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
+        return centre, float(np.linalg.norm(corners - centre, axis=1).max())
+
+    @cached_property
+    def face_normals(self) -> np.ndarray:
+        """(F, 3) float64 unit face normals (v1 - v0) x (v2 - v0); zero for zero-area faces."""
+        p = self.positions[self.faces]
+        return safe_normalize_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))
+
+    @cached_property
+    def has_vertex_colors(self) -> bool:
+        """True if per-vertex colours exist and are not all 1 (all ones change nothing)."""
+        return self.colors is not None and not bool(np.all(self.colors == 1.0))
+
+    @cached_property
+    def _closure(self) -> tuple[bool, str]:
+        import trimesh
+
+        tm = trimesh.Trimesh(self.positions @ self.model_matrix[:3, :3].T, self.faces,
+                             process=True)  # merges duplicate vertices (faceted meshes)
+        if not tm.is_watertight:
+            return False, "not watertight"
+        if not tm.is_winding_consistent:
+            return False, "inconsistently wound"
+        if tm.volume <= 0:
+            return False, "wound inward (clockwise seen from outside)"
+        return True, "closed and wound outward"
+
+    @property
+    def is_closed(self) -> bool:
+        """Watertight, consistently wound and outward-facing (world orientation): back faces
+        are then always hidden from a camera outside it."""
+        return self._closure[0]
+
+    @property
+    def closed_note(self) -> str:
+        """Why :attr:`is_closed` is what it is."""
+        return self._closure[1]
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.faces)
+
+
+def area_weighted_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(N, 3) unit vertex normals: sum of adjacent face cross products (weight = 2 x area)."""
+    p = positions[faces]
+    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    acc = np.zeros_like(positions)
+    for corner in range(3):
+        np.add.at(acc, faces[:, corner], cross)
+    return safe_normalize_rows(acc)
+
+
+def safe_normalize_rows(x: np.ndarray) -> np.ndarray:
+    """Normalise rows of (..., 3); rows shorter than 1e-20 (after scaling) become 0."""
+    from glshade.lighting import safe_normalize
+
+    return safe_normalize(x)
+
+
+def srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    """IEC 61966-2-1 sRGB decode of values in [0, 1]."""
+    c = np.asarray(c, dtype=np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _model_matrix(m) -> np.ndarray:
+    if m is None:
+        m = np.eye(4)
+    m = v.float_array(m, "model_matrix", (4, 4))
+    if not np.allclose(m[3], (0, 0, 0, 1), atol=0, rtol=0):
+        raise SceneError("model_matrix: last row must be (0, 0, 0, 1) (affine transforms only)")
+    if abs(np.linalg.det(m[:3, :3])) < 1e-300:
+        raise SceneError("model_matrix: the 3x3 part is singular (a scale of 0?)")
+    return m
+
+
+def _warn_degenerate(mesh: Mesh) -> None:
+    zero_n = np.nonzero(~np.any(mesh.normals != 0, axis=1))[0]
+    used = np.unique(mesh.faces)
+    zero_n = zero_n[np.isin(zero_n, used)]
+    if len(zero_n):
+        warnings.warn(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
+                      f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
+                      f"(ambient and emissive only)", MeshWarning, stacklevel=3)
+    zero_f = np.nonzero(~np.any(mesh.face_normals != 0, axis=1))[0]
+    if len(zero_f):
+        warnings.warn(f"{mesh.name}: {len(zero_f)} faces have zero area "
+                      f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
+                      MeshWarning, stacklevel=3)

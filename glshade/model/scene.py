@@ -1,0 +1,80 @@
+"""The scene: meshes, lights and a camera, as one frozen, validated dataclass (pure data, no GL).
+
+Field paths in error messages are relative to the object (``attenuation: ...``); a
+:class:`Scene` prefixes them (``lights[2].attenuation: ...``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Sequence
+
+from glshade.model import validate as v
+from glshade.model.camera import Camera
+from glshade.model.errors import SceneError
+from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
+from glshade.model.material import SPECULAR_MODELS, Vec3
+from glshade.model.mesh import Mesh
+
+SHADINGS = ("flat", "gouraud", "phong")
+
+
+def _as_tuple(value, single, name: str) -> tuple:
+    """A tuple from a sequence, or from one object of type ``single``."""
+    if isinstance(value, single):
+        return (value,)
+    if isinstance(value, (str, bytes)) or value is None:
+        raise SceneError(f"{name}: expected a list, got {value!r}")
+    try:
+        return tuple(value)
+    except TypeError:
+        raise SceneError(f"{name}: expected a list, got {type(value).__name__}") from None
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Meshes, lights and a camera.
+
+    ambient: (3,) scene ambient intensity Ia.  background: (3,) linear RGB of uncovered pixels.
+    specular_model: "phong" (R.V), "blinn" (N.H) or "cook-torrance" (Beckmann, Fresnel, G;
+    the materials' roughness, ior and fresnel).
+    two_sided: light back faces with the normal flipped toward the viewer.
+    """
+
+    meshes: Sequence = ()
+    lights: Sequence[Light] = ()
+    camera: Camera = field(default_factory=Camera)
+    ambient: Vec3 = (0.2, 0.2, 0.2)
+    background: Vec3 = (0.0, 0.0, 0.0)
+    specular_model: str = "phong"
+    two_sided: bool = False
+
+    def __post_init__(self):
+        meshes = _as_tuple(self.meshes, Mesh, "meshes")
+        for i, m in enumerate(meshes):
+            if not isinstance(m, Mesh):
+                raise SceneError(f"meshes[{i}]: expected a glshade.Mesh, got {type(m).__name__}")
+        object.__setattr__(self, "meshes", meshes)
+        lights = _as_tuple(self.lights, (PointLight, DirectionalLight, SpotLight), "lights")
+        for i, light in enumerate(lights):
+            if not isinstance(light, (PointLight, DirectionalLight, SpotLight)):
+                raise SceneError(f"lights[{i}]: expected PointLight, DirectionalLight or "
+                                 f"SpotLight, got {type(light).__name__}")
+        object.__setattr__(self, "lights", lights)
+        if not isinstance(self.camera, Camera):
+            raise SceneError(f"camera: expected a glshade.Camera, got "
+                             f"{type(self.camera).__name__}")
+        object.__setattr__(self, "ambient", v.vec3(self.ambient, "ambient",
+                                                   nonnegative=True, broadcast=True))
+        object.__setattr__(self, "background", v.vec3(self.background, "background",
+                                                      nonnegative=True, broadcast=True))
+        v.choice(self.specular_model, "specular_model", SPECULAR_MODELS)
+        if not isinstance(self.two_sided, bool):
+            raise SceneError(f"two_sided: expected True or False, got {self.two_sided!r}")
+
+    def replace(self, **changes) -> "Scene":
+        """A copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+    def lights_of(self, kind: type) -> tuple:
+        """The lights of one type, in scene order."""
+        return tuple(light for light in self.lights if type(light) is kind)

@@ -1,0 +1,131 @@
+"""Small validators shared by the scene dataclasses.
+
+Each takes the value and a ``field`` path (``"lights[1].intensity"``) and either returns a clean
+value (float tuples, float64 / int64 NumPy arrays, read-only) or raises :class:`SceneError`
+whose message starts with that path and says what is allowed.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from glshade.model.errors import SceneError
+
+
+def _fail(field: str, message: str) -> SceneError:
+    return SceneError(f"{field}: {message}")
+
+
+def finite_float(value, field: str, *, minimum: float | None = None,
+                 maximum: float | None = None, strict_min: bool = False) -> float:
+    """A finite Python float, optionally bounded (``strict_min``: value must exceed ``minimum``)."""
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise _fail(field, f"expected a number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise _fail(field, f"must be finite, got {out!r}")
+    if minimum is not None:
+        if strict_min and not out > minimum:
+            raise _fail(field, f"must be > {minimum:g}, got {out:g}")
+        if not strict_min and out < minimum:
+            raise _fail(field, f"must be >= {minimum:g}, got {out:g}")
+    if maximum is not None and out > maximum:
+        raise _fail(field, f"must be <= {maximum:g}, got {out:g}")
+    return out
+
+
+def vec3(value, field: str, *, nonnegative: bool = False, nonzero: bool = False,
+         broadcast: bool = False) -> tuple[float, float, float]:
+    """Three finite floats as a tuple; ``broadcast`` lets a single number stand for all three."""
+    if value is None:
+        raise _fail(field, "expected 3 numbers, got None")
+    arr = np.asarray(value, dtype=object)
+    if broadcast and arr.ndim == 0:
+        value = (value, value, value)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise _fail(field, f"expected 3 numbers, got {value!r}") from None
+    if arr.shape != (3,):
+        raise _fail(field, f"expected 3 numbers, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise _fail(field, f"must be finite, got {tuple(arr.tolist())}")
+    if nonnegative and np.any(arr < 0):
+        raise _fail(field, f"must be >= 0 in every component, got {tuple(arr.tolist())}")
+    if nonzero and not np.any(arr != 0):
+        raise _fail(field, "must not be the zero vector")
+    return tuple(float(x) for x in arr)
+
+
+def float_array(value, field: str, shape: tuple, *, nonnegative: bool = False) -> np.ndarray:
+    """A read-only float64 array of ``shape`` (``-1`` = any length), all finite."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise _fail(field, "expected an array of numbers") from None
+    _check_shape(arr, field, shape)
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        rows = np.unique(np.nonzero(bad)[0])
+        raise _fail(field, f"{len(rows)} rows contain NaN or Inf (first: {_first(rows)}); "
+                           "fix or drop those rows before rendering")
+    if nonnegative and (arr < 0).any():
+        rows = np.unique(np.nonzero(arr < 0)[0])
+        raise _fail(field, f"{len(rows)} rows have negative values (first: {_first(rows)})")
+    arr.setflags(write=False)
+    return arr
+
+
+def index_array(value, field: str, count: int) -> np.ndarray:
+    """A read-only int64 (F, 3) face array whose entries index ``count`` vertices."""
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "iu":
+        if arr.dtype.kind == "f" and arr.size and np.all(arr == np.round(arr)):
+            arr = arr.astype(np.int64)
+        elif arr.size:
+            raise _fail(field, f"expected integer vertex indices, got dtype {arr.dtype}")
+    arr = np.array(arr, dtype=np.int64)
+    _check_shape(arr, field, (-1, 3))
+    if arr.size and (arr.min() < 0 or arr.max() >= count):
+        bad = np.unique(np.nonzero((arr < 0) | (arr >= count))[0])
+        raise _fail(field, f"{len(bad)} faces refer to vertices outside 0..{count - 1} "
+                           f"(first: {_first(bad)}; face {bad[0]} is {arr[bad[0]].tolist()})")
+    arr.setflags(write=False)
+    return arr
+
+
+def _check_shape(arr: np.ndarray, field: str, shape: tuple) -> None:
+    ok = arr.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, arr.shape))
+    if not ok:
+        want = "(" + ", ".join("N" if s == -1 else str(s) for s in shape) + ")"
+        raise _fail(field, f"expected shape {want}, got {arr.shape}")
+
+
+def _first(indices, n: int = 3) -> str:
+    return ", ".join(str(int(i)) for i in indices[:n])
+
+
+def choice(value, field: str, allowed: tuple[str, ...]) -> str:
+    """One of ``allowed`` (exact string match)."""
+    if value not in allowed:
+        raise _fail(field, f"{value!r} is not one of {', '.join(allowed)}")
+    return value
+
+
+# the largest image side accepted anywhere (GL backends may lower it to the device's limit)
+MAX_REFERENCE_SIZE = 16384
+
+
+def check_size(size, limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
+    """(width, height) as ints in 1..limit, or SceneError naming ``size``."""
+    try:
+        w, h = (int(x) for x in size)
+        ok = all(float(x) == int(x) for x in size)
+    except (TypeError, ValueError):
+        raise SceneError(f"size: expected (width, height) in pixels, got {size!r}") from None
+    if not ok or not (1 <= w <= limit and 1 <= h <= limit):
+        raise SceneError(f"size: width and height must be whole numbers in 1..{limit}, "
+                         f"got {size!r}")
+    return w, h

@@ -1,0 +1,154 @@
+"""What each frame draws: one :class:`MeshDraw` per visible mesh, shared by both backends.
+
+Planning decides, per mesh, the lights that can reach it, whether it is inside the view
+frustum, which faces to cull and the variant key -- so the NumPy reference takes exactly the
+skips the GL backend takes, and a wrong skip shows up as a difference between them.
+"""
+from __future__ import annotations
+
+import warnings
+import weakref
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from glshade.plan.culling import (CULL_MODES, LIGHT_THRESHOLD_LEVELS, face_culling, lights_for,
+                                  outside_frustum)
+from glshade.plan.lightset import LightSet, pack_lights
+from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+from glshade.model.scene import SHADINGS, Scene
+from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform
+from glshade.model.validate import choice
+from glshade.plan.variant import VariantKey, variant_key
+
+GENERAL_LIGHT_COUNT = 8   # lights per type compiled into the unspecialised program
+Z_FIGHT_RELATIVE = 1e-3   # warn when the depth buffer cannot resolve 0.1 % of the distance
+
+
+class DepthWarning(UserWarning):
+    """The camera's near/far make the depth buffer too coarse for the scene (z-fighting)."""
+
+
+@dataclass(frozen=True)
+class MeshDraw:
+    """One mesh's draw: matrices, lights (eye-relative), variant key, face culling."""
+
+    index: int
+    mesh: object
+    transform: MeshTransform
+    key: VariantKey
+    lights: LightSet
+    cull: str            # "none" | "back" | "front"
+
+
+@dataclass(frozen=True)
+class DrawPlan:
+    draws: tuple[MeshDraw, ...]
+    culling: tuple[str, ...]   # per scene mesh: "none" | "back" | "front" | "outside frustum",
+    #                            with the reason in parentheses when "auto" did not cull
+    choices: tuple[str, ...] = ()   # shading="auto": per drawn mesh, "<shading>: <why>"
+
+
+def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str = "auto",
+               light_threshold: float = LIGHT_THRESHOLD_LEVELS, specialize: bool = True,
+               max_error: float = 1.0) -> DrawPlan:
+    """Plan a frame.  ``specialize=False`` compiles every feature in and pads each light type to
+    GENERAL_LIGHT_COUNT with zero-intensity lights (the 'general program', for comparison).
+    ``shading="auto"`` picks per mesh (see :func:`auto_shading`) within ``max_error`` levels."""
+    choice(shading, "shading", SHADINGS + ("auto",))
+    choice(cull, "cull", CULL_MODES)
+    aspect = size[0] / size[1]
+    draws, culling, choices = [], [], []
+    for index, mesh in enumerate(scene.meshes):
+        tr = mesh_transform(mesh, scene.camera, aspect)
+        if outside_frustum(tr.mvp, mesh):
+            culling.append("outside frustum")
+            continue
+        lights = lights_for(scene, mesh, light_threshold) if specialize else scene.lights
+        mesh_shading = shading
+        if shading == "auto":
+            mesh_shading, why = auto_shading(scene, mesh, lights, max_error)
+            choices.append(f"{mesh_shading}: {why}")
+        key = variant_key(scene, mesh, mesh_shading, lights)
+        if not specialize:
+            lights = lights + _padding(lights)
+            key = replace(variant_key(scene, mesh, mesh_shading, lights), attenuated=True,
+                          specular=True, emissive=True, vertex_colors=True)
+        _warn_depth(scene, mesh)
+        faces, why = face_culling(scene, mesh, cull)
+        culling.append(f"{faces} ({why})" if why else faces)
+        draws.append(MeshDraw(index, mesh, tr, key, pack_lights(scene, lights), faces))
+    return DrawPlan(tuple(draws), tuple(culling), tuple(choices))
+
+
+def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str]:
+    """(shading, reason) for ``shading="auto"``: flat where lighting is constant over each
+    face, Gouraud where the edge-angle rule (glshade.plan.gouraud_rule, research/accuracy.md G8/G9)
+    predicts it within ``max_error`` levels of per-fragment lighting, Phong otherwise."""
+    from glshade.plan.gouraud_rule import lighting_terms, required_edge_angle
+
+    if _constant_per_face(scene, mesh, lights):
+        return "flat", "lighting is constant over each face (face normals, no specular or " \
+                       "local lights, no vertex colours): flat is exact and cheapest"
+    if scene.specular_model == "cook-torrance" and _specular_lit(mesh, lights):
+        return "phong", "Cook-Torrance highlight: the edge-angle rule is derived for Phong / " \
+                        "Blinn lobes only, so light every fragment"
+    limit, why = required_edge_angle(lighting_terms(scene.replace(lights=lights), mesh),
+                                     "gouraud", max_error)
+    worst = _max_edge_angle(mesh)
+    if worst <= limit:
+        return "gouraud", f"largest edge angle {worst:.2f} deg is within the rule ({why})"
+    return "phong", f"largest edge angle {worst:.2f} deg exceeds the rule ({why})"
+
+
+def _constant_per_face(scene: Scene, mesh, lights) -> bool:
+    if mesh.has_vertex_colors or any(not isinstance(x, DirectionalLight) for x in lights):
+        return False
+    if _specular_lit(mesh, lights):
+        return False
+    corner_normals = mesh.normals[mesh.faces]               # (F, 3, 3)
+    return bool(np.allclose(corner_normals, mesh.face_normals[:, None, :], atol=1e-9))
+
+
+def _specular_lit(mesh, lights) -> bool:
+    """The mesh has a specular term and some light shines (the key's ``specular``)."""
+    return bool(lights) and any(mesh.material.specular) and \
+        any(any(x.intensity) for x in lights)
+
+
+_EDGE_ANGLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _max_edge_angle(mesh) -> float:
+    """Largest angle (degrees) between vertex normals along an edge, cached per mesh."""
+    from glshade.plan.gouraud_rule import edge_angles
+
+    if mesh not in _EDGE_ANGLES:
+        _EDGE_ANGLES[mesh] = float(edge_angles(mesh).max())
+    return _EDGE_ANGLES[mesh]
+
+
+def _padding(lights) -> tuple:
+    """Zero-intensity lights bringing each type up to GENERAL_LIGHT_COUNT."""
+    dark = {DirectionalLight: DirectionalLight(intensity=0.0),
+            PointLight: PointLight(intensity=0.0),
+            SpotLight: SpotLight(intensity=0.0, cutoff=90.0, exponent=0.0)}
+    out = []
+    for kind, light in dark.items():
+        have = sum(type(x) is kind for x in lights)
+        out += [light] * max(GENERAL_LIGHT_COUNT - have, 0)
+    return tuple(out)
+
+
+def _warn_depth(scene: Scene, mesh) -> None:
+    cam = scene.camera
+    centre, radius = mesh.bounding_sphere
+    forward = np.asarray(cam.target) - np.asarray(cam.eye)
+    z = float(np.dot(centre - np.asarray(cam.eye), forward / np.linalg.norm(forward))) + radius
+    z = min(max(z, cam.near), cam.far)
+    step = depth_step(cam, z)
+    if step > Z_FIGHT_RELATIVE * z:
+        warnings.warn(f"camera near={cam.near:g}, far={cam.far:g}: at distance {z:g} the 24-bit "
+                      f"depth buffer resolves only {step:.3g} world units, so surfaces of "
+                      f"{mesh.name} closer than that will z-fight; raise near (depth precision "
+                      "grows with near, not with far)", DepthWarning, stacklevel=4)

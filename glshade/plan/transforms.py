@@ -1,0 +1,95 @@
+"""Camera and model matrices, built in float64 with pyrr (column-vector convention: M @ v).
+
+Camera-relative precision (DESIGN section 3): the eye position is subtracted in float64 before
+anything becomes float32.  Every matrix here maps *mesh-local* coordinates (positions minus the
+mesh origin) so the values reaching the GPU are small wherever the scene sits.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pyrr
+
+from glshade.model.camera import Camera
+
+
+# glshade draws upside down: clip y is negated (and front faces are clockwise in the
+# framebuffer), so GL's bottom-up rows read back as row 0 = top with no copy.  Both backends
+# apply this to clip coordinates, in exactly one place each (programs.uniform_values and
+# reference.clip_coordinates); every other matrix here is the ordinary OpenGL one.
+FRAMEBUFFER_FLIP = np.diag([1.0, -1.0, 1.0, 1.0])
+
+
+def translation(offset) -> np.ndarray:
+    """(4, 4) float64 translation by ``offset`` (3,)."""
+    m = np.eye(4)
+    m[:3, 3] = offset
+    return m
+
+
+def view_rotation(camera: Camera) -> np.ndarray:
+    """(4, 4) eye-relative world -> eye space: the look-at rotation with the eye at the origin."""
+    eye = np.asarray(camera.eye, dtype=np.float64)
+    forward = np.asarray(camera.target, dtype=np.float64) - eye
+    m = pyrr.matrix44.create_look_at(np.zeros(3), forward, np.asarray(camera.up, np.float64),
+                                     dtype=np.float64)
+    return np.ascontiguousarray(m.T)
+
+
+def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
+    """(4, 4) eye -> clip, OpenGL [-1, 1] depth range; ``aspect`` = width / height."""
+    if camera.projection == "perspective":
+        m = pyrr.matrix44.create_perspective_projection(camera.fov_y, aspect, camera.near,
+                                                        camera.far, dtype=np.float64)
+    else:
+        half_h = camera.height / 2.0
+        half_w = half_h * aspect
+        m = pyrr.matrix44.create_orthogonal_projection(-half_w, half_w, -half_h, half_h,
+                                                       camera.near, camera.far,
+                                                       dtype=np.float64)
+    return np.ascontiguousarray(m.T)
+
+
+@dataclass(frozen=True)
+class MeshTransform:
+    """Per-draw matrices, float64.
+
+    mvp: (4, 4) mesh-local -> clip.  model_rel: (4, 4) mesh-local -> eye-relative world.
+    normal_matrix: (3, 3) inverse transpose of the model matrix's linear part.
+    """
+
+    mvp: np.ndarray
+    model_rel: np.ndarray
+    normal_matrix: np.ndarray
+
+
+def mesh_transform(mesh, camera: Camera, aspect: float) -> MeshTransform:
+    """Compose ``T(-eye) @ model @ T(origin)`` and the projection, all in float64."""
+    eye = np.asarray(camera.eye, dtype=np.float64)
+    model_rel = translation(-eye) @ mesh.model_matrix @ translation(mesh.origin)
+    mvp = projection_matrix(camera, aspect) @ view_rotation(camera) @ model_rel
+    normal = np.linalg.inv(mesh.model_matrix[:3, :3]).T
+    return MeshTransform(mvp, model_rel, normal)
+
+
+def view_depth_from_window(z_window: np.ndarray, camera: Camera) -> np.ndarray:
+    """Eye-space distance along the view axis (world units) from GL window depth in [0, 1]."""
+    n, f = camera.near, camera.far
+    z_ndc = 2.0 * np.asarray(z_window, dtype=np.float64) - 1.0
+    if camera.projection == "perspective":
+        return 2.0 * f * n / (f + n - z_ndc * (f - n))
+    return 0.5 * (z_ndc * (f - n) + (f + n))
+
+
+DEPTH_BITS = 24
+
+
+def depth_step(camera: Camera, z: float) -> float:
+    """Smallest separation in world units (along the view axis) that the 24-bit depth buffer
+    resolves at eye distance ``z``: one depth unit divided by d(z_window)/dz."""
+    n, f = camera.near, camera.far
+    unit = 1.0 / ((1 << DEPTH_BITS) - 1)
+    if camera.projection == "perspective":
+        return unit * z * z * (f - n) / (f * n)
+    return unit * (f - n)

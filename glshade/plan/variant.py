@@ -1,0 +1,91 @@
+"""What a draw needs, as a frozen hashable key; it renders the GLSL ``#define`` prelude.
+
+Both backends consume the same key: GL compiles one program per key (light counts are
+compile-time loop bounds, absent terms are compiled out) and the NumPy reference skips the same
+terms, so a wrong skip shows up as a GL-vs-reference difference.  Modelled on Mesa's
+fixed-function ``state_key`` and three.js's program cache key.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+from glshade.model.scene import SHADINGS, Scene
+from glshade.model.validate import choice
+
+NO_ATTENUATION = (1.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class VariantKey:
+    """Features one mesh draw uses.
+
+    shading: "flat" | "gouraud" | "phong"; specular_model: "phong" | "blinn" | "cook-torrance".
+    fresnel: "exact" | "schlick" for cook-torrance, "" for the other models (so materials that
+    differ only in an unused Fresnel choice share a program).
+    n_directional, n_point, n_spot: light counts.  attenuated: some point/spot light has
+    attenuation other than (1, 0, 0).  specular: ks > 0 and some light present.  emissive:
+    ke > 0.  two_sided: back faces lit with a flipped normal.  shininess_zero: ns == 0 (no pow;
+    phong and blinn only, never set for cook-torrance, which does not use ns).
+    vertex_colors: the mesh has per-vertex colours other than all ones.
+    """
+
+    shading: str
+    specular_model: str = "phong"
+    fresnel: str = ""
+    n_directional: int = 0
+    n_point: int = 0
+    n_spot: int = 0
+    attenuated: bool = False
+    specular: bool = True
+    emissive: bool = False
+    two_sided: bool = False
+    shininess_zero: bool = False
+    vertex_colors: bool = False
+
+    def prelude(self) -> str:
+        """``#define`` lines inserted right after ``#version`` in every stage."""
+        flags = {
+            f"SHADING_{self.shading.upper()}": 1,
+            "SPECULAR_BLINN": int(self.specular_model == "blinn"),
+            "SPECULAR_COOK_TORRANCE": int(self.specular_model == "cook-torrance"),
+            "FRESNEL_SCHLICK": int(self.fresnel == "schlick"),
+            "NUM_DIRECTIONAL_LIGHTS": self.n_directional,
+            "NUM_POINT_LIGHTS": self.n_point,
+            "NUM_SPOT_LIGHTS": self.n_spot,
+            "ATTENUATED": int(self.attenuated),
+            "USE_SPECULAR": int(self.specular),
+            "USE_EMISSIVE": int(self.emissive),
+            "TWO_SIDED": int(self.two_sided),
+            "SHININESS_ZERO": int(self.shininess_zero),
+            "VERTEX_COLORS": int(self.vertex_colors),
+        }
+        return "".join(f"#define {name} {value}\n" for name, value in flags.items())
+
+    def describe(self) -> str:
+        """Compact human-readable form, for logs and benchmark rows."""
+        return " ".join(f"{k}={v}" for k, v in asdict(self).items())
+
+
+def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
+    """The key for drawing ``mesh`` of ``scene`` with ``shading``, lit by ``lights`` (default:
+    all the scene's lights; the renderers pass those that can reach the mesh)."""
+    choice(shading, "shading", SHADINGS)
+    m = mesh.material
+    lights = scene.lights if lights is None else tuple(lights)
+    local = [x for x in lights if isinstance(x, (PointLight, SpotLight))]
+    cook_torrance = scene.specular_model == "cook-torrance"
+    return VariantKey(
+        shading=shading,
+        specular_model=scene.specular_model,
+        fresnel=m.fresnel if cook_torrance else "",
+        n_directional=sum(isinstance(x, DirectionalLight) for x in lights),
+        n_point=sum(type(x) is PointLight for x in lights),
+        n_spot=sum(isinstance(x, SpotLight) for x in lights),
+        attenuated=any(x.attenuation != NO_ATTENUATION for x in local),
+        specular=any(m.specular) and any(any(x.intensity) for x in lights),
+        emissive=any(m.emissive),
+        two_sided=scene.two_sided,
+        shininess_zero=m.shininess == 0.0 and not cook_torrance,
+        vertex_colors=mesh.has_vertex_colors,
+    )

@@ -1,0 +1,169 @@
+"""The reference backend: float64 NumPy rasterizer + shader following GL's rules.
+
+It consumes the same :class:`~glshade.plan.variant.VariantKey` as the GL backend and the same
+lighting twins (:mod:`glshade.lighting`), so GL images can be checked pixel by pixel.
+Geometry for *coverage* is computed as GL sees it (float32 inputs, float32 window transform);
+everything for *shading* is float64.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from glshade.frame import Frame
+from glshade.lighting import safe_normalize, shade
+from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
+from glshade.plan.lightset import material_terms
+from glshade.plan.draws import plan_draws
+from glshade.reference.raster import depth_units, rasterize, resolve_depth
+from glshade.model.validate import check_size
+from glshade.model.scene import SHADINGS, Scene
+from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
+from glshade.model.validate import choice
+
+
+def clip_coordinates(mesh, transform) -> np.ndarray:
+    """(V, 4) clip coordinates of the mesh vertices as the GL vertex stage produces them:
+    float32 matrix times float32 mesh-local positions, rounded to float32 (y flipped as the
+    GL backend draws, see transforms.FRAMEBUFFER_FLIP)."""
+    local = (mesh.positions - mesh.origin).astype(np.float32).astype(np.float64)
+    mvp = (FRAMEBUFFER_FLIP @ transform.mvp).astype(np.float32).astype(np.float64)
+    homogeneous = np.hstack([local, np.ones((len(local), 1))])
+    return (homogeneous @ mvp.T).astype(np.float32).astype(np.float64)
+
+
+def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
+                     depth: bool = False, cull: str = "auto", specialize: bool = True,
+                     light_threshold: float = LIGHT_THRESHOLD_LEVELS,
+                     max_error: float = 1.0) -> Frame:
+    """Render ``scene`` in NumPy; same arguments, conventions and outputs as
+    :meth:`glshade.Renderer.render` (the same draw plan: lights, culling, variant keys)."""
+    choice(shading, "shading", SHADINGS + ("auto",))
+    width, height = check_size(size)
+    t0 = time.perf_counter()
+    plan = plan_draws(scene, shading, (width, height), cull=cull,
+                      light_threshold=light_threshold, specialize=specialize,
+                      max_error=max_error)
+    frags = [rasterize(clip_coordinates(d.mesh, d.transform), d.mesh.faces, (width, height),
+                       d.cull) for d in plan.draws]
+    color = np.broadcast_to(np.asarray(scene.background), (height * width, 3)).copy()
+    mask = np.zeros(height * width, dtype=bool)
+    zbuf = np.ones(height * width)
+    near_edge = np.zeros(height * width, dtype=bool)
+    if frags:
+        owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
+        offsets = np.cumsum([0] + [len(d.mesh.faces) for d in plan.draws])
+        order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
+        winners = resolve_depth(np.concatenate([f.z for f in frags]),
+                                np.concatenate([f.pixel for f in frags]), order)
+        starts = np.cumsum([0] + [len(f.pixel) for f in frags])
+        for i, (draw, f) in enumerate(zip(plan.draws, frags)):
+            mine = winners[owner[winners] == i] - starts[i]
+            px = f.pixel[mine]
+            color[px], risky = shade_fragments(scene, draw, f, mine)
+            mask[px] = True
+            zbuf[px] = f.z[mine]
+            near_edge[px] = f.near_edge[mine] | risky
+        near_edge |= _near_misses_in_front(frags, zbuf)
+    frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
+                  mask=mask.reshape(height, width), shading=shading, backend="reference",
+                  keys=tuple(d.key for d in plan.draws), culling=plan.culling,
+                  choices=plan.choices,
+                  ambiguous=near_edge.reshape(height, width))
+    if depth:
+        eye = view_depth_from_window(zbuf, scene.camera)
+        frame.depth = np.where(mask, eye, np.inf).reshape(height, width).astype(np.float32)
+    frame.timings = {"total_ms": 1e3 * (time.perf_counter() - t0)}
+    return frame
+
+
+def _near_misses_in_front(fragment_sets, zbuf) -> np.ndarray:
+    """(H*W,) bool: pixels that a triangle *almost* covers (centre within 1/256 px outside an
+    edge) in front of what was drawn there -- where GL's snapping could draw that triangle."""
+    out = np.zeros(len(zbuf), dtype=bool)
+    for frags in fragment_sets:
+        front = depth_units(frags.miss_z) <= depth_units(zbuf[frags.miss_pixel])
+        out[frags.miss_pixel[front]] = True
+    return out
+
+
+# How close (in N.L, -L.D or R.V) to a discontinuity of the model a float32 evaluation may land
+# on the other side of it: per fragment (interpolated normals carry ~3e-5 error, accuracy.md
+# 1.6) and per vertex or face (float32 arithmetic on exact inputs).
+FRAGMENT_EPS, VERTEX_EPS = 1e-4, 1e-6
+
+
+def unstable(P, N, V, lights, key, ns: float, eps: float) -> np.ndarray:
+    """(...,) bool: shading within ``eps`` of a jump of the model -- the specular gate at
+    N.L = 0, a spot cone's edge, R.V (or N.H) = 0 with ns < 1 -- where GL and the reference
+    may legitimately fall on opposite sides.  Cook-Torrance has no jump at its gate (G <=
+    2 N.H N.L / V.H takes S to 0 as N.L -> 0) and clamps N.V instead of zeroing it, so only
+    the spot cones count for it."""
+    out = np.zeros(np.shape(P)[:-1], dtype=bool)
+    gate_jumps = key.specular and key.specular_model != "cook-torrance"
+    dirs = [np.broadcast_to(L, np.shape(P)) for L in lights.dir_L]
+    dirs += [safe_normalize(pos - P) for pos in lights.point_pos]
+    spots = [safe_normalize(pos - P) for pos in lights.spot_pos]
+    for i, L in enumerate(spots):
+        out |= np.abs(-np.sum(L * lights.spot_dir[i], -1) - lights.spot_cos[i]) < eps
+    for L in dirs + spots:
+        nl = np.sum(N * L, -1)
+        if gate_jumps:
+            out |= np.abs(nl) < eps
+            if 0 < ns < 1:
+                out |= np.abs(np.sum((2 * nl[..., None] * N - L) * V, -1)) < eps
+    return out
+
+
+def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 3) colours of the selected fragments of one mesh draw, shaded as its key says, and
+    (K,) bool marking those whose shading is :func:`unstable`."""
+    mesh, tr, key, lights = draw.mesh, draw.transform, draw.key, draw.lights
+    material = material_terms(mesh.material, scene.ambient)
+    local = mesh.positions - mesh.origin
+    to_world = lambda p: p @ tr.model_rel[:3, :3].T + tr.model_rel[:3, 3]  # noqa: E731
+    faces = mesh.faces[frags.face[sel]]
+    bary = frags.bary[sel][..., None]
+    front = frags.front[sel]
+    ones = np.ones((len(mesh.positions), 3))
+    colors = mesh.colors if key.vertex_colors and mesh.colors is not None else ones
+    ns = material.ns
+
+    if key.shading == "flat":
+        P = to_world(local[mesh.faces].mean(axis=1))
+        N = safe_normalize(mesh.face_normals @ tr.normal_matrix.T)
+        c = colors[mesh.faces].mean(axis=1)
+        risky = unstable(P, N, safe_normalize(-P), lights, key, ns, VERTEX_EPS)
+        return (_two_sided_pick(P, N, c, material, lights, key, frags.face[sel], front),
+                risky[frags.face[sel]])
+    P_v = to_world(local)
+    N_v = safe_normalize(mesh.normals @ tr.normal_matrix.T)
+    if key.shading == "gouraud":
+        risky = unstable(P_v, N_v, safe_normalize(-P_v), lights, key, ns, VERTEX_EPS)
+        return (_two_sided_pick(P_v, N_v, colors, material, lights, key, faces, front, bary),
+                risky[faces].any(axis=1))
+    P = np.sum(P_v[faces] * bary, axis=1)
+    n_lerp = np.sum(N_v[faces] * bary, axis=1)
+    N = safe_normalize(n_lerp)
+    if key.two_sided:
+        N = np.where(front[:, None], N, -N)
+    c = np.sum(colors[faces] * bary, axis=1)
+    V = safe_normalize(-P)
+    # an interpolated normal near zero (opposite vertex normals) has no stable direction
+    risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS) | \
+        (np.linalg.norm(n_lerp, axis=1) < 0.1)
+    return shade(P, N, V, c, material, lights, key), risky
+
+
+def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None):
+    """Shade at vertices or faces (front, and back with -N when two-sided), then pick per
+    fragment by facing; ``bary`` (K, 3, 1) interpolates per-vertex colours (Gouraud)."""
+    V = safe_normalize(-P)
+    front_c = shade(P, N, V, c, material, lights, key)
+    back_c = shade(P, -N, V, c, material, lights, key) if key.two_sided else front_c
+
+    def at(values):
+        return values[index] if bary is None else np.sum(values[index] * bary, axis=1)
+
+    return np.where(front[:, None], at(front_c), at(back_c))

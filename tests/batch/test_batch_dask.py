@@ -1,0 +1,50 @@
+"""The distributed engine end to end: a Dask LocalCluster of 2 worker processes
+(processes=True, one thread each) renders a manifest to the same bytes as the local engine,
+resumes, and records a failing job.  Dask is part of the test extra: without it this test
+fails, saying how to install it (it never skips)."""
+from pathlib import Path
+
+import pytest
+
+from batch_helpers import orbit_jobs, write_manifest
+from glshade.batch import store as batch_store
+from glshade.batch.runner import run_batch
+from glshade.batch.manifest import load_manifest
+
+
+def _require_dask():
+    try:
+        import distributed  # noqa: F401
+    except ImportError as exc:
+        pytest.fail(f"Dask distributed is not installed ({exc}); the Dask engine tests need "
+                    "it: pip install 'glshade[dask]' (it is in the test extra, so "
+                    "`make test` installs it)", pytrace=False)
+
+
+def test_dask_local_cluster_of_two_workers_end_to_end(tmp_path):
+    _require_dask()
+    lines = orbit_jobs(10, size=(64, 48))
+    lines[7]["output"] = "blocked/v007.png"
+    (tmp_path / "blocked").write_text("not a folder")
+    m = write_manifest(tmp_path / "jobs.jsonl", lines)
+    s = run_batch(m, workers=2, engine="dask", devices=(0,), progress=False)
+    assert (s.done, s.skipped, s.failed, s.exit_code) == (9, 0, 1, 1), s.text()
+    workers = s.per_worker()
+    assert set(workers) <= {"dask-0", "dask-1"} and len(workers) >= 1
+    assert all(w["device"] == 0 for w in workers.values())  # worker i -> devices[i % 1]
+    assert all(w["pid"] != __import__("os").getpid() for w in workers.values())  # processes
+    assert "dask engine, 2 worker(s)" in s.text()
+    failed, = [r for r in s.results if r.status != "done"]
+    assert failed.line == 8 and "FileExistsError" in failed.error
+    # the same pixels, byte for byte, as the local engine renders
+    local = write_manifest(tmp_path / "local.jsonl",
+                           orbit_jobs(10, size=(64, 48), folder="l")[:3])
+    assert run_batch(local, progress=False).done == 3
+    for a, b in zip(load_manifest(local), load_manifest(m)):
+        assert Path(a.output).read_bytes() == Path(b.output).read_bytes()
+        assert batch_store.read_sidecar(a.output)["sha256"] == \
+            batch_store.read_sidecar(b.output)["sha256"]
+    (tmp_path / "blocked").unlink()
+    again = run_batch(m, workers=2, engine="dask", progress=False)
+    assert (again.done, again.skipped, again.failed) == (1, 9, 0), again.text()
+    assert all(batch_store.verify(j) for j in load_manifest(m))
