@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV ?= .venv
 VBIN := $(VENV)/bin
 STAMP := $(VENV)/.glshade-installed
-SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/scenes/*) \
+SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/compare/scenes/*) \
            $(wildcard shaders/*)
 PYTEST_ARGS ?=
 

@@ -7,8 +7,10 @@ Prints each cycle (a strongly connected component of two or more modules) and th
 """
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
+from pathlib import Path
 
 import grimp
 
@@ -62,7 +64,8 @@ def main(argv=None) -> int:
     for cycle in cycles:
         print("cycle: " + " <-> ".join(cycle))
     count = len(grimp.build_graph(package, cache_dir=None).modules)
-    print(f"{len(cycles)} import cycles among {count} modules of {package}")
+    where = Path(importlib.util.find_spec(package).origin).parent
+    print(f"{len(cycles)} import cycles among {count} modules of {package} ({where})")
     return 1 if cycles else 0
 
 

@@ -196,7 +196,7 @@ def _fnum(x) -> str:
 
 
 def _where_row(r) -> str:
-    return (f"{r['surface']} {tb._mesh(r)}, {tb._model(r['model'])} ns {r['ns']:g}, "
+    return (f"{r['surface']} {tb.mesh_label(r)}, {tb.model_label(r['model'])} ns {r['ns']:g}, "
             f"{r['size']}²")
 
 
@@ -230,11 +230,11 @@ def size_lines(rows) -> list[str]:
                "narrows and more grazing pixels count as interior; the RMSE does not change.\n")
     for r in sorted(sel, key=lambda r: (r["level"], r["shading"], r["size"])):
         out.append(f"| {r['size']} | {r['level']} | {r['shading']} | {r['triangles']:,} | "
-                   f"{tb._num(r.get('frame_ms_sweep', r['frame_ms']))} | "
-                   f"{tb._num(r['draw_ms'])} | "
-                   f"{tb._num(r['readback_ms'])} | {tb._num(r.get('gl_timer_ms'))} | "
-                   f"{tb._num(r.get('reference_ms'))} | {tb._num(r['max_f'], 3)} | "
-                   f"{tb._num(r['rmse_f'], 3)} |")
+                   f"{tb.num_cell(r.get('frame_ms_sweep', r['frame_ms']))} | "
+                   f"{tb.num_cell(r['draw_ms'])} | "
+                   f"{tb.num_cell(r['readback_ms'])} | {tb.num_cell(r.get('gl_timer_ms'))} | "
+                   f"{tb.num_cell(r.get('reference_ms'))} | {tb.num_cell(r['max_f'], 3)} | "
+                   f"{tb.num_cell(r['rmse_f'], 3)} |")
     return out
 
 

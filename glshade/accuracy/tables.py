@@ -12,7 +12,8 @@ METRIC_TEXT = {"max_f": "largest interior error (float, levels)",
                "rmse": "interior RMSE (8-bit levels)"}
 
 
-def _num(x, digits=2) -> str:
+def num_cell(x, digits=2) -> str:
+    """A table cell: "–" for None, fewer decimals from 100 up."""
     if x is None:
         return "–"
     if abs(x) >= 100:
@@ -20,7 +21,8 @@ def _num(x, digits=2) -> str:
     return f"{x:.{digits}f}" if abs(x) >= 0.01 or x == 0 else f"{x:.1e}"
 
 
-def _mesh(r) -> str:
+def mesh_label(r) -> str:
+    """The mesh of a sweep row, e.g. "icosphere 3"."""
     names = {"icosphere": "icosphere {}", "uv_sphere": "UV sphere {}", "torus": "torus {}"}
     return names[r["family"]].format(r["level"])
 
@@ -28,8 +30,8 @@ def _mesh(r) -> str:
 def _cell(r, metric) -> str:
     if r is None:
         return "not reached"
-    return (f"{_mesh(r)} ({r['triangles']:,} tri): {_num(r['frame_ms'])} ms, "
-            f"error {_num(r[metric])}")
+    return (f"{mesh_label(r)} ({r['triangles']:,} tri): {num_cell(r['frame_ms'])} ms, "
+            f"error {num_cell(r[metric])}")
 
 
 def target_lines(rows, metric, shadings=SHADINGS) -> list[str]:
@@ -64,12 +66,13 @@ def material_lines(rows, metric) -> list[str]:
         for t in an.target_table(g, ("phong", "gouraud"), metric):
             p, q = t["best"]["phong"], t["best"]["gouraud"]
             ratio = f"{q['frame_ms'] / p['frame_ms']:.1f}×" if p and q else "–"
-            out.append(f"| {surface} | {_model(model)} | {ns:g} | {t['target']:g} | "
+            out.append(f"| {surface} | {model_label(model)} | {ns:g} | {t['target']:g} | "
                        f"{_cell(p, metric)} | {_cell(q, metric)} | {ratio} |")
     return out
 
 
-def _model(model: str) -> str:
+def model_label(model: str) -> str:
+    """The specular model of a sweep row as its dot product: R·V (phong) or N·H (blinn)."""
     return "R·V" if model == "phong" else "N·H"
 
 
@@ -92,8 +95,8 @@ def slope_lines(rows) -> list[str]:
         s_rms, n = an.convergence_slope(g, "rmse_f")
         s_max, _ = an.convergence_slope(g, "max_f")
         vs_t = f"{-s_rms / 2:.2f}" if s_rms is not None else "–"
-        out.append(f"| {surface} | {family} | {shading} | {_model(model)} | {ns:g} | {size} | "
-                   f"{_num(s_rms)} | {_num(s_max)} | {n} | {vs_t} |")
+        out.append(f"| {surface} | {family} | {shading} | {model_label(model)} | {ns:g} | {size} | "
+                   f"{num_cell(s_rms)} | {num_cell(s_max)} | {n} | {vs_t} |")
     return out
 
 
@@ -111,16 +114,16 @@ def series_lines(rows, surface="sphere", family="icosphere", model="phong", ns=3
         for r, s in zip(g, slopes):
             out.append(f"| {shading} | {r['level']} | {r['triangles']:,} | "
                        f"{r['edge_len']:.4f} | {r['edge_angle_mean']:.2f} | "
-                       f"{_num(r['rmse_f'], 3)} | {_num(r['max_f'], 3)} | "
-                       f"{_num(r['rmse'], 3)} | {_num(r['max'], 0)} | {_num(s)} | "
-                       f"{_num(r['frame_ms'])} |")
+                       f"{num_cell(r['rmse_f'], 3)} | {num_cell(r['max_f'], 3)} | "
+                       f"{num_cell(r['rmse'], 3)} | {num_cell(r['max'], 0)} | {num_cell(s)} | "
+                       f"{num_cell(r['frame_ms'])} |")
     return out
 
 
 def _where(r) -> str:
     if r is None:
         return "none in sweep"
-    return f"{_mesh(r)} ({r['edge_angle_max']:.2f}°)"
+    return f"{mesh_label(r)} ({r['edge_angle_max']:.2f}°)"
 
 
 def rule_lines(rows, surfaces=None, families=None) -> list[str]:
@@ -132,8 +135,8 @@ def rule_lines(rows, surfaces=None, families=None) -> list[str]:
         if (surfaces and t["surface"] not in surfaces) or \
                 (families and t["family"] not in families):
             continue
-        out.append(f"| {t['surface']} {t['family']} | {_model(t['model'])} | {t['ns']:g} | "
+        out.append(f"| {t['surface']} {t['family']} | {model_label(t['model'])} | {t['ns']:g} | "
                    f"{t['region']} | {t['rule_deg']:.2f}° | {_where(t['predicted'])} | "
-                   f"{_num(t['predicted_error'])} | {_where(t['measured'])} | "
-                   f"{_num(t['measured_error'])} | {_num(t['coarser_error'])} |")
+                   f"{num_cell(t['predicted_error'])} | {_where(t['measured'])} | "
+                   f"{num_cell(t['measured_error'])} | {num_cell(t['coarser_error'])} |")
     return out

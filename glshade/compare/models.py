@@ -24,7 +24,7 @@ from glshade.gl.renderer import Renderer
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import Scene
 
-DEFAULT_SCENE = Path(__file__).resolve().parents[1] / "scenes" / "models.toml"
+DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "models.toml"
 MODELS = SPECULAR_MODELS            # ("phong", "blinn", "cook-torrance")
 TITLES = {"phong": "Phong (R.V)^ns", "blinn": "Blinn (N.H)^ns",
           "cook-torrance": "Cook-Torrance F D G / (4 N.V)"}

@@ -23,7 +23,7 @@ from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.scene import Scene
 
-DEFAULT_SCENE = Path(__file__).resolve().parents[1] / "scenes" / "highlight_miss.toml"
+DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "highlight_miss.toml"
 SHADINGS = ("gouraud", "phong")
 CAPTION_LINES, TITLE_LINES = 2, 2
 

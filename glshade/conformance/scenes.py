@@ -19,8 +19,13 @@ from pathlib import Path
 
 import numpy as np
 
-import glshade
-from glshade.model.mesh import area_weighted_normals
+from glshade.frame import Frame
+from glshade.model.camera import Camera
+from glshade.model.lights import PointLight
+from glshade.model.material import Material
+from glshade.model.mesh import Mesh, area_weighted_normals
+from glshade.model.scene import Scene
+from glshade.render import render
 
 SIZE = (512, 512)
 _NAME = re.compile(r"test_simple_sphere_(?:(?P<batched>batched)_(?P<bshader>flat|gouraud|phong)"
@@ -109,42 +114,42 @@ def _subdivide(verts: np.ndarray, faces: np.ndarray):
 
 
 @lru_cache(maxsize=None)
-def sphere_mesh(level: int) -> glshade.Mesh:
+def sphere_mesh(level: int) -> Mesh:
     """The PyTorch3D ico-sphere as a glshade Mesh (cached, so renderers reuse its buffers)."""
     verts, faces = ico_sphere(level)
-    material = glshade.Material(ambient=1.0, diffuse=0.3, specular=0.2, shininess=64.0)
+    material = Material(ambient=1.0, diffuse=0.3, specular=0.2, shininess=64.0)
     # SCENE.md 3.3's area-weighted normals are glshade's own (its 1e-6 length floor never
     # applies on a sphere)
-    return glshade.Mesh(verts, faces, normals=area_weighted_normals(verts, faces),
+    return Mesh(verts, faces, normals=area_weighted_normals(verts, faces),
                         colors=np.ones_like(verts), material=material,
                         name=f"pytorch3d_ico_sphere{level}")
 
 
-def camera_for(case: Case) -> glshade.Camera:
+def camera_for(case: Case) -> Camera:
     """SCENE.md 4: look-at the origin, +Y up; FoV 60 deg, PerspectiveCameras 90 deg (focal
     length 1), orthographic views 2 units high; near 1, far 100."""
     e, a = np.radians(case.elevation), np.radians(case.azimuth)
     eye = case.distance * np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
     projection = "orthographic" if case.orthographic else "perspective"
     fov = 90.0 if case.camera == "Perspective" else 60.0
-    return glshade.Camera(eye=tuple(eye), target=(0, 0, 0), up=(0, 1, 0), fov_y=fov,
+    return Camera(eye=tuple(eye), target=(0, 0, 0), up=(0, 1, 0), fov_y=fov,
                           near=1.0, far=100.0, projection=projection, height=2.0)
 
 
-def scene_for(case: Case) -> glshade.Scene:
+def scene_for(case: Case) -> Scene:
     """The full glshade scene of ``case`` (SCENE.md 2 and 5)."""
-    light = glshade.PointLight(position=(0.0, 0.0, case.light_z), intensity=1.0,
+    light = PointLight(position=(0.0, 0.0, case.light_z), intensity=1.0,
                                attenuation=(1.0, 0.0, 0.0))
-    return glshade.Scene(meshes=[sphere_mesh(case.level)], lights=[light],
+    return Scene(meshes=[sphere_mesh(case.level)], lights=[light],
                          camera=camera_for(case), ambient=0.5, background=0.0,
                          specular_model="phong")
 
 
-def render_case(case: Case, backend: str = "gl", renderer=None) -> glshade.Frame:
+def render_case(case: Case, backend: str = "gl", renderer=None) -> Frame:
     """Render ``case`` at 512 x 512; ``renderer`` (a glshade.Renderer) is reused when given."""
     if backend == "gl" and renderer is not None:
         return renderer.render(scene_for(case), case.shading, depth=False)
-    return glshade.render(scene_for(case), case.shading, SIZE, backend=backend, depth=False)
+    return render(scene_for(case), case.shading, SIZE, backend=backend, depth=False)
 
 
 def window_vertices(case: Case, size=SIZE) -> np.ndarray:

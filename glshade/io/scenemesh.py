@@ -105,7 +105,7 @@ def _mesh_path(t: Table, base: Path) -> Path:
 
 
 def _read_trimesh(path: Path, field: str):
-    """Parse the mesh file with :func:`glshade.model.mesh.read_trimesh`; errors name the field."""
+    """Parse the mesh file with :func:`glshade.io.meshfile.read_trimesh`; errors name the field."""
     try:
         return read_trimesh(path)
     except SceneError as exc:

@@ -38,14 +38,22 @@ def test_import_contracts_hold():
 VIOLATIONS = {
     "model imports gl": ("glshade/model/validate.py",
                          "from glshade.gl import renderer as _gl_renderer",
-                         "Layers: lighting < model"),
+                         "Layers (docs/architecture.md)"),
     "reference imports moderngl": ("glshade/reference/raster.py", "import moderngl",
-                                   "never touch GL"),
+                                   "Only glshade.gl touches GL"),
     "gl imports reference": ("glshade/gl/target.py", "from glshade.reference import raster",
                              "independent of each other"),
     "private name": ("glshade/io/outputs.py",
                      "from glshade.model.mesh import _warn_degenerate",
                      "underscore names"),
+    "private attribute": ("glshade/io/outputs.py",
+                          "from glshade.model import mesh as _m\n_check = _m._warn_degenerate",
+                          "underscore names"),
+    "dotted private attribute": ("glshade/plan/culling.py",
+                                 "import glshade.model.mesh\n"
+                                 "_check = glshade.model.mesh._warn_degenerate",
+                                 "underscore names"),
+    "package root": ("glshade/compare/panel.py", "import glshade", "underscore names"),
 }
 
 
