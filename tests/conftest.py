@@ -1,4 +1,5 @@
 """Shared fixtures.  GL tests never skip: if EGL cannot be created they fail, saying why."""
+import os
 import sys
 from pathlib import Path
 
@@ -7,6 +8,14 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))  # for `import helpers` (not the repo root)
 
 import glshade as gs  # noqa: E402
+from hypothesis import settings  # noqa: E402
+
+# Property tests explore new random examples on every local run; under CI (CI=true) they run a
+# fixed, derandomised set, so a red CI always means the change, never the dice.  A local failure
+# is written to tests/regressions/last-failure.json and replayed (tests/regressions/README.md).
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
+    settings.load_profile("ci")
 
 
 def _renderer(size):
