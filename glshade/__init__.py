@@ -36,6 +36,7 @@ _LAZY = {
     "render_reference": "glshade.reference.renderer",
     "Frame": "glshade.frame", "quantize": "glshade.frame",
     "DiffReport": "glshade.diff", "assert_close": "glshade.diff",
+    "Tolerance": "glshade.tolerance",
     "advise": "glshade.accuracy.advise",
 }
 
@@ -71,3 +72,4 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.model.scene import Scene
     from glshade.plan.variant import VariantKey, variant_key
     from glshade.reference.renderer import render_reference
+    from glshade.tolerance import Tolerance

@@ -2,7 +2,13 @@
 
 Error is measured in 8-bit levels (1/255 of full scale) after clamping and quantising both
 images as llvmpipe does; a pixel's error is its largest channel error.  Pixels covered by both
-images split into *interior* (all 8 neighbours covered in both) and the *silhouette* band.
+images split into *interior* (every pixel within ``silhouette_width`` covered in both) and the
+*silhouette* band.  One :class:`~glshade.tolerance.Tolerance` decides the verdict.
+
+Coverage: a Frame's mask; an image's alpha channel (RGBA PNG or (H, W, 4) array, alpha above
+half scale = covered); or a mask passed in.  An image without any (plain RGB) is judged on the
+other image's coverage, and only when neither has one does every pixel count as covered.  The
+report's ``coverage`` says which rule each side used.
 """
 from __future__ import annotations
 
@@ -12,6 +18,13 @@ from pathlib import Path
 import numpy as np
 
 from glshade.frame import Frame, atomic_write, quantize
+from glshade.io.images import read_image
+from glshade.model.errors import GlshadeError
+from glshade.tolerance import Tolerance, ToleranceError
+
+
+class SizeMismatchError(GlshadeError, ValueError):
+    """The two images of a diff differ in size (:func:`assert_close` fails instead)."""
 
 
 @dataclass(frozen=True)
@@ -33,6 +46,11 @@ class Stats:
         return cls(int(err.size), int(err.max()), float(err.mean()),
                    float(np.percentile(err, 99)), int((err == 0).sum()), int((err == 1).sum()),
                    int((err >= 2).sum()))
+
+    @property
+    def above_0(self) -> int:
+        """Pixels with an error of at least 1 level."""
+        return self.pixels - self.at_0
 
     def __str__(self) -> str:
         return (f"{self.pixels} px: max {self.max}, mean {self.mean:.4f}, p99 {self.p99:.2f}; "
@@ -57,6 +75,8 @@ class DiffReport:
     error: np.ndarray            # (H, W) int levels, 0 where not covered by both
     mask_a: np.ndarray           # (H, W) bool coverage of a
     mask_b: np.ndarray           # (H, W) bool coverage of b
+    tolerance: Tolerance = Tolerance()   # the rule of :attr:`passed` and :meth:`failures`
+    coverage: str = ""           # which coverage rule each image's mask came from
 
     @property
     def mismatch(self) -> np.ndarray:
@@ -67,26 +87,47 @@ class DiffReport:
     def fraction_interior_at_1(self) -> float:
         return self.interior.at_1 / max(self.interior.pixels, 1)
 
-    def failures(self, max_level: int = 1, max_fraction_at_1: float = 0.0005,
-                 silhouette_max_level: int = 1, max_coverage_mismatches: int = 0,
-                 float_tolerance: float | None = None) -> list[str]:
-        """Reasons this diff breaks the given tolerances (empty when it passes)."""
+    @property
+    def fraction_interior_above_0(self) -> float:
+        return self.interior.above_0 / max(self.interior.pixels, 1)
+
+    def failures(self, tolerance: Tolerance | None = None, **fields) -> list[str]:
+        """Reasons this diff breaks ``tolerance`` (default: the report's own), with any
+        :class:`Tolerance` fields given as keywords replaced; empty when it passes."""
+        tol = Tolerance.of(self.tolerance if tolerance is None else tolerance, **fields)
+        if tol.silhouette_width != self.tolerance.silhouette_width:
+            raise ToleranceError("silhouette_width", f"this report split the pixels with a "
+                                 f"{self.tolerance.silhouette_width} px band; pass "
+                                 f"silhouette_width={tol.silhouette_width} to glshade.diff")
         out = []
-        if self.interior.max > max_level:
-            out.append(f"interior max {self.interior.max} > {max_level} levels")
-        if self.fraction_interior_at_1 > max_fraction_at_1:
-            out.append(f"{100 * self.fraction_interior_at_1:.4f} % of interior pixels at "
-                       f"1 level > {100 * max_fraction_at_1:.4f} %")
-        if self.silhouette.max > silhouette_max_level:
-            out.append(f"silhouette max {self.silhouette.max} > {silhouette_max_level} levels")
-        if self.coverage_mismatches > max_coverage_mismatches:
+        if self.interior.max > tol.max_levels:
+            out.append(f"interior max {self.interior.max} > {tol.max_levels} levels")
+        if self.fraction_interior_above_0 > tol.max_fraction_above_0:
+            out.append(f"{100 * self.fraction_interior_above_0:.4f} % of interior pixels "
+                       f"above 0 levels > {100 * tol.max_fraction_above_0:.4f} %")
+        if self.silhouette.max > tol.silhouette_max_levels:
+            out.append(f"silhouette max {self.silhouette.max} > {tol.silhouette_max_levels} "
+                       "levels")
+        if self.coverage_mismatches > tol.max_coverage_mismatches:
             out.append(f"{self.coverage_mismatches} coverage mismatches > "
-                       f"{max_coverage_mismatches}")
-        if float_tolerance is not None and self.float_max_interior is not None \
-                and self.float_max_interior > float_tolerance:
+                       f"{tol.max_coverage_mismatches}")
+        if tol.max_float_error is not None and self.float_max_interior is not None \
+                and self.float_max_interior > tol.max_float_error:
             out.append(f"interior float error {self.float_max_interior:.3g} > "
-                       f"{float_tolerance:.3g}")
+                       f"{tol.max_float_error:.3g}")
         return out
+
+    @property
+    def passed(self) -> bool:
+        """True when the images match within :attr:`tolerance`."""
+        return not self.failures()
+
+    def verdict(self) -> str:
+        """One line: ``PASS (tolerance)`` or ``FAIL: reasons``."""
+        problems = self.failures()
+        if problems:
+            return "FAIL: " + "; ".join(problems)
+        return f"PASS ({self.tolerance})"
 
     def heatmap(self, path) -> Path:
         """Write a PNG: error levels black -> red -> yellow -> white (scaled to the max),
@@ -99,6 +140,7 @@ class DiffReport:
 
     def __str__(self) -> str:
         lines = [f"diff of {self.size[0]}x{self.size[1]} images",
+                 f"  coverage: {self.coverage}",
                  f"  interior:   {self.interior}",
                  f"  silhouette: {self.silhouette}",
                  f"  coverage mismatches: {self.coverage_mismatches} "
@@ -131,50 +173,75 @@ def _ambiguous(x, shape) -> np.ndarray:
 
 
 def _as_image(x, mask):
-    """(levels uint8 (H, W, 3), float color or None, mask (H, W) bool)."""
+    """(levels uint8 (H, W, 3), float colour or None, mask (H, W) bool or None, rule)."""
     if isinstance(x, Frame):
-        return x.to_uint8(), x.color, x.mask if mask is None else mask
-    arr = np.asarray(x)
-    if arr.ndim != 3 or arr.shape[2] < 3:
-        raise ValueError(f"expected a Frame or an (H, W, 3) array, got shape {arr.shape}")
-    arr = arr[..., :3]
-    m = np.ones(arr.shape[:2], bool) if mask is None else np.asarray(mask, bool)
+        if mask is not None:
+            return x.to_uint8(), x.color, np.asarray(mask, bool), "the mask given"
+        return x.to_uint8(), x.color, x.mask, "its Frame's coverage"
+    arr = read_image(x) if isinstance(x, (str, Path)) else np.asarray(x)
+    if arr.ndim != 3 or arr.shape[2] not in (3, 4):
+        raise ValueError(f"expected a Frame, an (H, W, 3) or (H, W, 4) array or an image "
+                         f"file, got shape {arr.shape}")
+    full = {np.dtype(np.uint8): 255, np.dtype(np.uint16): 65535}.get(arr.dtype, 1.0)
+    if mask is not None:
+        m, rule = np.asarray(mask, bool), "the mask given"
+    elif arr.shape[2] == 4:
+        m, rule = arr[..., 3] > full / 2, "its alpha channel"
+    else:
+        m, rule = None, None
+    rgb = arr[..., :3]
     if arr.dtype == np.uint8:
-        return arr, None, m
-    return quantize(arr), arr.astype(np.float64), m
+        return rgb, None, m, rule
+    colour = rgb.astype(np.float64) / full
+    return quantize(colour), colour, m, rule
 
 
-def interior_pixels(mask: np.ndarray) -> np.ndarray:
-    """Pixels whose 8 neighbours are all covered (outside the image counts as covered)."""
-    p = np.pad(mask, 1, constant_values=True)
-    h, w = mask.shape
-    out = mask.copy()
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            out &= p[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
+def _masks(ma, ra, mb, rb, shape):
+    """Both masks and the report's coverage text, lending one image's mask to the other."""
+    if ma is None and mb is None:
+        full = np.ones(shape, bool)
+        return full, full, "neither image carries coverage (plain RGB): every pixel counts"
+    if ma is None:
+        return mb, mb, f"b: {rb}; a: b's (a is plain RGB)"
+    if mb is None:
+        return ma, ma, f"a: {ra}; b: a's (b is plain RGB)"
+    return ma, mb, f"a: {ra}; b: {rb}"
+
+
+def interior_pixels(mask: np.ndarray, width: int = 1) -> np.ndarray:
+    """Pixels with every pixel within ``width`` (in x and y) covered; outside the image
+    counts as covered.  ``width`` 0: the mask itself."""
+    out = np.asarray(mask, bool).copy()
+    h, w = out.shape
+    for _ in range(width):   # width 3x3 erosions = one (2 width + 1)^2 erosion
+        p = np.pad(out, 1, constant_values=True)
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                out &= p[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
     return out
 
 
-def diff(a, b, *, mask_a=None, mask_b=None) -> DiffReport:
-    """Compare image ``a`` (under test) with ``b`` (reference): Frames or (H, W, 3) arrays
-    (float linear, or uint8 levels).  Masks default to the Frames' coverage (arrays: all)."""
-    qa, fa, ma = _as_image(a, mask_a)
-    qb, fb, mb = _as_image(b, mask_b)
+def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
+         **fields) -> DiffReport:
+    """Compare image ``a`` (under test) with ``b`` (reference): Frames, (H, W, 3 | 4) arrays
+    (float linear, uint8 or uint16 levels; a 4th channel is coverage) or ``.png`` / ``.npy``
+    files.  ``tolerance`` (with any of its fields as keywords) is what the report's
+    :attr:`~DiffReport.passed` and :meth:`~DiffReport.verdict` judge by; its
+    ``silhouette_width`` sets the band.  Coverage: see the module docstring."""
+    tol = Tolerance.of(tolerance, **fields)
+    qa, fa, ma, ra = _as_image(a, mask_a)
+    qb, fb, mb, rb = _as_image(b, mask_b)
     if qa.shape != qb.shape:
-        raise ValueError(f"image sizes differ: {qa.shape[1]}x{qa.shape[0]} vs "
-                         f"{qb.shape[1]}x{qb.shape[0]}")
+        raise SizeMismatchError(f"image sizes differ: a is {qa.shape[1]}x{qa.shape[0]}, "
+                                f"b is {qb.shape[1]}x{qb.shape[0]} pixels")
+    ma, mb, coverage = _masks(ma, ra, mb, rb, qa.shape[:2])
     amb = _ambiguous(a, ma.shape) | _ambiguous(b, mb.shape)
     err = np.abs(qa.astype(np.int32) - qb.astype(np.int32)).max(axis=2)
     err = np.where(ma & mb, err, 0)
     both = ma & mb & ~amb
-    interior = interior_pixels(ma) & interior_pixels(mb) & both
+    interior = interior_pixels(ma, tol.silhouette_width) & \
+        interior_pixels(mb, tol.silhouette_width) & both
     silhouette = both & ~interior
-    worst = {}
-    if both.any():
-        idx = np.flatnonzero(both)
-        r, c = np.unravel_index(int(idx[np.argmax(err.ravel()[idx])]), err.shape)
-        worst = {"row": int(r), "col": int(c), "levels": int(err[r, c]),
-                 "a": qa[r, c].tolist(), "b": qb[r, c].tolist()}
     float_max = None
     if fa is not None and fb is not None and interior.any():
         float_max = float(np.abs(fa - fb)[interior].max())
@@ -186,20 +253,35 @@ def diff(a, b, *, mask_a=None, mask_b=None) -> DiffReport:
                       only_in_b=int((mb & ~ma & ~amb).sum()),
                       ambiguous=int(amb.sum()), ambiguous_mismatches=int(((ma != mb) & amb).sum()),
                       ambiguous_max=int(err[amb].max()) if amb.any() else 0,
-                      worst=worst, float_max_interior=float_max, error=err, mask_a=ma,
-                      mask_b=mb)
+                      worst=_worst(err, both, qa, qb), float_max_interior=float_max, error=err,
+                      mask_a=ma, mask_b=mb, tolerance=tol, coverage=coverage)
 
 
-def assert_close(a, b, *, max_level: int = 1, max_fraction_at_1: float = 0.0005,
-                 silhouette_max_level: int = 1, max_coverage_mismatches: int = 0,
-                 float_tolerance: float | None = None, heatmap=None) -> DiffReport:
-    """Raise AssertionError (message: the full report and what failed) unless ``a`` matches
-    ``b`` within the DESIGN section 6 targets by default; optionally write a heat-map PNG."""
-    report = diff(a, b)
-    problems = report.failures(max_level, max_fraction_at_1, silhouette_max_level,
-                               max_coverage_mismatches, float_tolerance)
-    if heatmap is not None and problems:
-        report.heatmap(heatmap)
+def _worst(err, both, qa, qb) -> dict:
+    if not both.any():
+        return {}
+    idx = np.flatnonzero(both)
+    r, c = np.unravel_index(int(idx[np.argmax(err.ravel()[idx])]), err.shape)
+    return {"row": int(r), "col": int(c), "levels": int(err[r, c]), "a": qa[r, c].tolist(),
+            "b": qb[r, c].tolist()}
+
+
+def assert_close(a, b, *, tolerance: Tolerance | None = None, heatmap=None, mask_a=None,
+                 mask_b=None, **fields) -> DiffReport:
+    """Raise AssertionError (message: what failed, then the full report) unless ``a``
+    matches ``b`` within ``tolerance`` (default: glshade's accuracy targets, see
+    :class:`Tolerance`; its fields may be given as keywords).  Inputs as for :func:`diff`;
+    images of different sizes fail too.  ``heatmap``: a PNG path written on failure."""
+    __tracebackhide__ = True  # pytest shows the caller's line, not this one
+    tol = Tolerance.of(tolerance, **fields)
+    try:
+        report = diff(a, b, mask_a=mask_a, mask_b=mask_b, tolerance=tol)
+    except SizeMismatchError as exc:
+        raise AssertionError(f"{exc} (re-render at the baseline's size, or update the "
+                             "baseline)") from None
+    problems = report.failures()
     if problems:
+        if heatmap is not None:
+            report.heatmap(heatmap)
         raise AssertionError("images differ: " + "; ".join(problems) + "\n" + str(report))
     return report

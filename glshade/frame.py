@@ -70,9 +70,11 @@ class Frame:
         """(H, W, 3) uint8, clamped and quantised (sRGB-encoded only when asked)."""
         return quantize(self.color, srgb=srgb)
 
-    def save(self, path, srgb: bool = False, bits: int = 8) -> Path:
+    def save(self, path, srgb: bool = False, bits: int = 8, alpha: bool = False) -> Path:
         """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically:
-        the file appears complete or not at all, and an existing file is replaced only then."""
+        the file appears complete or not at all, and an existing file is replaced only then.
+        alpha=True adds the coverage as a 4th channel (full scale covered, 0 not: RGBA PNG,
+        (H, W, 4) .npy), so the file can serve as a baseline that carries its coverage."""
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix not in (".png", ".npy"):
@@ -82,8 +84,15 @@ class Frame:
         if not path.parent.is_dir():
             raise GlshadeError(f"{path}: folder {path.parent} does not exist")
         if suffix == ".npy":
-            return atomic_write(path, lambda f: np.save(f, self.color.astype(np.float32)))
-        return atomic_write(path, lambda f: _write_png(f, quantize(self.color, srgb, bits)))
+            color = self.color.astype(np.float32)
+            if alpha:
+                color = np.concatenate([color, self.mask[..., None].astype(np.float32)], -1)
+            return atomic_write(path, lambda f: np.save(f, color))
+        pixels = quantize(self.color, srgb, bits)
+        if alpha:
+            cover = (self.mask * ((1 << bits) - 1)).astype(pixels.dtype)
+            pixels = np.concatenate([pixels, cover[..., None]], axis=-1)
+        return atomic_write(path, lambda f: _write_png(f, pixels))
 
     def _repr_png_(self) -> bytes:
         """PNG bytes of :meth:`to_uint8` (linear, like :meth:`save`): Jupyter shows the frame."""
@@ -97,18 +106,20 @@ class Frame:
 def _write_png(fileobj, pixels: np.ndarray) -> None:
     from PIL import Image
 
+    h, w, channels = pixels.shape
     if pixels.dtype == np.uint8:
-        Image.fromarray(pixels, mode="RGB").save(fileobj, format="PNG")
+        Image.fromarray(pixels, mode="RGBA" if channels == 4 else "RGB").save(fileobj,
+                                                                              format="PNG")
         return
-    # Pillow cannot write 16-bit RGB; write it with the standard library's zlib.
+    # Pillow cannot write 16-bit RGB(A); write it with the standard library's zlib.
     import struct
     import zlib
 
-    h, w, _ = pixels.shape
     raw = b"".join(b"\x00" + pixels[r].astype(">u2").tobytes() for r in range(h))
     chunk = lambda tag, data: (struct.pack(">I", len(data)) + tag + data +  # noqa: E731
                                struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
-    fileobj.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 2,
+    fileobj.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16,
+                                                                     2 if channels == 3 else 6,
                                                                      0, 0, 0))
                   + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
 

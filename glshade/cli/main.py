@@ -79,6 +79,9 @@ def _add_render(sub) -> None:
     r.add_argument("--shading", choices=("flat", "gouraud", "phong"), default="phong")
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
     r.add_argument("--bits", type=int, choices=(8, 16), default=8, help="PNG bits per channel")
+    r.add_argument("--alpha", action="store_true",
+                   help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
+                        "that glshade diff and assert_close compare on its own coverage")
     r.add_argument("--samples", type=int, default=1, metavar="N", help="MSAA samples (GL)")
     r.add_argument("--turntable", type=int, metavar="N",
                    help="N views around the camera target: numbered frames and an animated GIF")
@@ -105,15 +108,18 @@ def _add_compare(sub) -> None:
 
 
 def _add_diff(sub) -> None:
+    from glshade.cli import diff as cli_diff  # the tolerance options live with the command
+
     d = sub.add_parser("diff", help="compare two images or .npy frames; exit 1 over tolerance")
-    d.add_argument("a", metavar="A", help="image under test (.png 8-bit or .npy)")
-    d.add_argument("b", metavar="B", help="reference image (.png 8-bit or .npy)")
+    d.add_argument("a", metavar="A", help="image under test (.png 8/16-bit, RGB or RGBA, "
+                                          "or .npy)")
+    d.add_argument("b", metavar="B", help="reference image (.png or .npy); alpha = coverage")
     d.add_argument("--heatmap", type=Path, metavar="OUT.png", help="write an error heat-map")
-    d.add_argument("--tolerance", type=int, default=1, metavar="LEVELS",
-                   help="largest allowed per-pixel error in 8-bit levels (default 1)")
+    cli_diff.add_options(d)
     d.add_argument("--mask", nargs="+", metavar="MASK",
                    help="pixels to compare (nonzero), .png or .npy: one for both images, or "
-                        "A's and B's coverage (then coverage mismatches fail)")
+                        "A's and B's coverage (then coverage mismatches fail); default: the "
+                        "images' alpha channels")
     _common(d, gl=False)
     d.set_defaults(run=_diff)
 

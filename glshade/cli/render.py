@@ -55,7 +55,8 @@ def run(args) -> int:
         frame = src.draw(sf.scene, args.shading)
         ms = 1e3 * (time.perf_counter() - t)
     for out in outs:
-        frame.save(out, srgb=args.srgb, bits=args.bits)
+        frame.save(out, srgb=args.srgb, bits=args.bits,
+                   alpha=args.alpha)
     tris = sum(m.triangle_count for m in sf.scene.meshes)
     note = " (a first frame: includes compile and upload)" if args.backend == "gl" else ""
     print(f"{sf.path}: {args.shading}, {size[0]}x{size[1]}, {tris} triangles, {src.name}, "
@@ -91,7 +92,8 @@ def _turntable(args, sf, size) -> int:
             t = time.perf_counter()
             frame = src.draw(scene, args.shading)
             times.append(1e3 * (time.perf_counter() - t))
-            frame.save(paths[i], srgb=args.srgb, bits=args.bits)
+            frame.save(paths[i], srgb=args.srgb, bits=args.bits,
+                       alpha=args.alpha)
             pictures.append(quantize(frame.color, srgb=args.srgb))
     _write_gif(gif, pictures, args.fps)
     steady = times[1:] or times

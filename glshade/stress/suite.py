@@ -189,7 +189,7 @@ def _check(renderer, case: Case, shading: str) -> dict:
         problems.append(f"{nonfinite} non-finite values")
     if case.baseline is not None:
         base = diff(gl, renderer.render(case.baseline, shading))
-        problems += [f"vs baseline: {p}" for p in base.failures(max_fraction_at_1=0.002)]
+        problems += [f"vs baseline: {p}" for p in base.failures(max_fraction_above_0=0.002)]
     return {"case": case.name, "shading": shading, "levels": max(report.interior.max,
                                                                   report.silhouette.max),
             "relative": rel, "nonfinite": nonfinite, "ambiguous": report.ambiguous,

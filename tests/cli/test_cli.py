@@ -64,10 +64,13 @@ def test_diff_exit_codes_in_a_subprocess(tmp_path):
     np.save(tmp_path / "b.npy", b)
     p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--heatmap", tmp_path / "h.png")
     assert p.returncode == 1, p.stderr
-    assert "FAIL (tolerance 1 levels): interior max 3 > 1 levels" in p.stdout
+    assert "FAIL: interior max 3 > 1 levels; 1.5625 % of interior pixels above 0 levels" \
+        in p.stdout
     assert "'row': 2, 'col': 3, 'levels': 3" in p.stdout and (tmp_path / "h.png").is_file()
-    p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--tolerance", "3")
-    assert p.returncode == 0 and "PASS: max 3 levels <= tolerance 3" in p.stdout
+    p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--max-levels", "3",
+                "--max-fraction-above-0", "0.02")
+    assert p.returncode == 0, p.stdout
+    assert "PASS (interior <= 3 levels, <= 2 % of interior pixels above 0" in p.stdout
 
 
 def test_turntable_in_a_subprocess(tmp_path):

@@ -163,8 +163,9 @@ OPTION_CASES = [
      "-o: {t}/c.jpg: unsupported extension '.jpg'; use .png"),
     ("diff-sizes", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png", (4, 5))],
      "A and B differ in size: 4x4 vs 5x4"),
-    ("diff-16-bit", lambda t: ["diff", _png(t / "a.png", bits=16), _png(t / "b.png")],
-     "A: {t}/a.png: 16-bit PNG; compare 8-bit PNGs or .npy frames (glshade render -o NAME.npy)"),
+    ("diff-16-bit-grey", lambda t: ["diff", _grey16(t / "a.png"), _png(t / "b.png")],
+     "A: {t}/a.png: 16-bit PNG of colour type 0; glshade reads 16-bit RGB or RGBA, not "
+     "interlaced (or save the image as .npy)"),
     ("diff-not-png", lambda t: ["diff", _text(t / "a.png", "hello"), _png(t / "b.png")],
      "A: {t}/a.png: not a PNG file"),
     ("diff-pickle", lambda t: ["diff", _pickled(t / "a.npy"), _png(t / "b.png")],
@@ -174,8 +175,16 @@ OPTION_CASES = [
      "A: {t}/a.npy: expected an (H, W, 3) or (H, W, 4) image, got shape (4, 4)"),
     ("diff-missing", lambda t: ["diff", t / "none.png", _png(t / "b.png")],
      "A: {t}/none.png: no such file"),
-    ("diff-tolerance", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png"),
-                                  "--tolerance", "-1"], "--tolerance: expected levels >= 0, got -1"),
+    ("diff-max-levels", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png"),
+                                   "--max-levels", "-1"],
+     "--max-levels: expected a whole number >= 0, got -1"),
+    ("diff-fraction", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png"),
+                                 "--max-fraction-above-0", "5"],
+     "--max-fraction-above-0: expected a fraction in 0..1 (0.0005 is 0.05 %), got 5.0"),
+    ("diff-old-tolerance", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png"),
+                                      "--tolerance", "1"],
+     "--tolerance: replaced by the Tolerance options: --max-levels and "
+     "--silhouette-max-levels (and --max-fraction-above-0)"),
     ("diff-mask-shape", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png"), "--mask",
                                    _npy(t / "m.npy", np.ones((3, 3)))],
      "--mask: {t}/m.npy: shape (3, 3) does not match the images (4, 4)"),
@@ -188,6 +197,13 @@ OPTION_CASES = [
      "--heatmap: {t}/h.png: is an input of this command; glshade never overwrites its inputs, "
      "choose another name"),
 ]
+
+
+def _grey16(path):
+    from PIL import Image
+
+    Image.fromarray(np.zeros((4, 4), np.uint16)).save(path)   # Pillow writes I;16 as 16-bit
+    return path
 
 
 def _text(path, text):

@@ -190,9 +190,9 @@ def test_float_max_interior():
     assert rep.float_max_interior == pytest.approx(expected, rel=1e-6)
     assert "interior float max" in str(rep)
     sil_failure = f"silhouette max {rep.silhouette.max} > 1 levels"
-    assert rep.failures(float_tolerance=2e-5) == [
+    assert rep.failures(max_float_error=2e-5) == [
         sil_failure, f"interior float error {expected:.3g} > {2e-5:.3g}"]
-    assert rep.failures(float_tolerance=2e-4) == [sil_failure]
+    assert rep.failures(max_float_error=2e-4) == [sil_failure]
     assert rep.failures() == [sil_failure]    # no float check unless asked
 
 
@@ -274,11 +274,11 @@ def test_assert_close_max_level():
     a, b = levels(), levels()
     a[5, 5, 0] += 2
     with pytest.raises(AssertionError, match="interior max 2 > 1"):
-        gs.assert_close(a, b, max_fraction_at_1=1.0)
-    gs.assert_close(a, b, max_level=2)
+        gs.assert_close(a, b, max_fraction_above_0=1.0)
+    gs.assert_close(a, b, max_levels=2, max_fraction_above_0=0.001)
 
 
-def test_max_fraction_at_1_enforced():
+def test_max_fraction_above_0_enforced():
     b = levels(h=100, w=100)                 # 10 000 interior pixels
     a = b.copy()
     for i in range(5):
@@ -288,9 +288,9 @@ def test_max_fraction_at_1_enforced():
     with pytest.raises(AssertionError) as info:
         gs.assert_close(a, b)
     assert "0.0600 % of interior pixels" in str(info.value)
-    gs.assert_close(a, b, max_fraction_at_1=0.001)
+    gs.assert_close(a, b, max_fraction_above_0=0.001)
     with pytest.raises(AssertionError):
-        gs.assert_close(a, b, max_fraction_at_1=0.0)
+        gs.assert_close(a, b, max_fraction_above_0=0.0)
 
 
 def test_assert_close_silhouette_and_coverage():
@@ -303,7 +303,7 @@ def test_assert_close_silhouette_and_coverage():
     fb = frame(b / 255.0, m)
     with pytest.raises(AssertionError, match="silhouette max 2 > 1"):
         gs.assert_close(fa, fb)
-    gs.assert_close(fa, fb, silhouette_max_level=2)
+    gs.assert_close(fa, fb, silhouette_max_levels=2)
     m2 = m.copy()
     m2[sr, sc] = False
     with pytest.raises(AssertionError, match="1 coverage mismatches > 0"):
@@ -318,11 +318,12 @@ def test_deliberately_wrong_image_fails():
     gs.assert_close(img.copy(), img)
 
 
-def test_size_mismatch_is_an_error():
+def test_size_mismatch_is_an_error_and_a_failed_assertion():
     with pytest.raises(ValueError, match="sizes differ"):
         gs.diff(levels(h=10, w=12), levels(h=12, w=10))
-    with pytest.raises(ValueError, match="12x10 vs 12x11"):
+    with pytest.raises(AssertionError, match="a is 12x10, b is 12x11 pixels") as info:
         gs.assert_close(levels(h=10, w=12), levels(h=11, w=12))
+    assert not isinstance(info.value, ValueError)
 
 
 def test_bad_array_shape_is_an_error():

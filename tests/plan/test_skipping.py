@@ -113,4 +113,4 @@ def test_256_mixed_lights(renderer):
     for shading in ("gouraud", "phong"):
         gl = renderer.render(scene, shading)
         gs.assert_close(gl, gs.render_reference(scene, shading, renderer.size),
-                        float_tolerance=2e-5 + 1e-7 * 32)
+                        max_float_error=2e-5 + 1e-7 * 32)

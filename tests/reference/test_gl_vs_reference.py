@@ -35,7 +35,7 @@ def test_gl_matches_reference(renderer, shading, model, lights, mesh, projection
     gl = renderer.render(scene, shading)
     ref = gs.render_reference(scene, shading, renderer.size)
     assert gl.mask.sum() > 2000, "the mesh must cover a meaningful part of the image"
-    report = gs.assert_close(gl, ref, float_tolerance=float_tolerance(NS))
+    report = gs.assert_close(gl, ref, max_float_error=float_tolerance(NS))
     assert report.interior.pixels > 1000
     assert gl.keys == ref.keys
 
@@ -59,5 +59,5 @@ def test_per_vertex_colors_emissive_and_two_sided(renderer, shading):
                          camera=helpers.camera("perspective"), two_sided=two_sided)
         gl = renderer.render(scene, shading)
         ref = gs.render_reference(scene, shading, renderer.size)
-        gs.assert_close(gl, ref, float_tolerance=float_tolerance(20.0))
+        gs.assert_close(gl, ref, max_float_error=float_tolerance(20.0))
         assert all(k.two_sided == two_sided and k.emissive for k in gl.keys[:1])
