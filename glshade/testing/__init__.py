@@ -1,0 +1,14 @@
+"""glshade's pytest plugin: stored baselines for pixel-diff tests (README "Use glshade in your
+tests").
+
+Installed with glshade as the ``pytest11`` entry point ``glshade`` (:mod:`glshade.testing.plugin`);
+it adds options and fixtures only, so it does nothing until a test asks for its fixtures:
+
+* ``glshade_snapshot.assert_match(frame_or_array, name=None, **tolerance)`` compares with the
+  baseline ``<test folder>/__baselines__/<module>/<test>[-<name>].png`` (RGBA: coverage in
+  alpha) within a :class:`glshade.Tolerance`;
+* ``glshade_renderer`` (session scope): ``render(scene_or_path, shading="phong", size=None,
+  **options) -> Frame`` on the backend ``--glshade-backend`` picks (one EGL context per size);
+* ``pytest --glshade-update`` writes missing or changed baselines; ``--glshade-artifacts DIR``
+  and ``--glshade-summary html`` say where failure pictures and their summary page go.
+"""

@@ -1,0 +1,140 @@
+"""What a failed snapshot leaves behind: expected, actual, heat-map, a labelled side-by-side
+panel and the report, in one folder per failure; and the HTML page of all failures."""
+from __future__ import annotations
+
+import html
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from glshade.diff import DiffReport, heat_rgb
+from glshade.frame import Frame, atomic_write, quantize
+from glshade.io.images import read_image
+
+FONT_SIZE = 13
+LINE = FONT_SIZE + 5   # caption line height, px
+MARGIN = 10            # px around and between the pictures
+MIN_WIDTH = 192        # pictures narrower than this are enlarged by a whole factor
+
+
+@dataclass
+class Failure:
+    """One failed comparison: the test, the files written, the report (None: sizes differ)."""
+
+    nodeid: str
+    name: str
+    folder: Path
+    files: dict
+    summary: str
+
+
+def write_image(image, path: Path) -> Path:
+    """Write a Frame (RGBA: coverage in alpha) or an (H, W, 3 | 4) array as ``.png`` (8-bit;
+    float and 16-bit values quantised) or ``.npy`` (float32 for floats), atomically."""
+    if isinstance(image, Frame):
+        return image.save(path, alpha=True)
+    arr = np.asarray(image)
+    if path.suffix == ".npy":
+        out = arr.astype(np.float32) if arr.dtype.kind == "f" else arr
+        return atomic_write(path, lambda f: np.save(f, out))
+    return _write_png(path, _levels(arr))
+
+
+def _levels(arr: np.ndarray) -> np.ndarray:
+    """uint8 levels of an image array, its alpha (coverage) kept at full scale / 0."""
+    if arr.dtype == np.uint8:
+        return arr
+    scale = 65535.0 if arr.dtype == np.uint16 else 1.0
+    return quantize(arr.astype(np.float64) / scale)
+
+
+def _write_png(path: Path, pixels: np.ndarray) -> Path:
+    from PIL import Image
+
+    mode = "RGBA" if pixels.shape[2] == 4 else "RGB"
+    return atomic_write(path, lambda f: Image.fromarray(pixels, mode).save(f, "PNG"))
+
+
+def rgb_levels(image) -> np.ndarray:
+    """(H, W, 3) uint8 to show: a Frame, an array or an image file."""
+    if isinstance(image, Frame):
+        return image.to_uint8()
+    arr = read_image(image) if isinstance(image, (str, Path)) else np.asarray(image)
+    return _levels(arr)[..., :3]
+
+
+def write_failure(folder: Path, expected, actual, report: DiffReport | None,
+                  head: list[str]) -> dict:
+    """Write expected.png, actual.png (RGBA), heatmap.png, panel.png and report.txt into
+    ``folder``; returns {kind: path}.  ``report`` None (sizes differ): no heat-map."""
+    folder.mkdir(parents=True, exist_ok=True)
+    exp, act = rgb_levels(expected), rgb_levels(actual)
+    files = {"expected": _write_png(folder / "expected.png", exp),
+             "actual": write_image(actual, folder / "actual.png")}
+    cells = [("expected (baseline)", exp), ("actual", act)]
+    if report is not None:
+        files["heatmap"] = report.heatmap(folder / "heatmap.png")
+        heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
+                        report.mask_b & ~report.mask_a)
+        cells.append((f"heat-map: 0..{int(report.error.max())} levels; cyan: only actual "
+                      "covers, magenta: only expected", heat))
+    files["panel"] = write_panel(folder / "panel.png", cells, head)
+    text = "\n".join(head) + ("\n\n" + str(report) if report is not None else "") + "\n"
+    files["report"] = atomic_write(folder / "report.txt", lambda f: f.write(text.encode()))
+    return files
+
+
+def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]) -> Path:
+    """Pictures side by side (enlarged alike, nearest neighbour, if small), a caption above
+    each and the ``head`` lines above all; ASCII text in Pillow's built-in font."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    factor = max(1, -(-MIN_WIDTH // max(c[1].shape[1] for c in cells)))
+    pics = [np.repeat(np.repeat(img, factor, 0), factor, 1) for _, img in cells]
+    width = MARGIN + sum(p.shape[1] + MARGIN for p in pics)
+    top = MARGIN + (len(head) + 1) * LINE
+    canvas = Image.new("RGB", (width, top + max(p.shape[0] for p in pics) + MARGIN),
+                       (255, 255, 255))
+    draw, font = ImageDraw.Draw(canvas), ImageFont.load_default(size=FONT_SIZE)
+    for i, text in enumerate(head):
+        draw.text((MARGIN, MARGIN + i * LINE), text, fill=(20, 20, 20), font=font)
+    x = MARGIN
+    for (caption, _), pic in zip(cells, pics):
+        canvas.paste(Image.fromarray(pic), (x, top))
+        draw.text((x, top - LINE), _fit(caption, pic.shape[1], font), fill=(20, 20, 20),
+                  font=font)
+        x += pic.shape[1] + MARGIN
+    if factor > 1:
+        draw.text((MARGIN, MARGIN + len(head) * LINE), f"(pictures enlarged x{factor})",
+                  fill=(90, 90, 90), font=font)
+    return atomic_write(path, lambda f: canvas.save(f, "PNG"))
+
+
+def _fit(text: str, width: int, font) -> str:
+    while len(text) > 4 and font.getlength(text) > width:
+        text = text[:-4] + "..."
+    return text
+
+
+def write_summary(path: Path, failures: list[Failure], compared: int) -> Path:
+    """An HTML page (no scripts, no external files) of every failure, pictures relative."""
+    rows = []
+    for f in failures:
+        links = " | ".join(f'<a href="{_rel(p, path)}">{k}</a>' for k, p in f.files.items())
+        panel = f.files.get("panel")
+        img = f'<img src="{_rel(panel, path)}" alt="panel">' if panel else ""
+        rows.append(f"<h2>{html.escape(f.nodeid)} {html.escape(f.name)}</h2>\n<p>{links}</p>\n"
+                    f"{img}\n<pre>{html.escape(f.summary)}</pre>")
+    body = "\n".join(rows) or "<p>No failures.</p>"
+    page = (f"<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>glshade snapshot "
+            f"failures</title></head>\n<body>\n<h1>glshade snapshots: {len(failures)} of "
+            f"{compared} failed</h1>\n{body}\n</body></html>\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return atomic_write(path, lambda fh: fh.write(page.encode()))
+
+
+def _rel(target: Path, page: Path) -> str:
+    import os
+
+    return html.escape(Path(os.path.relpath(target, page.parent)).as_posix(), quote=True)

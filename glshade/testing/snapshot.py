@@ -1,0 +1,132 @@
+"""``glshade_snapshot``: compare an image with its stored baseline within a Tolerance."""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from glshade.diff import SizeMismatchError, diff
+from glshade.testing.artifacts import Failure, write_failure, write_image
+from glshade.tolerance import Tolerance
+
+FORMATS = (".png", ".npy")
+
+
+@dataclass
+class SnapshotSession:
+    """What the plugin knows for the whole run: options, and what happened (for the summary).
+
+    update: --glshade-update.  artifacts: the failure folder.  baseline_dir: folder name next to
+    each test module.  extension: ".png" or ".npy".  command: the pytest command line that
+    reruns a test (rerun(nodeid) -> str).  written: (path, "new" | "changed").
+    """
+
+    update: bool
+    artifacts: Path
+    baseline_dir: str
+    extension: str
+    rerun: object
+    written: list = field(default_factory=list)
+    failures: list = field(default_factory=list)
+    compared: int = 0
+
+
+def slug(text: str) -> str:
+    """A file-name-safe form of a test or snapshot name: ``test_a[x-1]`` -> ``test_a-x-1``."""
+    text = text.replace("[", "-").replace("]", "")
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("._") or "snapshot"
+
+
+class GlshadeSnapshot:
+    """The ``glshade_snapshot`` fixture of one test."""
+
+    def __init__(self, session: SnapshotSession, module_path: Path, test_name: str,
+                 nodeid: str):
+        self.session = session
+        self.folder = module_path.parent / session.baseline_dir / module_path.stem
+        self.test_name, self.nodeid = slug(test_name), nodeid
+        self._used: set[str] = set()
+
+    def path(self, name: str | None = None, extension: str | None = None) -> Path:
+        """The baseline file of snapshot ``name`` (None: the test's own name)."""
+        stem = self.test_name if name is None else f"{self.test_name}-{slug(str(name))}"
+        return self.folder / (stem + (extension or self.session.extension))
+
+    def _next_path(self, name, extension) -> Path:
+        ext = extension or self.session.extension
+        if ext not in FORMATS:
+            raise ValueError(f"format: expected png or npy, got {ext.lstrip('.')!r}")
+        path = self.path(name, ext)
+        if name is None:   # a second unnamed snapshot in one test: -2, -3, ...
+            n = 2
+            while path.stem in self._used:
+                path, n = self.path(str(n), ext), n + 1
+        elif path.stem in self._used:
+            raise ValueError(f"name: snapshot {name!r} is used twice in {self.nodeid}")
+        self._used.add(path.stem)
+        return path
+
+    def assert_match(self, image, name: str | None = None, *, format: str | None = None,
+                     tolerance: Tolerance | None = None, **fields):
+        """Compare ``image`` (a Frame, or an (H, W, 3 | 4) array: alpha = coverage) with its
+        baseline within ``tolerance`` (default: the accuracy targets; fields as keywords).
+        ``format`` "png" (RGBA 8-bit) or "npy" (float32).  Returns the DiffReport, or None
+        when the baseline was just written (--glshade-update)."""
+        __tracebackhide__ = True
+        tol = Tolerance.of(tolerance, **fields)
+        path = self._next_path(name, "." + format if format else None)
+        self.session.compared += 1
+        if not path.exists():
+            if self.session.update:
+                return self._write(image, path, "new")
+            raise AssertionError(
+                f"glshade baseline {path} does not exist; create it with:\n"
+                f"    {self.session.rerun(self.nodeid)}")
+        try:
+            report = diff(image, path, tolerance=tol)
+        except SizeMismatchError as exc:
+            report, problem = None, f"{exc}"
+        else:
+            if report.passed:
+                return report
+            problem = "; ".join(report.failures())
+        if self.session.update:
+            return self._write(image, path, "changed")
+        raise AssertionError(self._fail(image, path, report, problem, tol))
+
+    def _write(self, image, path: Path, why: str):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_image(image, path)
+        self.session.written.append((path, why))
+        return None
+
+    def _fail(self, image, path: Path, report, problem: str, tol: Tolerance) -> str:
+        folder = self.session.artifacts / slug(self.nodeid) / path.stem
+        head = [f"{self.nodeid}: {path.name} differs from its baseline", f"FAIL: {problem}",
+                f"tolerance: {tol}"]
+        if report is not None:
+            head.append(f"interior max {report.interior.max} levels, "
+                        f"{report.interior.above_0} of {report.interior.pixels} px above 0; "
+                        f"silhouette max {report.silhouette.max}; "
+                        f"{report.coverage_mismatches} coverage mismatches")
+        files = write_failure(folder, path, image, report, head)
+        summary = "\n".join(head[1:]) + ("\n" + str(report) if report is not None else "")
+        self.session.failures.append(Failure(self.nodeid, path.stem, folder, files, summary))
+        lines = [f"{path} differs: {problem}", *(f"  {k}: {v}" for k, v in files.items()),
+                 f"  accept the new image: {self.session.rerun(self.nodeid)}"]
+        if report is not None:
+            lines.append(str(report))
+        return "\n".join(lines)
+
+
+def rerun_command(rootpath: Path, invocation_dir: Path, extra: list[str]):
+    """rerun(nodeid) -> the exact ``pytest --glshade-update NODE`` to run from where pytest
+    was started (node ids are relative to the rootdir)."""
+    def rerun(nodeid: str) -> str:
+        file_part, sep, rest = nodeid.partition("::")
+        rel = os.path.relpath(rootpath / file_part, invocation_dir)
+        node = Path(rel).as_posix() + sep + rest
+        quoted = f"'{node}'" if re.search(r"[^A-Za-z0-9_./:-]", node) else node
+        return " ".join(["pytest", "--glshade-update", *extra, quoted])
+    return rerun
