@@ -30,7 +30,7 @@ _LAZY = {
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
     "plane": "glshade.model.primitives", "torus": "glshade.model.primitives",
     "uv_sphere": "glshade.model.primitives",
-    "load_mesh": "glshade.io.meshfile",
+    "load_mesh": "glshade.io.meshfile", "load_scene": "glshade.io.scenefile",
     "VariantKey": "glshade.plan.variant", "variant_key": "glshade.plan.variant",
     "Renderer": "glshade.gl.renderer",
     "render_reference": "glshade.reference.renderer",
@@ -63,6 +63,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.frame import Frame, quantize
     from glshade.gl.renderer import Renderer
     from glshade.io.meshfile import load_mesh
+    from glshade.io.scenefile import load_scene
     from glshade.model.camera import Camera
     from glshade.model.errors import ClosedError, EGLError, GlshadeError, SceneError, ShaderError
     from glshade.model.lights import DirectionalLight, PointLight, SpotLight

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 import weakref
+from pathlib import Path
 
 import numpy as np
 
@@ -60,10 +61,11 @@ class Renderer:
         use in ``with renderer.ctx:`` when more than one renderer exists."""
         return self._gl.ctx
 
-    def render(self, scene: Scene, shading: str = "phong", *, depth: bool = False,
+    def render(self, scene: Scene | str | Path, shading: str = "phong", *, depth: bool = False,
                cull: str = "auto", specialize: bool = True,
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0) -> Frame:
-        """Draw ``scene`` and return a :class:`Frame`.
+        """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
+        :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
 
         depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
         cull: "auto" (back faces of closed meshes the camera is outside of), "none", "back",
@@ -73,6 +75,10 @@ class Renderer:
         levels of per-fragment lighting (``frame.choices`` says what and why).
         """
         ctx = self._gl.ctx
+        if isinstance(scene, (str, Path)):
+            from glshade.io.scenefile import load_scene  # trimesh loads only for files
+
+            scene = load_scene(scene).scene
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADINGS + ("auto",))

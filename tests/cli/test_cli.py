@@ -242,3 +242,22 @@ def test_no_command_writes_over_a_mesh_file(tmp_path):
     obj.hardlink_to(tmp_path / "knot.obj")
     assert main(["render", str(tmp_path / "s.toml"), "-o", str(obj), *SMALL]) == 2
     assert (tmp_path / "knot.obj").read_bytes() == (ASSETS / "knot.obj").read_bytes()
+
+
+def test_render_alpha_writes_coverage_and_diff_reads_it(tmp_path, capsys):
+    scene = ASSETS / "torus.toml"
+    rgba, rgb = tmp_path / "rgba.png", tmp_path / "rgb.png"
+    base = ["render", str(scene), "--backend", "reference", *SMALL]
+    assert main(base + ["-o", str(rgba), "--alpha"]) == 0
+    assert main(base + ["-o", str(rgb)]) == 0
+    frame = gs.render(gs.load_scene(scene).scene, size=(64, 48), backend="reference")
+    with Image.open(rgba) as im:
+        assert im.mode == "RGBA"
+        np.testing.assert_array_equal(np.asarray(im)[..., 3] == 255, frame.mask)
+    capsys.readouterr()
+    assert main(["diff", str(rgb), str(rgba)]) == 0       # plain RGB judged on rgba's alpha
+    out = capsys.readouterr().out
+    assert "coverage: b: its alpha channel; a: b's (a is plain RGB)" in out
+    from glshade.diff import interior_pixels
+
+    assert f"interior:   {interior_pixels(frame.mask).sum()} px: max 0" in out
