@@ -16,3 +16,20 @@ cp "$T/turn.gif" $D/torus_turntable.gif
 $G render assets/highlight_miss.toml --shading gouraud -o "$T/g.png"
 $G render assets/highlight_miss.toml --shading phong -o "$T/p.png"
 $G diff "$T/g.png" "$T/p.png" --heatmap $D/diff_heatmap.png > "$T/diff.txt" || test $? = 1
+# "Use glshade in your tests": a consumer suite, its baseline, then the scene turned by 3 degrees
+mkdir "$T/suite"
+ABS_PY=$(cd "$(dirname "$PY")" && pwd)/$(basename "$PY")
+cp assets/torus.toml "$T/suite/"
+cat > "$T/suite/test_torus.py" <<'PY'
+from pathlib import Path
+
+
+def test_torus(glshade_renderer, glshade_snapshot):
+    frame = glshade_renderer.render(Path(__file__).parent / "torus.toml", "phong")
+    glshade_snapshot.assert_match(frame)
+PY
+(cd "$T/suite" && "$ABS_PY" -m pytest -q -p no:cacheprovider --glshade-update > /dev/null)
+sed -i 's/rotate = \[60, 0, 20\]/rotate = [60, 0, 23]/' "$T/suite/torus.toml"
+(cd "$T/suite" && "$ABS_PY" -m pytest -q -p no:cacheprovider --glshade-artifacts "$T/art" \
+    > "$T/suite.txt") || test $? = 1
+cp "$T/art/test_torus.py_test_torus/test_torus/panel.png" $D/snapshot_failure.png

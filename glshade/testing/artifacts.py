@@ -77,8 +77,8 @@ def write_failure(folder: Path, expected, actual, report: DiffReport | None,
         files["heatmap"] = report.heatmap(folder / "heatmap.png")
         heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
                         report.mask_b & ~report.mask_a)
-        cells.append((f"heat-map: 0..{int(report.error.max())} levels; cyan: only actual "
-                      "covers, magenta: only expected", heat))
+        cells.append((f"heat-map: error 0..{int(report.error.max())} levels\n"
+                      "cyan: only actual covers, magenta: only expected", heat))
     files["panel"] = write_panel(folder / "panel.png", cells, head)
     text = "\n".join(head) + ("\n\n" + str(report) if report is not None else "") + "\n"
     files["report"] = atomic_write(folder / "report.txt", lambda f: f.write(text.encode()))
@@ -86,14 +86,16 @@ def write_failure(folder: Path, expected, actual, report: DiffReport | None,
 
 
 def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]) -> Path:
-    """Pictures side by side (enlarged alike, nearest neighbour, if small), a caption above
-    each and the ``head`` lines above all; ASCII text in Pillow's built-in font."""
+    """Pictures side by side (enlarged alike, nearest neighbour, if small), a caption (lines
+    split at newlines) above each and the ``head`` lines above all; ASCII text in Pillow's
+    built-in font."""
     from PIL import Image, ImageDraw, ImageFont
 
     factor = max(1, -(-MIN_WIDTH // max(c[1].shape[1] for c in cells)))
     pics = [np.repeat(np.repeat(img, factor, 0), factor, 1) for _, img in cells]
     width = MARGIN + sum(p.shape[1] + MARGIN for p in pics)
-    top = MARGIN + (len(head) + 1) * LINE
+    captions = max(c[0].count("\n") + 1 for c in cells)
+    top = MARGIN + (len(head) + 1 + captions) * LINE
     canvas = Image.new("RGB", (width, top + max(p.shape[0] for p in pics) + MARGIN),
                        (255, 255, 255))
     draw, font = ImageDraw.Draw(canvas), ImageFont.load_default(size=FONT_SIZE)
@@ -102,8 +104,9 @@ def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]
     x = MARGIN
     for (caption, _), pic in zip(cells, pics):
         canvas.paste(Image.fromarray(pic), (x, top))
-        draw.text((x, top - LINE), _fit(caption, pic.shape[1], font), fill=(20, 20, 20),
-                  font=font)
+        for i, text in enumerate(caption.split("\n")):
+            draw.text((x, top - (captions - i) * LINE), _fit(text, pic.shape[1], font),
+                      fill=(20, 20, 20), font=font)
         x += pic.shape[1] + MARGIN
     if factor > 1:
         draw.text((MARGIN, MARGIN + len(head) * LINE), f"(pictures enlarged x{factor})",

@@ -84,6 +84,7 @@ def pytest_terminal_summary(terminalreporter, config) -> None:
     if state is None or not (state.written or state.failures):
         return
     tr = terminalreporter
+    tr.ensure_newline()
     tr.section("glshade baselines")
     for path, why in state.written:
         tr.write_line(f"written ({why}): {path}")

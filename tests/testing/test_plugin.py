@@ -131,6 +131,8 @@ def test_two(glshade_renderer, glshade_snapshot):
     glshade_snapshot.assert_match(frame)
     glshade_snapshot.assert_match(frame, format="npy")
     glshade_snapshot.assert_match(frame.to_uint8(), name="rgb")
+    import sys
+    assert "moderngl" not in sys.modules     # the reference backend needs no GL at all
 """)
     pytester.runpytest_subprocess("--glshade-update", "--glshade-backend",
                        "reference").assert_outcomes(passed=1)
