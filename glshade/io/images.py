@@ -47,7 +47,12 @@ def read_array(path: Path, grey: bool = False) -> np.ndarray:
     if suffix != ".png":
         raise ImageFileError(f"{path}: unsupported extension {suffix or '(none)'!r}; "
                              "use .png or .npy")
-    data = path.read_bytes()
+    return decode_png(path.read_bytes(), path, grey)
+
+
+def decode_png(data: bytes, path="PNG data", grey: bool = False) -> np.ndarray:
+    """The array of PNG bytes, as :func:`read_array` gives it (``path`` names the source in
+    errors)."""
     if data[:8] != PNG_SIGNATURE:
         raise ImageFileError(f"{path}: not a PNG file")
     if len(data) > 24 and data[24] == 16:
@@ -65,7 +70,7 @@ def read_array(path: Path, grey: bool = False) -> np.ndarray:
         raise ImageFileError(f"{path}: not a readable PNG ({exc})") from None
 
 
-def _chunks(data: bytes, path: Path):
+def _chunks(data: bytes, path):
     pos = 8
     while pos + 8 <= len(data):
         length, tag = struct.unpack(">I4s", data[pos:pos + 8])
@@ -76,7 +81,7 @@ def _chunks(data: bytes, path: Path):
         pos += 12 + length
 
 
-def _read_png16(data: bytes, path: Path) -> np.ndarray:
+def _read_png16(data: bytes, path) -> np.ndarray:
     """(H, W, 3 | 4) uint16 of a 16-bit RGB or RGBA, non-interlaced PNG."""
     chunks = list(_chunks(data, path))
     if not chunks or chunks[0][0] != b"IHDR":
