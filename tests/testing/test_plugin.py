@@ -191,3 +191,26 @@ def test_case(i, glshade_snapshot):
         if m:
             outcomes[m.group(1)] = m.group(2) == "PASSED"
     assert outcomes == {str(i): ok for i, (_, ok) in enumerate(CASES.values())}
+
+
+def test_size_mismatch_fails_with_pictures_and_update_replaces_it(pytester, monkeypatch):
+    pytester.makepyfile(test_size="""
+import os
+import numpy as np
+
+def test_grey(glshade_snapshot):
+    h = int(os.environ.get("H", "20"))
+    glshade_snapshot.assert_match(np.full((h, 30, 3), 90, np.uint8))
+""")
+    pytester.runpytest_subprocess("--glshade-update").assert_outcomes(passed=1)
+    art = pytester.path / "art"
+    monkeypatch.setenv("H", "24")            # the subprocess renders a taller image now
+    result = pytester.runpytest_subprocess("--glshade-artifacts", str(art))
+    result.assert_outcomes(failed=1)
+    assert "differs: image sizes differ: a is 30x24, b is 30x20 pixels" in result.stdout.str()
+    folder = art / "test_size.py_test_grey" / "test_grey"
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "actual.png", "expected.png", "panel.png", "report.txt"]
+    result = pytester.runpytest_subprocess("--glshade-update")
+    assert "written (changed)" in result.stdout.str()
+    pytester.runpytest_subprocess().assert_outcomes(passed=1)
