@@ -175,9 +175,10 @@ def _ambiguous(x, shape) -> np.ndarray:
 def _as_image(x, mask):
     """(levels uint8 (H, W, 3), float colour or None, mask (H, W) bool or None, rule)."""
     if isinstance(x, Frame):
+        color = None if x.color.dtype == np.uint8 else x.color  # an 8-bit frame: levels only
         if mask is not None:
-            return x.to_uint8(), x.color, np.asarray(mask, bool), "the mask given"
-        return x.to_uint8(), x.color, x.mask, "its Frame's coverage"
+            return x.to_uint8(x.srgb), color, np.asarray(mask, bool), "the mask given"
+        return x.to_uint8(x.srgb), color, x.mask, "its Frame's coverage"
     arr = read_image(x) if isinstance(x, (str, Path)) else np.asarray(x)
     if arr.ndim != 3 or arr.shape[2] not in (3, 4):
         raise ValueError(f"expected a Frame, an (H, W, 3) or (H, W, 4) array or an image "

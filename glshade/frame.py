@@ -37,7 +37,8 @@ def quantize(color: np.ndarray, srgb: bool = False, bits: int = 8) -> np.ndarray
 class Frame:
     """One rendered image.
 
-    color: (H, W, 3) float32 linear RGB, unclamped.  mask: (H, W) bool coverage (the GL
+    color: (H, W, 3) float32 linear RGB, unclamped -- or, from ``render(..., dtype="uint8")``,
+    (H, W, 3) uint8 levels, sRGB-encoded when ``srgb`` is True.  mask: (H, W) bool coverage (the GL
     backend may pass a :class:`CoverageFromAlpha`; it becomes the bool array on first use).
     depth: (H, W) float32 eye-space depth (world units, +inf uncovered) or None if not read.
     keys: the variant key of each mesh drawn.  culling: per scene mesh, "none" | "back" |
@@ -60,6 +61,7 @@ class Frame:
     choices: tuple = ()
     timings: dict = field(default_factory=dict)
     ambiguous: np.ndarray | None = None
+    srgb: bool = False
 
     @property
     def size(self) -> tuple[int, int]:
@@ -67,8 +69,21 @@ class Frame:
         return self.color.shape[1], self.color.shape[0]
 
     def to_uint8(self, srgb: bool = False) -> np.ndarray:
-        """(H, W, 3) uint8, clamped and quantised (sRGB-encoded only when asked)."""
-        return quantize(self.color, srgb=srgb)
+        """(H, W, 3) uint8, clamped and quantised (sRGB-encoded only when asked).  An 8-bit
+        frame returns its own levels; it cannot be re-encoded (that would round twice)."""
+        if self.color.dtype != np.uint8:
+            return quantize(self.color, srgb=srgb)
+        if srgb != self.srgb:
+            have, want = ("sRGB", "linear") if self.srgb else ("linear", "sRGB")
+            raise GlshadeError(f"srgb: this 8-bit frame holds {have} levels, {want} was asked "
+                               f"for; render with srgb={srgb} (or dtype='float32')")
+        return np.ascontiguousarray(self.color)
+
+    def _levels(self, srgb: bool, bits: int) -> np.ndarray:
+        if self.color.dtype == np.uint8 and bits != 8:
+            raise GlshadeError(f"bits: this frame holds 8-bit colour (dtype='uint8'); render "
+                               f"with dtype='float32' for {bits}-bit output")
+        return self.to_uint8(srgb) if bits == 8 else quantize(self.color, srgb, bits)
 
     def save(self, path, srgb: bool = False, bits: int = 8, alpha: bool = False) -> Path:
         """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically:
@@ -84,11 +99,14 @@ class Frame:
         if not path.parent.is_dir():
             raise GlshadeError(f"{path}: folder {path.parent} does not exist")
         if suffix == ".npy":
+            if self.color.dtype == np.uint8:
+                raise GlshadeError(f"{path}: .npy holds float linear colour; this frame is "
+                                   "8-bit (dtype='uint8'): render with dtype='float32'")
             color = self.color.astype(np.float32)
             if alpha:
                 color = np.concatenate([color, self.mask[..., None].astype(np.float32)], -1)
             return atomic_write(path, lambda f: np.save(f, color))
-        pixels = quantize(self.color, srgb, bits)
+        pixels = self._levels(srgb, bits)
         if alpha:
             cover = (self.mask * ((1 << bits) - 1)).astype(pixels.dtype)
             pixels = np.concatenate([pixels, cover[..., None]], axis=-1)
@@ -99,7 +117,7 @@ class Frame:
         import io
 
         buf = io.BytesIO()
-        _write_png(buf, self.to_uint8())
+        _write_png(buf, self.to_uint8(self.srgb))
         return buf.getvalue()
 
 
@@ -131,17 +149,18 @@ def _file_mode() -> int:
 
 
 class CoverageFromAlpha:
-    """A coverage mask not computed yet: alpha (H, W) float32 > 0.5, evaluated on first use
-    (saves a full-frame pass per frame for callers that never look at the mask)."""
+    """A coverage mask not computed yet: alpha (H, W) > ``half`` (0.5 for float alpha, 128
+    for uint8 levels), evaluated on first use (saves a full-frame pass per frame for callers
+    that never look at the mask)."""
 
-    def __init__(self, alpha: np.ndarray):
-        self.alpha = alpha
+    def __init__(self, alpha: np.ndarray, half: float = 0.5):
+        self.alpha, self.half = alpha, half
 
 
 def _get_mask(frame) -> np.ndarray:
     mask = frame.__dict__["_mask"]
     if isinstance(mask, CoverageFromAlpha):
-        mask = mask.alpha > 0.5
+        mask = mask.alpha > mask.half
         frame.__dict__["_mask"] = mask
     return mask
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from glshade.model.validate import choice
+from glshade.model.validate import check_frame_dtype, choice
 
 if TYPE_CHECKING:
     from glshade.frame import Frame
@@ -18,8 +18,10 @@ def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend
     """Render ``scene`` once: a :class:`Scene`, or a scene file path (``.toml`` / ``.json``,
     read with :func:`glshade.load_scene`).  size: (width, height); None means the scene file's
     ``size`` if it has one, else 512x512.  ``options`` (depth, cull, specialize,
-    light_threshold) as for :meth:`Renderer.render`.  For many frames keep a
-    :class:`Renderer`: this call creates and closes an EGL context each time it uses GL."""
+    light_threshold, dtype, srgb) as for :meth:`Renderer.render` (the reference backend renders
+    float and, with dtype="uint8", quantises with :meth:`Frame.to_uint8`).  For many frames
+    keep a :class:`Renderer`: this call creates and closes an EGL context each time it uses
+    GL."""
     choice(backend, "backend", BACKENDS)
     if isinstance(scene, (str, Path)):
         from glshade.io.scenefile import load_scene
@@ -32,7 +34,12 @@ def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend
 
         if samples != 1:
             choice(str(samples), "samples (the reference backend has no MSAA)", ("1",))
-        return render_reference(scene, shading, size, **options)
+        dtype, srgb = options.pop("dtype", "float32"), options.pop("srgb", False)
+        eight_bit = check_frame_dtype(dtype, srgb)
+        frame = render_reference(scene, shading, size, **options)
+        if eight_bit:
+            frame.color, frame.srgb = frame.to_uint8(srgb), srgb
+        return frame
     from glshade.gl.renderer import Renderer  # loads moderngl: only the GL backend needs it
 
     with Renderer(size=size, device=device, samples=samples) as renderer:

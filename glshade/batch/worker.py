@@ -144,7 +144,7 @@ def run_job(job, config: WorkerConfig) -> JobResult:
     try:
         scene = _build(job, state)
         t1 = time.perf_counter()
-        frame = state.renderer(job.size).render(scene, job.shading)
+        frame = state.renderer(job.size).render(scene, job.shading, **_frame_dtype(job))
         t2 = time.perf_counter()
         Path(job.output).parent.mkdir(parents=True, exist_ok=True)
         frame.save(job.output, srgb=job.srgb, bits=job.bits)
@@ -162,6 +162,13 @@ def run_job(job, config: WorkerConfig) -> JobResult:
     result.mesh_loads = state.meshes.loads
     result.cpu_s = time.process_time() - cpu0
     return result
+
+
+def _frame_dtype(job) -> dict:
+    """8-bit PNG outputs render into an 8-bit target (GL quantises; sRGB-encodes with srgb)."""
+    if job.bits == 8 and Path(job.output).suffix.lower() == ".png":
+        return {"dtype": "uint8", "srgb": bool(job.srgb)}
+    return {}
 
 
 def _build(job, state: _State):

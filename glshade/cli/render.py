@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.frame import atomic_write, quantize
+from glshade.frame import atomic_write
 from glshade.io.outputs import UsageError, check_output, distinct
 from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
@@ -29,8 +29,11 @@ class FrameSource:
 
 
 @contextlib.contextmanager
-def frame_source(backend: str, size, samples: int = 1, device: int | None = None):
-    """A :class:`FrameSource` for ``backend`` "gl" (one EGL context) or "reference"."""
+def frame_source(backend: str, size, samples: int = 1, device: int | None = None,
+                 eight_bit: bool = False, srgb: bool = False):
+    """A :class:`FrameSource` for ``backend`` "gl" (one EGL context) or "reference".
+    eight_bit: the outputs are 8-bit, so GL renders into an RGBA8 (sRGB8 with ``srgb``)
+    target; the reference stays float (its frames are quantised when saved)."""
     if backend == "reference":
         if samples != 1:
             raise UsageError("--samples: the reference backend draws aliased images only "
@@ -38,8 +41,15 @@ def frame_source(backend: str, size, samples: int = 1, device: int | None = None
         yield FrameSource(lambda scene, shading: render_reference(scene, shading, size),
                           "NumPy reference")
         return
+    options = {"dtype": "uint8", "srgb": srgb} if eight_bit else {}
     with Renderer(size=size, device=device, samples=samples) as r:
-        yield FrameSource(r.render, r.info["GL_RENDERER"])
+        yield FrameSource(lambda scene, shading: r.render(scene, shading, **options),
+                          r.info["GL_RENDERER"])
+
+
+def eight_bit_only(outs, bits: int) -> bool:
+    """True when every output is an 8-bit image (no .npy, no 16-bit PNG)."""
+    return bits == 8 and all(Path(o).suffix.lower() in (".png", ".gif") for o in outs)
 
 
 def run(args) -> int:
@@ -50,7 +60,8 @@ def run(args) -> int:
         return _turntable(args, sf, size)
     outs = args.output or [Path(Path(args.scene).stem + ".png")]
     outs = distinct([check_output(o, sf.inputs, (".png", ".npy"), "-o") for o in outs], "-o")
-    with frame_source(args.backend, size, args.samples, args.device) as src:
+    with frame_source(args.backend, size, args.samples, args.device,
+                      eight_bit_only(outs, args.bits), args.srgb) as src:
         t = time.perf_counter()
         frame = src.draw(sf.scene, args.shading)
         ms = 1e3 * (time.perf_counter() - t)
@@ -86,7 +97,8 @@ def _turntable(args, sf, size) -> int:
         raise UsageError(f"--fps: expected 0 < fps <= 100, got {args.fps:g}")
     paths, gif = _turntable_paths(args, sf, n)
     times, pictures = [], []
-    with frame_source(args.backend, size, args.samples, args.device) as src:
+    with frame_source(args.backend, size, args.samples, args.device,
+                      eight_bit_only(paths, args.bits), args.srgb) as src:
         for i in tqdm(range(n), desc="turntable", unit="frame", file=sys.stderr):
             scene = sf.scene.replace(camera=orbit(sf.scene.camera, 360.0 * i / n))
             t = time.perf_counter()
@@ -94,7 +106,7 @@ def _turntable(args, sf, size) -> int:
             times.append(1e3 * (time.perf_counter() - t))
             frame.save(paths[i], srgb=args.srgb, bits=args.bits,
                        alpha=args.alpha)
-            pictures.append(quantize(frame.color, srgb=args.srgb))
+            pictures.append(frame.to_uint8(srgb=args.srgb))
     _write_gif(gif, pictures, args.fps)
     steady = times[1:] or times
     print(f"{sf.path}: turntable of {n} views, {args.shading}, {size[0]}x{size[1]}, "

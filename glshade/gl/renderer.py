@@ -19,7 +19,7 @@ from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.draws import DrawPlan, plan_draws
 from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
 from glshade.model.scene import SHADINGS, Scene
-from glshade.gl.target import RenderTarget
+from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
 from glshade.gl.upload import MeshBuffers
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
@@ -47,8 +47,7 @@ class Renderer:
         self._light_buffer = LightBuffer(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
         self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
-        with ctx:
-            self._target = RenderTarget(ctx, self.size, samples)
+        self._targets: dict[str, RenderTarget] = {}   # per colour format, made on first use
 
     @property
     def info(self) -> dict:
@@ -63,11 +62,15 @@ class Renderer:
 
     def render(self, scene: Scene | str | Path, shading: str = "phong", *, depth: bool = False,
                cull: str = "auto", specialize: bool = True,
-               light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0) -> Frame:
+               light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
+               dtype: str = "float32", srgb: bool = False) -> Frame:
         """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
         :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
 
         depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
+        dtype: "float32" (default: linear, unclamped colour, the oracle) or "uint8": GL clamps
+        and quantises into an RGBA8 target and ``frame.color`` is (H, W, 3) uint8 levels, equal
+        to ``to_uint8()`` of the float frame.  srgb (uint8 only): GL sRGB-encodes on write.
         cull: "auto" (back faces of closed meshes the camera is outside of), "none", "back",
         "front".  specialize=False draws with the general program (every feature compiled in).
         light_threshold: drop a light for a mesh if it cannot add this many 8-bit levels.
@@ -82,6 +85,7 @@ class Renderer:
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADINGS + ("auto",))
+        fmt = target_format(dtype, srgb)
         args = (scene, shading, cull, light_threshold, specialize, max_error)
         with ctx:  # make this renderer's context current (several may exist), then restore
             if self._last is None or self._last[0] != args:
@@ -90,7 +94,7 @@ class Renderer:
                                   light_threshold=light_threshold, specialize=specialize,
                                   max_error=max_error)
                 self._last = (args, plan, self._prepare(scene, plan))
-            return self._render(ctx, scene, *self._last[1:], shading, depth)
+            return self._render(ctx, scene, *self._last[1:], shading, depth, self._target(fmt))
 
     def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
         """Per draw: (program, uniform values, light block bytes, cull, vertex array) -- what a
@@ -104,26 +108,35 @@ class Renderer:
             prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao))
         return prepared
 
+    def _target(self, fmt: str) -> RenderTarget:
+        target = self._targets.get(fmt)
+        if target is None:
+            target = self._targets[fmt] = RenderTarget(self._gl.ctx, self.size, self.samples, fmt)
+        return target
+
     def _render(self, ctx, scene: Scene, plan: DrawPlan, prepared, shading: str,
-                depth: bool) -> Frame:
+                depth: bool, target: RenderTarget) -> Frame:
         t0 = time.perf_counter()
-        self._target.begin(scene.background)
+        target.begin(scene.background)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.depth_func = "<"
         ctx.front_face = "cw"  # counter-clockwise in the image: the framebuffer is flipped
         self._draw_meshes(prepared)
         keys = tuple(draw.key for draw in plan.draws)
-        self._target.finish()
+        target.finish()
         ctx.finish()
         t1 = time.perf_counter()
-        rgba = self._target.read_color()
+        rgba = target.read_color()
         # color is a view of the RGB channels (no copy); the array it views also holds alpha
-        frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3]),
+        # covered: more than half the samples.  Resolved uint8 alpha is round(255 k / n): the
+        # float path's k/n > 0.5 is alpha > 128 (k/n = 1/2 gives 127.5, stored as 127 or 128)
+        half = 0.5 if rgba.dtype == np.float32 else 128
+        frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3], half),
                       shading=shading, backend="gl", keys=keys, culling=plan.culling,
-                      choices=plan.choices)
+                      choices=plan.choices, srgb=target.fmt == "srgb8")
         t2 = time.perf_counter()
         if depth:
-            eye_depth = view_depth_from_window(self._target.read_depth(), scene.camera)
+            eye_depth = view_depth_from_window(target.read_depth(), scene.camera)
             frame.depth = np.where(frame.mask, eye_depth, np.inf).astype(np.float32)
         frame.timings = {"draw_ms": 1e3 * (t1 - t0), "readback_ms": 1e3 * (t2 - t1),
                          "depth_ms": 1e3 * (time.perf_counter() - t2)}
@@ -160,7 +173,8 @@ class Renderer:
         (0 after :meth:`close`)."""
         if self.closed:
             return 0
-        return (len(self.programs) + self._light_buffer.object_count + self._target.object_count
+        return (len(self.programs) + self._light_buffer.object_count
+                + sum(t.object_count for t in self._targets.values())
                 + sum(buffers.object_count for _, buffers in self._meshes.values()))
 
     @property
@@ -179,8 +193,8 @@ class Renderer:
             if hasattr(self, "programs"):
                 self.programs.release()
                 self._light_buffer.release()
-            if hasattr(self, "_target"):
-                self._target.release()
+            for target in getattr(self, "_targets", {}).values():
+                target.release()
         self._gl.close()
 
     def __enter__(self) -> "Renderer":

@@ -1,36 +1,62 @@
-"""The offscreen render target: RGBA32F colour + 24-bit depth, optional MSAA, and readback.
+"""Offscreen render targets: colour (RGBA32F, RGBA8 or sRGB8_A8) + 24-bit depth, optional
+MSAA, and readback.
 
 GL's rows start at the bottom, but glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so
 the framebuffer's first row is the image's top row and readback needs no flip or copy.
+
+Formats: "f4" keeps the shader's float output unclamped (the oracle path); "u1" lets GL clamp
+and quantise to 8 bits (a quarter of the bytes to write and read back); "srgb8" also has GL
+sRGB-encode on write (GL_FRAMEBUFFER_SRGB is enabled only while this target draws).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from glshade.model.validate import check_frame_dtype
+
+FORMATS = ("f4", "u1", "srgb8")
+GL_SRGB8_ALPHA8 = 0x8C43
+GL_FRAMEBUFFER_SRGB = 0x8DB9
+
 
 class RenderTarget:
-    """Framebuffers of one size in one context; readback goes into preallocated arrays."""
+    """Framebuffers of one size and colour format in one context; readback into new arrays."""
 
-    def __init__(self, ctx, size: tuple[int, int], samples: int = 1):
-        self.size = size
-        self.samples = samples
+    def __init__(self, ctx, size: tuple[int, int], samples: int = 1, fmt: str = "f4"):
+        if fmt not in FORMATS:
+            raise ValueError(f"fmt: expected one of {FORMATS}, got {fmt!r}")
+        self.size, self.samples, self.fmt = size, samples, fmt
         self._ctx = ctx
-        self._color = ctx.texture(size, 4, dtype="f4")
+        self._color = self._color_buffer(size, 0, renderbuffer=False)
         self._depth = ctx.depth_texture(size)
         self.fbo = ctx.framebuffer(color_attachments=[self._color],
                                    depth_attachment=self._depth)
         self._msaa = None
         if samples > 1:
-            self._msaa_color = ctx.renderbuffer(size, 4, samples=samples, dtype="f4")
+            self._msaa_color = self._color_buffer(size, samples, renderbuffer=True)
             self._msaa_depth = ctx.depth_renderbuffer(size, samples=samples)
             self._msaa = ctx.framebuffer(color_attachments=[self._msaa_color],
                                          depth_attachment=self._msaa_depth)
 
+    def _color_buffer(self, size, samples: int, renderbuffer: bool):
+        dtype = "f4" if self.fmt == "f4" else "f1"
+        internal = GL_SRGB8_ALPHA8 if self.fmt == "srgb8" else None
+        return self._ctx.texture(size, 4, samples=samples, dtype=dtype, internal_format=internal,
+                                 renderbuffer=renderbuffer)
+
+    @property
+    def dtype(self):
+        """NumPy dtype of the colour readback."""
+        return np.float32 if self.fmt == "f4" else np.uint8
+
     def begin(self, background) -> None:
-        """Bind the draw framebuffer and clear colour to ``background`` (alpha 0), depth to 1."""
+        """Bind the draw framebuffer and clear colour to ``background`` (alpha 0), depth to 1.
+        An sRGB target turns GL_FRAMEBUFFER_SRGB on, so the clear colour is encoded too."""
         fbo = self._msaa or self.fbo
         fbo.use()
         fbo.viewport = (0, 0) + tuple(self.size)
+        if self.fmt == "srgb8":
+            self._ctx.enable_direct(GL_FRAMEBUFFER_SRGB)
         r, g, b = background
         fbo.clear(r, g, b, 0.0, depth=1.0)
 
@@ -38,12 +64,14 @@ class RenderTarget:
         """Resolve multisampling (if any) into the single-sample framebuffer."""
         if self._msaa is not None:
             self._ctx.copy_framebuffer(self.fbo, self._msaa)
+        if self.fmt == "srgb8":
+            self._ctx.disable_direct(GL_FRAMEBUFFER_SRGB)
 
     def read_color(self) -> np.ndarray:
-        """(H, W, 4) float32 RGBA, row 0 = top, read straight into a new array."""
+        """(H, W, 4) RGBA (float32, or uint8 levels), row 0 = top, read into a new array."""
         w, h = self.size
-        rgba = np.empty((h, w, 4), dtype=np.float32)
-        self.fbo.read_into(rgba, components=4, dtype="f4")
+        rgba = np.empty((h, w, 4), dtype=self.dtype)
+        self.fbo.read_into(rgba, components=4, dtype="f4" if self.fmt == "f4" else "f1")
         return rgba
 
     def read_depth(self) -> np.ndarray:
@@ -63,3 +91,11 @@ class RenderTarget:
         if self._msaa is not None:
             for obj in (self._msaa, self._msaa_color, self._msaa_depth):
                 obj.release()
+
+
+
+def target_format(dtype: str, srgb: bool) -> str:
+    """The target format for ``Renderer.render``'s dtype / srgb arguments (checked)."""
+    if not check_frame_dtype(dtype, srgb):
+        return "f4"
+    return "srgb8" if srgb else "u1"

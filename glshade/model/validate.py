@@ -129,3 +129,17 @@ def check_size(size, limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
         raise SceneError(f"size: width and height must be whole numbers in 1..{limit}, "
                          f"got {size!r}")
     return w, h
+
+
+FRAME_DTYPES = ("float32", "uint8")
+
+
+def check_frame_dtype(dtype, srgb) -> bool:
+    """Check ``render``'s dtype / srgb arguments; True for an 8-bit frame."""
+    choice(dtype, "dtype", FRAME_DTYPES)
+    if not isinstance(srgb, bool):
+        raise SceneError(f"srgb: expected True or False, got {srgb!r}")
+    if dtype == "float32" and srgb:
+        raise SceneError("srgb: only with dtype='uint8' (a float frame stays linear; encode "
+                         "it with frame.to_uint8(srgb=True))")
+    return dtype == "uint8"

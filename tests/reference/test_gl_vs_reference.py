@@ -61,3 +61,30 @@ def test_per_vertex_colors_emissive_and_two_sided(renderer, shading):
         ref = gs.render_reference(scene, shading, renderer.size)
         gs.assert_close(gl, ref, max_float_error=float_tolerance(20.0))
         assert all(k.two_sided == two_sided and k.emissive for k in gl.keys[:1])
+
+
+# ---- 8-bit frames from GL (issue 13): the RGBA8 target against the float frame ---------------
+
+
+
+@pytest.mark.parametrize("projection", PROJECTIONS)
+@pytest.mark.parametrize("mesh", MESHES)
+@pytest.mark.parametrize("lights", LIGHTS)
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("shading", SHADINGS)
+def test_uint8_frame_equals_quantised_float_frame(renderer, shading, model, lights, mesh,
+                                                  projection):
+    """GL's own float -> unorm8 conversion equals Frame.to_uint8() bit for bit; sRGB targets
+    encode within one level of glshade's float64 sRGB encoding."""
+    import numpy as np
+
+    scene = helpers.scene(mesh, lights, projection, model, ns=NS)
+    f = renderer.render(scene, shading)
+    u = renderer.render(scene, shading, dtype="uint8")
+    assert u.color.dtype == np.uint8 and u.color.shape == f.color.shape
+    np.testing.assert_array_equal(u.color, f.to_uint8())
+    np.testing.assert_array_equal(u.mask, f.mask)
+    s = renderer.render(scene, shading, dtype="uint8", srgb=True)
+    off = np.abs(s.color.astype(np.int16) - f.to_uint8(srgb=True))
+    assert off.max() <= 1   # llvmpipe encodes sRGB approximately (see README, 8-bit frames)
+    np.testing.assert_array_equal(s.mask, f.mask)
