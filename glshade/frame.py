@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import tempfile
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -24,13 +25,91 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
 
 def quantize(color: np.ndarray, srgb: bool = False, bits: int = 8) -> np.ndarray:
     """Clamp to [0, 1] and quantise as llvmpipe does: ``rint(float32(c) * (2^bits - 1))``,
-    round half to even, multiplied in float32.  Returns uint8 (bits 8) or uint16 (bits 16)."""
+    round half to even, multiplied in float32 (sRGB: encode in float64 first; NaN -> 0).
+    Returns uint8 (bits 8) or uint16 (bits 16), shaped like ``color``.
+
+    Float32 input takes a fast path with the same results bit for bit: cache-sized chunks of
+    float32 passes (linear), or an exact lookup on the float's bits (8-bit sRGB)."""
     c = np.asarray(color)
+    if srgb and not (bits == 8 and c.dtype == np.float32):
+        return _quantize_formula(c, srgb, bits)  # the definition; float64 sRGB of float64 c
+    return _chunked(c.astype(np.float32, copy=False), bits, srgb)
+
+
+def _quantize_formula(c: np.ndarray, srgb: bool, bits: int) -> np.ndarray:
     if srgb:
         c = linear_to_srgb(c)
     c = np.clip(np.nan_to_num(c.astype(np.float32), nan=0.0), 0.0, 1.0)
-    scale = np.float32((1 << bits) - 1)
-    return np.rint(c * scale).astype(np.uint8 if bits == 8 else np.uint16)
+    return np.rint(c * np.float32((1 << bits) - 1)).astype(np.uint8 if bits == 8 else np.uint16)
+
+
+_CHUNK = 1 << 16   # float32 values per pass: 256 KiB, stays in cache between passes
+_MAGIC = np.float32(1 << 23)   # x + 2^23 rounds 0 <= x < 2^23 to an integer, half to even
+
+
+def _chunked(c: np.ndarray, bits: int, srgb: bool) -> np.ndarray:
+    """The fast path over a float32 array: the RGB view of a C-contiguous RGBA array (as GL
+    frames hold) is computed on the whole RGBA block and returned as a view of it."""
+    base = c.base if isinstance(c.base, np.ndarray) else None
+    rgba_view = (c.ndim == 3 and c.shape[2] == 3 and base is not None and base.dtype == c.dtype
+                 and base.shape == c.shape[:2] + (4,) and base.flags.c_contiguous
+                 and c.strides == base.strides and c.ctypes.data == base.ctypes.data)
+    src = base if rgba_view else np.ascontiguousarray(c)
+    flat = src.reshape(-1)
+    out = np.empty(flat.shape, np.uint8 if bits == 8 else np.uint16)
+    tmp = np.empty(min(_CHUNK, flat.size), np.float32)
+    kernel = _srgb8_chunk if srgb else _linear_chunk
+    with np.errstate(invalid="ignore"):  # signalling NaNs; NaN becomes 0 either way
+        for i in range(0, flat.size, _CHUNK):
+            n = min(_CHUNK, flat.size - i)
+            kernel(flat[i:i + n], out[i:i + n], tmp[:n], bits)
+    out = out.reshape(src.shape)
+    return out[..., :3] if rgba_view else out
+
+
+def _linear_chunk(x, out, t, bits: int) -> None:
+    """clip(x, 0, 1) * scale == clip(x * scale, 0, scale) in float32 (rounding is monotone);
+    fmax maps NaN to 0; + 2^23 rounds half to even and leaves the level in the low bits
+    (little-endian, as NumPy's views here assume)."""
+    np.multiply(x, np.float32((1 << bits) - 1), out=t)
+    np.fmax(t, 0, out=t)
+    np.fmin(t, np.float32((1 << bits) - 1), out=t)
+    t += _MAGIC
+    np.copyto(out, t.view(np.uint32), casting="unsafe")  # keeps the low 8 / 16 bits
+
+
+def _srgb8_chunk(x, out, t, bits: int) -> None:
+    """Clamp in float32 (NaN -> 0), then the level is ``L + (low >= T)`` from one lookup on the
+    float's high 16 bits, packed ``L << 17 | T`` (T: first low 16 bits reaching L + 1)."""
+    np.fmax(x, 0, out=t)
+    np.fmin(t, np.float32(1), out=t)
+    halves = t.view(np.uint16)        # little-endian: [low, high] per float
+    entry = np.take(_srgb8_table(), halves[1::2])
+    step = halves[0::2] >= (entry & 0x1FFFF)
+    np.right_shift(entry, 17, out=entry)
+    np.add(entry, step, out=entry)
+    np.copyto(out, entry, casting="unsafe")
+
+
+@lru_cache(maxsize=None)
+def _srgb8_table() -> np.ndarray:
+    """(0x3F81,) uint32 over the high halves of floats in [0, 1]; every bucket of 65536 floats
+    spans less than one sRGB level (checked), so one threshold per bucket is exact."""
+    high = np.arange(0x3F81, dtype=np.uint32) << 16
+    level = lambda low: _quantize_formula(  # noqa: E731
+        (high | low).view(np.float32), True, 8).astype(np.uint32)
+    first, last = level(np.uint32(0)), level(np.uint32(0xFFFF))
+    last[-1] = first[-1]                 # 0x3F80FFFF lies beyond 1.0 (clamped away first)
+    if np.any(last - first > 1):
+        raise AssertionError("sRGB lookup: a bucket spans two levels")
+    # bisect the first low half reaching first + 1: level(lo) == first < level(hi) or
+    # hi == 0x10000 (no step in the bucket)
+    lo, hi = np.zeros_like(high), np.full_like(high, 0x10000)
+    for _ in range(17):
+        mid = (lo + hi) // 2
+        up = level(mid) > first
+        hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
+    return (first << 17) | hi
 
 
 @dataclass

@@ -338,3 +338,55 @@ def test_save_never_exposes_a_partial_file(tmp_path, monkeypatch):
     make_frame().save(path)
     assert seen == [False] and path.exists()
     assert not [p for p in tmp_path.iterdir() if p.name != "new.png"]
+
+
+# ---- the fast path (issue 13) against the definition, bit for bit ---------------------------
+
+def definition(c, srgb=False, bits=8):
+    """The formula quantize() had before its fast path: float64 sRGB, then
+    rint(float32(clip(c, 0, 1)) * (2^bits - 1)), NaN -> 0."""
+    if srgb:
+        c = frame_mod.linear_to_srgb(c)
+    c = np.clip(np.nan_to_num(np.asarray(c).astype(np.float32), nan=0.0), 0.0, 1.0)
+    return np.rint(c * np.float32((1 << bits) - 1)).astype(np.uint8 if bits == 8 else np.uint16)
+
+
+def hard_float32_values():
+    """Every 1009th float32 in [0, 1], +-40 ulps around every linear and sRGB rounding point
+    (found by inverting the float64 formulas), specials and NaNs with payloads."""
+    spread = np.arange(0, 0x3F800001, 1009, dtype=np.uint32).view(np.float32)
+    k = np.arange(256) + 0.5
+    inv_srgb = np.where(k / 255 <= 0.04045, k / 255 / 12.92, ((k / 255 + 0.055) / 1.055) ** 2.4)
+    points = np.concatenate([k / 255, k / 65535 * 257, inv_srgb]).astype(np.float32)
+    near = (points.view(np.int32)[:, None] + np.arange(-40, 41, dtype=np.int32)).view(np.float32)
+    specials = np.array([0x7FC00000, 0x7FC000FF, 0x7F800001, 0xFFC00000, 0x7F800000, 0xFF800000,
+                         0x80000000, 0x00000001, 0x3F800001, 0xBF800000], np.uint32).view(np.float32)
+    c = np.concatenate([spread, near.ravel(), specials, np.float32([-0.1, 1.7, 3e38])])
+    return c[: len(c) // 3 * 3].reshape(-1, 1, 3)
+
+
+@pytest.mark.parametrize("srgb, bits", [(False, 8), (True, 8), (False, 16)])
+def test_fast_quantize_equals_the_definition(srgb, bits):
+    c = hard_float32_values()
+    assert c.dtype == np.float32 and np.isnan(c).sum() >= 4
+    np.testing.assert_array_equal(gs.quantize(c, srgb=srgb, bits=bits), definition(c, srgb, bits))
+
+
+@pytest.mark.parametrize("srgb", [False, True])
+def test_quantize_of_an_rgba_view_is_a_view_with_the_same_levels(srgb):
+    """GL frames' colour is the RGB view of the RGBA readback; quantize works on the whole
+    block and returns the RGB view of its result."""
+    rgba = np.random.default_rng(5).uniform(-0.2, 1.2, (70, 90, 4)).astype(np.float32)
+    rgba[3, 4, :3] = (np.nan, np.inf, -np.inf)
+    view = rgba[..., :3]
+    q = gs.quantize(view, srgb=srgb)
+    assert q.shape == (70, 90, 3) and q.dtype == np.uint8
+    np.testing.assert_array_equal(q, definition(view, srgb))
+    np.testing.assert_array_equal(q, gs.quantize(np.ascontiguousarray(view), srgb=srgb))
+    assert (q[3, 4] == (0, 255, 0)).all()
+
+
+def test_float64_srgb_keeps_the_float64_encoding():
+    # float64 input is sRGB-encoded before rounding to float32, as the definition says
+    c = np.random.default_rng(7).uniform(0, 1, (50, 40, 3))
+    np.testing.assert_array_equal(gs.quantize(c, srgb=True), definition(c, True))
