@@ -251,6 +251,31 @@ def _set_mask(frame, value) -> None:
 Frame.mask = property(_get_mask, _set_mask, doc="(H, W) bool coverage.")
 
 
+class DepthFromWindow:
+    """Depth not converted yet: GL window depth (H, W) float32 and ``to_eye`` (window depth ->
+    eye distance, float64), applied on first access of ``frame.depth`` (uncovered: +inf).
+    A frame asked for depth pays only the readback until someone reads it."""
+
+    def __init__(self, window: np.ndarray, to_eye):
+        self.window, self.to_eye = window, to_eye
+
+
+def _get_depth(frame):
+    depth = frame.__dict__.get("_depth")
+    if isinstance(depth, DepthFromWindow):
+        eye = depth.to_eye(depth.window)
+        depth = np.where(frame.mask, eye, np.inf).astype(np.float32)
+        frame.__dict__["_depth"] = depth
+    return depth
+
+
+def _set_depth(frame, value) -> None:
+    frame.__dict__["_depth"] = value
+
+
+Frame.depth = property(_get_depth, _set_depth, doc="(H, W) float32 eye-space depth or None.")
+
+
 def atomic_write(path: Path, write) -> Path:
     """Write a file through ``write(fileobj)`` into a temporary sibling, then rename it (the
     file gets the usual umask-based permissions, not mkstemp's 0600)."""

@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import time
 import weakref
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from glshade.gl.context import GLContext
 from glshade.model.errors import ClosedError, SceneError
-from glshade.frame import CoverageFromAlpha, Frame
+from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.draws import DrawPlan, plan_draws
@@ -135,9 +136,9 @@ class Renderer:
                       shading=shading, backend="gl", keys=keys, culling=plan.culling,
                       choices=plan.choices, srgb=target.fmt == "srgb8")
         t2 = time.perf_counter()
-        if depth:
-            eye_depth = view_depth_from_window(target.read_depth(), scene.camera)
-            frame.depth = np.where(frame.mask, eye_depth, np.inf).astype(np.float32)
+        if depth:  # read now (the next frame overwrites it), convert on first use
+            frame.depth = DepthFromWindow(target.read_depth(),
+                                          partial(view_depth_from_window, camera=scene.camera))
         frame.timings = {"draw_ms": 1e3 * (t1 - t0), "readback_ms": 1e3 * (t2 - t1),
                          "depth_ms": 1e3 * (time.perf_counter() - t2)}
         return frame

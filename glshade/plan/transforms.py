@@ -76,10 +76,16 @@ def mesh_transform(mesh, camera: Camera, aspect: float) -> MeshTransform:
 def view_depth_from_window(z_window: np.ndarray, camera: Camera) -> np.ndarray:
     """Eye-space distance along the view axis (world units) from GL window depth in [0, 1]."""
     n, f = camera.near, camera.far
-    z_ndc = 2.0 * np.asarray(z_window, dtype=np.float64) - 1.0
+    z = np.array(z_window, dtype=np.float64)   # one float64 buffer, updated in place
+    z *= 2.0
+    z -= 1.0                                   # NDC z
+    z *= f - n
     if camera.projection == "perspective":
-        return 2.0 * f * n / (f + n - z_ndc * (f - n))
-    return 0.5 * (z_ndc * (f - n) + (f + n))
+        np.subtract(f + n, z, out=z)
+        return np.divide(2.0 * f * n, z, out=z)
+    z += f + n
+    z *= 0.5
+    return z
 
 
 DEPTH_BITS = 24

@@ -131,3 +131,22 @@ def test_gl_unorm8_conversion_is_quantize_on_a_dense_sweep(renderer):
     assert np.abs(off).max() == 1             # not exact: llvmpipe's encoder approximates
     assert (off != 0).mean() < 0.10           # measured 6.8 % of a uniform sweep
     assert not off[c[:, 0, 0] <= 0.0031308].any()
+
+
+def test_depth_is_read_with_the_frame_and_converted_on_first_access(renderer):
+    from glshade.frame import DepthFromWindow
+    from glshade.plan.transforms import view_depth_from_window
+
+    sc = scene()
+    frame = renderer.render(sc, depth=True)
+    pending = frame.__dict__["_depth"]
+    assert isinstance(pending, DepthFromWindow)         # nothing converted yet
+    renderer.render(sc.replace(camera=helpers.camera("orthographic")), depth=True)
+    want = np.where(frame.mask, view_depth_from_window(pending.window, sc.camera), np.inf)
+    depth = frame.depth                                  # converts now, from its own readback
+    assert depth.dtype == np.float32 and frame.depth is depth
+    np.testing.assert_array_equal(depth, want.astype(np.float32))
+    assert np.isfinite(depth[frame.mask]).all() and np.isinf(depth[~frame.mask]).all()
+    assert renderer.render(sc).depth is None
+    u = renderer.render(sc, depth=True, dtype="uint8")
+    np.testing.assert_array_equal(u.depth, depth)        # the 8-bit target keeps depth
