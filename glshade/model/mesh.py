@@ -11,6 +11,7 @@ from functools import cached_property
 
 import numpy as np
 
+from glshade.lighting import SAFE_NORMALIZE_EPS
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
@@ -55,7 +56,8 @@ class Mesh:
             object.__setattr__(self, "colors", colors)
         source = "given"
         if self.normals is None:
-            normals, source = area_weighted_normals(pos, faces), "area-weighted"
+            normals, source = _accumulate_normals(self._face_cross, faces, len(pos)), \
+                "area-weighted"
             normals.setflags(write=False)
         else:
             # unit length in float64 now: a 1e39 normal would be Inf in float32, a 1e-40 one
@@ -112,10 +114,14 @@ class Mesh:
         return centre, float(np.linalg.norm(corners - centre, axis=1).max())
 
     @cached_property
+    def _face_cross(self) -> np.ndarray:
+        """(F, 3) float64 (v1 - v0) x (v2 - v0): twice the area along the face normal."""
+        return face_cross(self.positions, self.faces)
+
+    @cached_property
     def face_normals(self) -> np.ndarray:
         """(F, 3) float64 unit face normals (v1 - v0) x (v2 - v0); zero for zero-area faces."""
-        p = self.positions[self.faces]
-        return safe_normalize_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))
+        return safe_normalize_rows(self._face_cross)
 
     @cached_property
     def has_vertex_colors(self) -> bool:
@@ -124,15 +130,18 @@ class Mesh:
 
     @cached_property
     def _closure(self) -> tuple[bool, str]:
-        import trimesh
-
-        tm = trimesh.Trimesh(self.positions @ self.model_matrix[:3, :3].T, self.faces,
-                             process=True)  # merges duplicate vertices (faceted meshes)
-        if not tm.is_watertight:
-            return False, "not watertight"
-        if not tm.is_winding_consistent:
-            return False, "inconsistently wound"
-        if tm.volume <= 0:
+        """Exact, in NumPy: every edge has exactly two faces using it in opposite directions --
+        on the given indices, or else with vertices at the same position (to 1e-8, as trimesh
+        merges them) made one (faceted meshes) -- and the signed volume is positive (in world
+        orientation: a mirroring model matrix flips it)."""
+        if edge_pairing(self.faces, len(self.positions)):
+            ids = _merged_vertex_ids(self.positions)
+            verdict = edge_pairing(ids[self.faces], int(ids.max()) + 1)
+            if verdict:
+                return False, verdict
+        volume = float(np.einsum("ij,ij->", self.positions[self.faces[:, 0]] - self.origin,
+                                 self._face_cross)) / 6.0
+        if volume * np.linalg.det(self.model_matrix[:3, :3]) <= 0:
             return False, "wound inward (clockwise seen from outside)"
         return True, "closed and wound outward"
 
@@ -152,14 +161,53 @@ class Mesh:
         return len(self.faces)
 
 
+def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(F, 3) float64 (v1 - v0) x (v2 - v0), written out (np.cross is several times slower)."""
+    p0 = positions[faces[:, 0]]
+    a, b = positions[faces[:, 1]] - p0, positions[faces[:, 2]] - p0
+    out = np.empty_like(a)
+    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        np.subtract(a[:, j] * b[:, k], a[:, k] * b[:, j], out=out[:, i])
+    return out
+
+
 def area_weighted_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(N, 3) unit vertex normals: sum of adjacent face cross products (weight = 2 x area)."""
-    p = positions[faces]
-    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    acc = np.zeros_like(positions)
-    for corner in range(3):
-        np.add.at(acc, faces[:, corner], cross)
+    return _accumulate_normals(face_cross(positions, faces), faces, len(positions))
+
+
+def _accumulate_normals(cross: np.ndarray, faces: np.ndarray, n: int) -> np.ndarray:
+    # bincount sums in array order: corner 0 of every face, then corner 1, then corner 2
+    corners = faces.T.reshape(-1)
+    acc = np.stack([np.bincount(corners, weights=np.tile(cross[:, k], 3), minlength=n)
+                    for k in range(3)], axis=1)
     return safe_normalize_rows(acc)
+
+
+def _merged_vertex_ids(positions: np.ndarray) -> np.ndarray:
+    """(N,) int64: one id per distinct position rounded to 8 decimals."""
+    keys = np.ascontiguousarray(np.round(positions, 8) + 0.0)    # + 0.0: -0.0 == 0.0
+    rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * 3))).ravel()
+    return np.unique(rows, return_inverse=True)[1].reshape(-1)
+
+
+def edge_pairing(faces: np.ndarray, n: int) -> str:
+    """"" if every edge of (F, 3) ``faces`` over ``n`` vertices is used by exactly two faces in
+    opposite directions (watertight and consistently wound), else what fails.  One sort of
+    keys ``(min * n + max) * 2 + (a > b)``: a closed, consistent mesh sorts into pairs with the
+    same edge and direction bits 0, 1."""
+    a, b = faces.reshape(-1), faces[:, [1, 2, 0]].reshape(-1)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    keys = np.sort((lo * n + hi) * 2 + (a > b))
+    if len(keys) % 2 or np.any(lo == hi):
+        return "not watertight"
+    edge = keys >> 1
+    first, second = edge[0::2], edge[1::2]
+    if np.any(first != second) or np.any(second[:-1] == first[1:]):
+        return "not watertight"
+    if np.any(keys[0::2] & 1) or not np.all(keys[1::2] & 1):
+        return "inconsistently wound"
+    return ""
 
 
 def safe_normalize_rows(x: np.ndarray) -> np.ndarray:
@@ -188,13 +236,16 @@ def _model_matrix(m) -> np.ndarray:
 
 def _warn_degenerate(mesh: Mesh) -> None:
     zero_n = np.nonzero(~np.any(mesh.normals != 0, axis=1))[0]
-    used = np.unique(mesh.faces)
-    zero_n = zero_n[np.isin(zero_n, used)]
+    if len(zero_n):
+        used = np.zeros(len(mesh.positions), bool)
+        used[mesh.faces.reshape(-1)] = True
+        zero_n = zero_n[used[zero_n]]
     if len(zero_n):
         warnings.warn(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
                       f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
                       f"(ambient and emissive only)", MeshWarning, stacklevel=3)
-    zero_f = np.nonzero(~np.any(mesh.face_normals != 0, axis=1))[0]
+    # the faces face_normals leaves at zero (lighting.safe_normalize's threshold)
+    zero_f = np.nonzero(np.abs(mesh._face_cross).max(axis=1) < SAFE_NORMALIZE_EPS)[0]
     if len(zero_f):
         warnings.warn(f"{mesh.name}: {len(zero_f)} faces have zero area "
                       f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
