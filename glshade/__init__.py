@@ -8,14 +8,11 @@ moderngl: the GL backend (and its EGL stack) loads only when a :class:`Renderer`
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from typing import TYPE_CHECKING
 
 from glshade.version import __version__
-
-# ``diff`` and ``render`` are both a submodule and a function: bind the functions now, so a
-# later import of the submodule cannot shadow them (both modules are light: NumPy only).
-from glshade.diff import diff  # noqa: E402
-from glshade.render import render  # noqa: E402
 
 _LAZY = {
     "Camera": "glshade.model.camera",
@@ -38,9 +35,11 @@ _LAZY = {
     "DiffReport": "glshade.diff", "assert_close": "glshade.diff",
     "Tolerance": "glshade.tolerance",
     "advise": "glshade.accuracy.advise",
+    "diff": "glshade.diff", "render": "glshade.render",
 }
+_FUNCTION_MODULES = ("diff", "render")  # both a submodule and a public function
 
-__all__ = sorted([*_LAZY, "diff", "render"])
+__all__ = sorted(_LAZY)
 
 
 def __getattr__(name: str):
@@ -55,6 +54,19 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """Importing ``glshade.diff`` / ``glshade.render`` would bind the submodule over the
+    function of the same name; keep the function (the submodule stays in sys.modules)."""
+
+    def __setattr__(self, name, value):
+        if name in _FUNCTION_MODULES and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
 
 
 if TYPE_CHECKING:  # for type checkers and IDEs; never executed

@@ -6,16 +6,22 @@ per face (vertices are not shared between faces).
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 
 from glshade.model.mesh import Mesh
 from glshade.model.material import Material
 
 
+def _creation():
+    """trimesh.creation, imported on first use (trimesh costs ~0.1 s to import)."""
+    import trimesh.creation
+
+    return trimesh.creation
+
+
 def icosphere(subdivisions: int = 3, radius: float = 1.0, material: Material | None = None,
               **kwargs) -> Mesh:
     """Subdivided icosahedron, 20 * 4**subdivisions faces, radial unit normals."""
-    tm = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
+    tm = _creation().icosphere(subdivisions=subdivisions, radius=radius)
     kwargs.setdefault("name", f"icosphere{subdivisions}")
     return _smooth(tm.vertices, tm.faces, tm.vertices / radius, material, **kwargs)
 
@@ -23,7 +29,7 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0, material: Material | N
 def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
               material: Material | None = None, **kwargs) -> Mesh:
     """Latitude-longitude sphere with radial unit normals."""
-    tm = trimesh.creation.uv_sphere(radius=radius, count=[rings, segments])
+    tm = _creation().uv_sphere(radius=radius, count=[rings, segments])
     tm.merge_vertices()
     kwargs.setdefault("name", "uv_sphere")
     return _smooth(tm.vertices, tm.faces, tm.vertices / radius, material, **kwargs)
@@ -32,7 +38,7 @@ def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
 def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections: int = 48,
           minor_sections: int = 24, material: Material | None = None, **kwargs) -> Mesh:
     """Torus around the z axis with analytic unit normals."""
-    tm = trimesh.creation.torus(major_radius, minor_radius, major_sections, minor_sections)
+    tm = _creation().torus(major_radius, minor_radius, major_sections, minor_sections)
     p = np.asarray(tm.vertices, dtype=np.float64)
     ring = p.copy()
     ring[:, 2] = 0.0
@@ -45,7 +51,7 @@ def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections:
 def cube(size: float = 1.0, material: Material | None = None, **kwargs) -> Mesh:
     """Axis-aligned cube of edge ``size`` centred at the origin, 12 faces, face normals."""
     kwargs.setdefault("name", "cube")
-    return _faceted(trimesh.creation.box(extents=(size, size, size)), material, **kwargs)
+    return _faceted(_creation().box(extents=(size, size, size)), material, **kwargs)
 
 
 def plane(size: float = 2.0, divisions: int = 1, material: Material | None = None,

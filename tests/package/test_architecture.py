@@ -118,3 +118,29 @@ def test_reference_backend_renders_without_moderngl():
     assert result.returncode == 0, result.stdout + result.stderr
     assert "step 'import moderngl' failed" in result.stdout
     assert "pip install moderngl" in result.stdout
+
+
+def test_import_glshade_loads_nothing_heavy_and_the_functions_stay_functions():
+    """Issue 13: ``import glshade`` loads neither NumPy nor trimesh (about 15 ms instead of
+    120-200); a mesh from arrays renders with cull="auto" without trimesh; importing the
+    ``diff`` / ``render`` submodules leaves ``gs.diff`` / ``gs.render`` the functions."""
+    script = textwrap.dedent("""
+        import sys, types
+        import glshade as gs
+        heavy = [m for m in ("numpy", "trimesh", "moderngl", "PIL") if m in sys.modules]
+        assert not heavy, heavy
+        import numpy as np
+        import glshade.diff, glshade.render
+        from glshade.diff import DiffReport
+        assert isinstance(gs.diff, types.FunctionType) and gs.diff.__module__ == "glshade.diff"
+        assert isinstance(gs.render, types.FunctionType)
+        t = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+        mesh = gs.Mesh(t, [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+        frame = gs.render(gs.Scene(meshes=[mesh], lights=[gs.PointLight((2, 2, 4))]), "phong",
+                          (16, 16), backend="reference")
+        assert mesh.is_closed and frame.culling == ("back",), frame.culling
+        assert "trimesh" not in sys.modules
+    """)
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
