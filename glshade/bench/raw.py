@@ -1,6 +1,7 @@
 """The floor for ``glshade bench speed``: raw moderngl drawing the same mesh with a hand-written
-Phong shader (one attenuated point light, R.V specular) and reading back the same RGBA32F
-target -- no glshade code on the frame path."""
+Phong shader (one attenuated point light, R.V specular) and reading back an RGBA32F (dtype
+"f4") or RGBA8 ("f1") target, optionally through an MSAA framebuffer -- no glshade code on the
+frame path."""
 from __future__ import annotations
 
 import numpy as np
@@ -28,7 +29,7 @@ void main() {
 class RawPhong:
     """Draws one mesh of a glshade Scene (first mesh, first point light) with plain moderngl."""
 
-    def __init__(self, ctx, scene, size):
+    def __init__(self, ctx, scene, size, dtype: str = "f4", samples: int = 1):
         from glshade.plan.lightset import material_terms, pack_lights
         from glshade.plan.transforms import mesh_transform
 
@@ -48,21 +49,31 @@ class RawPhong:
         self.vao = ctx.vertex_array(self.prog, [(self.vbo[0], "3f", "in_position"),
                                                 (self.vbo[1], "3f", "in_normal")],
                                     index_buffer=self.ibo, index_element_size=4)
-        self.color = ctx.texture(size, 4, dtype="f4")
+        self.dtype = dtype
+        self.color = ctx.texture(size, 4, dtype=dtype)
         self.depth = ctx.depth_texture(size)
         self.fbo = ctx.framebuffer([self.color], self.depth)
-        self.out = np.empty((size[1], size[0], 4), np.float32)
+        self.draw_fbo, self.extra = self.fbo, []
+        if samples > 1:
+            self.extra = [ctx.renderbuffer(size, 4, samples=samples, dtype=dtype),
+                          ctx.depth_renderbuffer(size, samples=samples)]
+            self.draw_fbo = ctx.framebuffer([self.extra[0]], self.extra[1])
+            self.extra.append(self.draw_fbo)
+        self.out = np.empty((size[1], size[0], 4), np.float32 if dtype == "f4" else np.uint8)
 
     def frame(self) -> np.ndarray:
-        """Clear, draw, read back; the (H, W, 4) float32 buffer, rows bottom-up."""
-        self.fbo.use()
+        """Clear, draw, (resolve,) read back; the (H, W, 4) buffer, rows bottom-up."""
+        self.draw_fbo.use()
         self.ctx.enable(self.ctx.DEPTH_TEST | self.ctx.CULL_FACE)
         self.ctx.front_face, self.ctx.cull_face = "ccw", "back"   # glshade's own state differs
-        self.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.draw_fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.vao.render()
-        self.fbo.read_into(self.out, components=4, dtype="f4")
+        if self.draw_fbo is not self.fbo:
+            self.ctx.copy_framebuffer(self.fbo, self.draw_fbo)
+        self.fbo.read_into(self.out, components=4, dtype=self.dtype)
         return self.out
 
     def release(self) -> None:
-        for obj in (self.vao, self.ibo, *self.vbo, self.fbo, self.color, self.depth, self.prog):
+        for obj in (self.vao, self.ibo, *self.vbo, self.fbo, self.color, self.depth, self.prog,
+                    *self.extra):
             obj.release()

@@ -87,6 +87,11 @@ def report(args) -> str:
         plot = _plot(sc, args.output)
         out += ["", f"![cost vs triangles, pixels and lights]({plot.name})" if plot else
                 "(install matplotlib for the scaling plot)"]
+    from glshade.bench import peers
+
+    rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],
+                                  [256] if args.quick else [512, 1024], frames)
+    out += ["", *peers.report_lines(rows, skipped)]
     ref = bench.reference_cost([3, 5] if args.quick else [3, 5, 6], 256)
     out += ["", "## The oracle's price: NumPy reference vs GL, 256², Phong", ""]
     out += _table(ref, [("triangles", lambda r: str(r["triangles"])),
