@@ -43,17 +43,19 @@ def _rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def _time_frames(fn, frames: int) -> tuple[float, float]:
-    """(first call ms, median ms of ``frames`` further calls)."""
-    t = time.perf_counter()
-    fn()
-    first = 1e3 * (time.perf_counter() - t)
-    times = []
-    for _ in range(frames):
-        t = time.perf_counter()
+def _time_frames(fn, frames: int) -> dict:
+    """First call and median of ``frames`` further calls, wall-clock and process CPU ms (CPU
+    time counts llvmpipe's render threads too, and barely moves with other jobs' load)."""
+    def once():
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        times.append(1e3 * (time.perf_counter() - t))
-    return first, statistics.median(times)
+        return 1e3 * (time.perf_counter() - t), 1e3 * (time.process_time() - c)
+
+    first = once()
+    warm = [once() for _ in range(frames)]
+    return {"first_ms": first[0], "first_cpu_ms": first[1],
+            "frame_ms": statistics.median(w for w, _ in warm),
+            "cpu_ms": statistics.median(c for _, c in warm)}
 
 
 def _glshade(arrays, size, frames, opts):
@@ -73,8 +75,7 @@ def _glshade(arrays, size, frames, opts):
         f = r.render(state["scene"], **opts)
         return f.depth if use else f.color
 
-    first, med = _time_frames(frame, frames)
-    return {"first_ms": first, "frame_ms": med}
+    return _time_frames(frame, frames)
 
 
 def _raw(arrays, size, frames, opts):
@@ -95,8 +96,7 @@ def _raw(arrays, size, frames, opts):
             state["raw"] = RawPhong(ctx, scene, (size, size), **opts)
         return state["raw"].frame()
 
-    first, med = _time_frames(frame, frames)
-    return {"first_ms": first, "frame_ms": med}
+    return _time_frames(frame, frames)
 
 
 def _vtk(arrays, size, frames, opts):
@@ -122,8 +122,7 @@ def _vtk(arrays, size, frames, opts):
         pl.render()   # screenshot() renders only the first time; a no-op before that
         return pl.screenshot(return_img=True)
 
-    first, med = _time_frames(frame, frames)
-    return {"first_ms": first, "frame_ms": med}
+    return _time_frames(frame, frames)
 
 
 def _pyrender(arrays, size, frames, opts):
@@ -146,8 +145,7 @@ def _pyrender(arrays, size, frames, opts):
             state["scene"] = scene
         return r.render(state["scene"])
 
-    first, med = _time_frames(frame, frames)
-    return {"first_ms": first, "frame_ms": med}
+    return _time_frames(frame, frames)
 
 
 def _pose(np, position):
@@ -227,10 +225,10 @@ def _cell_table(rows, systems, key: str, fmt: str) -> list[str]:
     return out
 
 
-def ratio_table(rows) -> list[str]:
+def ratio_table(rows, key: str = "cpu_ms") -> list[str]:
     cells = sorted({(r["triangles"], r["size"]) for r in rows})
-    get = {(r["system"], r["triangles"], r["size"]): r["frame_ms"] for r in rows}
-    out = ["| ratio (warm frame ms) | target | " + " | ".join(f"{t:,} @ {s}²" for t, s in cells)
+    get = {(r["system"], r["triangles"], r["size"]): r[key] for r in rows}
+    out = [f"| ratio ({key}) | target | " + " | ".join(f"{t:,} @ {s}²" for t, s in cells)
            + " |", "|---|---|" + "---:|" * len(cells)]
     for label, num, den, target in RATIOS:
         vals = [(get.get((num, t, s)), get.get((den, t, s))) for t, s in cells]
@@ -246,11 +244,14 @@ def report_lines(rows, skipped) -> list[str]:
     out = ["## Peers: every configuration in its own process", "",
            f"Icosphere, one point light, camera at distance {EYE_DISTANCE}; frame = clear + draw"
            f" + readback into NumPy.  Load average at the end: {load}.", "",
-           "Warm frame, median ms:", "", *_cell_table(rows, SYSTEMS, "frame_ms", ".2f"), "",
-           *ratio_table(rows), "",
-           "First frame, ms (arrays in memory and a context made -> first image in NumPy; "
-           "glshade includes building gs.Mesh and its checks):", "",
+           "Warm frame, median process CPU ms (all threads; robust to other jobs' load):", "",
+           *_cell_table(rows, SYSTEMS, "cpu_ms", ".2f"), "",
+           "Warm frame, median wall-clock ms:", "", *_cell_table(rows, SYSTEMS, "frame_ms", ".2f"),
+           "", *ratio_table(rows, "cpu_ms"), "", *ratio_table(rows, "frame_ms"), "",
+           "First frame, wall ms / CPU ms (arrays in memory and a context made -> first image "
+           "in NumPy; glshade includes building gs.Mesh and its checks):", "",
            *_cell_table(rows, SYSTEMS, "first_ms", ".0f"), "",
+           *_cell_table(rows, SYSTEMS, "first_cpu_ms", ".0f"), "",
            "Peak RSS of the process, MB:", "", *_cell_table(rows, SYSTEMS, "rss_mb", ".0f"), ""]
     for system, why in skipped.items():
         out.append(f"* skipped {system}: {why}")

@@ -17,8 +17,9 @@ def test_peer_rows_come_from_separate_processes_and_make_a_report():
     for r in rows:
         assert r["triangles"] == 1280 and r["size"] == 64
         assert 0 < r["frame_ms"] < r["first_ms"] < 60_000 and 20 < r["rss_mb"] < 4000
+        assert 0 < r["cpu_ms"] < r["first_cpu_ms"]
     text = "\n".join(peers.report_lines(rows, skipped))
-    assert "| glshade 8-bit / raw RGBA8 | <= 1.10 |" in text
+    assert "| glshade 8-bit / raw RGBA8 | <= 1.10 |" in text and "ratio (cpu_ms)" in text
     assert "1,280 @ 64²" in text and "skipped no such system" in text
 
 
