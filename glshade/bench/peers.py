@@ -58,20 +58,30 @@ def _time_frames(fn, frames: int) -> dict:
             "cpu_ms": statistics.median(c for _, c in warm)}
 
 
+def _scene(arrays):
+    """The benchmark Scene around the given arrays (builds gs.Mesh and its checks)."""
+    from glshade.model.camera import Camera
+    from glshade.model.lights import PointLight
+    from glshade.model.material import Material
+    from glshade.model.mesh import Mesh
+    from glshade.model.scene import Scene
+
+    mesh = Mesh(arrays["positions"], arrays["faces"], normals=arrays["normals"],
+                material=Material(specular=(0.4,) * 3, shininess=32.0))
+    return Scene(meshes=[mesh], camera=Camera(eye=(0, 0, EYE_DISTANCE)),
+                 lights=[PointLight(position=LIGHT, attenuation=(1, 0.05, 0.01))])
+
+
 def _glshade(arrays, size, frames, opts):
-    import glshade as gs
+    from glshade.gl.renderer import Renderer
 
     samples, use = opts.pop("samples", 1), opts.pop("use", 0)
-    r = gs.Renderer(size=(size, size), samples=samples)
+    r = Renderer(size=(size, size), samples=samples)
     state = {}
 
     def frame():
         if "scene" not in state:
-            mesh = gs.Mesh(arrays["positions"], arrays["faces"], normals=arrays["normals"],
-                           material=gs.Material(specular=(0.4,) * 3, shininess=32.0))
-            state["scene"] = gs.Scene(meshes=[mesh], camera=gs.Camera(eye=(0, 0, EYE_DISTANCE)),
-                                      lights=[gs.PointLight(position=LIGHT,
-                                                            attenuation=(1, 0.05, 0.01))])
+            state["scene"] = _scene(arrays)
         f = r.render(state["scene"], **opts)
         return f.depth if use else f.color
 
@@ -81,14 +91,10 @@ def _glshade(arrays, size, frames, opts):
 def _raw(arrays, size, frames, opts):
     import moderngl
 
-    import glshade as gs
     from glshade.bench.raw import RawPhong
 
     ctx = moderngl.create_standalone_context(backend="egl")
-    mesh = gs.Mesh(arrays["positions"], arrays["faces"], normals=arrays["normals"],
-                   material=gs.Material(specular=(0.4,) * 3, shininess=32.0))
-    scene = gs.Scene(meshes=[mesh], camera=gs.Camera(eye=(0, 0, EYE_DISTANCE)),
-                     lights=[gs.PointLight(position=LIGHT, attenuation=(1, 0.05, 0.01))])
+    scene = _scene(arrays)   # untimed: the raw floor times GL work only
     state = {}
 
     def frame():
