@@ -23,6 +23,7 @@ from pathlib import Path
 
 from glshade.model.errors import GlshadeError, SceneError
 from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
+from glshade.model.limits import Limits
 from glshade.model.validate import check_size
 from glshade.model.scene import SHADINGS
 from glshade.io.scenefile import (DuplicateKeyError, build_scene, no_duplicate_keys, parse_text,
@@ -80,12 +81,13 @@ def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bit
     return hashlib.sha256(canonical(payload).encode()).hexdigest()
 
 
-def load_manifest(path) -> list[Job]:
-    """Every job of the manifest at ``path``; ManifestError listing each bad line."""
+def load_manifest(path, limits: Limits = Limits()) -> list[Job]:
+    """Every job of the manifest at ``path``; ManifestError listing each bad line, a size
+    over ``limits.max_pixels`` and a scene over ``limits.max_triangles`` included."""
     path = Path(path)
     if not path.is_file():
         raise ManifestError([f"{path}: no such manifest file"])
-    resolver = _Resolver(path)
+    resolver = _Resolver(path, limits)
     jobs, errors, seen = [], [], {}
     for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
         if not line.strip():
@@ -118,8 +120,8 @@ def _located(path: Path, n: int, message: str) -> str:
 class _Resolver:
     """Turns manifest lines into Jobs; scene files are parsed once, meshes built once."""
 
-    def __init__(self, manifest: Path):
-        self.manifest = manifest
+    def __init__(self, manifest: Path, limits: Limits = Limits()):
+        self.manifest, self.limits = manifest, limits
         self.folder = manifest.parent.resolve()
         self.meshes = MeshCache()
         self._scenes: dict[Path, dict] = {}
@@ -139,7 +141,11 @@ class _Resolver:
             sf = build_scene(merged, scene_path, build=self.meshes.build)
         except SceneError as exc:
             raise SceneError(_blame(str(exc), t, label)) from None
-        size = _line_size(t) or sf.size or (512, 512)
+        size = _line_size(t)
+        field = "size" if size else f"{label}size"
+        size = self.limits.check_size(size or sf.size or (512, 512), field)
+        self.limits.check_triangles(sum(m.triangle_count for m in sf.scene.meshes),
+                                    f"{label}meshes")
         output = self._output(t, sf.inputs + (self.manifest.resolve(),))
         base = scene_path.parent.resolve()
         digests = mesh_digests(merged, base)

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from glshade.batch import store as batch_store
 from glshade.batch.worker import JobResult, WorkerConfig
 from glshade.batch.manifest import load_manifest
+from glshade.model.limits import Limits, check_memory
 
 ENGINES = ("local", "dask", "ray")
 
@@ -129,19 +130,24 @@ def plan(jobs, summary: Summary) -> list:
 
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
-              progress: bool = True, scheduler: str | None = None) -> Summary:
+              progress: bool = True, scheduler: str | None = None,
+              limits: Limits = Limits()) -> Summary:
     """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
 
     workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device
     indices shared out as worker i -> devices[i % n] (None: the default device).  env: pairs
     set in each worker before its first GL context.  scheduler: a Dask scheduler address
-    (engine "dask" only; default: a LocalCluster of ``workers`` processes).
+    (engine "dask" only; default: a LocalCluster of ``workers`` processes).  limits: the
+    pixel and triangle budgets every line is checked against; with the local engine or a
+    LocalCluster, ``workers`` times the largest job must fit this machine's memory too.
     """
     from glshade.batch import engines as batch_engines
 
     start = time.perf_counter()
     run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
-    jobs = load_manifest(manifest)
+    jobs = load_manifest(manifest, limits)
+    if scheduler is None:  # the workers run here: all of them at once must fit in memory
+        check_batch_memory(manifest, jobs, workers)
     summary = Summary(manifest=str(manifest), total=len(jobs), engine=engine, workers=workers)
     todo = plan(jobs, summary)
     bar = _bar(len(jobs), summary.skipped, progress)
@@ -152,7 +158,8 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         if result.status != "done":
             bar.set_postfix(failed=summary.failed)
 
-    config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env))
+    config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env),
+                          max_pixels=limits.max_pixels, max_triangles=limits.max_triangles)
     try:
         if todo:
             summary.restarts = run(todo, workers, config, collect,
@@ -167,6 +174,13 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         except OSError as exc:  # a read-only manifest folder: the summary still lists them
             print(f"glshade: warning: cannot write the failure list: {exc}", file=sys.stderr)
     return summary
+
+
+def check_batch_memory(manifest, jobs, workers: int) -> None:
+    """LimitError naming the largest job's line if ``workers`` frames of its size need more
+    memory than this machine has (see :func:`glshade.model.limits.check_memory`)."""
+    largest = max(jobs, key=lambda j: j.size[0] * j.size[1])
+    check_memory(largest.size, workers, field=f"{manifest}:{largest.line}: size")
 
 
 def _bar(total: int, initial: int, enabled: bool):

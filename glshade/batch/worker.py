@@ -20,6 +20,7 @@ from pathlib import Path
 
 from glshade.batch import store as batch_store
 from glshade.batch.meshcache import MeshCache, mesh_digests
+from glshade.model.limits import DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES
 
 MAX_RENDERERS = 4  # warm renderers (one per image size) a worker keeps
 _local = threading.local()
@@ -28,11 +29,14 @@ _process_index: int | None = None  # set by the local engine's initializer
 
 @dataclass(frozen=True)
 class WorkerConfig:
-    """What every worker is told: EGL ``devices`` (indices, or None for the default device)
-    and ``env`` variables to set before its first GL context (e.g. LP_NUM_THREADS)."""
+    """What every worker is told: EGL ``devices`` (indices, or None for the default device),
+    ``env`` variables to set before its first GL context (e.g. LP_NUM_THREADS) and the
+    budgets of :class:`glshade.model.limits.Limits` its renderers keep to."""
 
     devices: tuple | None = None
     env: tuple = ()
+    max_pixels: int = DEFAULT_MAX_PIXELS
+    max_triangles: int = DEFAULT_MAX_TRIANGLES
 
 
 @dataclass
@@ -93,6 +97,7 @@ class _State:
         os.environ.update(dict(config.env))  # before the first GL context of this process
         self.index, self.label = index, label
         self.device = assign_device(index, config.devices)
+        self.config = config
         self.renderers: OrderedDict = OrderedDict()
         self.meshes = MeshCache()
 
@@ -102,7 +107,9 @@ class _State:
         size = tuple(size)
         r = self.renderers.get(size)
         if r is None:
-            r = self.renderers[size] = Renderer(size=size, device=self.device)
+            r = self.renderers[size] = Renderer(size=size, device=self.device,
+                                                max_pixels=self.config.max_pixels,
+                                                max_triangles=self.config.max_triangles)
             while len(self.renderers) > MAX_RENDERERS:
                 self.renderers.popitem(last=False)[1].close()
         self.renderers.move_to_end(size)

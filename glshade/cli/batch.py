@@ -11,6 +11,7 @@ import signal
 from pathlib import Path
 
 from glshade.io.outputs import UsageError
+from glshade.cli.limits import add_limit_options, limits_from
 
 SWEEPS = ("turntable", "sphere", "materials")
 
@@ -34,6 +35,7 @@ def add_batch(sub, common) -> None:
                    help="set LP_NUM_THREADS=N in each worker (llvmpipe's rasteriser threads)")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
     common(b, gl=False)
+    add_limit_options(b)
     b.set_defaults(run=run_batch_command)
 
 
@@ -89,7 +91,7 @@ def run_batch_command(args) -> int:
     with _sigterm_as_interrupt():
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
-                            scheduler=args.scheduler)
+                            scheduler=args.scheduler, limits=limits_from(args))
     print(summary.text())
     return summary.exit_code
 

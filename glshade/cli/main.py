@@ -16,6 +16,7 @@ from pathlib import Path
 
 from glshade.model.errors import GlshadeError
 from glshade.io.outputs import UsageError, check_output, parse_size
+from glshade.cli.limits import add_limit_options
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"}
@@ -87,6 +88,7 @@ def _add_render(sub) -> None:
                    help="N views around the camera target: numbered frames and an animated GIF")
     r.add_argument("--fps", type=float, default=12.0, help="turntable GIF frame rate")
     _common(r)
+    add_limit_options(r)
     r.set_defaults(run=_render)
 
 

@@ -18,6 +18,8 @@ from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera, orbit
 from glshade.io.scenefile import load_scene
+from glshade.cli.limits import limits_from
+from glshade.model.limits import Limits, check_memory
 
 
 class FrameSource:
@@ -28,8 +30,19 @@ class FrameSource:
         self.draw, self.name = draw, name
 
 
+def check_limits(limits: Limits, sf, size, from_option: bool, samples: int = 1) -> None:
+    """Refuse, before anything renders, a size over the pixel budget or the memory this
+    machine has, and a scene over the triangle budget; the error names ``--size`` or the
+    scene file's field, and the option that raises the limit."""
+    field = "--size" if from_option else f"{sf.path}: size"
+    limits.check_size(size, field)
+    check_memory(size, 1, samples, field)
+    limits.check_triangles(sum(m.triangle_count for m in sf.scene.meshes), f"{sf.path}: meshes")
+
+
 @contextlib.contextmanager
-def frame_source(backend: str, size, samples: int = 1, device: int | None = None):
+def frame_source(backend: str, size, samples: int = 1, device: int | None = None,
+                 limits: Limits = Limits()):
     """A :class:`FrameSource` for ``backend`` "gl" (one EGL context) or "reference"."""
     if backend == "reference":
         if samples != 1:
@@ -38,7 +51,8 @@ def frame_source(backend: str, size, samples: int = 1, device: int | None = None
         yield FrameSource(lambda scene, shading: render_reference(scene, shading, size),
                           "NumPy reference")
         return
-    with Renderer(size=size, device=device, samples=samples) as r:
+    with Renderer(size=size, device=device, samples=samples, max_pixels=limits.max_pixels,
+                  max_triangles=limits.max_triangles) as r:
         yield FrameSource(r.render, r.info["GL_RENDERER"])
 
 
@@ -46,11 +60,12 @@ def run(args) -> int:
     """The ``render`` command (see ``glshade render --help``)."""
     sf = load_scene(args.scene)
     size = args.size or sf.size or (512, 512)
+    check_limits(limits_from(args), sf, size, bool(args.size), args.samples)
     if args.turntable is not None:
         return _turntable(args, sf, size)
     outs = args.output or [Path(Path(args.scene).stem + ".png")]
     outs = distinct([check_output(o, sf.inputs, (".png", ".npy"), "-o") for o in outs], "-o")
-    with frame_source(args.backend, size, args.samples, args.device) as src:
+    with frame_source(args.backend, size, args.samples, args.device, limits_from(args)) as src:
         t = time.perf_counter()
         frame = src.draw(sf.scene, args.shading)
         ms = 1e3 * (time.perf_counter() - t)
@@ -86,7 +101,7 @@ def _turntable(args, sf, size) -> int:
         raise UsageError(f"--fps: expected 0 < fps <= 100, got {args.fps:g}")
     paths, gif = _turntable_paths(args, sf, n)
     times, pictures = [], []
-    with frame_source(args.backend, size, args.samples, args.device) as src:
+    with frame_source(args.backend, size, args.samples, args.device, limits_from(args)) as src:
         for i in tqdm(range(n), desc="turntable", unit="frame", file=sys.stderr):
             scene = sf.scene.replace(camera=orbit(sf.scene.camera, 360.0 * i / n))
             t = time.perf_counter()

@@ -10,6 +10,7 @@ from ctypes import CFUNCTYPE, POINTER, byref, c_char_p, c_int, c_uint, c_void_p
 from importlib import metadata
 
 from glshade.gl.context import APT_FIX, GLContext
+from glshade.model.limits import DEFAULT_MAX_PIXELS
 from glshade.model.errors import EGLError
 
 EGL_EXTENSIONS = 0x3055
@@ -95,6 +96,7 @@ def run(args) -> int:
     chosen = "--device" if args.device is not None else "default"
     print(f"GL ({chosen}, EGL device {g['device']}): {g['vendor']} | {g['renderer']} | "
           f"{g['version']}")
-    print(f"  limits: images up to {g['max_size']}x{g['max_size']} px, MSAA up to "
+    print(f"  limits: image sides up to {g['max_size']} px (GL), a pixel budget of "
+          f"{DEFAULT_MAX_PIXELS:,} px per image (8192x8192; --max-pixels), MSAA up to "
           f"{g['max_samples']} samples")
     return 0

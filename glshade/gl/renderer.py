@@ -9,6 +9,7 @@ import time
 import weakref
 from pathlib import Path
 
+import moderngl
 import numpy as np
 
 from glshade.gl.context import GLContext
@@ -22,18 +23,29 @@ from glshade.model.scene import SHADINGS, Scene
 from glshade.gl.target import RenderTarget
 from glshade.plan.transforms import view_depth_from_window
 from glshade.gl.upload import MeshBuffers
+from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, LimitError, Limits,
+                                  check_memory, frame_bytes, gb)
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
+
 
 class Renderer:
     """Headless GL renderer.
 
     size: (width, height) in pixels.  device: EGL device index or None.  samples: MSAA sample
-    count, 1 (default) for aliased, pixel-exact output.  Use ``with Renderer(...) as r`` or call
+    count, 1 (default) for aliased, pixel-exact output.  max_pixels / max_triangles: the
+    budgets of :class:`glshade.model.limits.Limits` (0: none), checked with the memory the
+    target needs before any GL allocation.  Use ``with Renderer(...) as r`` or call
     :meth:`close`; meshes are uploaded on first use and reused while they are alive.
     """
 
-    def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1):
+    def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1, *,
+                 max_pixels: int = DEFAULT_MAX_PIXELS,
+                 max_triangles: int = DEFAULT_MAX_TRIANGLES):
+        self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
+        self.limits = Limits(max_pixels=max_pixels, max_triangles=max_triangles)
         check_size(size)  # before any GL call; the device's own limit is checked below
+        self.limits.check_size(size)
+        check_memory(size, 1, samples if isinstance(samples, int) else 1)
         self._gl = GLContext(device)
         ctx = self._gl.ctx
         self.max_size = min(ctx.info["GL_MAX_TEXTURE_SIZE"], *ctx.info["GL_MAX_VIEWPORT_DIMS"])
@@ -46,9 +58,20 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
-        self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
-        with ctx:
-            self._target = RenderTarget(ctx, self.size, samples)
+        try:
+            with ctx:
+                self._target = RenderTarget(ctx, self.size, samples)
+        except moderngl.Error as exc:  # e.g. llvmpipe: no 16384x16384 RGBA32F texture
+            error = self._target_error(exc, ctx.info["GL_RENDERER"])
+            self.close()
+            raise error from None
+
+    def _target_error(self, exc, device: str) -> LimitError:
+        w, h = self.size
+        need = gb(frame_bytes(self.size, self.samples))
+        return LimitError(f"size: the GL device ({device}) cannot allocate a "
+                          f"{w}x{h} RGBA32F target with {self.samples} sample(s) ({need} to "
+                          f"render; GL says: {exc}); use a smaller size or fewer samples")
 
     @property
     def info(self) -> dict:
@@ -82,6 +105,7 @@ class Renderer:
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADINGS + ("auto",))
+        self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
         args = (scene, shading, cull, light_threshold, specialize, max_error)
         with ctx:  # make this renderer's context current (several may exist), then restore
             if self._last is None or self._last[0] != args:

@@ -91,7 +91,8 @@ def test_info_presets_and_console_script(tmp_path):
     p = glshade("info")
     assert p.returncode == 0, p.stderr
     assert "EGL devices:" in p.stdout and "GL (default, EGL device" in p.stdout
-    assert "limits: images up to" in p.stdout and "numpy " in p.stdout
+    assert "limits: image sides up to" in p.stdout and "pixel budget of 67,108,864" in p.stdout \
+        and "numpy " in p.stdout
     pyproject = (REPO / "pyproject.toml").read_text()
     assert 'glshade = "glshade.cli.main:main"' in pyproject
     script = Path(sys.executable).with_name("glshade")
