@@ -2,24 +2,30 @@
 distributed).  Each engine is ``run(jobs, workers, config, collect, replan, scheduler=None)
 -> restarts``: it calls ``collect(JobResult)`` once per finished job and keeps at most a few
 jobs per worker in flight, so a manifest of millions of lines never sits in a queue whole.
+A job that crashes its worker is quarantined (:mod:`glshade.batch.isolate`): the jobs in
+flight on a dying worker run again alone, and the one that crashes alone too is recorded as
+failed with its signal or exit code while the rest of the batch goes on.
 
 Processes are never forked from the batch process (forking a process that holds an EGL
 context or a driver's threads is unsafe): they come from a fork server that has imported
 glshade and nothing of GL (:func:`_context`), and each worker makes its own context in the
 one thread that uses it.  A local worker that dies (SIGKILL, out of memory) breaks the pool:
-the pool is rebuilt, the outputs are checked again (``replan``), and the rest goes on, at
-most ``MAX_RESTARTS`` times.  Dask reschedules the tasks of a lost worker itself.
+the outputs are checked again (``replan``), the suspects run alone, the pool is rebuilt and
+the rest goes on; crashes no suspect explains are retried at most ``MAX_RESTARTS`` times.
+Dask reschedules the tasks of a lost worker itself, and quarantines the ones it gives up on
+(KilledWorker).
 """
 from __future__ import annotations
 
 import logging
 import multiprocessing
 import os
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from itertools import islice
 
 from glshade.batch import store as batch_store
+from glshade.batch.isolate import quarantine
 from glshade.batch.worker import JobResult, init_local_worker, run_job
 from glshade.model.errors import GlshadeError
 from glshade.io.outputs import UsageError
@@ -54,34 +60,52 @@ def _distributed():
 def run_local(jobs, workers: int, config, collect, replan, scheduler=None) -> int:
     """Run ``jobs`` on ``workers`` processes; returns the number of pool restarts.
 
+    When a worker dies, the jobs in flight are suspects: each runs alone (:func:`quarantine`)
+    and the rest goes on in a new pool.  Crashes that no suspect reproduces alone (a worker
+    killed from outside) are retried at most ``MAX_RESTARTS`` times.
+
     Called from a script, that script must guard its top level with ``if __name__ ==
     "__main__":`` (new processes import the main module, as with any multiprocessing pool)."""
     if scheduler is not None:
         raise UsageError("--scheduler: only for --engine dask")
     pending = {j.line: j for j in jobs}
+    done = []
 
     def finished(result: JobResult) -> None:
         pending.pop(result.line, None)
+        done.append(result.status == "done")
         collect(result)
 
-    restarts = 0
+    restarts = unexplained = 0
     while pending:
-        before = len(pending)
         broken = _local_pass(list(pending.values()), workers, config, finished)
         if broken is None:
             break
-        if restarts == 0 and len(pending) == before:  # no job came back: workers cannot start
-            raise GlshadeError(f"the worker processes died before finishing any job ("
-                               f"{broken}); see the messages above, or run with --workers 1 "
-                               "--debug")
         restarts += 1
-        rest = replan(list(pending.values()))  # some may have finished before the crash
-        pending = {j.line: j for j in rest}
-        if pending and restarts > MAX_RESTARTS:
-            for job in rest:
-                _give_up(job, f"worker processes died {restarts} times", collect)
+        pending = {j.line: j for j in replan(list(pending.values()))}  # some may have finished
+        suspects = [j for j in broken[1] if j.line in pending]
+        crashed = _quarantine(suspects, workers, config, finished)
+        if suspects and crashed == len(suspects) and not any(done):
+            raise GlshadeError(f"the worker processes died before finishing any job ("
+                               f"{broken[0]}); see the messages above, or run with --workers 1 "
+                               "--debug")
+        unexplained += crashed == 0
+        if pending and unexplained > MAX_RESTARTS:
+            for job in list(pending.values()):
+                _give_up(job, f"worker processes died {restarts} times", finished)
             break
     return restarts
+
+
+def _quarantine(suspects, workers: int, config, collect) -> int:
+    """Run each suspect alone (``workers`` at a time); returns how many crashed alone."""
+    if not suspects:
+        return 0
+    with ThreadPoolExecutor(min(workers, len(suspects))) as pool:  # each waits on a child
+        results = list(pool.map(lambda job: quarantine(job, config), suspects))
+    for result in results:
+        collect(result)
+    return sum(r.error.startswith("quarantined:") for r in results)
 
 
 def _context():
@@ -98,8 +122,8 @@ def _context():
 
 
 def _local_pass(jobs, workers: int, config, collect):
-    """One pool over ``jobs``: None when all finished, else the BrokenProcessPool (a worker
-    died)."""
+    """One pool over ``jobs``: None when all finished, else (the BrokenProcessPool, the jobs
+    that were in flight when a worker died)."""
     ctx = _context()
     indices = ctx.Queue()
     for i in range(workers):
@@ -113,22 +137,26 @@ def _local_pass(jobs, workers: int, config, collect):
         while inflight and not broken:
             done, _ = wait(inflight, return_when=FIRST_COMPLETED)
             for future in done:
-                job = inflight.pop(future)
+                job = inflight[future]
                 try:
-                    collect(future.result())
+                    result = future.result()
                 except BrokenProcessPool as exc:
                     broken = exc
                     continue
                 except Exception as exc:  # e.g. a result that cannot be unpickled
+                    del inflight[future]
                     _give_up(job, f"{type(exc).__name__}: {exc}", collect)
+                else:
+                    del inflight[future]
+                    collect(result)
                 job = next(queue, None)
                 if job is not None and not broken:
                     broken = _submit(pool, job, config, inflight)
     except BaseException:  # Ctrl-C: local workers ignore SIGINT, the jobs in flight finish
         _drain(pool, inflight, collect)
         raise
-    _drain(pool, inflight, collect)
-    return broken
+    lost = _drain(pool, inflight, collect)
+    return None if broken is None else (broken, lost)
 
 
 def _submit(pool, job, config, inflight: dict):
@@ -140,13 +168,17 @@ def _submit(pool, job, config, inflight: dict):
     return None
 
 
-def _drain(pool, inflight, collect) -> None:
-    """Shut ``pool`` down (queued jobs cancelled, running ones finished) and collect the
-    results that came back."""
+def _drain(pool, inflight, collect) -> list:
+    """Shut ``pool`` down (queued jobs cancelled, running ones finished), collect the results
+    that came back, and return the jobs whose results did not."""
     pool.shutdown(wait=True, cancel_futures=True)
-    for future in inflight:
+    lost = []
+    for future, job in inflight.items():
         if future.done() and not future.cancelled() and future.exception() is None:
             collect(future.result())
+        else:
+            lost.append(job)
+    return lost
 
 
 def _give_up(job, reason: str, collect) -> None:
@@ -162,9 +194,13 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
     distributed = _distributed()
     cluster = None
     if scheduler is None:
-        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           silence_logs=logging.ERROR)
+        import dask
+
+        # a task on a worker that dies is not retried on the next one: it is quarantined
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                               processes=True, dashboard_address=None,
+                                               silence_logs=logging.ERROR)
     client = distributed.Client(cluster if cluster is not None else scheduler)
     try:
         if cluster is not None:
@@ -181,24 +217,30 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
 def _dask_loop(client, distributed, queue, window: int, config, collect) -> None:
     by_key, completed = {}, distributed.as_completed()
 
-    def submit(job) -> None:
-        future = client.submit(run_job, job, config, pure=False,
-                               key=f"glshade-job-{job.line}-{job.hash[:12]}")
-        by_key[future.key] = (future, job)
+    def submit(job, alone: bool = False) -> None:
+        task, kind = (quarantine, "alone") if alone else (run_job, "job")
+        future = client.submit(task, job, config, pure=False,
+                               key=f"glshade-{kind}-{job.line}-{job.hash[:12]}")
+        by_key[future.key] = (future, job, alone)
         completed.add(future)
 
     for job in islice(queue, window):
         submit(job)
     try:
         for future in completed:
-            job = by_key.pop(future.key)[1]
+            _, job, alone = by_key.pop(future.key)
             try:
                 collect(future.result())
-            except Exception as exc:  # KilledWorker and the like: the job is lost, not the run
+            except distributed.KilledWorker:  # it was on workers that died: run it alone
+                if not alone:
+                    submit(job, alone=True)
+                    continue
+                _give_up(job, "Dask: the workers running it alone died too", collect)
+            except Exception as exc:  # the job is lost, not the run
                 _give_up(job, f"Dask: {type(exc).__name__}: {exc}", collect)
             nxt = next(queue, None)
             if nxt is not None:
                 submit(nxt)
     except KeyboardInterrupt:
-        client.cancel([f for f, _ in by_key.values()])
+        client.cancel([entry[0] for entry in by_key.values()])
         raise

@@ -25,6 +25,10 @@ from glshade.model.limits import DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES
 MAX_RENDERERS = 4  # warm renderers (one per image size) a worker keeps
 _local = threading.local()
 _process_index: int | None = None  # set by the local engine's initializer
+_alone = False  # set in a quarantine child (glshade.batch.isolate)
+# Debugging aid for the crash-quarantine tests: a worker whose job uses a mesh file of this
+# name aborts (SIGABRT), as a crashing driver would.  Unset in normal use.
+CRASH_ON_MESH_ENV = "GLSHADE_DEBUG_CRASH_ON_MESH"
 
 
 @dataclass(frozen=True)
@@ -118,6 +122,8 @@ class _State:
 
 def _worker_identity() -> tuple[int, str]:
     """(index, label): the local engine's process index, else the Dask worker's name."""
+    if _alone:
+        return 0, f"alone-{os.getpid()}"
     if _process_index is not None:
         return _process_index, f"local-{_process_index}"
     try:
@@ -177,10 +183,26 @@ def _build(job, state: _State):
     from glshade.model.errors import SceneError
     from glshade.io.scenefile import build_scene
 
+    _debug_crash(job)
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
     return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build).scene
+
+
+def _debug_crash(job) -> None:
+    """Abort this process if the job uses a mesh file named ``$GLSHADE_DEBUG_CRASH_ON_MESH``."""
+    name = os.environ.get(CRASH_ON_MESH_ENV)
+    meshes = job.scene.get("meshes") if name else None
+    for m in meshes if isinstance(meshes, list) else ():
+        if isinstance(m, dict) and isinstance(m.get("file"), str) and Path(m["file"]).name == name:
+            os.abort()
+
+
+def init_alone_worker() -> None:
+    """Set up a quarantine child (:mod:`glshade.batch.isolate`): its label is alone-PID."""
+    global _alone
+    _alone = True
 
 
 def init_local_worker(indices, batch_pid: int) -> None:
