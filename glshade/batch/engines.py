@@ -20,6 +20,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+from pathlib import Path
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from itertools import islice
@@ -32,6 +33,8 @@ from glshade.io.outputs import UsageError
 
 MAX_RESTARTS = 3
 PER_WORKER = 4  # jobs in flight per worker
+CONNECT_TIMEOUT_S = 10.0  # --scheduler: time for the scheduler to answer
+WORKER_WAIT_S = 30.0  # --scheduler: time for a first worker to join
 
 
 def engine(name: str):
@@ -190,7 +193,10 @@ def _give_up(job, reason: str, collect) -> None:
 
 def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int:
     """Run ``jobs`` as Dask tasks: on a LocalCluster of ``workers`` processes with one thread
-    each, or on the cluster at ``scheduler``.  Returns 0 (Dask retries lost tasks itself)."""
+    each, or on the cluster at ``scheduler`` -- which must answer within
+    ``CONNECT_TIMEOUT_S``, have a worker within ``WORKER_WAIT_S``, and pass
+    :func:`check_cluster` -- else ClusterError (exit 2) before any job is sent.  Returns 0
+    (Dask retries lost tasks itself)."""
     distributed = _distributed()
     cluster = None
     if scheduler is None:
@@ -201,10 +207,12 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
                                                silence_logs=logging.ERROR)
-    client = distributed.Client(cluster if cluster is not None else scheduler)
+    client = _client(distributed, cluster if cluster is not None else scheduler, scheduler)
     try:
         if cluster is not None:
             client.wait_for_workers(workers)
+        else:
+            check_cluster(client, scheduler, jobs)
         window = PER_WORKER * max(len(client.scheduler_info()["workers"]), workers)
         _dask_loop(client, distributed, iter(jobs), window, config, collect)
     finally:
@@ -212,6 +220,48 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         if cluster is not None:
             cluster.close()
     return 0
+
+
+class ClusterError(GlshadeError):
+    """A Dask cluster that cannot run the batch: no scheduler at the address, no workers, or
+    workers that lack glshade or the manifest's files (the message names each worker)."""
+
+
+def _client(distributed, target, scheduler):
+    try:
+        return distributed.Client(target, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError) as exc:
+        raise ClusterError(f"--scheduler {scheduler}: no Dask scheduler answered within "
+                           f"{CONNECT_TIMEOUT_S:.0f} s ({type(exc).__name__}: {exc}); start one "
+                           "with `dask scheduler` there, or check the address and the "
+                           "firewall") from None
+
+
+def check_cluster(client, scheduler: str, jobs) -> None:
+    """ClusterError unless the cluster has a worker and every worker has glshade (this
+    version) and every mesh file of ``jobs`` (same path, same bytes)."""
+    from glshade.batch import probe
+    from glshade.version import __version__
+
+    try:
+        client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+    except TimeoutError:
+        raise ClusterError(f"--scheduler {scheduler}: the scheduler has no workers after "
+                           f"{WORKER_WAIT_S:.0f} s; start some with `dask worker {scheduler} "
+                           "--nthreads 1`") from None
+    files = sorted({(str(Path(j.base) / m["file"]), digest) for j in jobs
+                    for m, digest in zip(j.scene.get("meshes", []), j.mesh_files) if digest})
+    probe.by_value()
+    answers = client.run(probe.check_worker, __version__, files, on_error="return")
+    names = {a: w.get("name") for a, w in client.scheduler_info()["workers"].items()}
+    problems = []
+    for address, answer in sorted(answers.items()):
+        found = answer if isinstance(answer, list) else \
+            [f"the check itself failed ({type(answer).__name__}: {answer})"]
+        problems += [f"worker {address} (name {names.get(address)}): {p}" for p in found]
+    if problems:
+        raise ClusterError(f"--scheduler {scheduler}: {len(problems)} problem(s) on the "
+                           "cluster; nothing was rendered:\n  " + "\n  ".join(problems))
 
 
 def _dask_loop(client, distributed, queue, window: int, config, collect) -> None:

@@ -94,7 +94,7 @@ class Summary:
         """The human summary printed at the end of ``glshade batch``."""
         notes = [f"{self.engine} engine, {self.workers} worker(s)"]
         if self.cleaned:
-            notes.append(f"{self.cleaned} temporary file(s) of an interrupted run removed")
+            notes.append(f"{self.cleaned} temporary file(s) of an interrupted write removed")
         if self.restarts:
             notes.append(f"{self.restarts} pool restart(s) after a worker died")
         head = ("interrupted: " if self.interrupted else "") + \
@@ -164,6 +164,8 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         if todo:
             summary.restarts = run(todo, workers, config, collect,
                                    lambda rest: plan(rest, summary), scheduler=scheduler)
+            # every job came back: what remains are temporaries of writers that died
+            summary.cleaned += batch_store.clean_temporaries(j.output for j in todo)
     except KeyboardInterrupt:
         summary.interrupted = True
     finally:
