@@ -9,7 +9,7 @@ SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/
            $(wildcard shaders/*)
 PYTEST_ARGS ?=
 
-.PHONY: demo test bench system clean
+.PHONY: demo test bench fuzz system clean
 
 system:
 	@sh scripts/setup-system.sh $(PYTHON)
@@ -29,6 +29,12 @@ demo: system $(STAMP)
 test: system $(STAMP)
 	$(VBIN)/lint-imports --no-cache
 	GLSHADE_EXPECT_INSTALLED=1 $(VBIN)/pytest $(PYTEST_ARGS)
+
+# the fuzzers of tests/fuzz/ (scene files, mesh files, manifests) with FUZZ_EXAMPLES examples
+# each instead of make test's 60 (shrunk failures: tests/regressions/fuzz/last-failure-*.json)
+FUZZ_EXAMPLES ?= 2000
+fuzz: system $(STAMP)
+	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz
 
 # speed bench, then the accuracy sweep (issue 4; its plot and FLIP packages come with the
 # test extra, a superset of the bench extra); both write into docs/bench/

@@ -89,7 +89,10 @@ def load_manifest(path, limits: Limits = Limits()) -> list[Job]:
         raise ManifestError([f"{path}: no such manifest file"])
     resolver = _Resolver(path, limits)
     jobs, errors, seen = [], [], {}
-    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+    # JSON Lines ends lines at "\n" only: a string may hold U+2028 or \x0c, which
+    # str.splitlines would take for line breaks
+    for n, line in enumerate(path.read_text(encoding="utf-8").split("\n"), 1):
+        line = line.removesuffix("\r")
         if not line.strip():
             continue
         try:

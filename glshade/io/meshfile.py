@@ -21,7 +21,10 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     except SceneError as exc:
         raise SceneError(f"{path}: {exc}") from None
     kwargs.setdefault("name", path.stem)
-    return Mesh.from_trimesh(tm, material=material, **kwargs)
+    try:
+        return Mesh.from_trimesh(tm, material=material, **kwargs)
+    except SceneError as exc:  # NaN coordinates, faces past the vertices: say which file
+        raise SceneError(f"{path}: {exc}") from None
 
 
 def read_trimesh(path: Path):

@@ -56,7 +56,9 @@ class MeshTransform:
     """Per-draw matrices, float64.
 
     mvp: (4, 4) mesh-local -> clip.  model_rel: (4, 4) mesh-local -> eye-relative world.
-    normal_matrix: (3, 3) inverse transpose of the model matrix's linear part.
+    normal_matrix: (3, 3) inverse transpose of the model matrix's linear part, divided by
+    its largest absolute entry (normals are renormalised after it, so only its direction
+    matters, and a scale of 1e-200 no longer overflows float32 to inf).
     """
 
     mvp: np.ndarray
@@ -70,7 +72,7 @@ def mesh_transform(mesh, camera: Camera, aspect: float) -> MeshTransform:
     model_rel = translation(-eye) @ mesh.model_matrix @ translation(mesh.origin)
     mvp = projection_matrix(camera, aspect) @ view_rotation(camera) @ model_rel
     normal = np.linalg.inv(mesh.model_matrix[:3, :3]).T
-    return MeshTransform(mvp, model_rel, normal)
+    return MeshTransform(mvp, model_rel, normal / np.abs(normal).max())
 
 
 def view_depth_from_window(z_window: np.ndarray, camera: Camera) -> np.ndarray:
