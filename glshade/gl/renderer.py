@@ -5,6 +5,7 @@ buffers, write float64-composed uniforms as float32, draw, read back float colou
 """
 from __future__ import annotations
 
+import threading
 import time
 import weakref
 from pathlib import Path
@@ -36,11 +37,18 @@ class Renderer:
     budgets of :class:`glshade.model.limits.Limits` (0: none), checked with the memory the
     target needs before any GL allocation.  Use ``with Renderer(...) as r`` or call
     :meth:`close`; meshes are uploaded on first use and reused while they are alive.
+
+    Threads: an EGL context is current in at most one thread at a time, so each call makes
+    this renderer's context current in the calling thread for its duration only, under
+    :attr:`lock` (an RLock).  One Renderer may therefore be shared by threads (its calls run
+    one at a time), and renderers in different threads run side by side.  Direct moderngl
+    use goes inside ``with renderer.lock, renderer.ctx:``.
     """
 
     def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1, *,
                  max_pixels: int = DEFAULT_MAX_PIXELS,
                  max_triangles: int = DEFAULT_MAX_TRIANGLES):
+        self.lock = threading.RLock()
         self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
         self.limits = Limits(max_pixels=max_pixels, max_triangles=max_triangles)
         check_size(size)  # before any GL call; the device's own limit is checked below
@@ -97,6 +105,12 @@ class Renderer:
         shading="auto" picks flat / gouraud / phong per mesh to stay within ``max_error``
         levels of per-fragment lighting (``frame.choices`` says what and why).
         """
+        with self.lock:  # the cached plan and the context are this renderer's alone
+            return self._render_locked(scene, shading, depth, cull, specialize,
+                                       light_threshold, max_error)
+
+    def _render_locked(self, scene, shading, depth, cull, specialize, light_threshold,
+                       max_error) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene  # trimesh loads only for files
@@ -193,6 +207,10 @@ class Renderer:
 
     def close(self) -> None:
         """Free every GL object and the context; calling it again does nothing."""
+        with self.lock:
+            self._close_locked()
+
+    def _close_locked(self) -> None:
         if self._gl.closed:
             return
         self._last = None
