@@ -90,8 +90,10 @@ def load_manifest(path, limits: Limits = Limits()) -> list[Job]:
     resolver = _Resolver(path, limits)
     jobs, errors, seen = [], [], {}
     # JSON Lines ends lines at "\n" only: a string may hold U+2028 or \x0c, which
-    # str.splitlines would take for line breaks
-    for n, line in enumerate(path.read_text(encoding="utf-8").split("\n"), 1):
+    # str.splitlines would take for line breaks, and a lone "\r" is no break either
+    with open(path, encoding="utf-8", newline="") as f:
+        text = f.read()
+    for n, line in enumerate(text.split("\n"), 1):
         line = line.removesuffix("\r")
         if not line.strip():
             continue

@@ -10,7 +10,6 @@ import time
 import weakref
 from pathlib import Path
 
-import moderngl
 import numpy as np
 
 from glshade.gl.context import GLContext
@@ -66,6 +65,8 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
+        import moderngl  # here, not at the top: without it GLContext raises EGLError first
+
         try:
             with ctx:
                 self._target = RenderTarget(ctx, self.size, samples)
