@@ -20,19 +20,27 @@ from pathlib import Path
 
 from glshade.batch import store as batch_store
 from glshade.batch.meshcache import MeshCache, mesh_digests
+from glshade.model.limits import DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES
 
 MAX_RENDERERS = 4  # warm renderers (one per image size) a worker keeps
 _local = threading.local()
 _process_index: int | None = None  # set by the local engine's initializer
+_alone = False  # set in a quarantine child (glshade.batch.isolate)
+# Debugging aid for the crash-quarantine tests: a worker whose job uses a mesh file of this
+# name aborts (SIGABRT), as a crashing driver would.  Unset in normal use.
+CRASH_ON_MESH_ENV = "GLSHADE_DEBUG_CRASH_ON_MESH"
 
 
 @dataclass(frozen=True)
 class WorkerConfig:
-    """What every worker is told: EGL ``devices`` (indices, or None for the default device)
-    and ``env`` variables to set before its first GL context (e.g. LP_NUM_THREADS)."""
+    """What every worker is told: EGL ``devices`` (indices, or None for the default device),
+    ``env`` variables to set before its first GL context (e.g. LP_NUM_THREADS) and the
+    budgets of :class:`glshade.model.limits.Limits` its renderers keep to."""
 
     devices: tuple | None = None
     env: tuple = ()
+    max_pixels: int = DEFAULT_MAX_PIXELS
+    max_triangles: int = DEFAULT_MAX_TRIANGLES
 
 
 @dataclass
@@ -93,6 +101,7 @@ class _State:
         os.environ.update(dict(config.env))  # before the first GL context of this process
         self.index, self.label = index, label
         self.device = assign_device(index, config.devices)
+        self.config = config
         self.renderers: OrderedDict = OrderedDict()
         self.meshes = MeshCache()
 
@@ -102,7 +111,9 @@ class _State:
         size = tuple(size)
         r = self.renderers.get(size)
         if r is None:
-            r = self.renderers[size] = Renderer(size=size, device=self.device)
+            r = self.renderers[size] = Renderer(size=size, device=self.device,
+                                                max_pixels=self.config.max_pixels,
+                                                max_triangles=self.config.max_triangles)
             while len(self.renderers) > MAX_RENDERERS:
                 self.renderers.popitem(last=False)[1].close()
         self.renderers.move_to_end(size)
@@ -111,6 +122,8 @@ class _State:
 
 def _worker_identity() -> tuple[int, str]:
     """(index, label): the local engine's process index, else the Dask worker's name."""
+    if _alone:
+        return 0, f"alone-{os.getpid()}"
     if _process_index is not None:
         return _process_index, f"local-{_process_index}"
     try:
@@ -177,10 +190,26 @@ def _build(job, state: _State):
     from glshade.model.errors import SceneError
     from glshade.io.scenefile import build_scene
 
+    _debug_crash(job)
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
     return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build).scene
+
+
+def _debug_crash(job) -> None:
+    """Abort this process if the job uses a mesh file named ``$GLSHADE_DEBUG_CRASH_ON_MESH``."""
+    name = os.environ.get(CRASH_ON_MESH_ENV)
+    meshes = job.scene.get("meshes") if name else None
+    for m in meshes if isinstance(meshes, list) else ():
+        if isinstance(m, dict) and isinstance(m.get("file"), str) and Path(m["file"]).name == name:
+            os.abort()
+
+
+def init_alone_worker() -> None:
+    """Set up a quarantine child (:mod:`glshade.batch.isolate`): its label is alone-PID."""
+    global _alone
+    _alone = True
 
 
 def init_local_worker(indices, batch_pid: int) -> None:

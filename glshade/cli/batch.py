@@ -2,7 +2,8 @@
 
 Exit codes of ``batch``: 0 every job done or skipped; 1 some job failed (the others are
 done; see the summary and the failed jobs' ``.job.json``); 2 an invalid manifest or option
-(nothing rendered); 130 interrupted (Ctrl-C or SIGTERM: the jobs in flight finish first).
+(nothing rendered), a request over a resource limit, or a --scheduler cluster that cannot run
+the batch (no scheduler, no worker, a worker without glshade or the files); 130 interrupted (Ctrl-C or SIGTERM: the jobs in flight finish first).
 """
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import signal
 from pathlib import Path
 
 from glshade.io.outputs import UsageError
+from glshade.cli.limits import add_limit_options, limits_from
 
 SWEEPS = ("turntable", "sphere", "materials")
 
@@ -34,6 +36,7 @@ def add_batch(sub, common) -> None:
                    help="set LP_NUM_THREADS=N in each worker (llvmpipe's rasteriser threads)")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
     common(b, gl=False)
+    add_limit_options(b)
     b.set_defaults(run=run_batch_command)
 
 
@@ -89,7 +92,7 @@ def run_batch_command(args) -> int:
     with _sigterm_as_interrupt():
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
-                            scheduler=args.scheduler)
+                            scheduler=args.scheduler, limits=limits_from(args))
     print(summary.text())
     return summary.exit_code
 

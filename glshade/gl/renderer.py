@@ -5,6 +5,7 @@ buffers, write float64-composed uniforms as float32, draw, read back float colou
 """
 from __future__ import annotations
 
+import threading
 import time
 import weakref
 from functools import partial
@@ -23,18 +24,36 @@ from glshade.model.scene import SHADINGS, Scene
 from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
 from glshade.gl.upload import MeshBuffers
+from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, LimitError, Limits,
+                                  check_memory, frame_bytes, gb)
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
+
 
 class Renderer:
     """Headless GL renderer.
 
     size: (width, height) in pixels.  device: EGL device index or None.  samples: MSAA sample
-    count, 1 (default) for aliased, pixel-exact output.  Use ``with Renderer(...) as r`` or call
+    count, 1 (default) for aliased, pixel-exact output.  max_pixels / max_triangles: the
+    budgets of :class:`glshade.model.limits.Limits` (0: none), checked with the memory the
+    target needs before any GL allocation.  Use ``with Renderer(...) as r`` or call
     :meth:`close`; meshes are uploaded on first use and reused while they are alive.
+
+    Threads: an EGL context is current in at most one thread at a time, so each call makes
+    this renderer's context current in the calling thread for its duration only, under
+    :attr:`lock` (an RLock).  One Renderer may therefore be shared by threads (its calls run
+    one at a time), and renderers in different threads run side by side.  Direct moderngl
+    use goes inside ``with renderer.lock, renderer.ctx:``.
     """
 
-    def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1):
+    def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1, *,
+                 max_pixels: int = DEFAULT_MAX_PIXELS,
+                 max_triangles: int = DEFAULT_MAX_TRIANGLES):
+        self.lock = threading.RLock()
+        self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
+        self.limits = Limits(max_pixels=max_pixels, max_triangles=max_triangles)
         check_size(size)  # before any GL call; the device's own limit is checked below
+        self.limits.check_size(size)
+        check_memory(size, 1, samples if isinstance(samples, int) else 1)
         self._gl = GLContext(device)
         ctx = self._gl.ctx
         self.max_size = min(ctx.info["GL_MAX_TEXTURE_SIZE"], *ctx.info["GL_MAX_VIEWPORT_DIMS"])
@@ -47,8 +66,17 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
-        self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
         self._targets: dict[str, RenderTarget] = {}   # per colour format, made on first use
+        with ctx:  # creating left the context current in this thread; entering and leaving it
+            pass   # once releases it, so any thread can make it current for its own calls
+
+    def _target_error(self, exc, fmt: str) -> LimitError:
+        w, h = self.size
+        need = gb(frame_bytes(self.size, self.samples))
+        name = {"f4": "RGBA32F", "u1": "RGBA8", "srgb8": "SRGB8_ALPHA8"}[fmt]
+        return LimitError(f"size: the GL device ({self.info['GL_RENDERER']}) cannot allocate a "
+                          f"{w}x{h} {name} target with {self.samples} sample(s) ({need} to "
+                          f"render; GL says: {exc}); use a smaller size or fewer samples")
 
     @property
     def info(self) -> dict:
@@ -78,6 +106,12 @@ class Renderer:
         shading="auto" picks flat / gouraud / phong per mesh to stay within ``max_error``
         levels of per-fragment lighting (``frame.choices`` says what and why).
         """
+        with self.lock:  # the cached plan and the context are this renderer's alone
+            return self._render_locked(scene, shading, depth, cull, specialize,
+                                       light_threshold, max_error, dtype, srgb)
+
+    def _render_locked(self, scene, shading, depth, cull, specialize, light_threshold,
+                       max_error, dtype, srgb) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene  # trimesh loads only for files
@@ -87,6 +121,7 @@ class Renderer:
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADINGS + ("auto",))
         fmt = target_format(dtype, srgb)
+        self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
         args = (scene, shading, cull, light_threshold, specialize, max_error)
         with ctx:  # make this renderer's context current (several may exist), then restore
             if self._last is None or self._last[0] != args:
@@ -110,9 +145,17 @@ class Renderer:
         return prepared
 
     def _target(self, fmt: str) -> RenderTarget:
+        """The target of colour format ``fmt``, allocated on first use; a device that cannot
+        allocate it (llvmpipe: no 16384x8192 RGBA32F texture) gives a LimitError naming size."""
+        import moderngl  # here, not at the top: without it GLContext raises EGLError first
+
         target = self._targets.get(fmt)
         if target is None:
-            target = self._targets[fmt] = RenderTarget(self._gl.ctx, self.size, self.samples, fmt)
+            try:
+                target = RenderTarget(self._gl.ctx, self.size, self.samples, fmt)
+            except moderngl.Error as exc:
+                raise self._target_error(exc, fmt) from None
+            self._targets[fmt] = target
         return target
 
     def _render(self, ctx, scene: Scene, plan: DrawPlan, prepared, shading: str,
@@ -184,6 +227,10 @@ class Renderer:
 
     def close(self) -> None:
         """Free every GL object and the context; calling it again does nothing."""
+        with self.lock:
+            self._close_locked()
+
+    def _close_locked(self) -> None:
         if self._gl.closed:
             return
         self._last = None
