@@ -6,6 +6,7 @@ VENV ?= .venv
 VBIN := $(VENV)/bin
 STAMP := $(VENV)/.glshade-installed
 SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/compare/scenes/*) \
+           $(wildcard glshade/view/assets/*) \
            $(wildcard shaders/*)
 PYTEST_ARGS ?=
 

@@ -36,6 +36,7 @@ _LAZY = {
     "Tolerance": "glshade.tolerance",
     "advise": "glshade.accuracy.advise",
     "diff": "glshade.diff", "render": "glshade.render",
+    "view": "glshade.view",
 }
 _FUNCTION_MODULES = ("diff", "render")  # both a submodule and a public function
 
@@ -86,3 +87,4 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.plan.variant import VariantKey, variant_key
     from glshade.reference.renderer import render_reference
     from glshade.tolerance import Tolerance
+    from glshade.view import view

@@ -1,10 +1,13 @@
 #!/bin/sh
 # Checks what glshade needs from the operating system and installs it with apt where it can:
-# a Python >= 3.10 that can create virtual environments, and Mesa's EGL + llvmpipe.
+# a Python >= 3.10 that can create virtual environments, Mesa's EGL + llvmpipe, and Debian's
+# chromium (the browser tests of `glshade view` drive it with Playwright; no browser download).
 # Usage: scripts/setup-system.sh PYTHON
 set -eu
 PYTHON=${1:-python3}
 EGL_PACKAGES="libegl1 libegl-mesa0 libgl1-mesa-dri"
+# libgles2: ANGLE's gl-egl path runs WebGL2 on Mesa's GLES; fonts: the page's text
+BROWSER_PACKAGES="chromium libgles2 fonts-liberation"
 
 can_apt() { [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; }
 
@@ -35,16 +38,30 @@ if ! "$PYTHON" -c 'import venv, ensurepip' >/dev/null 2>&1; then
     need "Python's venv module" "python$ver-venv"
 fi
 
+installed() {  # installed PACKAGES...: all of them are installed (dpkg)
+    for p in "$@"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || return 1
+    done
+}
+
 egl_present() {
     if command -v dpkg-query >/dev/null 2>&1; then
-        for p in $EGL_PACKAGES; do
-            dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
-                || return 1
-        done
-        return 0
+        installed $EGL_PACKAGES
+        return
     fi
     ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' && ldconfig -p | grep -q 'libEGL_mesa'
 }
 if ! egl_present; then
     need "Mesa's EGL and software rasteriser (llvmpipe)" $EGL_PACKAGES
+fi
+
+browser_present() {
+    if command -v dpkg-query >/dev/null 2>&1; then
+        installed $BROWSER_PACKAGES
+        return
+    fi
+    command -v chromium >/dev/null 2>&1
+}
+if ! browser_present; then
+    need "Chromium (the browser tests of glshade view)" $BROWSER_PACKAGES
 fi

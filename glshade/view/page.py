@@ -1,0 +1,122 @@
+"""The `glshade view` page: one self-contained HTML file (no network fetch of any kind).
+
+The template ``assets/page.html`` and the script ``assets/view.js`` ship in the wheel; the
+scene's data (:func:`glshade.view.data.page_data`) is embedded as JSON.  Also the inputs the
+command accepts: a scene file, a mesh file (framed by :func:`mesh_scene`), or nothing (the
+built-in coarse / fine sphere pair of ``glshade compare``).
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from glshade.frame import atomic_write
+from glshade.io.meshfile import load_mesh
+from glshade.io.scenefile import load_scene
+from glshade.model.camera import Camera
+from glshade.model.lights import DirectionalLight
+from glshade.model.material import Material
+from glshade.model.scene import Scene
+from glshade.view.data import page_data
+
+DEFAULT_SIZE = (320, 200)
+SCENE_SUFFIXES = (".toml", ".json")
+# a mesh file gets: a glossy grey, lit from the upper left behind the viewer
+MESH_MATERIAL = Material(ambient=0.1, diffuse=0.7, specular=0.6, shininess=40)
+MESH_LIGHT = DirectionalLight(direction=(0.45, -0.5, -0.74))
+MESH_VIEW = (0.35, 0.3, 1.0)          # direction from the mesh centre to the eye
+MAX_PANEL = 2048
+
+
+def asset(name: str) -> str:
+    """Text of ``glshade/view/assets/<name>`` (package data)."""
+    return (resources.files("glshade.view") / "assets" / name).read_text(encoding="utf-8")
+
+
+def default_scene_path() -> Path:
+    """The built-in scene: glshade/scenes/highlight_miss.toml (as `glshade compare`)."""
+    return Path(str(resources.files("glshade"))) / "scenes" / "highlight_miss.toml"
+
+
+@dataclass(frozen=True)
+class ViewInput:
+    """What `glshade view` shows: scene, default panel size (or None), the files it read."""
+
+    scene: Scene
+    size: tuple[int, int] | None
+    inputs: tuple[Path, ...]
+    title: str
+
+
+def frame_mesh(centre, radius: float, fov_y: float = 35.0, aspect: float = 1.6) -> Camera:
+    """A perspective camera that shows the sphere (``centre`` (3,), ``radius``) whole, seen
+    from ``MESH_VIEW``: distance = radius / sin(half the narrower field of view) x 1.1."""
+    half = math.radians(fov_y) / 2
+    narrow = min(half, math.atan(math.tan(half) * aspect))
+    dist = 1.1 * radius / math.sin(narrow)
+    view = np.asarray(MESH_VIEW) / np.linalg.norm(MESH_VIEW)
+    centre = np.asarray(centre, float)
+    eye = centre + dist * view
+    near = max(dist - 1.5 * radius, 1e-3 * dist)
+    return Camera(eye=tuple(eye), target=tuple(centre), fov_y=fov_y, near=near,
+                  far=dist + 2 * radius)
+
+
+def mesh_scene(path) -> Scene:
+    """A default scene around the mesh file at ``path`` (any format gs.load_mesh reads)."""
+    mesh = load_mesh(path, material=MESH_MATERIAL)
+    centre, radius = mesh.bounding_sphere
+    return Scene(meshes=[mesh], lights=[MESH_LIGHT], camera=frame_mesh(centre, max(radius, 1e-9)),
+                 ambient=0.15, background=(0.02, 0.02, 0.025))
+
+
+def load_input(path=None) -> ViewInput:
+    """A scene file (.toml / .json), any other file as a mesh, or None: the built-in pair."""
+    if path is None:
+        sf = load_scene(default_scene_path())
+        return ViewInput(sf.scene, sf.size, (), "glshade view: coarse / fine spheres")
+    path = Path(path)
+    if path.suffix.lower() in SCENE_SUFFIXES:
+        sf = load_scene(path)
+        return ViewInput(sf.scene, sf.size, sf.inputs, f"glshade view: {path.name}")
+    return ViewInput(mesh_scene(path), None, (path,), f"glshade view: {path.name}")
+
+
+def panel_size(size) -> tuple[int, int]:
+    """The panel size the page uses for a scene's ``size``: DEFAULT_SIZE for None; a larger
+    one is scaled down to at most 512 px wide (three panels side by side fit a screen)."""
+    if size is None:
+        return DEFAULT_SIZE
+    w, h = int(size[0]), int(size[1])
+    if w > 512:
+        w, h = 512, max(1, round(h * 512 / w))
+    return w, h
+
+
+def script_json(obj) -> str:
+    """JSON that is safe inside ``<script type="application/json">`` (no ``</`` in it)."""
+    return json.dumps(obj, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+
+
+def build_html(scene: Scene, size=DEFAULT_SIZE, title: str = "glshade view") -> str:
+    """The whole page as text; ``size`` = (width, height) of each panel in pixels."""
+    w, h = (int(x) for x in size)
+    if not (1 <= w <= MAX_PANEL and 1 <= h <= MAX_PANEL):
+        raise ValueError(f"size: panels are 1..{MAX_PANEL} px a side, got {w}x{h}")
+    js = asset("view.js")
+    if "</script" in js.lower():
+        raise ValueError("view.js must not contain '</script'")
+    esc = title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    page = asset("page.html").replace("__TITLE__", esc).replace("/*__VIEW_JS__*/", js)
+    return page.replace("__GLSHADE_DATA__", script_json(page_data(scene, (w, h), title)))
+
+
+def export_html(scene: Scene, path, size=DEFAULT_SIZE, title: str = "glshade view") -> Path:
+    """Write the page to ``path`` atomically (a temporary sibling, then a rename)."""
+    text = build_html(scene, size, title).encode("utf-8")
+    return atomic_write(Path(path), lambda f: f.write(text))

@@ -1,0 +1,48 @@
+"""Fixtures of the `glshade view` tests: one chromium for the session, the default page."""
+import time
+
+import pytest
+
+import glshade as gs
+import view_helpers as vh
+from glshade.view import page as view_page
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless Debian chromium on Mesa llvmpipe (view_helpers.FLAGS); never skipped."""
+    with vh.sync_playwright() as p:
+        b = vh.launch(p)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="session")
+def default_scene():
+    return view_page.load_input(None).scene
+
+
+@pytest.fixture(scope="session")
+def default_html(default_scene, tmp_path_factory):
+    path = tmp_path_factory.mktemp("view") / "view.html"
+    t = time.perf_counter()
+    view_page.export_html(default_scene, path, vh.SIZE)
+    print(f"\nexport {time.perf_counter() - t:.2f} s, {path.stat().st_size / 1e6:.2f} MB")
+    return path
+
+
+@pytest.fixture(scope="module")
+def page(browser, default_html):
+    pg = vh.Page(browser, default_html.as_uri())
+    yield pg
+    pg.close()
+
+
+@pytest.fixture(scope="session")
+def view_renderer():
+    try:
+        r = gs.Renderer(size=vh.SIZE)
+    except gs.EGLError as exc:
+        pytest.fail(f"cannot create the headless GL renderer: {exc}", pytrace=False)
+    yield r
+    r.close()

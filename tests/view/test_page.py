@@ -1,0 +1,173 @@
+"""The `glshade view` page in headless chromium: it loads, runs glshade's own shaders, and its
+Gouraud / Phong panels are glshade's GL renders (within the accuracy target; measured:
+bit-identical on llvmpipe)."""
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import glshade as gs
+import view_helpers as vh
+from glshade.diff import heat_rgb
+from glshade.gl.glsl import load_glsl, program_sources
+from glshade.view.shaders import desktop_body
+
+SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "images" / "view.png"
+
+
+def test_loads_without_console_errors_and_has_webgl2(page):
+    info = page.js("glshadeView.info")
+    assert info["webgl2"] and info["float_targets"], info
+    assert vh.RENDERER_MUST_CONTAIN in info["renderer"], info
+    assert not [(t, m) for t, m in page.console if t in ("error", "pageerror", "warning")]
+    assert page.js("glshadeView.errors") == []
+    assert page.blocked == []
+    print(f"\npage load {page.load_s:.2f} s; {info}")
+
+
+def test_page_shaders_are_glshades_own(page):
+    """Every program in the page is program_sources(prelude) from shaders/, with the ES
+    header, and the page compiled them (no error above); lighting.glsl's text is in each."""
+    shaders = page.js("glshadeView.shaderSources()")
+    assert len(shaders) >= 12
+    lighting_body = load_glsl("lighting.glsl").strip().splitlines()[-1]
+    for sid, s in shaders.items():
+        desktop = program_sources(s["prelude"])
+        assert desktop_body(s["vertex"]) == desktop["vertex_shader"].partition("\n")[2], sid
+        assert desktop_body(s["fragment"]) == desktop["fragment_shader"].partition("\n")[2], sid
+        assert s["vertex"].startswith("#version 300 es\n") and lighting_body in s["fragment"]
+
+
+# control steps from the default state; "orbit" sets camera and light angles directly
+SETTINGS = {
+    "default": [],
+    "shininess-200": [("shininess", 230)],          # ns = 10^2.3
+    "ks-0.35-kd-0.8": [("ks", 0.35), ("kd", 0.8)],
+    "blinn-tess3": [("model", "blinn"), ("tess", "3")],
+    "cook-torrance-m0.15": [("model", "cook-torrance"), ("roughness", 0.15)],
+    "orbit-light": "orbit",
+}
+
+
+@pytest.mark.parametrize("name", list(SETTINGS))
+def test_panels_match_glshade(page, view_renderer, default_scene, name):
+    page.reset()
+    if SETTINGS[name] == "orbit":
+        page.js("glshadeView.set({yaw: 0.35, pitch: -0.2, zoom: 0.9, lyaw: -0.3, lpitch: 0.15})")
+    else:
+        for id_, value in SETTINGS[name]:
+            page.control(id_, value)
+    reps, ref = vh.compare_panels(page, default_scene, view_renderer)
+    print(f"\n[{name}] " + "; ".join(f"{sh}: {vh.describe(r)}" for sh, r in reps.items()))
+    for sh, rep in reps.items():
+        assert not rep.failures(**vh.BOUNDS), f"{name} {sh}:\n{rep}"
+        assert rep.interior.pixels > 5000      # the spheres are in view
+
+
+def test_readouts_are_glshades_diff(page, view_renderer, default_scene):
+    """max |G - P|, pixels over 1 level and triangles as gs.diff of glshade's two renders."""
+    for steps in ([], [("shininess", 250)], [("tess", "4")]):
+        page.reset()
+        for id_, value in steps:
+            page.control(id_, value)
+        r = page.js("glshadeView.readouts()")
+        ref = vh.scene_from_state(default_scene, page.js("glshadeView.state()"))
+        d = gs.diff(view_renderer.render(ref, shading="gouraud"),
+                    view_renderer.render(ref, shading="phong"))
+        both = d.mask_a & d.mask_b
+        want = (int(d.error[both].max()), int((d.error[both] > 1).sum()), int(both.sum()))
+        print(f"\n{steps}: page {r['max_levels']} levels, {r['over1_percent']:.2f} % > 1 "
+              f"({r['over1']} of {r['covered']} px); glshade {want}; "
+              f"frame {r['frame_ms']:.1f} ms (GL {r['gl_ms']:.1f} ms)")
+        assert (r["max_levels"], r["over1"], r["covered"]) == want
+        assert r["triangles"] == sum(m.triangle_count for m in ref.meshes)
+        assert page.page.inner_text("#r-max") == str(want[0])
+
+
+def test_slider_moves_image_and_readouts_as_glshade_predicts(page, view_renderer,
+                                                             default_scene):
+    """Sharper lobe: Phong's image changes, and the page's max |G - P| moves the way
+    glshade's own diff of the two settings says; finer spheres shrink the miss."""
+    page.reset()
+    before, r0 = page.panel("phong").to_uint8(), page.js("glshadeView.readouts()")
+    r1 = page.control("shininess", 250)
+    assert (page.panel("phong").to_uint8() != before).any()
+    predicted = []                       # glshade's diff at ns = 30 and at 10^2.5
+    for ns in (30.0, 10 ** 2.5):
+        sc = default_scene.replace(meshes=[replace(m, material=replace(m.material, shininess=ns))
+                                           for m in default_scene.meshes])
+        d = gs.diff(view_renderer.render(sc, shading="gouraud"),
+                    view_renderer.render(sc, shading="phong"))
+        predicted.append(int(d.error[d.mask_a & d.mask_b].max()))
+    assert (r0["max_levels"], r1["max_levels"]) == tuple(predicted)
+    assert predicted[1] != predicted[0]
+    r2 = page.control("tess", "5")       # both spheres fine: the miss must shrink
+    assert r2["max_levels"] < r0["max_levels"] and r2["triangles"] == 2 * 20480
+
+
+def test_heatmap_is_glshades(page, view_renderer, default_scene):
+    """The |G - P| panel is diff.heat_rgb(error, max, only_a, only_b) of glshade's diff."""
+    page.reset()
+    d = gs.diff(view_renderer.render(default_scene, shading="gouraud"),
+                view_renderer.render(default_scene, shading="phong"))
+    want = heat_rgb(d.error, int(d.error.max()), d.mask_a & ~d.mask_b, d.mask_b & ~d.mask_a)
+    import base64
+    got = np.frombuffer(base64.b64decode(page.js("glshadeView.heat()")), np.uint8)
+    assert np.array_equal(got.reshape(*want.shape[:2], 4)[..., :3], want)
+
+
+def test_modes_render_and_screenshot(page):
+    """Wireframe, flat panel, split screen and sRGB display render without errors; the
+    default view is the README's screenshot (docs/images/view.png)."""
+    page.reset()
+    page.control("shininess", 200)
+    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
+    page.page.screenshot(path=str(SCREENSHOT), full_page=True)
+    base = page.panel("gouraud").to_uint8()
+    for id_ in ("wire", "flat", "split", "srgb"):
+        page.control(id_, True)
+    assert page.panel("flat").mask.sum() > 5000
+    assert np.array_equal(page.panel("gouraud").to_uint8(), base)   # overlays are display-only
+    assert page.js("document.getElementById('fig-split').hidden") is False
+    page.reset()
+    assert not page.errors(), page.console
+
+
+def test_live_input_events_rerender(page):
+    """Without render(): an input event schedules a frame (requestAnimationFrame)."""
+    page.reset()
+    n0, r0 = page.js("glshadeView.frames()"), page.js("glshadeView.readouts()")
+    page.js("""() => { const e = document.getElementById('ks'); e.value = 0.2;
+                       e.dispatchEvent(new Event('input')); }""")
+    page.page.wait_for_function(f"glshadeView.frames() > {n0}", timeout=10000)
+    assert page.js("glshadeView.readouts()")["max_levels"] < r0["max_levels"]
+
+
+def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_scene):
+    """Real pointer input: drag orbits, shift-drag moves the light, the wheel zooms, the split
+    divider follows the mouse; the panels still match glshade's render of the new state."""
+    page.reset()
+    box = page.page.locator("#c-phong").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    m = page.page.mouse
+    m.move(x, y); m.down(); m.move(x + 30, y + 10, steps=3); m.up()
+    page.page.keyboard.down("Shift")
+    m.move(x, y); m.down(); m.move(x - 20, y + 15, steps=3); m.up()
+    page.page.keyboard.up("Shift")
+    m.move(x, y); m.wheel(0, -120)
+    page.page.wait_for_function("glshadeView.state().zoom < 1", timeout=10000)
+    page.js("glshadeView.render()")
+    st = page.js("glshadeView.state()")
+    assert st["yaw"] != 0 and st["pitch"] != 0 and st["lyaw"] != 0 and st["zoom"] < 1
+    reps, _ = vh.compare_panels(page, default_scene, view_renderer)
+    for sh, rep in reps.items():
+        assert not rep.failures(**vh.BOUNDS), (sh, str(rep))
+    page.control("split", True)
+    box = page.page.locator("#c-split").bounding_box()
+    d = page.page.locator("#divider").bounding_box()
+    m.move(d["x"] + d["width"] / 2, box["y"] + 20); m.down()
+    m.move(box["x"] + 0.25 * box["width"], box["y"] + 20, steps=4); m.up()
+    page.page.wait_for_function("Math.abs(glshadeView.state().divider - 0.25) < 0.03",
+                                timeout=10000)
+    page.reset()
