@@ -87,9 +87,9 @@ class Page:
     def wait_ready(frame):
         """Wait for the page script to finish its first frame, or fail saying WebGL2 (step 3)
         is what is missing when the page reports an error instead."""
-        frame.wait_for_function("document.body && (document.body.dataset.ready === '1' || "
-                                "document.getElementById('error').textContent.length > 0)",
-                                timeout=60000)
+        frame.wait_for_function("(document.body && document.body.dataset.ready === '1') || "
+                                "((document.getElementById('error') || {}).textContent || '')"
+                                ".length > 0", timeout=60000)
         err = frame.evaluate("document.getElementById('error').textContent")
         if err:
             pytest.fail(f"browser step 3 of 3 (WebGL2): the page could not render: {err}. "
