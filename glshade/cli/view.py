@@ -61,8 +61,8 @@ def run(args) -> int:
 
     def ready():
         print(f"glshade view: serving {server.url}  (Ctrl-C stops)", flush=True)
-        if not args.no_browser:
-            webbrowser.open(server.url)
+        if not args.no_browser and not webbrowser.open(server.url):
+            print("glshade view: no browser found; open the URL above", flush=True)
 
     serve(server, ready)
     print("glshade view: stopped", flush=True)

@@ -13,7 +13,7 @@ import sys
 import threading
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-from urllib.parse import unquote, urlsplit
+from urllib.parse import unquote
 
 HOST = "127.0.0.1"
 PAGE_PATHS = ("/", "/index.html")
@@ -48,7 +48,7 @@ class PageHandler(BaseHTTPRequestHandler):
         """OK for the page; FORBIDDEN for ``..`` segments or a foreign Host; else NOT_FOUND."""
         if host not in self.server.hosts:
             return HTTPStatus.FORBIDDEN
-        target = urlsplit(path).path
+        target = path.split("?", 1)[0].split("#", 1)[0]
         if ".." in unquote(target).replace("\\", "/").split("/"):
             return HTTPStatus.FORBIDDEN
         return HTTPStatus.OK if target in PAGE_PATHS else HTTPStatus.NOT_FOUND
@@ -70,7 +70,7 @@ class PageServer(ThreadingHTTPServer):
     """A ThreadingHTTPServer on 127.0.0.1 holding one page."""
 
     daemon_threads = True
-    allow_reuse_address = False
+    allow_reuse_address = True    # a restart on the same --port right after Ctrl-C works
 
     def __init__(self, page: bytes, port: int = 0):
         super().__init__((HOST, port), PageHandler)

@@ -31,3 +31,18 @@ def test_import_touches_no_gl():
             "('moderngl', 'glcontext', 'trimesh') or m.startswith('glshade.gl')))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0 and result.stdout.strip() == "[]", result.stdout + result.stderr
+
+
+def test_the_wheel_ships_the_view_page_assets():
+    """`glshade view`'s page template and script are package data of the installed wheel (its
+    RECORD lists them), and the page builds from them."""
+    from importlib import metadata
+
+    from glshade.view import page
+
+    shipped = {str(f) for f in metadata.files("glshade") or ()}
+    for name in ("page.html", "view.js"):
+        assert f"glshade/view/assets/{name}" in shipped or \
+            os.environ.get("GLSHADE_EXPECT_INSTALLED") != "1", sorted(shipped)[:20]
+        assert page.asset(name).strip()
+    assert "glshadeView" in page.asset("view.js") and "__GLSHADE_DATA__" in page.asset("page.html")

@@ -119,12 +119,18 @@ def test_heatmap_is_glshades(page, view_renderer, default_scene):
 
 def test_modes_render_and_screenshot(page):
     """Wireframe, flat panel, split screen and sRGB display render without errors; the
-    default view is the README's screenshot (docs/images/view.png)."""
+    default view with sRGB display and the wireframe is the README's screenshot
+    (docs/images/view.png)."""
     page.reset()
-    page.control("shininess", 200)
-    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
-    page.page.screenshot(path=str(SCREENSHOT), full_page=True)
     base = page.panel("gouraud").to_uint8()
+    page.control("srgb", True)
+    page.control("wire", True)
+    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
+    box = page.js("(() => { const r = document.getElementById('controls')"
+                  ".getBoundingClientRect(); return [r.bottom, document.getElementById("
+                  "'bar-top').getBoundingClientRect().right]; })()")
+    page.page.screenshot(path=str(SCREENSHOT), clip={"x": 0, "y": 0, "width": box[1] + 12,
+                                                     "height": box[0] + 12})
     for id_ in ("wire", "flat", "split", "srgb"):
         page.control(id_, True)
     assert page.panel("flat").mask.sum() > 5000
