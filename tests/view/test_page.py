@@ -167,6 +167,7 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     st = page.js("glshadeView.state()")
     assert st["yaw"] != 0 and st["pitch"] != 0 and st["lyaw"] != 0 and st["zoom"] < 1
     reps, _ = vh.compare_panels(page, default_scene, view_renderer)
+    print("\n[mouse] " + "; ".join(f"{sh}: {vh.describe(r)}" for sh, r in reps.items()))
     for sh, rep in reps.items():
         assert not rep.failures(**vh.BOUNDS), (sh, str(rep))
     page.control("split", True)
