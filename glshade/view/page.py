@@ -39,8 +39,9 @@ def asset(name: str) -> str:
 
 
 def default_scene_path() -> Path:
-    """The built-in scene: glshade/scenes/highlight_miss.toml (as `glshade compare`)."""
-    return Path(str(resources.files("glshade"))) / "scenes" / "highlight_miss.toml"
+    """The built-in scene of `glshade compare` (package data in glshade/compare/scenes; read
+    as a file: the tools import nothing of each other)."""
+    return Path(str(resources.files("glshade"))) / "compare" / "scenes" / "highlight_miss.toml"
 
 
 @dataclass(frozen=True)
