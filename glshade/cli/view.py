@@ -44,7 +44,7 @@ def run(args) -> int:
         out = check_output(args.export, [args.scene] if args.scene else [], (".html", ".htm"),
                            "--export")
     t0 = time.perf_counter()
-    inp = view_page.load_input(args.scene)
+    inp = view_page.load_input(args.scene, args.size)
     size = args.size or view_page.panel_size(inp.size)
     if out is not None:
         check_output(out, inp.inputs, (".html", ".htm"), "--export")

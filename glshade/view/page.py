@@ -19,6 +19,7 @@ from glshade.frame import atomic_write
 from glshade.io.meshfile import load_mesh
 from glshade.io.scenefile import load_scene
 from glshade.model.camera import Camera
+from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight
 from glshade.model.material import Material
 from glshade.model.scene import Scene
@@ -68,16 +69,19 @@ def frame_mesh(centre, radius: float, fov_y: float = 35.0, aspect: float = 1.6) 
                   far=dist + 2 * radius)
 
 
-def mesh_scene(path) -> Scene:
-    """A default scene around the mesh file at ``path`` (any format gs.load_mesh reads)."""
+def mesh_scene(path, aspect: float = 1.6) -> Scene:
+    """A default scene around the mesh file at ``path`` (any format gs.load_mesh reads),
+    framed for panels of ``aspect`` = width / height."""
     mesh = load_mesh(path, material=MESH_MATERIAL)
     centre, radius = mesh.bounding_sphere
-    return Scene(meshes=[mesh], lights=[MESH_LIGHT], camera=frame_mesh(centre, max(radius, 1e-9)),
-                 ambient=0.15, background=(0.02, 0.02, 0.025))
+    camera = frame_mesh(centre, max(radius, 1e-9), aspect=aspect)
+    return Scene(meshes=[mesh], lights=[MESH_LIGHT], camera=camera, ambient=0.15,
+                 background=(0.02, 0.02, 0.025))
 
 
-def load_input(path=None) -> ViewInput:
-    """A scene file (.toml / .json), any other file as a mesh, or None: the built-in pair."""
+def load_input(path=None, size=None) -> ViewInput:
+    """A scene file (.toml / .json), any other file as a mesh (framed for panels of ``size``,
+    default DEFAULT_SIZE), or None: the built-in pair."""
     if path is None:
         sf = load_scene(default_scene_path())
         return ViewInput(sf.scene, sf.size, (), "glshade view: coarse / fine spheres")
@@ -85,7 +89,8 @@ def load_input(path=None) -> ViewInput:
     if path.suffix.lower() in SCENE_SUFFIXES:
         sf = load_scene(path)
         return ViewInput(sf.scene, sf.size, sf.inputs, f"glshade view: {path.name}")
-    return ViewInput(mesh_scene(path), None, (path,), f"glshade view: {path.name}")
+    w, h = size or DEFAULT_SIZE
+    return ViewInput(mesh_scene(path, w / h), None, (path,), f"glshade view: {path.name}")
 
 
 def panel_size(size) -> tuple[int, int]:
@@ -108,7 +113,9 @@ def build_html(scene: Scene, size=DEFAULT_SIZE, title: str = "glshade view") -> 
     """The whole page as text; ``size`` = (width, height) of each panel in pixels."""
     w, h = (int(x) for x in size)
     if not (1 <= w <= MAX_PANEL and 1 <= h <= MAX_PANEL):
-        raise ValueError(f"size: panels are 1..{MAX_PANEL} px a side, got {w}x{h}")
+        raise SceneError(f"size: panels are 1..{MAX_PANEL} px a side, got {w}x{h}")
+    if not scene.meshes:
+        raise SceneError("meshes: the scene has no meshes; glshade view needs at least one")
     js = asset("view.js")
     if "</script" in js.lower():
         raise ValueError("view.js must not contain '</script'")
