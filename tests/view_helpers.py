@@ -108,8 +108,8 @@ class Page:
     def control(self, id_, value):
         """Move a control as a user would: set the element and fire its input event."""
         self.js("""([id, v]) => { const e = document.getElementById(id);
-                  if (e.type === 'checkbox') { e.checked = v; e.dispatchEvent(new Event('change')); }
-                  else { e.value = v; e.dispatchEvent(new Event('input')); } }""", [id_, value])
+                  if (e.type !== 'checkbox') { e.value = v; e.dispatchEvent(new Event('input')); }
+                  else { e.checked = v; e.dispatchEvent(new Event('change')); } }""", [id_, value])
         return self.js("glshadeView.render()")
 
     def panel(self, name) -> gs.Frame:

@@ -15,9 +15,10 @@ class NotebookError(GlshadeError):
 
 
 def iframe_html(page: str, width: int, height: int) -> str:
-    """A ``<div>`` with an ``<iframe>`` holding ``page`` as its ``srcdoc`` (a ``data:`` URL would pass Chrome's
-    2 MB URL limit), sandboxed to scripts only: the page runs in an opaque origin and cannot
-    touch the notebook."""
+    """A ``<div>`` with an ``<iframe>`` holding ``page`` as its ``srcdoc`` (a ``data:`` URL
+    would pass Chrome's 2 MB URL limit), sandboxed to scripts only: the page runs in an opaque
+    origin and cannot touch the notebook.  (The ``<div>`` keeps IPython's HTML from warning
+    "Consider using IPython.display.IFrame", which has no ``srcdoc``.)"""
     return (f'<div class="glshade-view"><iframe sandbox="allow-scripts" width="{width}" '
             f'height="{height}" style="border: 0" srcdoc="{html.escape(page, quote=True)}">'
             '</iframe></div>')

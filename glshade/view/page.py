@@ -1,9 +1,10 @@
 """The `glshade view` page: one self-contained HTML file (no network fetch of any kind).
 
-The template ``assets/page.html`` and the script ``assets/view.js`` ship in the wheel; the
-scene's data (:func:`glshade.view.data.page_data`) is embedded as JSON.  Also the inputs the
-command accepts: a scene file, a mesh file (framed by :func:`mesh_scene`), or nothing (the
-built-in coarse / fine sphere pair of ``glshade compare``).
+The template ``assets/page.html`` and the scripts ``assets/core.js``, ``draw.js`` and
+``view.js`` (joined in that order into the page's one script) ship in the wheel; the scene's
+data (:func:`glshade.view.data.page_data`) is embedded as JSON.  Also the inputs the command
+accepts: a scene file, a mesh file (framed by :func:`mesh_scene`), or nothing (the built-in
+coarse / fine sphere pair of ``glshade compare``).
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ MESH_MATERIAL = Material(ambient=0.1, diffuse=0.7, specular=0.6, shininess=40)
 MESH_LIGHT = DirectionalLight(direction=(0.45, -0.5, -0.74))
 MESH_VIEW = (0.35, 0.3, 1.0)          # direction from the mesh centre to the eye
 MAX_PANEL = 2048
+SCRIPTS = ("core.js", "draw.js", "view.js")   # one function scope, in this order
 
 
 def asset(name: str) -> str:
@@ -116,9 +118,9 @@ def build_html(scene: Scene, size=DEFAULT_SIZE, title: str = "glshade view") -> 
         raise SceneError(f"size: panels are 1..{MAX_PANEL} px a side, got {w}x{h}")
     if not scene.meshes:
         raise SceneError("meshes: the scene has no meshes; glshade view needs at least one")
-    js = asset("view.js")
+    js = "\n".join(asset(name) for name in SCRIPTS)
     if "</script" in js.lower():
-        raise ValueError("view.js must not contain '</script'")
+        raise ValueError("the page scripts must not contain '</script'")
     esc = title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     page = asset("page.html").replace("__TITLE__", esc).replace("/*__VIEW_JS__*/", js)
     return page.replace("__GLSHADE_DATA__", script_json(page_data(scene, (w, h), title)))

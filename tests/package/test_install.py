@@ -41,7 +41,7 @@ def test_the_wheel_ships_the_view_page_assets():
     from glshade.view import page
 
     shipped = {str(f) for f in metadata.files("glshade") or ()}
-    for name in ("page.html", "view.js"):
+    for name in ("page.html", *page.SCRIPTS):
         assert f"glshade/view/assets/{name}" in shipped or \
             os.environ.get("GLSHADE_EXPECT_INSTALLED") != "1", sorted(shipped)[:20]
         assert page.asset(name).strip()

@@ -45,11 +45,11 @@ def test_page_text_follows_a_change_in_shaders(monkeypatch):
 
 
 def test_the_page_script_holds_no_lighting_code():
-    """view.js and page.html contain none of lighting.glsl's function definitions."""
+    """The page's scripts and template contain none of lighting.glsl's function definitions."""
     names = re.findall(r"^\s*\w+\s+(\w+)\s*\(", strip_comments(glsl.load_glsl("lighting.glsl")),
                        re.MULTILINE)
     assert {"shade", "specular", "diffuse", "attenuation", "spot_factor"} <= set(names)
-    for asset in ("view.js", "page.html"):
+    for asset in (*view_page.SCRIPTS, "page.html"):
         text = view_page.asset(asset)
         for name in names:
             assert not re.search(rf"\b(vec3|float)\s+{name}\s*\(", text), (asset, name)
