@@ -33,16 +33,16 @@ RESET = ("glshadeView.set({tess: 'scene', ns: null, ka: null, kd: null, ks: null
          "wire: false, flat: false, split: false, srgb: false})")
 
 
-def launch(playwright):
+def launch(playwright, executable=CHROMIUM, flags=FLAGS):
     """Chromium on the gl-egl path, or a test failure naming the step and the fix."""
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"browser step 1 of 3 (chromium): {CHROMIUM} is missing. {FIX}",
+    if not Path(executable).exists():
+        pytest.fail(f"browser step 2 of 4 (chromium): {executable} is missing. {FIX}",
                     pytrace=False)
     try:
-        return playwright.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+        return playwright.chromium.launch(executable_path=executable, headless=True, args=flags)
     except Exception as exc:  # playwright.sync_api.Error and friends
-        pytest.fail(f"browser step 2 of 3 (launch): Playwright could not start {CHROMIUM}: "
-                    f"{str(exc).splitlines()[0]}. Check `{CHROMIUM} --version` runs; {FIX}",
+        pytest.fail(f"browser step 3 of 4 (launch): Playwright could not start {executable}: "
+                    f"{str(exc).splitlines()[0]}. Check `{executable} --version` runs; {FIX}",
                     pytrace=False)
 
 
@@ -50,7 +50,7 @@ def sync_playwright():
     try:
         from playwright.sync_api import sync_playwright as start
     except ImportError:
-        pytest.fail("browser step 0 of 3 (playwright): the Python package is missing; `make "
+        pytest.fail("browser step 1 of 4 (playwright): the Python package is missing; `make "
                     "test` installs it with pyproject's test extra (.venv/bin/pip install "
                     "'.[test]'). It uses the system chromium: never `playwright install`.",
                     pytrace=False)
@@ -85,14 +85,14 @@ class Page:
 
     @staticmethod
     def wait_ready(frame):
-        """Wait for the page script to finish its first frame, or fail saying WebGL2 (step 3)
+        """Wait for the page script to finish its first frame, or fail saying WebGL2 (step 4)
         is what is missing when the page reports an error instead."""
         frame.wait_for_function("(document.body && document.body.dataset.ready === '1') || "
                                 "((document.getElementById('error') || {}).textContent || '')"
                                 ".length > 0", timeout=60000)
         err = frame.evaluate("document.getElementById('error').textContent")
         if err:
-            pytest.fail(f"browser step 3 of 3 (WebGL2): the page could not render: {err}. "
+            pytest.fail(f"browser step 4 of 4 (WebGL2): the page could not render: {err}. "
                         f"Chromium needs Mesa's EGL/GLES for {' '.join(FLAGS)}; {FIX}",
                         pytrace=False)
 

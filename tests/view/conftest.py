@@ -9,12 +9,18 @@ from glshade.view import page as view_page
 
 
 @pytest.fixture(scope="session")
-def browser():
-    """Headless Debian chromium on Mesa llvmpipe (view_helpers.FLAGS); never skipped."""
+def playwright():
+    """Playwright's driver, once per session (its sync API cannot be started twice)."""
     with vh.sync_playwright() as p:
-        b = vh.launch(p)
-        yield b
-        b.close()
+        yield p
+
+
+@pytest.fixture(scope="session")
+def browser(playwright):
+    """Headless Debian chromium on Mesa llvmpipe (view_helpers.FLAGS); never skipped."""
+    b = vh.launch(playwright)
+    yield b
+    b.close()
 
 
 @pytest.fixture(scope="session")
