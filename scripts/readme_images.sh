@@ -33,3 +33,6 @@ sed -i 's/rotate = \[60, 0, 20\]/rotate = [60, 0, 23]/' "$T/suite/torus.toml"
 (cd "$T/suite" && "$ABS_PY" -m pytest -q -p no:cacheprovider --glshade-artifacts "$T/art" \
     > "$T/suite.txt") || test $? = 1
 cp "$T/art/test_torus.py_test_torus/test_torus/panel.png" $D/snapshot_failure.png
+# the `glshade view` page in headless chromium, written by its browser test
+GLSHADE_VIEW_SCREENSHOT="$PWD/$D/view.png" GLSHADE_EXPECT_INSTALLED=1 \
+    $PY -m pytest -q tests/view/test_page.py -k screenshot

@@ -1,11 +1,13 @@
 """The `glshade view` page in headless chromium: it loads, runs glshade's own shaders, and its
 Gouraud / Phong panels are glshade's GL renders (within the accuracy target; measured:
 bit-identical on llvmpipe)."""
+import os
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
 
 import glshade as gs
 import view_helpers as vh
@@ -13,7 +15,8 @@ from glshade.diff import heat_rgb
 from glshade.gl.glsl import load_glsl, program_sources
 from glshade.view.shaders import desktop_body
 
-SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "images" / "view.png"
+# the README's picture: scripts/readme_images.sh sets this to docs/images/view.png
+SCREENSHOT_ENV = "GLSHADE_VIEW_SCREENSHOT"
 
 
 def test_loads_without_console_errors_and_has_webgl2(page):
@@ -117,20 +120,30 @@ def test_heatmap_is_glshades(page, view_renderer, default_scene):
     assert np.array_equal(got.reshape(*want.shape[:2], 4)[..., :3], want)
 
 
-def test_modes_render_and_screenshot(page):
+def test_modes_render_and_screenshot(page, tmp_path):
     """Wireframe, flat panel, split screen and sRGB display render without errors; the
     default view with sRGB display and the wireframe is the README's screenshot
-    (docs/images/view.png)."""
+    (docs/images/view.png when $GLSHADE_VIEW_SCREENSHOT names it)."""
     page.reset()
     base = page.panel("gouraud").to_uint8()
     page.control("srgb", True)
     page.control("wire", True)
-    SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
+    shot = Path(os.environ.get(SCREENSHOT_ENV) or tmp_path / "view.png")
     box = page.js("(() => { const r = document.getElementById('controls')"
                   ".getBoundingClientRect(); return [r.bottom, document.getElementById("
                   "'bar-top').getBoundingClientRect().right]; })()")
-    page.page.screenshot(path=str(SCREENSHOT), clip={"x": 0, "y": 0, "width": box[1] + 12,
-                                                     "height": box[0] + 12})
+    page.page.screenshot(path=str(shot), clip={"x": 0, "y": 0, "width": box[1] + 12,
+                                               "height": box[0] + 12})
+    with Image.open(shot) as im:        # the Phong panel as the screenshot shows it
+        r = page.js("(() => { const r = document.getElementById('c-phong')"
+                    ".getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; })()")
+        x, y = round(r[0]), round(r[1])
+        shown = np.asarray(im.convert("RGB").crop((x, y, x + round(r[2]), y + round(r[3]))))
+    srgb = page.panel("phong").to_uint8(srgb=True)
+    wire = np.asarray(page.js("glshadeView.wireMask()"), bool).reshape(srgb.shape[:2])
+    assert shown.shape == srgb.shape and 0.005 < wire.mean() < 0.5
+    assert np.array_equal(shown[~wire], srgb[~wire])        # the panel is glshade's sRGB image
+    assert (shown[wire] > srgb[wire]).all(axis=1).mean() > 0.9   # lines blend toward white
     for id_ in ("wire", "flat", "split", "srgb"):
         page.control(id_, True)
     assert page.panel("flat").mask.sum() > 5000

@@ -123,7 +123,7 @@ function render() {
   colourBar(dif.max);
   const tris = draws.reduce((s, d) => s + d.geo.count / 3, 0);
   const t2 = performance.now();
-  last.raw = raw; last.frames++;
+  last.raw = raw; last.wire = wire; last.frames++;
   last.readouts = { max_levels: dif.max, over1_percent: dif.covered ? 100 * dif.over1 / dif.covered : 0,
                     over1: dif.over1, covered: dif.covered, triangles: tris,
                     gl_ms: t1 - t0, frame_ms: t2 - t0 };
@@ -217,6 +217,8 @@ window.glshadeView = {
   // RGBA of a panel as base64: float32 (RGBA32F target) or uint8, row 0 = top
   panel(name) { const p = last.raw[name]; return p ? { dtype: p instanceof Float32Array ? "f4" : "u1", data: b64of(p) } : null; },
   shaderSources() { return DATA.shaders; },
+  // the wireframe overlay's coverage (row 0 = top) as 0 / 1 per pixel, or null when it is off
+  wireMask() { const w = last.wire; return w ? Array.from({ length: W * H }, (_, i) => (w[4 * i + 3] > 0 ? 1 : 0)) : null; },
   // the heat-map panel's RGBA8 pixels as base64 (what the |G-P| canvas shows), row 0 = top
   heat() { return b64of(last.heat); },
 };
