@@ -22,10 +22,9 @@ CHROMIUM = os.environ.get("GLSHADE_CHROMIUM", "/usr/bin/chromium")
 FLAGS = ["--use-angle=gl-egl", "--ignore-gpu-blocklist"]
 RENDERER_MUST_CONTAIN = "llvmpipe"
 SIZE = (256, 160)
-# glshade's accuracy target (DESIGN.md): interior <= 1 level, <= 0.05 % of interior pixels at
-# 1 level, none >= 2, silhouette <= 1, coverage identical
-BOUNDS = dict(max_level=1, max_fraction_at_1=0.0005, silhouette_max_level=1,
-              max_coverage_mismatches=0)
+# glshade's accuracy target (DESIGN.md), the default Tolerance: interior <= 1 level, <= 0.05 %
+# of interior pixels above 0, silhouette <= 1, coverage identical
+TOLERANCE = gs.Tolerance()
 FIX = ("`make system` as root installs them (scripts/setup-system.sh), or: "
        "sudo apt-get install chromium libgles2 fonts-liberation")
 RESET = ("glshadeView.set({tess: 'scene', ns: null, ka: null, kd: null, ks: null, "

@@ -72,7 +72,7 @@ def test_scenes_match_glshade_offline(browser, tmp_path, case):
               + f"; load {pg.load_s:.2f} s")
         assert not pg.errors() and pg.blocked == [], (pg.console, pg.blocked)
         for sh, rep in reps.items():
-            assert not rep.failures(**vh.BOUNDS), f"{case} {sh}:\n{rep}"
+            assert not rep.failures(vh.TOLERANCE), f"{case} {sh}:\n{rep}"
             assert rep.interior.pixels > 500, f"{case}: nothing in view"
     finally:
         pg.close()

@@ -64,7 +64,7 @@ def test_panels_match_glshade(page, view_renderer, default_scene, name):
     reps, ref = vh.compare_panels(page, default_scene, view_renderer)
     print(f"\n[{name}] " + "; ".join(f"{sh}: {vh.describe(r)}" for sh, r in reps.items()))
     for sh, rep in reps.items():
-        assert not rep.failures(**vh.BOUNDS), f"{name} {sh}:\n{rep}"
+        assert not rep.failures(vh.TOLERANCE), f"{name} {sh}:\n{rep}"
         assert rep.interior.pixels > 5000      # the spheres are in view
 
 
@@ -182,7 +182,7 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     reps, _ = vh.compare_panels(page, default_scene, view_renderer)
     print("\n[mouse] " + "; ".join(f"{sh}: {vh.describe(r)}" for sh, r in reps.items()))
     for sh, rep in reps.items():
-        assert not rep.failures(**vh.BOUNDS), (sh, str(rep))
+        assert not rep.failures(vh.TOLERANCE), (sh, str(rep))
     page.control("split", True)
     box = page.page.locator("#c-split").bounding_box()
     d = page.page.locator("#divider").bounding_box()
