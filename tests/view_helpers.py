@@ -56,6 +56,22 @@ def sync_playwright():
     return start()
 
 
+def wait_until(frame, expr: str, timeout: float = 10.0) -> None:
+    """Poll the JavaScript expression ``expr`` until it is truthy (Playwright's
+    wait_for_function evaluates strings with eval, which the page's CSP forbids)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            if frame.evaluate(expr):
+                return
+            why = "still false"
+        except Exception as exc:   # a frame still navigating has no context yet
+            why = f"not evaluable ({str(exc).splitlines()[0]})"
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"{expr!r} {why} after {timeout} s")
+        time.sleep(0.05)
+
+
 class Page:
     """One loaded page with its console log; every request that is not the page's own URL
     scheme (file:// or the local server) is aborted and recorded."""
@@ -86,9 +102,9 @@ class Page:
     def wait_ready(frame):
         """Wait for the page script to finish its first frame, or fail saying WebGL2 (step 4)
         is what is missing when the page reports an error instead."""
-        frame.wait_for_function("(document.body && document.body.dataset.ready === '1') || "
-                                "((document.getElementById('error') || {}).textContent || '')"
-                                ".length > 0", timeout=60000)
+        wait_until(frame, "(document.body && document.body.dataset.ready === '1') || "
+                          "((document.getElementById('error') || {}).textContent || '')"
+                          ".length > 0", timeout=60)
         err = frame.evaluate("document.getElementById('error').textContent")
         if err:
             pytest.fail(f"browser step 4 of 4 (WebGL2): the page could not render: {err}. "

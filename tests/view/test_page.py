@@ -159,7 +159,7 @@ def test_live_input_events_rerender(page):
     n0, r0 = page.js("glshadeView.frames()"), page.js("glshadeView.readouts()")
     page.js("""() => { const e = document.getElementById('ks'); e.value = 0.2;
                        e.dispatchEvent(new Event('input')); }""")
-    page.page.wait_for_function(f"glshadeView.frames() > {n0}", timeout=10000)
+    vh.wait_until(page.page, f"glshadeView.frames() > {n0}")
     assert page.js("glshadeView.readouts()")["max_levels"] < r0["max_levels"]
 
 
@@ -175,7 +175,7 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     m.move(x, y); m.down(); m.move(x - 20, y + 15, steps=3); m.up()
     page.page.keyboard.up("Shift")
     m.move(x, y); m.wheel(0, -120)
-    page.page.wait_for_function("glshadeView.state().zoom < 1", timeout=10000)
+    vh.wait_until(page.page, "glshadeView.state().zoom < 1")
     page.js("glshadeView.render()")
     st = page.js("glshadeView.state()")
     assert st["yaw"] != 0 and st["pitch"] != 0 and st["lyaw"] != 0 and st["zoom"] < 1
@@ -188,6 +188,5 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     d = page.page.locator("#divider").bounding_box()
     m.move(d["x"] + d["width"] / 2, box["y"] + 20); m.down()
     m.move(box["x"] + 0.25 * box["width"], box["y"] + 20, steps=4); m.up()
-    page.page.wait_for_function("Math.abs(glshadeView.state().divider - 0.25) < 0.03",
-                                timeout=10000)
+    vh.wait_until(page.page, "Math.abs(glshadeView.state().divider - 0.25) < 0.03")
     page.reset()
