@@ -1,0 +1,390 @@
+"""A virtual gonioreflectometer (Westin, Arvo, Torrance 1992), float64 NumPy, vectorised.
+
+A micro-geometry is a small class with
+``trace(wi, rng) -> (wo, w, bounces)``: ``wi`` (N, 3) unit directions toward the light (the
+rays travel along -wi and land at uniformly random points of the periodic footprint, which
+the geometry samples itself), ``wo`` (N, 3) exit directions (unit, wo_z > 0 where w > 0),
+``w`` (N,) throughput (0 for rays that are absorbed, discarded or still inside after
+``max_bounces``), ``bounces`` (N,) int.  Vectorised over rays; Python loops only over the
+bounce count.
+
+Estimator (reconstruction, see research notes section 1.3): the symmetric kernel
+K(wi, wo) = f(wi, wo) cos(theta_i) cos(theta_o) is projected on real orthonormal SH
+(:mod:`sh`) up to band L on each side,
+
+    C_jk = int int Y_j(wi) K(wi, wo) Y_k(wo) dwi dwo.
+
+wi is drawn with pdf cos(theta_i)/pi; a ray exits at wo with throughput w; the sample value
+pi w Y_j(wi) Y_k(wo) is unbiased for C_jk; finally C <- (C + C^T)/2 (exact reciprocity, still
+unbiased).  Isotropic geometries use the reduced form of :mod:`sh` and, in addition, average
+each sample analytically over a common rotation of wi and wo about the normal:
+B_m[l, l'] ~ pi w P_l^m(z_i) P_l'^m(z_o) cos(m (phi_i - phi_o)) (less variance, same mean).
+Rays are split into ``batches`` independent batches (each with its own generator
+``default_rng([seed, b])``); the per-coefficient standard error is the batch standard
+deviation / sqrt(batches).
+
+Micro-geometries (each with a closed-form answer except the last):
+  LambertPlane(rho)                 f = rho/pi
+  BeckmannMicrosurface(m, ...)      single bounce: D G1(wi) G1(wo) / (4 cos cos), F = 1
+  VGrooves(m, ...)                  single bounce: D G_vcavity / (4 cos cos), F = 1
+  BrushedMetal(depth, ...)          parallel circular-arc mirror grooves (anisotropic)
+"""
+from __future__ import annotations
+
+import json
+import time
+import zipfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from glshade.brdf import sh
+from glshade.brdf.micro import sample_cosine
+
+FORMAT = "glshade-gonio-1"
+
+
+# --------------------------------------------------------------------------- the SH matrix
+
+
+@dataclass
+class GonioResult:
+    """A simulated BRDF as an SH matrix.
+
+    C: full form ((L+1)^2, (L+1)^2), or the packed isotropic vector (:func:`sh.iso_size`,)
+    (see :mod:`sh` for the layout); exactly symmetric (every block).  se: the per-coefficient
+    standard error, same shape.  albedo / albedo_se: mean throughput over cos-weighted
+    incidence (the hemispherical-hemispherical albedo) and its standard error; lost: rays
+    still inside after max_bounces (counted with w = 0)."""
+
+    C: np.ndarray
+    se: np.ndarray
+    L: int
+    isotropic: bool
+    geometry: str
+    params: dict
+    rays: int
+    seed: int
+    batches: int
+    chunk: int
+    albedo: float = float("nan")
+    albedo_se: float = float("nan")
+    lost: int = 0
+    mean_bounces: float = float("nan")
+    seconds: float = float("nan")
+    extra: dict = field(default_factory=dict)
+
+    # ---- access
+    def full(self):
+        """The full ((L+1)^2, (L+1)^2) matrix (expanded from the packed form if isotropic)."""
+        return sh.iso_to_full(self.C, self.L) if self.isotropic else np.asarray(self.C)
+
+    def max_se(self):
+        return float(np.max(self.se))
+
+    def kernel(self, wi, wo):
+        """Band-limited K_L(wi, wo) = sum_jk Y_j(wi) C_jk Y_k(wo), (...,) (not clamped)."""
+        return kernel_from_matrix(self.full(), self.L, wi, wo)
+
+    def evaluate(self, wi, wo, cos_min=0.05):
+        """f(wi, wo) (...,) in 1/sr: see :func:`evaluate_matrix`."""
+        return evaluate_matrix(self.full(), self.L, wi, wo, cos_min=cos_min)
+
+    def bake(self, **kwargs):
+        """Tabulate f: see :func:`bake`."""
+        return bake(self, **kwargs)
+
+    def directional_albedo(self, cos_theta_i, cos_min=1e-3):
+        """int K_L(wi, wo) dwo / cos(theta_i) for wi at cos_theta_i (phi = 0), (...,): uses
+        int Y_k dw = sqrt(4 pi) delta_k0 (the whole sphere of wo; band-limited in wi)."""
+        c = np.asarray(cos_theta_i, dtype=np.float64)
+        wi = np.stack([np.sqrt(np.maximum(1 - c * c, 0)), np.zeros_like(c), c], axis=-1)
+        yi = sh.sh_eval(wi, self.L)
+        a = yi @ self.full()[:, 0] * np.sqrt(4.0 * np.pi)
+        return a / np.maximum(c, cos_min)
+
+    # ---- file
+    def metadata(self):
+        return {"format": FORMAT, "L": self.L, "isotropic": self.isotropic,
+                "layout": "iso-blocks-m0..L-row-major" if self.isotropic else "full",
+                "geometry": self.geometry, "params": self.params, "rays": self.rays,
+                "seed": self.seed, "batches": self.batches, "chunk": self.chunk,
+                "albedo": self.albedo, "albedo_se": self.albedo_se, "lost": self.lost,
+                "mean_bounces": self.mean_bounces, "seconds": self.seconds,
+                "max_se": self.max_se(), "kernel": "f cos(theta_i) cos(theta_o)",
+                "sh": "real orthonormal, no Condon-Shortley phase, k = l(l+1)+m",
+                "extra": self.extra}
+
+    def save(self, path):
+        """One .npz file: arrays C, se and the JSON metadata (as uint8 bytes; no pickle)."""
+        meta = np.frombuffer(json.dumps(self.metadata()).encode("utf-8"), dtype=np.uint8)
+        with open(path, "wb") as fh:
+            np.savez(fh, C=np.asarray(self.C), se=np.asarray(self.se), meta=meta)
+        return path
+
+    @classmethod
+    def load(cls, path):
+        """Read a file written by :meth:`save`; ValueError naming the file if it is not one."""
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                C, se = z["C"], z["se"]
+                meta = json.loads(bytes(z["meta"]).decode("utf-8"))
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile, UnicodeDecodeError) as exc:
+            raise ValueError(f"{path}: not a glshade gonioreflectometer file ({exc})") from None
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"{path}: format {meta.get('format')!r}, expected {FORMAT!r}")
+        L, iso = int(meta["L"]), bool(meta["isotropic"])
+        shape = (sh.iso_size(L),) if iso else ((L + 1) ** 2, (L + 1) ** 2)
+        if C.shape != shape or se.shape != shape:
+            raise ValueError(f"{path}: C has shape {C.shape}, expected {shape} for L = {L}")
+        return cls(C=C, se=se, L=L, isotropic=iso, geometry=meta["geometry"],
+                   params=meta["params"], rays=int(meta["rays"]), seed=int(meta["seed"]),
+                   batches=int(meta["batches"]), chunk=int(meta["chunk"]),
+                   albedo=meta["albedo"], albedo_se=meta["albedo_se"], lost=int(meta["lost"]),
+                   mean_bounces=meta["mean_bounces"], seconds=meta["seconds"],
+                   extra=meta.get("extra", {}))
+
+
+def _accumulate_full(acc, wi, wo, w, L):
+    yi = sh.sh_eval(wi, L) * (np.pi * w)[:, None]
+    yo = sh.sh_eval(wo, L)
+    acc += yi.T @ yo
+
+
+def _accumulate_iso(acc_blocks, wi, wo, w, L):
+    """acc_blocks[m] += sum pi w p_l^m(z_i) p_l'^m(z_o) Re(u^m), u = (x_i + i y_i)(x_o - i y_o),
+    with p the sin^m-reduced normalised Legendre functions (so the product is
+    P_l^m P_l'^m cos(m dphi))."""
+    pi_ = sh.pmm_reduced(wi[:, 2], L)
+    po_ = sh.pmm_reduced(wo[:, 2], L)
+    ur = wi[:, 0] * wo[:, 0] + wi[:, 1] * wo[:, 1]
+    ui = wi[:, 1] * wo[:, 0] - wi[:, 0] * wo[:, 1]
+    cr, ci = np.ones_like(ur), np.zeros_like(ur)
+    base = np.pi * w
+    for m in range(L + 1):
+        if m > 0:
+            cr, ci = cr * ur - ci * ui, cr * ui + ci * ur
+        a = np.stack([pi_[l][m] for l in range(m, L + 1)], axis=-1) * (base * cr)[:, None]
+        b = np.stack([po_[l][m] for l in range(m, L + 1)], axis=-1)
+        acc_blocks[m] += a.T @ b
+
+
+def _symmetrise(C, L, iso):
+    if not iso:
+        return 0.5 * (C + C.T)
+    out = np.empty_like(C)
+    off = sh.iso_offsets(L)
+    for m in range(L + 1):
+        n = L + 1 - m
+        b = C[off[m]:off[m + 1]].reshape(n, n)
+        out[off[m]:off[m + 1]] = (0.5 * (b + b.T)).ravel()
+    return out
+
+
+def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, chunk=65_536,
+             progress=None, symmetrise=True):
+    """Run the virtual gonioreflectometer: ``rays`` rays on ``geometry``, SH band limit L.
+
+    isotropic: None = the geometry's own flag; True forces the reduced form (the azimuthal
+    average of an anisotropic surface).  batches: independent batches for the standard error
+    (>= 2).  chunk: rays traced per vectorised call (part of the reproducibility key: same
+    seed, rays, batches, chunk -> identical C).  progress: None, True (tqdm bar) or a
+    callable ``progress(done_rays, total_rays)``.  Returns a :class:`GonioResult`."""
+    L = int(L)
+    sh.n_coeffs(L)
+    rays, batches, chunk = int(rays), int(batches), int(chunk)
+    if batches < 2 or rays < batches:
+        raise ValueError(f"need batches >= 2 and rays >= batches, got rays={rays}, "
+                         f"batches={batches}")
+    iso = bool(geometry.isotropic if isotropic is None else isotropic)
+    sizes = np.full(batches, rays // batches)
+    sizes[: rays % batches] += 1
+    bar = None
+    if progress is True:
+        from tqdm import tqdm
+        bar = tqdm(total=rays, unit="ray", desc=geometry.name)
+        report = lambda done, total: bar.update(done - bar.n)   # noqa: E731
+    elif callable(progress):
+        report = progress
+    else:
+        report = None
+    t0 = time.perf_counter()
+    est = []
+    w_sum, w_sq, lost, bounce_sum, done = 0.0, 0.0, 0, 0, 0
+    w_batch = []
+    for b in range(batches):
+        rng = np.random.default_rng([int(seed), b])
+        if iso:
+            acc = [np.zeros((L + 1 - m, L + 1 - m)) for m in range(L + 1)]
+        else:
+            acc = np.zeros(((L + 1) ** 2, (L + 1) ** 2))
+        wb = 0.0
+        left = int(sizes[b])
+        while left > 0:
+            n = min(chunk, left)
+            wi = sample_cosine(n, rng)
+            wo, w, nb = geometry.trace(wi, rng)
+            w = np.asarray(w, dtype=np.float64)
+            live = w > 0.0
+            if iso:
+                _accumulate_iso(acc, wi[live], wo[live], w[live], L)
+            else:
+                _accumulate_full(acc, wi[live], wo[live], w[live], L)
+            wb += float(w.sum())
+            w_sq += float(np.dot(w, w))
+            lost += int(np.count_nonzero((w == 0.0) & (nb >= getattr(geometry, "max_bounces",
+                                                                         np.inf))))
+            bounce_sum += int(nb.sum())
+            left -= n
+            done += n
+            if report is not None:
+                report(done, rays)
+        if iso:
+            flat = np.concatenate([a.ravel() for a in acc])
+        else:
+            flat = acc
+        est.append(_symmetrise(flat / sizes[b], L, iso) if symmetrise else flat / sizes[b])
+        w_batch.append(wb / sizes[b])
+        w_sum += wb
+    if bar is not None:
+        bar.close()
+    est = np.array(est)
+    wts = sizes / rays
+    C = np.tensordot(wts, est, axes=1)
+    se = np.std(est, axis=0, ddof=1) / np.sqrt(batches)
+    return GonioResult(
+        C=C, se=se, L=L, isotropic=iso, geometry=geometry.name, params=geometry.params(),
+        rays=rays, seed=int(seed), batches=batches, chunk=chunk, albedo=w_sum / rays,
+        albedo_se=float(np.std(w_batch, ddof=1) / np.sqrt(batches)), lost=lost,
+        mean_bounces=bounce_sum / rays, seconds=time.perf_counter() - t0,
+        extra={} if symmetrise else {"symmetrised": False})
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+def kernel_from_matrix(C, L, wi, wo):
+    """K_L(wi, wo) = Y(wi) C Y(wo)^T for broadcastable (..., 3) direction arrays, (...,)."""
+    wi, wo = np.broadcast_arrays(np.asarray(wi, float), np.asarray(wo, float))
+    shape = wi.shape[:-1]
+    yi = sh.sh_eval(wi.reshape(-1, 3), L)
+    yo = sh.sh_eval(wo.reshape(-1, 3), L)
+    return np.einsum("nj,jk,nk->n", yi, np.asarray(C), yo).reshape(shape)
+
+
+def evaluate_matrix(C, L, wi, wo, cos_min=0.05):
+    """f(wi, wo) = max(K_L, 0) / (max(cos_i, cos_min) max(cos_o, cos_min)), (...,) in 1/sr.
+
+    0 unless both cosines are > 0.  K_L is clamped at 0 (truncation ringing makes it
+    negative in places); cos_min bounds the division at grazing angles, where the
+    truncated K_L does not vanish: so f <= max K_L / cos_min^2 everywhere.  f cos(theta_i),
+    what a renderer multiplies by the light, is then <= max K_L / cos_min."""
+    wi, wo = np.broadcast_arrays(np.asarray(wi, float), np.asarray(wo, float))
+    k = np.maximum(kernel_from_matrix(C, L, wi, wo), 0.0)
+    ci, co = wi[..., 2], wo[..., 2]
+    f = k / (np.maximum(ci, cos_min) * np.maximum(co, cos_min))
+    return np.where((ci > 0.0) & (co > 0.0), f, 0.0)
+
+
+def _dir(theta, phi):
+    st = np.sin(theta)
+    return np.stack([st * np.cos(phi), st * np.sin(phi), np.cos(theta)], axis=-1)
+
+
+def bake(result, n_theta=32, n_phi=64, cos_min=0.05):
+    """Tabulate f of a :class:`GonioResult` at bin centres.
+
+    Isotropic: table (n_theta, n_theta, n_phi) over (theta_i, theta_o, phi_d), theta in
+    [0, pi/2), phi_d = phi_o - phi_i in [0, pi] (the mirror symmetry of the reduced form).
+    Anisotropic: (n_theta, n_phi, n_theta, n_phi) over (theta_i, phi_i, theta_o, phi_o),
+    phi in [0, 2 pi).  Returns dict(table=..., theta=centres, phi=centres, axes=names)."""
+    th = (np.arange(n_theta) + 0.5) * (0.5 * np.pi / n_theta)
+    C = result.full()
+    if result.isotropic:
+        ph = (np.arange(n_phi) + 0.5) * (np.pi / n_phi)
+        ti, to, pd = np.meshgrid(th, th, ph, indexing="ij")
+        wi = _dir(ti, np.zeros_like(ti))
+        wo = _dir(to, pd)
+        axes = ("theta_i", "theta_o", "phi_d")
+    else:
+        ph = (np.arange(n_phi) + 0.5) * (2.0 * np.pi / n_phi)
+        ti, pi_, to, po = np.meshgrid(th, ph, th, ph, indexing="ij")
+        wi = _dir(ti, pi_)
+        wo = _dir(to, po)
+        axes = ("theta_i", "phi_i", "theta_o", "phi_o")
+    table = evaluate_matrix(C, result.L, wi, wo, cos_min=cos_min)
+    return {"table": table, "theta": th, "phi": ph, "axes": axes, "cos_min": cos_min}
+
+
+# --------------------------------------------------------------------------- exact references
+
+
+def project_isotropic(f, L, n_theta=64, n_phi=128):
+    """Packed isotropic SH matrix of K = f cos cos for a BRDF callable f(wi, wo) (...,),
+    by quadrature: Gauss-Legendre in z_i, z_o on [0, 1], midpoint in phi_d on [0, 2 pi):
+
+        B_m[l, l'] = 2 pi int int int P_l^m(z_i) P_l'^m(z_o) K cos(m phi_d) dz_i dz_o dphi_d.
+    """
+    z, wz = sh.gauss_legendre(n_theta, 0.0, 1.0)
+    ph = (np.arange(n_phi) + 0.5) * (2.0 * np.pi / n_phi)
+    zi, zo, pd = np.meshgrid(z, z, ph, indexing="ij")
+    si, so = np.sqrt(1 - zi * zi), np.sqrt(1 - zo * zo)
+    wi = np.stack([si, np.zeros_like(si), zi], axis=-1)
+    wo = np.stack([so * np.cos(pd), so * np.sin(pd), zo], axis=-1)
+    K = f(wi, wo) * zi * zo
+    P = sh.legendre_normalized(z, L)
+    out = []
+    dphi = 2.0 * np.pi / n_phi
+    for m in range(L + 1):
+        km = np.tensordot(K, np.cos(m * ph), axes=([2], [0])) * dphi      # (n_theta, n_theta)
+        pw = P[m] * wz[:, None]                                             # (n_theta, L+1-m)
+        out.append((2.0 * np.pi * pw.T @ km @ pw).ravel())
+    return np.concatenate(out)
+
+
+def lambert_matrix(rho, L):
+    """Exact packed isotropic C of the Lambertian plane: only B_0 = (rho/pi) a a^T."""
+    a = sh.hemisphere_cos_moments(L)
+    packed = np.zeros(sh.iso_size(L))
+    packed[: (L + 1) ** 2] = (rho / np.pi * np.outer(a, a)).ravel()
+    return packed
+
+
+def lambert_predicted_se(rho, L, rays, n=128):
+    """Predicted standard error of the (symmetrised, isotropic) estimate for the Lambertian
+    plane, packed like C.
+
+    wi, wo are independent with pdf cos/pi; the rotation-averaged sample is
+    X_ll' = pi rho P_l^m(z_i) P_l'^m(z_o) cos(m dphi), dphi uniform, and the symmetrised
+    S = (X_ll' + X_l'l)/2 has E[S^2] = pi^2 rho^2 c_m (M_ll M_l'l' + M_ll'^2) / 2 with
+    M_ll' = E[P_l^m P_l'^m] (z ~ 2 z dz), c_0 = 1, c_m = 1/2; se = sqrt((E[S^2] - B^2)/rays)."""
+    z, wz = sh.gauss_legendre(n, 0.0, 1.0)
+    P = sh.legendre_normalized(z, L)
+    exact = lambert_matrix(rho, L)
+    out = []
+    for m in range(L + 1):
+        M = (P[m] * (2.0 * wz * z)[:, None]).T @ P[m]
+        d = np.diag(M)
+        c2 = 1.0 if m == 0 else 0.5
+        out.append((np.pi ** 2 * rho ** 2 * c2 * 0.5 * (np.outer(d, d) + M * M)).ravel())
+    var = np.concatenate(out) - exact ** 2
+    return np.sqrt(np.maximum(var, 0.0) / rays)
+
+
+def white_furnace(geometry, rays_per_bin=20_000, bins=8, seed=0):
+    """Directional albedo int f cos(theta_o) dwo by tracing: incidence with cos(theta_i)
+    uniform in each of ``bins`` bins of [0, 1], phi uniform; the albedo is the mean
+    throughput.  Returns (cos_centres (bins,), albedo (bins,), standard error (bins,))."""
+    rng = np.random.default_rng([int(seed), 7919])
+    edges = np.linspace(0.0, 1.0, bins + 1)
+    alb, se = np.empty(bins), np.empty(bins)
+    for b in range(bins):
+        c = edges[b] + (edges[b + 1] - edges[b]) * rng.random(rays_per_bin)
+        c = np.maximum(c, 1e-6)
+        phi = 2.0 * np.pi * rng.random(rays_per_bin)
+        s = np.sqrt(1.0 - c * c)
+        wi = np.stack([s * np.cos(phi), s * np.sin(phi), c], axis=-1)
+        _, w, _ = geometry.trace(wi, rng)
+        alb[b] = w.mean()
+        se[b] = w.std(ddof=1) / np.sqrt(rays_per_bin)
+    return 0.5 * (edges[1:] + edges[:-1]), alb, se
