@@ -21,7 +21,7 @@ _LAZY = {
     "ShaderError": "glshade.model.errors",
     "DirectionalLight": "glshade.model.lights", "PointLight": "glshade.model.lights",
     "SpotLight": "glshade.model.lights",
-    "Material": "glshade.model.material",
+    "Material": "glshade.model.material", "BrdfTable": "glshade.model.brdf_table",
     "Mesh": "glshade.model.mesh", "MeshWarning": "glshade.model.mesh",
     "Scene": "glshade.model.scene",
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",

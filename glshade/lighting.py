@@ -147,10 +147,80 @@ def shade(P, N, V, c, material, lights, key):
 
 
 def light_term(N, L, V, c, att, intensity, material, key):
-    """att * Il * (kd*c*diffuse + ks*specular) for one light; att scalar or (...,)."""
+    """att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c *
+    tabulated_brdf for a tabulated material (key.brdf_table); att scalar or (...,)."""
+    if key.brdf_table:
+        term = c * tabulated_brdf(N, L, V, material.brdf)
+        return np.asarray(att)[..., None] * intensity * term
     term = material.kd * c * diffuse(N, L)[..., None]
     if key.specular:
         s = specular(N, L, V, material.ns, key.specular_model, material.roughness,
                      material.ior, key.fresnel)
         term = term + material.ks * s[..., None]
     return np.asarray(att)[..., None] * intensity * term
+
+
+# --- tabulated BRDFs (glshade.model.brdf_table.BrdfTable: MERL's half/difference layout) ----
+
+def safe_atan2(y, x):
+    """atan2(y, x) in (-pi, pi], and 0 at y = x = 0 (GLSL's atan(0, 0) is undefined)."""
+    y, x = np.asarray(y, dtype=np.float64), np.asarray(x, dtype=np.float64)
+    return np.where((y == 0.0) & (x == 0.0), 0.0, np.arctan2(y, x))
+
+
+def rusinkiewicz(N, L, V):
+    """(theta_h, theta_d, phi_d) (..., 3), radians, of the pair (L, V) about N.
+
+    H = safe_normalize(L + V); theta_h = angle(N, H), theta_d = angle(L, H), both as atan2 of
+    |cross| and dot (accurate near 0, unlike acos); phi_d = azimuth of L about H from
+    X = safe_normalize((N.H) H - N) (in the N-H plane, away from N) toward Y = H x X, folded
+    into [0, pi] by + pi (period pi: reciprocity); phi_d = 0 where X or L's projection is 0."""
+    N, L, V = (np.asarray(a, dtype=np.float64) for a in (N, L, V))
+    H = safe_normalize(L + V)
+    nh = _dot(N, H)
+    theta_h = safe_atan2(np.linalg.norm(np.cross(N, H), axis=-1), nh)
+    theta_d = safe_atan2(np.linalg.norm(np.cross(L, H), axis=-1), _dot(L, H))
+    X = safe_normalize(nh[..., None] * H - N)
+    phi = safe_atan2(_dot(L, np.cross(H, X)), _dot(L, X))
+    return np.stack([theta_h, theta_d, np.where(phi < 0.0, phi + np.pi, phi)], axis=-1)
+
+
+def _table_axis(u, n, periodic):
+    """Lower index, upper index and weight of the upper one at continuous texel coordinate
+    u (bin centres at integers); clamped to [0, n-1], or wrapped modulo n if periodic."""
+    if periodic:
+        i0 = np.floor(u)
+        t = u - i0
+        i0 = np.mod(i0, n).astype(np.int64)
+        return i0, np.mod(i0 + 1, n), t
+    x = np.clip(u, 0.0, n - 1.0)
+    i0 = np.minimum(np.floor(x), n - 2.0)
+    return i0.astype(np.int64), i0.astype(np.int64) + 1, x - i0
+
+
+def brdf_lookup(angles, table):
+    """f (..., 3) in 1/sr: ``table`` (n_h, n_d, n_p, 3) trilinearly interpolated at
+    ``angles`` = (theta_h, theta_d, phi_d) (..., 3); texel coordinates (bin centres at
+    integers) u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
+    (both clamped), u_p = n_p phi_d / pi - 1/2 (wrapped)."""
+    angles = np.asarray(angles, dtype=np.float64)
+    n_h, n_d, n_p = table.shape[:3]
+    half_pi = 0.5 * np.pi
+    u_h = n_h * np.sqrt(np.clip(angles[..., 0] / half_pi, 0.0, 1.0)) - 0.5
+    u_d = n_d * np.clip(angles[..., 1] / half_pi, 0.0, 1.0) - 0.5
+    u_p = n_p * (angles[..., 2] / np.pi) - 0.5
+    (h0, h1, th), (d0, d1, td), (p0, p1, tp) = (
+        _table_axis(u_h, n_h, False), _table_axis(u_d, n_d, False), _table_axis(u_p, n_p, True))
+    out = 0.0
+    for h, wh in ((h0, 1.0 - th), (h1, th)):
+        for d, wd in ((d0, 1.0 - td), (d1, td)):
+            for p, wp in ((p0, 1.0 - tp), (p1, tp)):
+                out = out + (wh * wd * wp)[..., None] * table[h, d, p].astype(np.float64)
+    return out
+
+
+def tabulated_brdf(N, L, V, table):
+    """pi * f(L, V) * max(N.L, 0) (..., 3) of a tabulated BRDF (glshade's units: ks*S of the
+    analytic models); f = :func:`brdf_lookup` at :func:`rusinkiewicz` (N, L, V)."""
+    f = brdf_lookup(rusinkiewicz(N, L, V), table)
+    return np.pi * f * diffuse(N, L)[..., None]

@@ -16,6 +16,7 @@ const float ATTENUATION_EPS = 1e-20;
 const float CT_NV_MIN = 1e-4;
 const float CT_VH_MIN = 1e-6;
 const float CT_NH2_MIN = 1e-10;
+const float PI = 3.14159265358979;
 
 uniform vec3 u_ke;      // emissive
 uniform vec3 u_ka;      // ambient reflectance
@@ -135,8 +136,16 @@ float specular(vec3 N, vec3 L, vec3 V, float ns, float roughness, float ior) {
 #endif
 }
 
-// att * Il * (kd*c*diffuse + ks*specular) for one light.
+#if BRDF_TABLE
+vec3 tabulated_brdf(vec3 N, vec3 L, vec3 V);   // defined at the end of this file
+#endif
+
+// att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c * tabulated_brdf
+// for a tabulated material (BRDF_TABLE).
 vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity) {
+#if BRDF_TABLE
+    return att * intensity * c * tabulated_brdf(N, L, V);
+#endif
     vec3 term = u_kd * c * diffuse(N, L);
 #if USE_SPECULAR
     term += u_ks * specular(N, L, V, u_ns, u_roughness, u_ior);
@@ -181,3 +190,64 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c) {
 #endif
     return I;
 }
+
+// --- tabulated BRDFs (glshade/model/brdf_table.py: MERL's half/difference layout) ----------
+
+// atan(y, x) in (-pi, pi], and 0 at y = x = 0 (GLSL leaves atan(0, 0) undefined).
+float safe_atan2(float y, float x) {
+    return (y == 0.0 && x == 0.0) ? 0.0 : atan(y, x);
+}
+
+// (theta_h, theta_d, phi_d), radians, of the pair (L, V) about N: angles as atan2 of |cross|
+// and dot; phi_d = azimuth of L about H from X = safe_normalize((N.H) H - N) toward H x X,
+// folded into [0, pi] by + pi (reciprocity).
+vec3 rusinkiewicz(vec3 N, vec3 L, vec3 V) {
+    vec3 H = safe_normalize(L + V);
+    float nh = dot(N, H);
+    float theta_h = safe_atan2(length(cross(N, H)), nh);
+    float theta_d = safe_atan2(length(cross(L, H)), dot(L, H));
+    vec3 X = safe_normalize(nh * H - N);
+    float phi = safe_atan2(dot(L, cross(H, X)), dot(L, X));
+    return vec3(theta_h, theta_d, phi < 0.0 ? phi + PI : phi);
+}
+
+#if BRDF_TABLE
+uniform sampler3D u_brdf_table;   // RGB32F, size (n_p, n_d, n_h), read with texelFetch only
+
+// f (1/sr): the table trilinearly interpolated at angles = (theta_h, theta_d, phi_d); texel
+// coordinates u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
+// (clamped to [0, n-1]), u_p = n_p phi_d / pi - 1/2 (wrapped modulo n_p).
+vec3 brdf_lookup(vec3 angles) {
+    ivec3 n = textureSize(u_brdf_table, 0);      // (n_p, n_d, n_h)
+    float u_h = float(n.z) * sqrt(clamp(angles.x / (0.5 * PI), 0.0, 1.0)) - 0.5;
+    float u_d = float(n.y) * clamp(angles.y / (0.5 * PI), 0.0, 1.0) - 0.5;
+    float u_p = float(n.x) * (angles.z / PI) - 0.5;
+    float x_h = clamp(u_h, 0.0, float(n.z - 1)), x_d = clamp(u_d, 0.0, float(n.y - 1));
+    float f_h = min(floor(x_h), float(n.z - 2)), f_d = min(floor(x_d), float(n.y - 2));
+    float f_p = floor(u_p);
+    float t_h = x_h - f_h, t_d = x_d - f_d, t_p = u_p - f_p;
+    int h0 = int(f_h), d0 = int(f_d);
+    int p0 = int(f_p) - n.x * int(floor(f_p / float(n.x)));   // f_p mod n_p, in [0, n_p)
+    p0 = clamp(p0, 0, n.x - 1);
+    int p1 = p0 + 1 == n.x ? 0 : p0 + 1;
+    vec3 out_f = vec3(0.0);
+    for (int a = 0; a < 2; ++a) {
+        float wh = a == 0 ? 1.0 - t_h : t_h;
+        for (int b = 0; b < 2; ++b) {
+            float wd = b == 0 ? 1.0 - t_d : t_d;
+            for (int k = 0; k < 2; ++k) {
+                float wp = k == 0 ? 1.0 - t_p : t_p;
+                ivec3 texel = ivec3(k == 0 ? p0 : p1, d0 + b, h0 + a);
+                out_f += (wh * wd * wp) * texelFetch(u_brdf_table, texel, 0).rgb;
+            }
+        }
+    }
+    return out_f;
+}
+
+// pi * f(L, V) * max(N.L, 0) of a tabulated BRDF (glshade's units: ks*S of the analytic
+// models); f = brdf_lookup at rusinkiewicz(N, L, V).
+vec3 tabulated_brdf(vec3 N, vec3 L, vec3 V) {
+    return PI * brdf_lookup(rusinkiewicz(N, L, V)) * diffuse(N, L);
+}
+#endif

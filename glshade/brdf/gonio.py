@@ -39,9 +39,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from glshade.brdf import sh
+from glshade.brdf.tables import table_from_function
 from glshade.brdf.micro import sample_cosine
 
 FORMAT = "glshade-gonio-1"
+GONIO_TABLE_SHAPE = (32, 32, 64)   # an L <= 16 SH BRDF varies slowly: 32 theta bins suffice
 
 
 # --------------------------------------------------------------------------- the SH matrix
@@ -93,6 +95,13 @@ class GonioResult:
     def bake(self, **kwargs):
         """Tabulate f: see :func:`bake`."""
         return bake(self, **kwargs)
+
+    def to_brdf_table(self):
+        """f as the renderers' :class:`glshade.BrdfTable` (``Material(brdf=...)`` calls it),
+        baked once and cached: :func:`glshade.brdf.tables.gonio_table`."""
+        if "_table" not in self.__dict__:
+            self.__dict__["_table"] = gonio_table(self)
+        return self.__dict__["_table"]
 
     def directional_albedo(self, cos_theta_i, cos_min=1e-3):
         """int K_L(wi, wo) dwo / cos(theta_i) for wi at cos_theta_i (phi = 0), (...,): uses
@@ -388,3 +397,21 @@ def white_furnace(geometry, rays_per_bin=20_000, bins=8, seed=0):
         alb[b] = w.mean()
         se[b] = w.std(ddof=1) / np.sqrt(rays_per_bin)
     return 0.5 * (edges[1:] + edges[:-1]), alb, se
+
+
+def azimuthal_average(result) -> np.ndarray:
+    """Full SH matrix of a GonioResult, averaged over rotations about the normal (the
+    isotropic part: matching |m| blocks only; an isotropic result is returned as it is)."""
+    if result.isotropic:
+        return result.full()
+    return sh.iso_to_full(sh.full_to_iso(result.full(), result.L), result.L)
+
+
+def gonio_table(result, shape=GONIO_TABLE_SHAPE, cos_min=0.05):
+    """Bake a simulated :class:`GonioResult` (grey) into a table:
+    f = max(K_L, 0) / (max(cos_i, cos_min) max(cos_o, cos_min)) at the bin centres
+    (:func:`evaluate_matrix`).  An anisotropic result is baked as its
+    :func:`azimuthal_average` (the renderers have no tangent frame yet)."""
+    C = azimuthal_average(result)
+    return table_from_function(lambda wi, wo: evaluate_matrix(C, result.L, wi, wo, cos_min),
+                               shape, name=f"simulated {result.geometry}")

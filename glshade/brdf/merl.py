@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from glshade.model.brdf_table import BrdfTable, fill_missing
+
 DIMS = (90, 90, 180)
 N_BINS = DIMS[0] * DIMS[1] * DIMS[2]            # 1 458 000
 SCALE = np.array([1.0 / 1500.0, 1.15 / 1500.0, 1.66 / 1500.0])
@@ -77,6 +79,15 @@ class MerlBRDF:
     def evaluate(self, wi, wo):
         """f(wi, wo) (..., 3) in 1/sr: see :func:`evaluate`."""
         return evaluate(self, wi, wo)
+
+    def to_brdf_table(self):
+        """This table, bin for bin, as the renderers' :class:`glshade.BrdfTable`
+        (``Material(brdf=...)`` calls it).  The renderers interpolate between bin centres,
+        where MERL's own lookup (:func:`evaluate`) takes the nearest bin; both agree at the
+        centres.  "No data" bins take the nearest bin with data along theta_d
+        (:func:`~glshade.model.brdf_table.fill_missing`)."""
+        return BrdfTable(fill_missing(np.moveaxis(self.values, 0, -1), self.valid),
+                         name=str(self.path) if self.path else "MERL table")
 
 
 # --------------------------------------------------------------------------- file I/O

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT
 from glshade.model.errors import ShaderError
 from glshade.gl.glsl import program_sources
 from glshade.plan.lightset import LightSet, MaterialTerms, light_block
@@ -38,6 +39,9 @@ class ProgramCache:
         block = program.get("Lights", None)
         if block is not None:
             block.binding = LIGHTS_BINDING
+        sampler = program.get("u_brdf_table", None)
+        if sampler is not None:
+            sampler.value = BRDF_TEXTURE_UNIT
         return program
 
     def __len__(self) -> int:

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
 from glshade.gl.context import GLContext
 from glshade.model.errors import ClosedError, SceneError
 from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
@@ -65,6 +66,7 @@ class Renderer:
         self.samples = samples
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
+        self._brdf_textures = BrdfTextures(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
         self._targets: dict[str, RenderTarget] = {}   # per colour format, made on first use
         with ctx:  # creating left the context current in this thread; entering and leaving it
@@ -133,15 +135,18 @@ class Renderer:
             return self._render(ctx, scene, *self._last[1:], shading, depth, self._target(fmt))
 
     def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
-        """Per draw: (program, uniform values, light block bytes, cull, vertex array) -- what a
-        repeated frame of the same scene needs, computed once."""
+        """Per draw: (program, uniform values, light block bytes, cull, vertex array, BRDF
+        texture or None) -- what a repeated frame of the same scene needs, computed once."""
         prepared = []
         for draw in plan.draws:
             program = self.programs.get(draw.key)
             values = uniform_values(draw.transform,
                                     material_terms(draw.mesh.material, scene.ambient))
             vao = self._buffers(draw.mesh).vertex_array(draw.mesh, program, draw.key)
-            prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao))
+            texture = self._brdf_textures.get(draw.mesh.material.brdf) \
+                if draw.key.brdf_table else None
+            prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao,
+                             texture))
         return prepared
 
     def _target(self, fmt: str) -> RenderTarget:
@@ -188,8 +193,10 @@ class Renderer:
 
     def _draw_meshes(self, prepared) -> None:
         ctx = self._gl.ctx
-        for program, values, light_bytes, cull, vao in prepared:
+        for program, values, light_bytes, cull, vao, texture in prepared:
             write_uniforms(program, values)
+            if texture is not None:
+                texture.use(BRDF_TEXTURE_UNIT)
             self._light_buffer.bind_bytes(light_bytes)
             if cull == "none":
                 ctx.disable(ctx.CULL_FACE)
@@ -219,6 +226,7 @@ class Renderer:
             return 0
         return (len(self.programs) + self._light_buffer.object_count
                 + sum(t.object_count for t in self._targets.values())
+                + self._brdf_textures.object_count
                 + sum(buffers.object_count for _, buffers in self._meshes.values()))
 
     @property
@@ -241,6 +249,7 @@ class Renderer:
             if hasattr(self, "programs"):
                 self.programs.release()
                 self._light_buffer.release()
+                self._brdf_textures.release()
             for target in getattr(self, "_targets", {}).values():
                 target.release()
         self._gl.close()

@@ -8,6 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from glshade.model import validate as v
+from glshade.model.brdf_table import BrdfTable
+from glshade.model.errors import SceneError
 
 SPECULAR_MODELS = ("phong", "blinn", "cook-torrance")
 FRESNELS = ("exact", "schlick")
@@ -29,6 +31,11 @@ class Material:
     roughness: Beckmann rms slope m >= 1e-3 (ROUGHNESS_MIN; 0.1 glossy, 0.6 rough);
     ior: index of refraction > 1 of the dielectric (1.5 glass/plastic: F0 = 0.04), which sets
     the Fresnel term; fresnel: "exact" (unpolarised dielectric) or "schlick" (F0 from ior).
+    brdf: an arbitrary isotropic BRDF -- a :class:`~glshade.model.brdf_table.BrdfTable`, or
+    anything with a ``to_brdf_table()`` method returning one (``glshade.brdf``'s simulated
+    ``GonioResult`` and the ``MerlBRDF`` of ``read_merl``), converted here.  It replaces
+    diffuse and specular (and the scene's specular model) for this material:
+    each light adds ``att*spot*Il*c*pi*f(L, V)*max(N.L, 0)``; emissive and ambient still apply.
     """
 
     emissive: Vec3 = (0.0, 0.0, 0.0)
@@ -39,6 +46,7 @@ class Material:
     roughness: float = 0.3
     ior: float = 1.5
     fresnel: str = "exact"
+    brdf: BrdfTable | None = None
 
     def __post_init__(self):
         for name in ("emissive", "ambient", "diffuse", "specular"):
@@ -51,3 +59,20 @@ class Material:
         object.__setattr__(self, "ior", v.finite_float(self.ior, "ior", minimum=1.0,
                                                        strict_min=True))
         v.choice(self.fresnel, "fresnel", FRESNELS)
+        object.__setattr__(self, "brdf", _brdf_table(self.brdf))
+
+
+def _brdf_table(brdf) -> BrdfTable | None:
+    """``brdf`` as a BrdfTable (None stays None)."""
+    if brdf is None or isinstance(brdf, BrdfTable):
+        return brdf
+    convert = getattr(brdf, "to_brdf_table", None)
+    if convert is None:
+        raise SceneError(f"brdf: expected a glshade.BrdfTable or an object with "
+                         f"to_brdf_table() (glshade.brdf.read_merl's MerlBRDF, a simulated "
+                         f"GonioResult), got {type(brdf).__name__}")
+    table = convert()
+    if not isinstance(table, BrdfTable):
+        raise SceneError(f"brdf: {type(brdf).__name__}.to_brdf_table() returned "
+                         f"{type(table).__name__}, not a glshade.BrdfTable")
+    return table

@@ -47,8 +47,11 @@ def light_bound(light: Light, mesh, centre: np.ndarray, radius: float,
         return 0.0
     m = mesh.material
     c_max = float(mesh.colors.max()) if mesh.has_vertex_colors else 1.0
-    s_max = specular_peak(m, model) if any(m.specular) else 0.0
-    reflect = max(kd * c_max + ks * s_max for kd, ks in zip(m.diffuse, m.specular))
+    if m.brdf is not None:       # pi * f * cos(theta_i) <= pi * max f
+        reflect = math.pi * m.brdf.peak * c_max
+    else:
+        s_max = specular_peak(m, model) if any(m.specular) else 0.0
+        reflect = max(kd * c_max + ks * s_max for kd, ks in zip(m.diffuse, m.specular))
     if isinstance(light, DirectionalLight):
         return peak_intensity * reflect
     to_centre = centre - np.asarray(light.position)

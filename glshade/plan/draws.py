@@ -90,6 +90,9 @@ def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str
     if _constant_per_face(scene, mesh, lights):
         return "flat", "lighting is constant over each face (face normals, no specular or " \
                        "local lights, no vertex colours): flat is exact and cheapest"
+    if mesh.material.brdf is not None and lights:
+        return "phong", "tabulated BRDF: the edge-angle rule is derived for Phong / Blinn " \
+                        "lobes only, so light every fragment"
     if scene.specular_model == "cook-torrance" and _specular_lit(mesh, lights):
         return "phong", "Cook-Torrance highlight: the edge-angle rule is derived for Phong / " \
                         "Blinn lobes only, so light every fragment"
@@ -102,7 +105,8 @@ def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str
 
 
 def _constant_per_face(scene: Scene, mesh, lights) -> bool:
-    if mesh.has_vertex_colors or any(not isinstance(x, DirectionalLight) for x in lights):
+    if mesh.has_vertex_colors or mesh.material.brdf is not None or \
+            any(not isinstance(x, DirectionalLight) for x in lights):
         return False
     if _specular_lit(mesh, lights):
         return False

@@ -17,7 +17,8 @@ from glshade.model.scene import Scene
 @dataclass(frozen=True)
 class MaterialTerms:
     """Material coefficients as (3,) float64 arrays; Ia is the scene ambient intensity;
-    ns, roughness (Beckmann m) and ior are scalars."""
+    ns, roughness (Beckmann m) and ior are scalars; brdf: the (n_h, n_d, n_p, 3) float32
+    values of ``Material.brdf`` (read-only, not copied) or None."""
 
     ke: np.ndarray
     ka: np.ndarray
@@ -27,13 +28,15 @@ class MaterialTerms:
     Ia: np.ndarray
     roughness: float = 0.3
     ior: float = 1.5
+    brdf: np.ndarray | None = None
 
 
 def material_terms(material: Material, ambient) -> MaterialTerms:
     arr = lambda x: np.asarray(x, dtype=np.float64)  # noqa: E731
+    table = None if material.brdf is None else material.brdf.values
     return MaterialTerms(arr(material.emissive), arr(material.ambient), arr(material.diffuse),
                          arr(material.specular), float(material.shininess), arr(ambient),
-                         float(material.roughness), float(material.ior))
+                         float(material.roughness), float(material.ior), table)
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,8 @@ class VariantKey:
     ke > 0.  two_sided: back faces lit with a flipped normal.  shininess_zero: ns == 0 (no pow;
     phong and blinn only, never set for cook-torrance, which does not use ns).
     vertex_colors: the mesh has per-vertex colours other than all ones.
+    brdf_table: the material has a tabulated BRDF (``Material.brdf``), which replaces the
+    diffuse and specular terms (specular and shininess_zero are then False, fresnel "").
     """
 
     shading: str
@@ -42,6 +44,7 @@ class VariantKey:
     two_sided: bool = False
     shininess_zero: bool = False
     vertex_colors: bool = False
+    brdf_table: bool = False
 
     def prelude(self) -> str:
         """``#define`` lines inserted right after ``#version`` in every stage."""
@@ -59,6 +62,7 @@ class VariantKey:
             "TWO_SIDED": int(self.two_sided),
             "SHININESS_ZERO": int(self.shininess_zero),
             "VERTEX_COLORS": int(self.vertex_colors),
+            "BRDF_TABLE": int(self.brdf_table),
         }
         return "".join(f"#define {name} {value}\n" for name, value in flags.items())
 
@@ -74,7 +78,8 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
     m = mesh.material
     lights = scene.lights if lights is None else tuple(lights)
     local = [x for x in lights if isinstance(x, (PointLight, SpotLight))]
-    cook_torrance = scene.specular_model == "cook-torrance"
+    table = m.brdf is not None
+    cook_torrance = scene.specular_model == "cook-torrance" and not table
     return VariantKey(
         shading=shading,
         specular_model=scene.specular_model,
@@ -83,9 +88,10 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         n_point=sum(type(x) is PointLight for x in lights),
         n_spot=sum(isinstance(x, SpotLight) for x in lights),
         attenuated=any(x.attenuation != NO_ATTENUATION for x in local),
-        specular=any(m.specular) and any(any(x.intensity) for x in lights),
+        specular=any(m.specular) and any(any(x.intensity) for x in lights) and not table,
         emissive=any(m.emissive),
         two_sided=scene.two_sided,
-        shininess_zero=m.shininess == 0.0 and not cook_torrance,
+        shininess_zero=m.shininess == 0.0 and not cook_torrance and not table,
         vertex_colors=mesh.has_vertex_colors,
+        brdf_table=table,
     )

@@ -1,0 +1,39 @@
+"""BRDFs into the renderers' neutral table (:class:`glshade.model.brdf_table.BrdfTable`).
+
+Three sources, one layout (MERL's half/difference bins, see glshade/model/brdf_table.py):
+a callable f(wi, wo) sampled at the bin centres (:func:`table_from_function`), a MERL table
+bin for bin (``MerlBRDF.to_brdf_table``) and a simulated SH matrix
+(:func:`glshade.brdf.gonio.gonio_table`).  Directions are in the local frame, N = +z, as
+everywhere in :mod:`glshade.brdf`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from glshade.brdf.merl import from_half_diff
+from glshade.model.brdf_table import BrdfTable, bin_centres, fill_missing
+
+
+def table_from_function(f, shape=(90, 90, 180), name="table", chunk=16) -> BrdfTable:
+    """Sample f(wi, wo) -> (...,) or (..., 3) (1/sr) at the bin centres of a ``shape`` table.
+    Bins whose centre has wi or wo at or below the horizon take the nearest bin above it
+    (:func:`~glshade.model.brdf_table.fill_missing`); negative values (SH ringing) become 0.
+    chunk: theta_h bins per call (memory)."""
+    th, td, pd = bin_centres(shape)
+    out = np.empty(tuple(shape) + (3,), dtype=np.float32)
+    valid = np.empty(tuple(shape), dtype=bool)
+    for a in range(0, shape[0], chunk):
+        t_h, t_d, p_d = np.meshgrid(th[a:a + chunk], td, pd, indexing="ij")
+        wi, wo = from_half_diff(t_h, t_d, p_d)
+        valid[a:a + chunk] = (wi[..., 2] > 0.0) & (wo[..., 2] > 0.0)
+        v = np.asarray(f(wi, wo), dtype=np.float64)
+        if v.shape == t_h.shape:
+            v = v[..., None]
+        if v.shape[:-1] != t_h.shape or v.shape[-1] not in (1, 3):
+            raise ValueError(f"table_from_function: f returned shape {v.shape}, expected "
+                             f"{t_h.shape} or {t_h.shape + (3,)}")
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"table_from_function: f returned {np.count_nonzero(~np.isfinite(v))}"
+                             f" non-finite values; a BRDF table must be finite")
+        out[a:a + chunk] = np.maximum(v, 0.0)
+    return BrdfTable(fill_missing(out, valid), name=name)

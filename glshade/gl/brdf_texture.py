@@ -1,0 +1,46 @@
+"""GPU copies of tabulated BRDFs: one RGB32F 3-D texture per table, uploaded once and reused.
+
+The shader reads them with ``texelFetch`` only and interpolates itself (the same arithmetic as
+the NumPy twin), so the sampler's filtering never matters; it is set to nearest anyway.
+"""
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+BRDF_TEXTURE_UNIT = 0   # texture unit of ``u_brdf_table`` in the mesh program
+
+
+class BrdfTextures:
+    """Textures of :class:`~glshade.model.brdf_table.BrdfTable` objects in one context, cached
+    while the table is alive (freed on the next lookup after it is gone)."""
+
+    def __init__(self, ctx):
+        self._ctx = ctx
+        self._textures: dict[int, tuple[weakref.ref, object]] = {}
+
+    def get(self, table):
+        """The moderngl 3-D texture (size (n_p, n_d, n_h), RGB32F) holding ``table``."""
+        for tid in [k for k, (ref, _) in self._textures.items() if ref() is None]:
+            self._textures.pop(tid)[1].release()
+        entry = self._textures.get(id(table))
+        if entry is None or entry[0]() is not table:
+            n_h, n_d, n_p = table.shape
+            texture = self._ctx.texture3d((n_p, n_d, n_h), 3,
+                                          np.ascontiguousarray(table.values, np.float32).tobytes(),
+                                          dtype="f4")
+            texture.filter = (self._ctx.NEAREST, self._ctx.NEAREST)
+            texture.repeat_x = texture.repeat_y = texture.repeat_z = False
+            entry = (weakref.ref(table), texture)
+            self._textures[id(table)] = entry
+        return entry[1]
+
+    @property
+    def object_count(self) -> int:
+        return len(self._textures)
+
+    def release(self) -> None:
+        for _, texture in self._textures.values():
+            texture.release()
+        self._textures.clear()

@@ -1,0 +1,118 @@
+"""The tabulated-BRDF twins of shaders/lighting.glsl (rusinkiewicz, brdf_lookup through a
+texelFetch'd RGB32F 3-D texture, tabulated_brdf) on the GPU against glshade.lighting, on the
+same float32 inputs passed through buffers (never literals)."""
+import numpy as np
+
+import glshade as gs
+from glshade import lighting
+from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
+from glshade.gl.glsl import assemble
+
+COMPUTE = """#version 430
+#include "lighting.glsl"
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer Inputs { vec4 data_in[]; };
+layout(std430, binding = 1) writeonly buffer Outputs { vec4 data_out[]; };
+uniform int u_count;
+void main() {
+    int i = int(gl_GlobalInvocationID.x);
+    if (i >= u_count) return;
+    vec4 a = data_in[3 * i], b = data_in[3 * i + 1], c = data_in[3 * i + 2];
+    BODY;
+}
+"""
+KEY = gs.VariantKey(shading="phong", brdf_table=True, specular=False)
+
+
+def run(renderer, body, inputs, table=None):
+    """``body`` for each row of ``inputs`` (n, 3, 4), with ``table`` bound as u_brdf_table."""
+    with renderer.ctx as ctx:
+        prog = ctx.compute_shader(assemble(COMPUTE.replace("BODY", body), KEY.prelude()))
+        textures = BrdfTextures(ctx)
+        if table is not None:
+            textures.get(table).use(BRDF_TEXTURE_UNIT)
+            prog["u_brdf_table"].value = BRDF_TEXTURE_UNIT
+        n = len(inputs)
+        buf_in = ctx.buffer(np.ascontiguousarray(inputs, np.float32).tobytes())
+        buf_out = ctx.buffer(reserve=n * 16)
+        buf_in.bind_to_storage_buffer(0)
+        buf_out.bind_to_storage_buffer(1)
+        prog["u_count"].value = n
+        prog.run((n + 63) // 64)
+        out = np.frombuffer(buf_out.read(), np.float32).reshape(n, 4).astype(np.float64)
+        for obj in (prog, buf_in, buf_out, textures):
+            obj.release()
+        return out
+
+
+def f32(x):
+    return np.asarray(x, np.float32).astype(np.float64)
+
+
+def unit(rng, n):
+    v = rng.normal(size=(n, 3))
+    return f32(v / np.linalg.norm(v, axis=1, keepdims=True))
+
+
+def pack(*cols):
+    n = len(cols[0])
+    out = np.zeros((n, 3, 4), np.float32)
+    for slot, col in enumerate(cols):
+        col = np.asarray(col, np.float32).reshape(n, -1)
+        out[:, slot, :col.shape[1]] = col
+    return out
+
+
+def smooth_table(shape=(24, 20, 36)):
+    """A smooth positive RGB table (values 0.2..3) with structure along every axis."""
+    th, td, pd = np.meshgrid(*(np.linspace(0, 1, n) for n in shape), indexing="ij")
+    base = 1.5 + np.cos(3 * th) * np.sin(2 * td + 0.3) + 0.4 * np.cos(2 * np.pi * pd)
+    return gs.BrdfTable(np.stack([base, 0.8 * base, 1.2 * base], -1))
+
+
+N = 4096
+
+
+def test_rusinkiewicz(renderer):
+    rng = np.random.default_rng(21)
+    Nn, L, V = unit(rng, N), unit(rng, N), unit(rng, N)
+    V[:8] = Nn[:8]
+    L[:8] = Nn[:8]                   # H = N and L = H: degenerate, must stay finite
+    gpu = run(renderer, "data_out[i] = vec4(rusinkiewicz(a.xyz, b.xyz, c.xyz), 0.0)",
+              pack(Nn, L, V))[:, :3]
+    cpu = lighting.rusinkiewicz(Nn, L, V)
+    assert np.isfinite(gpu).all()
+    np.testing.assert_allclose(gpu[:, :2], cpu[:, :2], atol=5e-6)   # measured 3.2e-6 (atan)
+    # phi_d is ill-conditioned where theta_h or theta_d is ~0; elsewhere it agrees (mod pi)
+    well = (np.sin(cpu[:, 0]) > 1e-2) & (np.sin(cpu[:, 1]) > 1e-2)
+    d = np.abs(gpu[well, 2] - cpu[well, 2])
+    assert np.minimum(d, np.pi - d).max() < 1e-4
+    assert np.all(np.abs(gpu[:8, :2]) < 1e-6)
+    assert np.all((gpu[:, 2] >= 0) & (gpu[:, 2] <= np.float32(np.pi)))
+
+
+def test_brdf_lookup(renderer):
+    rng = np.random.default_rng(22)
+    table = gs.BrdfTable(rng.uniform(0, 2, (12, 10, 16, 3)))
+    angles = f32(np.stack([rng.uniform(-0.1, 1.7, N), rng.uniform(-0.1, 1.7, N),
+                           rng.uniform(0, np.pi, N)], -1))
+    gpu = run(renderer, "data_out[i] = vec4(brdf_lookup(a.xyz), 0.0)", pack(angles), table)
+    cpu = lighting.brdf_lookup(angles, table.values)
+    # float32 texel coordinates carry ~n * 6e-8 of error; the table moves by up to 2 per bin
+    np.testing.assert_allclose(gpu[:, :3], cpu, atol=2e-5, rtol=0)
+    assert np.abs(cpu).max() > 1.0
+    wrong = gs.BrdfTable(table.values * 1.001)
+    off = run(renderer, "data_out[i] = vec4(brdf_lookup(a.xyz), 0.0)", pack(angles), wrong)
+    assert np.abs(off[:, :3] - cpu).max() > 1e-3    # the texture is what is read
+
+
+def test_tabulated_brdf(renderer):
+    rng = np.random.default_rng(23)
+    table = smooth_table()
+    Nn, V = unit(rng, N), unit(rng, N)
+    L = unit(rng, N)
+    gpu = run(renderer, "data_out[i] = vec4(tabulated_brdf(a.xyz, b.xyz, c.xyz), 0.0)",
+              pack(Nn, L, V), table)[:, :3]
+    cpu = lighting.tabulated_brdf(Nn, L, V, table.values)
+    assert np.isfinite(gpu).all() and (cpu > 1.0).sum() > 100
+    np.testing.assert_allclose(gpu, cpu, atol=2e-5 * 10, rtol=0)
