@@ -77,14 +77,38 @@ def fresnel_reflectance(cos_d, ior, fresnel="exact"):
     return 0.5 * a * a * (1.0 + b * b)
 
 
-def cook_torrance(N, L, V, roughness, ior, fresnel="exact"):
+# Abramowitz & Stegun 7.1.26: erfc(x) = t (a1 + t (a2 + ...)) exp(-x^2), t = 1/(1 + p x), x >= 0,
+# absolute error <= 1.5e-7 (GLSL has no erf; both twins use this same form).
+ERFC_P = 0.3275911
+ERFC_A = (0.254829592, -0.284496736, 1.421413741, -1.453152027, 1.061405429)
+
+
+def smith_g1(cos_theta, roughness):
+    """Smith masking G1 = 1 / (1 + Lambda) of the Beckmann surface of rms slope ``roughness``
+    for a direction at cos_theta (...,): Lambda = (exp(-a^2)/(a sqrt(pi)) - erfc(a)) / 2,
+    a = cos / (m sin), erfc by A&S 7.1.26 (G1 within ~1e-7); 0 for cos <= 0, 1 at cos = 1."""
+    c = np.clip(np.asarray(cos_theta, dtype=np.float64), 0.0, 1.0)
+    s = np.sqrt(np.maximum(1.0 - c * c, 0.0))
+    ok = (c > 0.0) & (s > 0.0)
+    a = np.where(ok, c, 1.0) / (roughness * np.where(ok, s, 1.0))
+    t = 1.0 / (1.0 + ERFC_P * a)
+    poly = 0.0
+    for coeff in reversed(ERFC_A):
+        poly = coeff + t * poly
+    lam = 0.5 * np.exp(-a * a) * (1.0 / (a * np.sqrt(np.pi)) - t * poly)
+    g1 = 1.0 / (1.0 + np.maximum(lam, 0.0))
+    return np.where(ok, g1, np.where(c > 0.0, 1.0, 0.0))
+
+
+def cook_torrance(N, L, V, roughness, ior, fresnel="exact", masking="v-cavity"):
     """Cook-Torrance S = F(V.H) * D * G / (4 N.V), (...,), in glshade's units (no pi: ks*S*Il
     equals pi*f_spec*cos(theta_i)*Il of glshade.brdf.cook_torrance).
 
     D = exp(-tan^2(a)/m^2) / (m^2 cos^4(a)) is pi times the normalised Beckmann distribution
     of rms slope m = ``roughness`` at the N-H angle a, with tan^2 = |N x H|^2 / (N.H)^2 (the
     cross product keeps float32 accurate near the peak, where 1 - (N.H)^2 cancels);
-    G = min(1, 2 (N.H) min(N.V, N.L) / (V.H)).  H = safe_normalize(L + V); N.V >= 1e-4,
+    G = min(1, 2 (N.H) min(N.V, N.L) / (V.H)) (masking "v-cavity", the default), or Smith's
+    smith_g1(N.L) * smith_g1(N.V) ("smith").  H = safe_normalize(L + V); N.V >= 1e-4,
     V.H >= 1e-6, (N.H)^2 >= 1e-10, N.H and N.L clamped to >= 0, so S = 0 where N.L <= 0 and
     S is finite for every input (0 at L = -V)."""
     N, L, V = (np.asarray(a, dtype=np.float64) for a in (N, L, V))
@@ -98,17 +122,21 @@ def cook_torrance(N, L, V, roughness, ior, fresnel="exact"):
     nh2 = np.maximum(nh * nh, CT_NH2_MIN)
     m2 = roughness * roughness
     d = np.exp(-s2 / (nh2 * m2)) / (m2 * nh2 * nh2)
-    g = np.minimum(1.0, 2.0 * nh * np.minimum(nv, nl) / vh)
+    if masking == "smith":
+        g = smith_g1(nl, roughness) * smith_g1(nv, roughness)
+    else:
+        g = np.minimum(1.0, 2.0 * nh * np.minimum(nv, nl) / vh)
     return fresnel_reflectance(vh, ior, fresnel) * d * g / (4.0 * nv)
 
 
-def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact"):
+def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact",
+             masking="v-cavity"):
     """S: max(R.V, 0)^ns with R = 2(N.L)N - L ("phong"), max(N.H, 0)^ns, H = norm(L + V)
-    ("blinn"), or :func:`cook_torrance` (roughness, ior, fresnel; ns unused); 0 wherever
+    ("blinn"), or :func:`cook_torrance` (roughness, ior, fresnel, masking; ns unused); 0 wherever
     N.L <= 0; for phong / blinn ns == 0 gives 1 wherever N.L > 0 (no pow)."""
     nl = _dot(N, L)
     if model == "cook-torrance":
-        s = cook_torrance(N, L, V, roughness, ior, fresnel)
+        s = cook_torrance(N, L, V, roughness, ior, fresnel, masking)
     else:
         if model == "phong":
             x = _dot(2.0 * nl[..., None] * N - L, V)
@@ -155,7 +183,7 @@ def light_term(N, L, V, c, att, intensity, material, key):
     term = material.kd * c * diffuse(N, L)[..., None]
     if key.specular:
         s = specular(N, L, V, material.ns, key.specular_model, material.roughness,
-                     material.ior, key.fresnel)
+                     material.ior, key.fresnel, key.masking or "v-cavity")
         term = term + material.ks * s[..., None]
     return np.asarray(att)[..., None] * intensity * term
 

@@ -96,9 +96,26 @@ float fresnel_reflectance(float cos_d, float ior) {
 #endif
 }
 
+// Smith masking G1 = 1 / (1 + Lambda) of the Beckmann surface for a direction at cos_theta:
+// Lambda = (exp(-a^2)/(a sqrt(pi)) - erfc(a)) / 2, a = cos / (m sin), erfc by Abramowitz &
+// Stegun 7.1.26 (the NumPy twin's constants); 0 for cos <= 0, 1 at cos = 1.
+float smith_g1(float cos_theta, float roughness) {
+    float c = clamp(cos_theta, 0.0, 1.0);
+    float s = sqrt(max(1.0 - c * c, 0.0));
+    if (!(c > 0.0)) return 0.0;
+    if (!(s > 0.0)) return 1.0;
+    float a = c / (roughness * s);
+    float t = 1.0 / (1.0 + 0.3275911 * a);
+    float poly = 0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027
+                 + t * 1.061405429)));
+    float lam = 0.5 * exp(-a * a) * (1.0 / (a * 1.7724538509055159) - t * poly);
+    return 1.0 / (1.0 + max(lam, 0.0));
+}
+
 // Cook-Torrance S = F(V.H) * D * G / (4 N.V), glshade's units (no pi): D = exp(-tan^2/m^2) /
 // (m^2 cos^4) at the N-H angle, tan^2 = |N x H|^2 / (N.H)^2 (cross product: accurate near the
-// peak); G = min(1, 2 N.H min(N.V, N.L) / V.H); N.V >= 1e-4 clamped, 0 where N.L <= 0.
+// peak); G = min(1, 2 N.H min(N.V, N.L) / V.H), or smith_g1(N.L) smith_g1(N.V) with
+// MASKING_SMITH; N.V >= 1e-4 clamped, 0 where N.L <= 0.
 float cook_torrance(vec3 N, vec3 L, vec3 V, float roughness, float ior) {
     vec3 H = safe_normalize(L + V);
     float nl = max(dot(N, L), 0.0);
@@ -110,7 +127,11 @@ float cook_torrance(vec3 N, vec3 L, vec3 V, float roughness, float ior) {
     float nh2 = max(nh * nh, CT_NH2_MIN);
     float m2 = roughness * roughness;
     float d = exp(-s2 / (nh2 * m2)) / (m2 * nh2 * nh2);
+#if MASKING_SMITH
+    float g = smith_g1(nl, roughness) * smith_g1(nv, roughness);
+#else
     float g = min(1.0, 2.0 * nh * min(nv, nl) / vh);
+#endif
     return fresnel_reflectance(vh, ior) * d * g / (4.0 * nv);
 }
 

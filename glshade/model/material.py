@@ -13,6 +13,7 @@ from glshade.model.errors import SceneError
 
 SPECULAR_MODELS = ("phong", "blinn", "cook-torrance")
 FRESNELS = ("exact", "schlick")
+MASKINGS = ("v-cavity", "smith")
 # Smallest Beckmann roughness accepted.  GL evaluates in float32, where the N-H angle carries
 # ~2e-7 rad of rounding: the Beckmann exponent tan^2/m^2 then moves by ~4e-7 tan/m^2, so the
 # relative error of S grows like 1/m -- measured (tests/gl/test_twins.py) <= 4e-6 inside the lobe
@@ -30,7 +31,9 @@ class Material:
     Cook-Torrance only (``Scene.specular_model="cook-torrance"``; ks then scales F*D*G/(4 N.V)):
     roughness: Beckmann rms slope m >= 1e-3 (ROUGHNESS_MIN; 0.1 glossy, 0.6 rough);
     ior: index of refraction > 1 of the dielectric (1.5 glass/plastic: F0 = 0.04), which sets
-    the Fresnel term; fresnel: "exact" (unpolarised dielectric) or "schlick" (F0 from ior).
+    the Fresnel term; fresnel: "exact" (unpolarised dielectric) or "schlick" (F0 from ior);
+    masking: the geometric term G, "v-cavity" (Cook-Torrance 1982, the default) or "smith"
+    (Smith's G1(L) G1(V) for the Beckmann surface, what a simulated Beckmann microsurface gives).
     brdf: an arbitrary isotropic BRDF -- a :class:`~glshade.model.brdf_table.BrdfTable`, or
     anything with a ``to_brdf_table()`` method returning one (``glshade.brdf``'s simulated
     ``GonioResult`` and the ``MerlBRDF`` of ``read_merl``), converted here.  It replaces
@@ -46,6 +49,7 @@ class Material:
     roughness: float = 0.3
     ior: float = 1.5
     fresnel: str = "exact"
+    masking: str = "v-cavity"
     brdf: BrdfTable | None = None
 
     def __post_init__(self):
@@ -59,6 +63,7 @@ class Material:
         object.__setattr__(self, "ior", v.finite_float(self.ior, "ior", minimum=1.0,
                                                        strict_min=True))
         v.choice(self.fresnel, "fresnel", FRESNELS)
+        v.choice(self.masking, "masking", MASKINGS)
         object.__setattr__(self, "brdf", _brdf_table(self.brdf))
 
 

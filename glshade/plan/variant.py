@@ -30,6 +30,7 @@ class VariantKey:
     vertex_colors: the mesh has per-vertex colours other than all ones.
     brdf_table: the material has a tabulated BRDF (``Material.brdf``), which replaces the
     diffuse and specular terms (specular and shininess_zero are then False, fresnel "").
+    masking: Cook-Torrance's G, "v-cavity" | "smith" ("" for the other models, like fresnel).
     """
 
     shading: str
@@ -45,6 +46,7 @@ class VariantKey:
     shininess_zero: bool = False
     vertex_colors: bool = False
     brdf_table: bool = False
+    masking: str = ""
 
     def prelude(self) -> str:
         """``#define`` lines inserted right after ``#version`` in every stage."""
@@ -63,6 +65,7 @@ class VariantKey:
             "SHININESS_ZERO": int(self.shininess_zero),
             "VERTEX_COLORS": int(self.vertex_colors),
             "BRDF_TABLE": int(self.brdf_table),
+            "MASKING_SMITH": int(self.masking == "smith"),
         }
         return "".join(f"#define {name} {value}\n" for name, value in flags.items())
 
@@ -94,4 +97,5 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         shininess_zero=m.shininess == 0.0 and not cook_torrance and not table,
         vertex_colors=mesh.has_vertex_colors,
         brdf_table=table,
+        masking=m.masking if cook_torrance else "",
     )

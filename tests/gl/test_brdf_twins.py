@@ -1,6 +1,7 @@
 """The tabulated-BRDF twins of shaders/lighting.glsl (rusinkiewicz, brdf_lookup through a
-texelFetch'd RGB32F 3-D texture, tabulated_brdf) on the GPU against glshade.lighting, on the
-same float32 inputs passed through buffers (never literals)."""
+texelFetch'd RGB32F 3-D texture, tabulated_brdf) and the Smith masking twins (smith_g1,
+cook_torrance with MASKING_SMITH) on the GPU against glshade.lighting, on the same float32
+inputs passed through buffers (never literals)."""
 import numpy as np
 
 import glshade as gs
@@ -24,10 +25,10 @@ void main() {
 KEY = gs.VariantKey(shading="phong", brdf_table=True, specular=False)
 
 
-def run(renderer, body, inputs, table=None):
+def run(renderer, body, inputs, table=None, key=KEY):
     """``body`` for each row of ``inputs`` (n, 3, 4), with ``table`` bound as u_brdf_table."""
     with renderer.ctx as ctx:
-        prog = ctx.compute_shader(assemble(COMPUTE.replace("BODY", body), KEY.prelude()))
+        prog = ctx.compute_shader(assemble(COMPUTE.replace("BODY", body), key.prelude()))
         textures = BrdfTextures(ctx)
         if table is not None:
             textures.get(table).use(BRDF_TEXTURE_UNIT)
@@ -116,3 +117,30 @@ def test_tabulated_brdf(renderer):
     cpu = lighting.tabulated_brdf(Nn, L, V, table.values)
     assert np.isfinite(gpu).all() and (cpu > 1.0).sum() > 100
     np.testing.assert_allclose(gpu, cpu, atol=2e-5 * 10, rtol=0)
+
+
+def test_smith_g1(renderer):
+    rng = np.random.default_rng(24)
+    c = f32(np.concatenate([rng.uniform(-0.1, 1, N - 4), [0.0, 1.0, 1e-4, 0.9999999]]))
+    m = f32(rng.choice([0.05, 0.3, 0.6, 1.5], N))
+    gpu = run(renderer, "data_out[i] = vec4(smith_g1(a.x, a.y))", pack(np.stack([c, m], 1)))
+    cpu = lighting.smith_g1(c, m)
+    np.testing.assert_allclose(gpu[:, 0], cpu, atol=2e-6, rtol=0)
+
+
+def test_cook_torrance_smith(renderer):
+    rng = np.random.default_rng(25)
+    Nn, V = unit(rng, N), unit(rng, N)
+    mirror = 2 * np.sum(Nn * V, 1, keepdims=True) * Nn - V
+    L = f32(mirror + 0.4 * rng.normal(size=(N, 3)))
+    L = f32(L / np.linalg.norm(L, axis=1, keepdims=True))
+    key = gs.VariantKey(shading="phong", specular_model="cook-torrance", fresnel="exact",
+                        masking="smith")
+    # roughness 0.4 in a.w and ior 1.5 in b.w: through the buffer, never literals
+    inputs = pack(np.hstack([Nn, np.full((N, 1), 0.4)]), np.hstack([L, np.full((N, 1), 1.5)]), V)
+    gpu = run(renderer, "data_out[i] = vec4(cook_torrance(a.xyz, b.xyz, c.xyz, a.w, b.w))",
+              inputs, key=key)[:, 0]
+    cpu = lighting.cook_torrance(Nn, L, V, 0.4, 1.5, "exact", "smith")
+    vcav = lighting.cook_torrance(Nn, L, V, 0.4, 1.5, "exact")
+    assert np.abs(cpu - vcav).max() > 0.05         # the variant is really a different G
+    np.testing.assert_allclose(gpu, cpu, atol=2e-5, rtol=1e-4)
