@@ -213,7 +213,7 @@ def rusinkiewicz(N, L, V):
     return np.stack([theta_h, theta_d, np.where(phi < 0.0, phi + np.pi, phi)], axis=-1)
 
 
-def _table_axis(u, n, periodic):
+def table_axis(u, n, periodic):
     """Lower index, upper index and weight of the upper one at continuous texel coordinate
     u (bin centres at integers); clamped to [0, n-1], or wrapped modulo n if periodic."""
     if periodic:
@@ -226,19 +226,24 @@ def _table_axis(u, n, periodic):
     return i0.astype(np.int64), i0.astype(np.int64) + 1, x - i0
 
 
-def brdf_lookup(angles, table):
-    """f (..., 3) in 1/sr: ``table`` (n_h, n_d, n_p, 3) trilinearly interpolated at
-    ``angles`` = (theta_h, theta_d, phi_d) (..., 3); texel coordinates (bin centres at
-    integers) u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
-    (both clamped), u_p = n_p phi_d / pi - 1/2 (wrapped)."""
+def table_cell(angles, shape):
+    """The interpolation cell of ``angles`` (theta_h, theta_d, phi_d) (..., 3) in a table of
+    ``shape`` (n_h, n_d, n_p) bins: per axis (lower index, upper index, upper weight), from
+    texel coordinates u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
+    (clamped), u_p = n_p phi_d / pi - 1/2 (wrapped)."""
     angles = np.asarray(angles, dtype=np.float64)
-    n_h, n_d, n_p = table.shape[:3]
+    n_h, n_d, n_p = shape
     half_pi = 0.5 * np.pi
     u_h = n_h * np.sqrt(np.clip(angles[..., 0] / half_pi, 0.0, 1.0)) - 0.5
     u_d = n_d * np.clip(angles[..., 1] / half_pi, 0.0, 1.0) - 0.5
     u_p = n_p * (angles[..., 2] / np.pi) - 0.5
-    (h0, h1, th), (d0, d1, td), (p0, p1, tp) = (
-        _table_axis(u_h, n_h, False), _table_axis(u_d, n_d, False), _table_axis(u_p, n_p, True))
+    return table_axis(u_h, n_h, False), table_axis(u_d, n_d, False), table_axis(u_p, n_p, True)
+
+
+def brdf_lookup(angles, table):
+    """f (..., 3) in 1/sr: ``table`` (n_h, n_d, n_p, 3) trilinearly interpolated at
+    ``angles`` = (theta_h, theta_d, phi_d) (..., 3) over the cell of :func:`table_cell`."""
+    (h0, h1, th), (d0, d1, td), (p0, p1, tp) = table_cell(angles, table.shape[:3])
     out = 0.0
     for h, wh in ((h0, 1.0 - th), (h1, th)):
         for d, wd in ((d0, 1.0 - td), (d1, td)):

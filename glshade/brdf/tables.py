@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.merl import from_half_diff
+from glshade.lighting import rusinkiewicz, table_cell
 from glshade.model.brdf_table import BrdfTable, bin_centres, fill_missing
 
 
@@ -37,3 +38,25 @@ def table_from_function(f, shape=(90, 90, 180), name="table", chunk=16) -> BrdfT
                              f" non-finite values; a BRDF table must be finite")
         out[a:a + chunk] = np.maximum(v, 0.0)
     return BrdfTable(fill_missing(out, valid), name=name)
+
+
+def interpolation_bound(f, table: BrdfTable, wi, wo) -> np.ndarray:
+    """A table's own quantisation error at each pair, (..., 3) in 1/sr: max over the 8 bin
+    centres the renderers interpolate between of |table value - f(wi, wo)|.
+
+    ``table`` is the table *of f*, ``table_from_function(f, shape)``: the renderers' value is
+    a convex combination of those 8 entries, so a renderer reading that table (or a file
+    holding the same values, such as write_merl -> read_merl of ``merl.tabulate(f)``) gives
+    |rendered f - f(wi, wo)| <= this bound exactly.  It is the discretisation error at that
+    pair (and, for a source that is not reciprocal, also the phi_d fold's).  f(wi, wo) ->
+    (...,) or (..., 3) in the local frame N = +z, like :func:`table_from_function`."""
+    wi, wo = np.broadcast_arrays(np.asarray(wi, float), np.asarray(wo, float))
+    exact = np.asarray(f(wi, wo), dtype=np.float64)
+    exact = exact[..., None] if exact.shape == wi.shape[:-1] else exact
+    axes = table_cell(rusinkiewicz(np.array([0.0, 0.0, 1.0]), wi, wo), table.shape)
+    bound = np.zeros(np.broadcast_shapes(exact.shape, wi.shape[:-1] + (3,)))
+    for h in axes[0][:2]:
+        for d in axes[1][:2]:
+            for p in axes[2][:2]:
+                bound = np.maximum(bound, np.abs(table.values[h, d, p] - exact))
+    return bound
