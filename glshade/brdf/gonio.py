@@ -36,9 +36,12 @@ import time
 import zipfile
 from dataclasses import dataclass, field
 
+from pathlib import Path
+
 import numpy as np
 
 from glshade.brdf import sh
+from glshade.frame import atomic_write
 from glshade.brdf.tables import table_from_function
 from glshade.brdf.micro import sample_cosine
 
@@ -125,10 +128,14 @@ class GonioResult:
                 "extra": self.extra}
 
     def save(self, path):
-        """One .npz file: arrays C, se and the JSON metadata (as uint8 bytes; no pickle)."""
+        """One .npz file, written atomically: arrays C, se, the JSON metadata (as uint8 bytes;
+        no pickle) and ``table``, the bake the renderers use (:meth:`to_brdf_table`), so a
+        scene file can name it (glshade.io.brdffile)."""
         meta = np.frombuffer(json.dumps(self.metadata()).encode("utf-8"), dtype=np.uint8)
-        with open(path, "wb") as fh:
-            np.savez(fh, C=np.asarray(self.C), se=np.asarray(self.se), meta=meta)
+        table = self.to_brdf_table().values
+        atomic_write(Path(path), lambda fh: np.savez(fh, C=np.asarray(self.C),
+                                                      se=np.asarray(self.se), meta=meta,
+                                                      table=table))
         return path
 
     @classmethod

@@ -370,4 +370,10 @@ def make_geometry(name, **params):
     """Geometry instance from its name (``GEOMETRIES``) and keyword parameters."""
     if name not in GEOMETRIES:
         raise ValueError(f"geometry: {name!r} is not one of {', '.join(GEOMETRIES)}")
-    return GEOMETRIES[name](**params)
+    cls = GEOMETRIES[name]
+    known = tuple(cls().params())
+    unknown = [k for k in params if k not in known]
+    if unknown:
+        raise ValueError(f"{name}: unknown parameter {unknown[0]!r}; it takes "
+                         f"{', '.join(known)}")
+    return cls(**params)

@@ -14,7 +14,8 @@ from glshade.brdf.checks import albedo, incoming
 LOBE_FLOOR = 1e-3   # minimum radius, relative to the lobe's maximum (keeps faces non-degenerate)
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot on the Agg backend; ImportError saying how to install it."""
     try:
         import matplotlib
     except ImportError as exc:
@@ -137,7 +138,7 @@ def albedo_curve(ax, model, params, order=96):
 
 def plot_model(model, params, theta_deg=45.0, out="brdf.png", size=320):
     """Write the (a) | (b) | (c) figure for ``model`` with ``params`` to ``out``; returns it."""
-    plt = _pyplot()
+    plt = pyplot()
     image = render_lobe(model, params, theta_deg, size)
     fig = plt.figure(figsize=(11.0, 3.4), dpi=90)
     polar_lobe(fig.add_subplot(1, 3, 1, projection="polar"), model, params, theta_deg)

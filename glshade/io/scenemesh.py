@@ -18,7 +18,8 @@ from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.io.meshfile import read_trimesh
 from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
-from glshade.model.material import FRESNELS, Material
+from glshade.model.material import FRESNELS, MASKINGS, Material
+from glshade.io.brdffile import load_brdf_table
 from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.plan.transforms import translation
 
@@ -26,7 +27,8 @@ MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")
 NORMALS = ("file", "smooth", "faceted")
 COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")
 MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular", "shininess",
-                 "roughness", "ior", "fresnel")   # the last three: Cook-Torrance
+                 "roughness", "ior", "fresnel",   # the last three: Cook-Torrance
+                 "masking", "brdf")               # Cook-Torrance's G; a BRDF file
 # primitive -> (function, {parameter: (kind, default, low, high)}); kind "int" or "positive"
 PRIMITIVES = {
     "icosphere": (primitives.icosphere, {"subdivisions": ("int", 3, 0, 7),
@@ -54,7 +56,7 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
     else:
         kind = t.choice("primitive", tuple(PRIMITIVES))
         t.only(COMMON_KEYS + ("primitive",) + tuple(PRIMITIVES[kind][1]))
-    material = material_from_table(t)
+    material = material_from_table(t, base)
     model, model_key = _model_matrix(t)
     normals = t.choice("normals", NORMALS)
     name = t.raw("name")
@@ -168,8 +170,9 @@ def _axis_rotation(axis: int, angle: float) -> np.ndarray:
     return m
 
 
-def material_from_table(t: Table) -> Material:
-    """A Material from ``material = "preset"`` or a table of preset, color and overrides."""
+def material_from_table(t: Table, base: Path = Path(".")) -> Material:
+    """A Material from ``material = "preset"`` or a table of preset, color and overrides;
+    ``brdf`` names a BRDF file (glshade.io.brdffile), relative to ``base``."""
     value, field = t.raw("material"), t.field("material")
     if value is None:
         return Material()
@@ -195,5 +198,24 @@ def material_from_table(t: Table) -> Material:
             overrides[key] = m.number(key, 0.0)
     if m.has("fresnel"):
         overrides["fresnel"] = m.choice("fresnel", FRESNELS)
+    if m.has("masking"):
+        overrides["masking"] = m.choice("masking", MASKINGS)
+    if m.has("brdf"):
+        overrides["brdf"] = _brdf_file(m, base)
     with prefixed(field):
         return presets.preset(name, colour, **overrides) if name else Material(**overrides)
+
+
+def _brdf_file(m: Table, base: Path):
+    """The BrdfTable of the file ``m.brdf`` names (a string path, relative to ``base``)."""
+    name = m.raw("brdf")
+    if not isinstance(name, str) or not name:
+        raise fail(m.field("brdf"), f"expected the path of a BRDF file (.binary or .npz), got "
+                                    f"{name!r}")
+    path = Path(name) if Path(name).is_absolute() else base / name
+    if not path.is_file():
+        raise fail(m.field("brdf"), f"no such file: {path}")
+    try:
+        return load_brdf_table(path)
+    except SceneError as exc:
+        raise fail(m.field("brdf"), str(exc)) from None

@@ -235,8 +235,7 @@ def test_cli_table_and_errors(capsys):
     assert "| cook-torrance | m=0.3, F=exact |" in out and "ρ > 1 from" in out
     assert brdf_command.main(["plot", "phong", "--param", "ns"]) == 2
     assert brdf_command.main(["plot", "phong", "--param", "rough=1"]) == 2
-    with pytest.raises(SystemExit):
-        brdf_command.main(["plot", "torrance"])
+    assert brdf_command.main(["plot", "torrance"]) == 2   # neither a model nor a file
 
 
 def test_plot_needs_matplotlib_and_says_so(monkeypatch, tmp_path, capsys):

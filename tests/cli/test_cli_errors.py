@@ -75,8 +75,8 @@ SCENE_CASES = [
     ("material-negative", "s.toml", MESH_OK + 'material = { diffuse = [-0.1, 0.5, 0.5] }\n',
      ": meshes[0].material.diffuse: must be >= 0 in every component, got (-0.1, 0.5, 0.5)"),
     ("material-unknown-key", "s.toml", MESH_OK + 'material = { shinyness = 5 }\n',
-     ": meshes[0].material.shinyness: unknown key; allowed: ambient, color, diffuse, "
-     "emissive, fresnel, ior, preset, roughness, shininess, specular"),
+     ": meshes[0].material.shinyness: unknown key; allowed: ambient, brdf, color, diffuse, "
+     "emissive, fresnel, ior, masking, preset, roughness, shininess, specular"),
     ("matrix-and-translate", "s.toml", MESH_OK + 'translate = [1, 0, 0]\nmatrix = [[1, 0, 0, 0],'
      ' [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n', ": meshes[0].matrix: cannot be combined "
      "with translate; use a matrix or translate / rotate / scale"),
