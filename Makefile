@@ -36,12 +36,14 @@ FUZZ_EXAMPLES ?= 2000
 fuzz: system $(STAMP)
 	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz
 
-# speed bench, then the accuracy sweep (issue 4; its plot and FLIP packages come with the
-# test extra, a superset of the bench extra); both write into docs/bench/
+# speed bench, the accuracy sweep (issue 4; its plot and FLIP packages come with the
+# test extra, a superset of the bench extra), both into docs/bench/; then the BRDF report
+# (issue 17) into docs/brdf/arbitrary.md
 bench: system $(STAMP)
 	mkdir -p docs/bench
 	$(VBIN)/python -m glshade.bench -o docs/bench/speed.md
 	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
+	$(VBIN)/python -m glshade.bench.brdf_report --out docs/brdf
 
 clean:
 	rm -rf $(VENV) out build dist

@@ -68,8 +68,8 @@ class MerlBRDF:
     def to_brdf_table(self):
         """This table, bin for bin, as the renderers' :class:`glshade.BrdfTable`
         (``Material(brdf=...)`` calls it).  The renderers interpolate between bin centres,
-        where MERL's own lookup (:func:`glshade.brdf.merl.evaluate`) takes the nearest bin; both agree at the
-        centres.  "No data" bins take the nearest bin with data along theta_d
+        where MERL's own lookup (:func:`glshade.brdf.merl.evaluate`) takes the nearest bin;
+        both agree at the centres.  "No data" bins take the nearest bin with data along theta_d
         (:func:`~glshade.model.brdf_table.fill_missing`)."""
         return BrdfTable(fill_missing(np.moveaxis(self.values, 0, -1), self.valid),
                          name=str(self.path) if self.path else "MERL table")
