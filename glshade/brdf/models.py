@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from glshade.brdf.analytic import smith_G1
+
 INV_PI = 1.0 / np.pi
 
 
@@ -160,11 +162,13 @@ def geometric_attenuation(nh, nv, nl, vh):
 
 
 def cook_torrance(wi, wo, kd=0.0, ks=1.0, m=0.3, fresnel="exact", ior=1.5, f0=None,
-                  normal=None):
+                  normal=None, masking="v-cavity"):
     """kd/pi + ks * F D G / (4 (N.wi)(N.wo))  [1/sr], Beckmann D with rms slope m.
 
     fresnel: "exact" (dielectric of index ``ior``), "schlick" (F0 = ``f0``, default from
-    ``ior``) or "none" (F = 1, for white-furnace energy checks).  F uses V.H = L.H."""
+    ``ior``) or "none" (F = 1, for white-furnace energy checks).  F uses V.H = L.H.
+    masking: G = :func:`geometric_attenuation` ("v-cavity") or Smith's G1(wi) G1(wo) of the
+    Beckmann surface ("smith", :func:`glshade.brdf.analytic.smith_G1`)."""
     ci, co, n = _cosines(wi, wo, normal)
     h = half_vector(wi, wo)
     nh = _dot(n, h)
@@ -177,7 +181,12 @@ def cook_torrance(wi, wo, kd=0.0, ks=1.0, m=0.3, fresnel="exact", ior=1.5, f0=No
         f = 1.0
     else:
         raise ValueError(f"fresnel: {fresnel!r} is not one of exact, schlick, none")
-    g = geometric_attenuation(nh, co, ci, vh)
+    if masking == "smith":
+        g = smith_G1(ci, m) * smith_G1(co, m)
+    elif masking == "v-cavity":
+        g = geometric_attenuation(nh, co, ci, vh)
+    else:
+        raise ValueError(f"masking: {masking!r} is not one of v-cavity, smith")
     with np.errstate(divide="ignore", invalid="ignore"):
         spec = ks * f * beckmann(nh, m) * g / (4.0 * ci * co)
     return _upper(ci, co, kd * INV_PI + spec)
@@ -191,7 +200,7 @@ MODELS = {
     "modified-phong": (modified_phong, {"kd": 0.0, "ks": 1.0, "ns": 32.0}),
     "normalized-blinn-phong": (normalized_blinn_phong, {"kd": 0.0, "ks": 1.0, "ns": 32.0}),
     "cook-torrance": (cook_torrance, {"kd": 0.0, "ks": 1.0, "m": 0.3, "fresnel": "exact",
-                                      "ior": 1.5}),
+                                      "ior": 1.5, "masking": "v-cavity"}),
 }
 
 

@@ -98,3 +98,18 @@ def test_gl_matches_reference_with_smith(renderer, shading):
     v = gs.render_reference(scene.replace(meshes=[dataclasses.replace(
         mesh, material=dataclasses.replace(mat, masking="v-cavity"))]), shading, renderer.size)
     assert np.abs(v.color - ref.color).max() > 2 / 255     # the option changes the picture
+
+
+def test_explicit_brdf_with_smith_is_the_renderer_term():
+    """glshade.brdf.cook_torrance(masking="smith"), the explicit BRDF the reciprocity and
+    albedo tables use, is pi f cos = the renderer's term (exact erfc vs A&S: ~1e-7)."""
+    from glshade.brdf import models
+    rng = np.random.default_rng(4)
+    N, L, V = (v / np.linalg.norm(v, axis=1, keepdims=True) for v in rng.normal(size=(3, 5000, 3)))
+    ok = (np.sum(N * V, 1) > 1e-3) & (np.sum(N * L, 1) > 0)
+    term = models.shading_term("cook-torrance", L, V, normal=N, kd=0.0, ks=1.0, m=0.4,
+                               masking="smith")
+    ours = lighting.cook_torrance(N, L, V, 0.4, 1.5, "exact", "smith")
+    np.testing.assert_allclose(term[ok], ours[ok], rtol=2e-6, atol=1e-9)
+    with pytest.raises(ValueError, match="masking"):
+        models.cook_torrance(L, V, masking="smyth")

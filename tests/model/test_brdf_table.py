@@ -143,3 +143,32 @@ def test_tabulated_term_equals_pi_f_cos_of_a_smooth_source():
                                                                     m=0.45), (30, 30, 60))
     wrong = lighting.tabulated_brdf(N, L, V, other.values)[ok, 0]
     assert (np.abs(wrong - want[ok]) / want[ok]).max() > 0.05
+
+
+def table_albedo(table, theta_i, n=48):
+    """Directional albedo int f cos dwo of a table through the renderer's own lookup
+    (midpoint rule in theta_o, phi_o), for wi at theta_i."""
+    t = (np.arange(n) + 0.5) * (np.pi / 2 / n)
+    p = (np.arange(2 * n) + 0.5) * (np.pi / n)
+    tt, pp = np.meshgrid(t, p, indexing="ij")
+    wo = np.stack([np.sin(tt) * np.cos(pp), np.sin(tt) * np.sin(pp), np.cos(tt)], -1)
+    wi = np.array([np.sin(theta_i), 0.0, np.cos(theta_i)])
+    f = lighting.brdf_lookup(lighting.rusinkiewicz(np.array([0, 0, 1.0]), wi, wo), table.values)
+    dw = np.sin(tt) * (np.pi / 2 / n) * (np.pi / n)
+    return np.sum(f * (np.cos(tt) * dw)[..., None], axis=(0, 1))
+
+
+def test_white_furnace_of_tables():
+    """Tabulated BRDFs as the renderers read them keep albedo <= 1: a Cook-Torrance table
+    (F = 1, the tightest case) and Lambert (exactly kd); a table of a simulated lossless
+    surface stays within its SH truncation wiggle (<= 1.03, measured 1.02)."""
+    from glshade.brdf import gonio, micro
+    ct = table_from_function(lambda wi, wo: models.cook_torrance(wi, wo, m=0.4, fresnel="none"),
+                             (45, 45, 90))
+    lam = table_from_function(lambda wi, wo: models.lambert(wi, wo, kd=0.8), (8, 8, 16))
+    sim = gonio.simulate(micro.VGrooves(0.5, "multi"), L=6, rays=40_000, seed=2).to_brdf_table()
+    for theta in np.radians([0, 30, 60, 80]):
+        assert table_albedo(ct, theta).max() <= 1.0 + 5e-3
+        np.testing.assert_allclose(table_albedo(lam, theta), 0.8, rtol=2e-3)
+        assert table_albedo(sim, theta).max() <= 1.03
+    assert table_albedo(ct, 0.3).min() > 0.8          # not trivially small
