@@ -77,14 +77,38 @@ def fresnel_reflectance(cos_d, ior, fresnel="exact"):
     return 0.5 * a * a * (1.0 + b * b)
 
 
-def cook_torrance(N, L, V, roughness, ior, fresnel="exact"):
+# Abramowitz & Stegun 7.1.26: erfc(x) = t (a1 + t (a2 + ...)) exp(-x^2), t = 1/(1 + p x), x >= 0,
+# absolute error <= 1.5e-7 (GLSL has no erf; both twins use this same form).
+ERFC_P = 0.3275911
+ERFC_A = (0.254829592, -0.284496736, 1.421413741, -1.453152027, 1.061405429)
+
+
+def smith_g1(cos_theta, roughness):
+    """Smith masking G1 = 1 / (1 + Lambda) of the Beckmann surface of rms slope ``roughness``
+    for a direction at cos_theta (...,): Lambda = (exp(-a^2)/(a sqrt(pi)) - erfc(a)) / 2,
+    a = cos / (m sin), erfc by A&S 7.1.26 (G1 within ~1e-7); 0 for cos <= 0, 1 at cos = 1."""
+    c = np.clip(np.asarray(cos_theta, dtype=np.float64), 0.0, 1.0)
+    s = np.sqrt(np.maximum(1.0 - c * c, 0.0))
+    ok = (c > 0.0) & (s > 0.0)
+    a = np.where(ok, c, 1.0) / (roughness * np.where(ok, s, 1.0))
+    t = 1.0 / (1.0 + ERFC_P * a)
+    poly = 0.0
+    for coeff in reversed(ERFC_A):
+        poly = coeff + t * poly
+    lam = 0.5 * np.exp(-a * a) * (1.0 / (a * np.sqrt(np.pi)) - t * poly)
+    g1 = 1.0 / (1.0 + np.maximum(lam, 0.0))
+    return np.where(ok, g1, np.where(c > 0.0, 1.0, 0.0))
+
+
+def cook_torrance(N, L, V, roughness, ior, fresnel="exact", masking="v-cavity"):
     """Cook-Torrance S = F(V.H) * D * G / (4 N.V), (...,), in glshade's units (no pi: ks*S*Il
     equals pi*f_spec*cos(theta_i)*Il of glshade.brdf.cook_torrance).
 
     D = exp(-tan^2(a)/m^2) / (m^2 cos^4(a)) is pi times the normalised Beckmann distribution
     of rms slope m = ``roughness`` at the N-H angle a, with tan^2 = |N x H|^2 / (N.H)^2 (the
     cross product keeps float32 accurate near the peak, where 1 - (N.H)^2 cancels);
-    G = min(1, 2 (N.H) min(N.V, N.L) / (V.H)).  H = safe_normalize(L + V); N.V >= 1e-4,
+    G = min(1, 2 (N.H) min(N.V, N.L) / (V.H)) (masking "v-cavity", the default), or Smith's
+    smith_g1(N.L) * smith_g1(N.V) ("smith").  H = safe_normalize(L + V); N.V >= 1e-4,
     V.H >= 1e-6, (N.H)^2 >= 1e-10, N.H and N.L clamped to >= 0, so S = 0 where N.L <= 0 and
     S is finite for every input (0 at L = -V)."""
     N, L, V = (np.asarray(a, dtype=np.float64) for a in (N, L, V))
@@ -98,17 +122,21 @@ def cook_torrance(N, L, V, roughness, ior, fresnel="exact"):
     nh2 = np.maximum(nh * nh, CT_NH2_MIN)
     m2 = roughness * roughness
     d = np.exp(-s2 / (nh2 * m2)) / (m2 * nh2 * nh2)
-    g = np.minimum(1.0, 2.0 * nh * np.minimum(nv, nl) / vh)
+    if masking == "smith":
+        g = smith_g1(nl, roughness) * smith_g1(nv, roughness)
+    else:
+        g = np.minimum(1.0, 2.0 * nh * np.minimum(nv, nl) / vh)
     return fresnel_reflectance(vh, ior, fresnel) * d * g / (4.0 * nv)
 
 
-def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact"):
+def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact",
+             masking="v-cavity"):
     """S: max(R.V, 0)^ns with R = 2(N.L)N - L ("phong"), max(N.H, 0)^ns, H = norm(L + V)
-    ("blinn"), or :func:`cook_torrance` (roughness, ior, fresnel; ns unused); 0 wherever
+    ("blinn"), or :func:`cook_torrance` (roughness, ior, fresnel, masking; ns unused); 0 wherever
     N.L <= 0; for phong / blinn ns == 0 gives 1 wherever N.L > 0 (no pow)."""
     nl = _dot(N, L)
     if model == "cook-torrance":
-        s = cook_torrance(N, L, V, roughness, ior, fresnel)
+        s = cook_torrance(N, L, V, roughness, ior, fresnel, masking)
     else:
         if model == "phong":
             x = _dot(2.0 * nl[..., None] * N - L, V)
@@ -147,10 +175,85 @@ def shade(P, N, V, c, material, lights, key):
 
 
 def light_term(N, L, V, c, att, intensity, material, key):
-    """att * Il * (kd*c*diffuse + ks*specular) for one light; att scalar or (...,)."""
+    """att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c *
+    tabulated_brdf for a tabulated material (key.brdf_table); att scalar or (...,)."""
+    if key.brdf_table:
+        term = c * tabulated_brdf(N, L, V, material.brdf)
+        return np.asarray(att)[..., None] * intensity * term
     term = material.kd * c * diffuse(N, L)[..., None]
     if key.specular:
         s = specular(N, L, V, material.ns, key.specular_model, material.roughness,
-                     material.ior, key.fresnel)
+                     material.ior, key.fresnel, key.masking or "v-cavity")
         term = term + material.ks * s[..., None]
     return np.asarray(att)[..., None] * intensity * term
+
+
+# --- tabulated BRDFs (glshade.model.brdf_table.BrdfTable: MERL's half/difference layout) ----
+
+def safe_atan2(y, x):
+    """atan2(y, x) in (-pi, pi], and 0 at y = x = 0 (GLSL's atan(0, 0) is undefined)."""
+    y, x = np.asarray(y, dtype=np.float64), np.asarray(x, dtype=np.float64)
+    return np.where((y == 0.0) & (x == 0.0), 0.0, np.arctan2(y, x))
+
+
+def rusinkiewicz(N, L, V):
+    """(theta_h, theta_d, phi_d) (..., 3), radians, of the pair (L, V) about N.
+
+    H = safe_normalize(L + V); theta_h = angle(N, H), theta_d = angle(L, H), both as atan2 of
+    |cross| and dot (accurate near 0, unlike acos); phi_d = azimuth of L about H from
+    X = safe_normalize((N.H) H - N) (in the N-H plane, away from N) toward Y = H x X, folded
+    into [0, pi] by + pi (period pi: reciprocity); phi_d = 0 where X or L's projection is 0."""
+    N, L, V = (np.asarray(a, dtype=np.float64) for a in (N, L, V))
+    H = safe_normalize(L + V)
+    nh = _dot(N, H)
+    theta_h = safe_atan2(np.linalg.norm(np.cross(N, H), axis=-1), nh)
+    theta_d = safe_atan2(np.linalg.norm(np.cross(L, H), axis=-1), _dot(L, H))
+    X = safe_normalize(nh[..., None] * H - N)
+    phi = safe_atan2(_dot(L, np.cross(H, X)), _dot(L, X))
+    return np.stack([theta_h, theta_d, np.where(phi < 0.0, phi + np.pi, phi)], axis=-1)
+
+
+def table_axis(u, n, periodic):
+    """Lower index, upper index and weight of the upper one at continuous texel coordinate
+    u (bin centres at integers); clamped to [0, n-1], or wrapped modulo n if periodic."""
+    if periodic:
+        i0 = np.floor(u)
+        t = u - i0
+        i0 = np.mod(i0, n).astype(np.int64)
+        return i0, np.mod(i0 + 1, n), t
+    x = np.clip(u, 0.0, n - 1.0)
+    i0 = np.minimum(np.floor(x), n - 2.0)
+    return i0.astype(np.int64), i0.astype(np.int64) + 1, x - i0
+
+
+def table_cell(angles, shape):
+    """The interpolation cell of ``angles`` (theta_h, theta_d, phi_d) (..., 3) in a table of
+    ``shape`` (n_h, n_d, n_p) bins: per axis (lower index, upper index, upper weight), from
+    texel coordinates u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
+    (clamped), u_p = n_p phi_d / pi - 1/2 (wrapped)."""
+    angles = np.asarray(angles, dtype=np.float64)
+    n_h, n_d, n_p = shape
+    half_pi = 0.5 * np.pi
+    u_h = n_h * np.sqrt(np.clip(angles[..., 0] / half_pi, 0.0, 1.0)) - 0.5
+    u_d = n_d * np.clip(angles[..., 1] / half_pi, 0.0, 1.0) - 0.5
+    u_p = n_p * (angles[..., 2] / np.pi) - 0.5
+    return table_axis(u_h, n_h, False), table_axis(u_d, n_d, False), table_axis(u_p, n_p, True)
+
+
+def brdf_lookup(angles, table):
+    """f (..., 3) in 1/sr: ``table`` (n_h, n_d, n_p, 3) trilinearly interpolated at
+    ``angles`` = (theta_h, theta_d, phi_d) (..., 3) over the cell of :func:`table_cell`."""
+    (h0, h1, th), (d0, d1, td), (p0, p1, tp) = table_cell(angles, table.shape[:3])
+    out = 0.0
+    for h, wh in ((h0, 1.0 - th), (h1, th)):
+        for d, wd in ((d0, 1.0 - td), (d1, td)):
+            for p, wp in ((p0, 1.0 - tp), (p1, tp)):
+                out = out + (wh * wd * wp)[..., None] * table[h, d, p].astype(np.float64)
+    return out
+
+
+def tabulated_brdf(N, L, V, table):
+    """pi * f(L, V) * max(N.L, 0) (..., 3) of a tabulated BRDF (glshade's units: ks*S of the
+    analytic models); f = :func:`brdf_lookup` at :func:`rusinkiewicz` (N, L, V)."""
+    f = brdf_lookup(rusinkiewicz(N, L, V), table)
+    return np.pi * f * diffuse(N, L)[..., None]
