@@ -77,6 +77,9 @@ class DiffReport:
     mask_b: np.ndarray           # (H, W) bool coverage of b
     tolerance: Tolerance = Tolerance()   # the rule of :attr:`passed` and :meth:`failures`
     coverage: str = ""           # which coverage rule each image's mask came from
+    # float |a - b| (largest channel) of the interior pixels exactly 1 level apart, when both
+    # images carry float colour: those within the float tolerance are rounding ties
+    float_at_1: np.ndarray | None = None
 
     @property
     def mismatch(self) -> np.ndarray:
@@ -91,6 +94,16 @@ class DiffReport:
     def fraction_interior_above_0(self) -> float:
         return self.interior.above_0 / max(self.interior.pixels, 1)
 
+    def rounding_ties(self, max_float_error: float | None = None) -> int:
+        """Interior pixels 1 level apart whose float colours differ by at most
+        ``max_float_error`` (default: the tolerance's): a quantisation boundary lies between
+        two values that agree to float precision, so either level is right.  0 unless both
+        images are float and a float tolerance is set."""
+        limit = self.tolerance.max_float_error if max_float_error is None else max_float_error
+        if limit is None or self.float_at_1 is None:
+            return 0
+        return int(np.count_nonzero(self.float_at_1 <= limit))
+
     def failures(self, tolerance: Tolerance | None = None, **fields) -> list[str]:
         """Reasons this diff breaks ``tolerance`` (default: the report's own), with any
         :class:`Tolerance` fields given as keywords replaced; empty when it passes."""
@@ -102,9 +115,12 @@ class DiffReport:
         out = []
         if self.interior.max > tol.max_levels:
             out.append(f"interior max {self.interior.max} > {tol.max_levels} levels")
-        if self.fraction_interior_above_0 > tol.max_fraction_above_0:
-            out.append(f"{100 * self.fraction_interior_above_0:.4f} % of interior pixels "
-                       f"above 0 levels > {100 * tol.max_fraction_above_0:.4f} %")
+        ties = self.rounding_ties(tol.max_float_error)
+        fraction = (self.interior.above_0 - ties) / max(self.interior.pixels, 1)
+        if fraction > tol.max_fraction_above_0:
+            tied = f" (not counting {ties} rounding ties)" if ties else ""
+            out.append(f"{100 * fraction:.4f} % of interior pixels above 0 levels{tied} > "
+                       f"{100 * tol.max_fraction_above_0:.4f} %")
         if self.silhouette.max > tol.silhouette_max_levels:
             out.append(f"silhouette max {self.silhouette.max} > {tol.silhouette_max_levels} "
                        "levels")
@@ -151,6 +167,9 @@ class DiffReport:
                  f"max error {self.ambiguous_max}"]
         if self.float_max_interior is not None:
             lines.append(f"  interior float max |a - b|: {self.float_max_interior:.3g}")
+        if self.rounding_ties():
+            lines.append(f"  rounding ties (1 level apart, float |a - b| <= "
+                         f"{self.tolerance.max_float_error:.3g}): {self.rounding_ties()}")
         return "\n".join(lines)
 
 
@@ -243,9 +262,11 @@ def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
     interior = interior_pixels(ma, tol.silhouette_width) & \
         interior_pixels(mb, tol.silhouette_width) & both
     silhouette = both & ~interior
-    float_max = None
+    float_max = float_at_1 = None
     if fa is not None and fb is not None and interior.any():
-        float_max = float(np.abs(fa - fb)[interior].max())
+        float_err = np.abs(fa - fb).max(axis=2)
+        float_max = float(float_err[interior].max())
+        float_at_1 = float_err[interior & (err == 1)]
     mismatch = (ma != mb) & ~amb
     return DiffReport(size=(qa.shape[1], qa.shape[0]), interior=Stats.of(err[interior]),
                       silhouette=Stats.of(err[silhouette]),
@@ -255,7 +276,8 @@ def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
                       ambiguous=int(amb.sum()), ambiguous_mismatches=int(((ma != mb) & amb).sum()),
                       ambiguous_max=int(err[amb].max()) if amb.any() else 0,
                       worst=_worst(err, both, qa, qb), float_max_interior=float_max, error=err,
-                      mask_a=ma, mask_b=mb, tolerance=tol, coverage=coverage)
+                      mask_a=ma, mask_b=mb, tolerance=tol, coverage=coverage,
+                      float_at_1=float_at_1)
 
 
 def _worst(err, both, qa, qb) -> dict:

@@ -36,7 +36,10 @@ class Tolerance:
     from the interior (0: no band, every covered pixel is interior).
     silhouette_max_levels: largest error allowed in that band (pixels covered by both).
     max_float_error: where both images carry float colour, the largest interior
-    ``|a - b|`` in linear units allowed; None (default) skips this check.
+    ``|a - b|`` in linear units allowed; None (default) skips this check.  When set, interior
+    pixels 1 level apart whose float colours agree within it are rounding ties (a
+    quantisation boundary falls between two equally right values) and do not count toward
+    ``max_fraction_above_0``; the report lists them.
     """
 
     max_levels: int = 1

@@ -336,3 +336,24 @@ def test_report_str_mentions_all_parts():
     for word in ("interior", "silhouette", "coverage mismatches", "only in a", "only in b",
                  "worst pixel", f"{W}x{H}"):
         assert word in text
+
+
+def test_rounding_ties_count_only_within_the_float_tolerance():
+    """A pixel 1 level apart whose float colours agree within max_float_error straddles a
+    quantisation boundary: a tie, not an error.  One further than the tolerance still counts,
+    and without a float tolerance nothing is a tie (the default verdict is unchanged)."""
+    a = np.full((40, 40, 3), 0.3, np.float32)
+    b = a.copy()
+    boundary = np.float32(100.5 / 255)                 # rint(x * 255) switches 100 -> 101 here
+    a[20, 20] = boundary - np.float32(2e-7)
+    b[20, 20] = boundary + np.float32(2e-7)
+    report = gs.diff(a, b, max_float_error=1e-6)
+    assert report.interior.at_1 == 1 and report.rounding_ties() == 1
+    assert report.passed, report.failures()
+    assert "rounding ties" in str(report)
+    plain = gs.diff(a, b)                              # no float tolerance: 1/1444 > 0.05 %
+    assert plain.rounding_ties() == 0 and not plain.passed
+    b[20, 20] = boundary + np.float32(3e-3)            # still 1 level, but 3e-3 apart in float
+    far = gs.diff(a, b, max_float_error=1e-6)
+    assert far.interior.at_1 == 1 and far.rounding_ties() == 0
+    assert any("above 0 levels" in f for f in far.failures()), far.failures()

@@ -88,7 +88,9 @@ def check(renderer, p):
     gl = renderer.render(scene, p["shading"])
     ref = gs.render_reference(scene, p["shading"], SIZE)
     assert np.isfinite(gl.color).all() and np.isfinite(ref.color).all()
-    gs.assert_close(gl, ref)
+    # DESIGN's float target; with it, a pixel 1 level off whose float colours agree is a
+    # rounding tie, not an error (a 160x160 interior of ~1000 px cannot afford one otherwise)
+    gs.assert_close(gl, ref, max_float_error=2e-5 + 1e-7 * p["shininess"])
 
 
 @pytest.fixture(scope="module")
