@@ -12,7 +12,11 @@ from glshade.model.mesh import Mesh, MeshWarning
 
 def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
-    Only the named file is read: materials, textures or other files it refers to are not."""
+
+    Only the named file is read: materials, textures or other files it refers to are not.
+    Vertices repeated per triangle (STL) are merged, so normals smooth; ``crease_angle=30``
+    (degrees) computes normals that stay split at sharper edges. Other keyword arguments go
+    to :meth:`Mesh.from_trimesh` (``vertex_colors``, ``model_matrix``, ``name``)."""
     path = Path(path)
     if not path.is_file():
         raise SceneError(f"{path}: no such mesh file")

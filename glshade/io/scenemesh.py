@@ -58,7 +58,7 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
         t.only(COMMON_KEYS + ("primitive",) + tuple(PRIMITIVES[kind][1]))
     material = material_from_table(t, base)
     model, model_key = _model_matrix(t)
-    normals = t.choice("normals", NORMALS)
+    normals, crease = normals_choice(t)
     name = t.raw("name")
     if name is not None and not isinstance(name, str):
         raise fail(t.field("name"), f"expected a string, got {name!r}")
@@ -75,7 +75,7 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
                 path = None
                 mesh = _primitive(t, kind, material, model, name)
     with prefixed(t.path):
-        return _with_normals(mesh, normals, t.field("normals")), path
+        return _with_normals(mesh, normals, crease, t.field("normals")), path
 
 
 def _primitive(t: Table, kind: str, material: Material, model, name) -> Mesh:
@@ -125,7 +125,23 @@ def _renamed(old: str, new: str):
         raise SceneError(new + str(exc)[len(old):]) from None
 
 
-def _with_normals(mesh: Mesh, choice: str | None, field: str) -> Mesh:
+def normals_choice(t: Table) -> tuple[str | None, float | None]:
+    """``normals = "file" | "smooth" | "faceted"`` or ``{ smooth = true, crease_angle = 30 }``
+    -> (choice, crease angle in degrees or None)."""
+    if not isinstance(t.raw("normals"), dict):
+        return t.choice("normals", NORMALS), None
+    n = t.table("normals", ("smooth", "crease_angle"))
+    if not n.boolean("smooth", True):
+        if n.has("crease_angle"):
+            raise fail(n.field("crease_angle"), "needs smooth = true (faceted normals have "
+                                                "no crease)")
+        return "faceted", None
+    if not n.has("crease_angle"):
+        return "smooth", None
+    return "smooth", n.number("crease_angle", 0.0, minimum=0.0, maximum=180.0)
+
+
+def _with_normals(mesh: Mesh, choice: str | None, crease: float | None, field: str) -> Mesh:
     """Apply the ``normals`` choice: None keeps what the mesh has (given or area-weighted)."""
     if choice is None:
         return mesh
@@ -134,9 +150,10 @@ def _with_normals(mesh: Mesh, choice: str | None, field: str) -> Mesh:
             raise fail(field, f"'file' but {mesh.name} has no vertex normals; "
                               "use smooth or faceted")
         return mesh
-    keep = dict(material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name)
+    keep = dict(material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name,
+                notes=mesh.notes)
     if choice == "smooth":
-        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, **keep)
+        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease, **keep)
     corners = mesh.faces.reshape(-1)
     colors = None if mesh.colors is None else mesh.colors[corners]
     return Mesh(mesh.positions[corners], np.arange(len(corners)).reshape(-1, 3),

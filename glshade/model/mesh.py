@@ -15,6 +15,7 @@ from glshade.lighting import SAFE_NORMALIZE_EPS
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
+from glshade.model.normals import creased_normals, merged_with_note
 
 
 class MeshWarning(UserWarning):
@@ -26,7 +27,10 @@ class Mesh:
     """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).
 
     normals=None computes area-weighted vertex normals; ``normals_source`` says which was used.
+    crease_angle (degrees, with normals=None): edges whose faces meet at a sharper angle keep
+    split normals (their vertices are duplicated, so ``positions`` may grow).
     Given normals are stored normalised (float64); zero-length ones stay zero (and warn).
+    ``notes`` says what loading did to the geometry (merged or split vertices).
     Meshes compare by identity, so renderers can cache their GPU buffers.
     """
 
@@ -37,6 +41,8 @@ class Mesh:
     material: Material = field(default_factory=Material)
     model_matrix: np.ndarray | None = None
     name: str = "mesh"
+    crease_angle: float | None = None
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self):
         pos = v.float_array(self.positions, "positions", (-1, 3))
@@ -54,8 +60,11 @@ class Mesh:
         if self.colors is not None:
             colors = v.float_array(self.colors, "colors", (len(pos), 3), nonnegative=True)
             object.__setattr__(self, "colors", colors)
+        object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
         source = "given"
-        if self.normals is None:
+        if self.crease_angle is not None:
+            normals, source = self._creased(), f"area-weighted, crease {self.crease_angle:g}°"
+        elif self.normals is None:
             normals, source = _accumulate_normals(self._face_cross, faces, len(pos)), \
                 "area-weighted"
             normals.setflags(write=False)
@@ -68,13 +77,41 @@ class Mesh:
         object.__setattr__(self, "normals_source", source)
         _warn_degenerate(self)
 
+    def _creased(self) -> np.ndarray:
+        """Split vertices at creases (re-indexing positions, faces, colours); the normals."""
+        angle = v.finite_float(self.crease_angle, "crease_angle", minimum=0.0, maximum=180.0)
+        if self.normals is not None:
+            raise SceneError("crease_angle: computes the normals, but normals were given; "
+                             "pass normals=None or leave crease_angle out")
+        n_before = len(self.positions)
+        index, faces, normals = creased_normals(self.positions, self.faces, angle,
+                                                face_cross(self.positions, self.faces))
+        object.__setattr__(self, "crease_angle", angle)
+        object.__setattr__(self, "positions", self.positions[index])
+        object.__setattr__(self, "faces", faces)
+        if self.colors is not None:
+            object.__setattr__(self, "colors", self.colors[index])
+        if len(index) > n_before:
+            object.__setattr__(self, "notes", self.notes + (
+                f"split {n_before} vertices into {len(index)} at edges sharper than "
+                f"{angle:g}°",))
+        for arr in (self.positions, self.faces, self.colors, normals):
+            if arr is not None:
+                arr.setflags(write=False)
+        return normals
+
     @classmethod
     def from_trimesh(cls, tm, material: Material | None = None, *, vertex_colors: bool = True,
-                     model_matrix=None, name: str | None = None) -> "Mesh":
-        """Wrap a ``trimesh.Trimesh``; its vertex normals are used when the file supplied them.
+                     model_matrix=None, name: str | None = None,
+                     crease_angle: float | None = None) -> "Mesh":
+        """Wrap a ``trimesh.Trimesh``; its vertex normals are used when the file supplied them
+        (unless ``crease_angle`` asks for computed, creased ones).
 
-        Vertex colours stored as 8-bit (PLY, OBJ, GLB COLOR_0 as uint8) are taken as sRGB and
-        decoded to linear; pass ``vertex_colors=False`` to ignore them.
+        Vertices that repeat bitwise (position, file normal and colour: STL and other files
+        that store each triangle separately) are merged first, so computed normals smooth
+        across faces; ``notes`` says how many. Vertex colours stored as 8-bit (PLY, OBJ, GLB
+        COLOR_0 as uint8) are taken as sRGB and decoded to linear; pass ``vertex_colors=False``
+        to ignore them.
         """
         import trimesh
 
@@ -83,15 +120,23 @@ class Mesh:
         if not isinstance(tm, trimesh.Trimesh):
             raise SceneError(f"mesh: expected a trimesh.Trimesh, got {type(tm).__name__}")
         normals = None
-        if "vertex_normals" in tm._cache.cache:  # the file had normals; don't invent them
-            normals = np.asarray(tm.vertex_normals, dtype=np.float64)
+        if "vertex_normals" in tm._cache.cache and crease_angle is None:
+            normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # the file had them
         colors = None
         visual = getattr(tm, "visual", None)
         if vertex_colors and getattr(visual, "kind", None) == "vertex":
             colors = srgb_to_linear(np.asarray(visual.vertex_colors)[:, :3] / 255.0)
-        return cls(np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces),
-                   normals=normals, colors=colors, material=material or Material(),
-                   model_matrix=model_matrix, name=name or (tm.metadata.get("name") or "mesh"))
+        positions = np.asarray(tm.vertices, dtype=np.float64)
+        faces = np.asarray(tm.faces, dtype=np.int64)
+        if positions.ndim == 2 and faces.ndim == 2 and len(faces) and faces.min() >= 0 \
+                and faces.max() < len(positions) and np.isfinite(positions).all():
+            positions, faces, normals, colors, notes = merged_with_note(positions, faces, normals, colors)
+        else:  # let validation report what is wrong
+            notes = ()
+        return cls(positions, faces, normals=normals, colors=colors,
+                   material=material or Material(), model_matrix=model_matrix,
+                   name=name or (tm.metadata.get("name") or "mesh"),
+                   crease_angle=crease_angle, notes=notes)
 
     @cached_property
     def origin(self) -> np.ndarray:
