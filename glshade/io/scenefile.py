@@ -31,6 +31,7 @@ LIGHT_KINDS = {"point": PointLight, "directional": DirectionalLight, "spot": Spo
 TOP_KEYS = ("camera", "meshes", "lights", "ambient", "background", "specular_model",
             "two_sided", "size")
 CAMERA_KEYS = tuple(f.name for f in fields(Camera))
+FIT_KEYS = ("fit", "direction", "fov_y", "margin", "projection", "up")
 MAX_SCENE_BYTES = 16 << 20
 
 
@@ -134,14 +135,15 @@ def build_scene(data, path: Path, build=build_mesh) -> SceneFile:
         raise fail("meshes", "the scene has no meshes; add at least one [[meshes]] table")
     built = [build(t, path.parent) for t in items]
     lights = [_light(t) for t in root.tables("lights")]
-    camera = _camera(root.table("camera", CAMERA_KEYS))
+    size = _size(root)
+    camera = scene_camera(root, [m for m, _ in built], size)
     scene = Scene(meshes=[m for m, _ in built], lights=lights, camera=camera,
                   ambient=root.vec3("ambient", (0.2, 0.2, 0.2), broadcast=True),
                   background=root.vec3("background", (0.0, 0.0, 0.0), broadcast=True),
                   specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
                   two_sided=root.boolean("two_sided", False))
     inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
-    return SceneFile(scene=scene, path=path, inputs=inputs, size=_size(root))
+    return SceneFile(scene=scene, path=path, inputs=inputs, size=size)
 
 
 def _size(root: Table) -> tuple[int, int] | None:
@@ -171,8 +173,30 @@ def _light(t: Table):
         return cls(**kwargs)
 
 
+def scene_camera(root: Table, meshes, size) -> Camera:
+    """``camera = "fit"``, no camera (the same), ``[camera] fit = true`` with optional
+    direction / fov_y / margin / projection / up, or an explicit look-at ``[camera]``."""
+    raw = root.raw("camera")
+    aspect = 1.0 if size is None else size[0] / size[1]
+    if raw is None or raw == "fit":
+        return Camera.fit(meshes, aspect=aspect)
+    if isinstance(raw, str):
+        raise fail("camera", f'expected "fit" or a table, got {raw!r}')
+    if not isinstance(raw, dict) or raw.get("fit", False) is False:
+        return _camera(root.table("camera", CAMERA_KEYS + ("fit",)))
+    t = root.table("camera", FIT_KEYS)
+    t.boolean("fit", True)           # a non-boolean fit is an error
+    kwargs = {k: t.vec3(k) for k in ("direction", "up") if t.has(k)}
+    kwargs.update({k: t.number(k, 0.0) for k in ("fov_y", "margin") if t.has(k)})
+    if t.has("projection"):
+        kwargs["projection"] = t.choice("projection", PROJECTIONS)
+    with prefixed("camera"):
+        return Camera.fit(meshes, aspect=aspect, **kwargs)
+
+
 def _camera(t: Table) -> Camera:
     kwargs = {}
+    t.boolean("fit", False)
     for f in fields(Camera):
         if not t.has(f.name):
             continue

@@ -57,6 +57,69 @@ class Camera:
                                                           minimum=0.0, strict_min=True))
 
 
+    @classmethod
+    def fit(cls, meshes, direction=(0.0, 0.0, -1.0), fov_y: float = 45.0, margin: float = 0.1,
+            *, projection: str = "perspective", up=(0.0, 1.0, 0.0),
+            aspect: float = 1.0) -> "Camera":
+        """A camera looking along ``direction`` (world, eye -> target) that frames every mesh.
+
+        The world bounding boxes of ``meshes`` (a Mesh or a sequence) fit inside the view with
+        ``margin`` (a fraction of the half-width) to spare on the tighter side; ``aspect`` is
+        the image width / height. Works at any scale and distance from the origin: near and
+        far hug the boxes. Orthographic cameras get the ``height`` that frames them.
+        """
+        corners = world_corners(meshes)
+        fwd = v.vec3(direction, "direction")
+        if not any(fwd):
+            raise SceneError("direction: must not be zero")
+        v.choice(projection, "projection", PROJECTIONS)
+        fov_y = v.finite_float(fov_y, "fov_y", minimum=0.0, strict_min=True, maximum=179.0)
+        margin = v.finite_float(margin, "margin", minimum=0.0, maximum=10.0)
+        aspect = v.finite_float(aspect, "aspect", minimum=0.0, strict_min=True)
+        basis = _view_basis(np.asarray(fwd, float), np.asarray(v.vec3(up, "up"), float))
+        target = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
+        x, y, z = ((corners - target) @ basis.T).T         # right, up, along the view
+        radius = max(float(np.linalg.norm(corners - target, axis=1).max()), 1e-300)
+        tan_y = math.tan(math.radians(fov_y) / 2) / (1 + margin)
+        if projection == "perspective":
+            dist = max(float(np.max(np.maximum(np.abs(x) / (tan_y * aspect), np.abs(y) / tan_y)
+                                    - z)), float(np.max(-z)) + 1e-3 * radius)
+            height = 2.0
+        else:
+            dist = 2 * radius
+            height = 2 * (1 + margin) * max(float(np.max(np.abs(y))),
+                                            float(np.max(np.abs(x))) / aspect, 1e-3 * radius)
+        depth = dist + z                                   # > 0 for every corner
+        far = 1.01 * float(depth.max()) + 1e-6 * radius
+        near = max(0.99 * float(depth.min()), 1e-6 * far)
+        eye = target - dist * basis[2]
+        return cls(eye=tuple(eye), target=tuple(target), up=tuple(basis[1]), fov_y=fov_y,
+                   near=near, far=far, projection=projection, height=height)
+
+
+def world_corners(meshes) -> np.ndarray:
+    """(8 * len(meshes), 3) world-space corners of each mesh's transformed bounding box."""
+    meshes = [meshes] if hasattr(meshes, "local_corners") else list(meshes)
+    if not meshes:
+        raise SceneError("meshes: nothing to frame (no meshes)")
+    out = []
+    for m in meshes:
+        local = m.local_corners + m.origin
+        out.append(local @ m.model_matrix[:3, :3].T + m.model_matrix[:3, 3])
+    return np.concatenate(out)
+
+
+def _view_basis(fwd: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """(3, 3) rows: right, up, forward (unit); ``up`` replaced if parallel to ``fwd``."""
+    f = fwd / np.linalg.norm(fwd)
+    for candidate in (up, np.array([0.0, 0.0, -1.0]), np.array([1.0, 0.0, 0.0])):
+        right = np.cross(f, candidate)
+        if np.linalg.norm(right) > 1e-6 * np.linalg.norm(candidate):
+            right /= np.linalg.norm(right)
+            return np.stack([right, np.cross(right, f), f])
+    raise SceneError("up: is zero")
+
+
 def orbit(camera: Camera, degrees: float) -> Camera:
     """``camera`` with its eye turned by ``degrees`` about the axis through its target along
     its up vector (right-handed: positive turns counter-clockwise seen from above)."""
