@@ -34,6 +34,17 @@ def _size(text: str):
         raise argparse.ArgumentTypeError(str(exc).removeprefix("--size: ")) from None
 
 
+def _studio(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--preset", metavar="NAME",
+                   help="material preset for a mesh file (default: plastic; see glshade "
+                        "presets)")
+    p.add_argument("--shininess", type=float, metavar="NS",
+                   help="Phong exponent for a mesh file (default: the preset's)")
+    p.add_argument("--crease-angle", type=float, metavar="DEG",
+                   help="for a mesh file: compute normals that stay split at edges sharper "
+                        "than DEG degrees (default: the file's normals, else smooth)")
+
+
 def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
     p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                    help="show the traceback of an error")
@@ -73,7 +84,9 @@ def _run_module(module: str, argv) -> int:
 
 def _add_render(sub) -> None:
     r = sub.add_parser("render", help="render a scene file to PNG / .npy (or a turntable GIF)")
-    r.add_argument("scene", help="scene file (.toml or .json)")
+    r.add_argument("scene", metavar="SCENE_OR_MESH",
+                   help="scene file (.toml or .json), or a mesh file (.obj .ply .stl .off .glb) "
+                        "shown in the default studio (fitted camera, key and fill light)")
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
@@ -87,6 +100,7 @@ def _add_render(sub) -> None:
     r.add_argument("--turntable", type=int, metavar="N",
                    help="N views around the camera target: numbered frames and an animated GIF")
     r.add_argument("--fps", type=float, default=12.0, help="turntable GIF frame rate")
+    _studio(r)
     _common(r)
     add_limit_options(r)
     r.set_defaults(run=_render)
@@ -94,8 +108,9 @@ def _add_render(sub) -> None:
 
 def _add_compare(sub) -> None:
     c = sub.add_parser("compare", help="labelled panel: Gouraud | Phong | |Gouraud - Phong|")
-    c.add_argument("scene", nargs="?",
-                   help="scene file (default: the built-in coarse / fine sphere pair)")
+    c.add_argument("scene", nargs="?", metavar="SCENE_OR_MESH",
+                   help="scene file, or a mesh file in the default studio (default: the "
+                        "built-in coarse / fine sphere pair)")
     c.add_argument("-o", "--output", type=Path, default=Path("compare.png"), metavar="OUT.png")
     c.add_argument("--reference", action="store_true",
                    help="add the NumPy reference and its difference from GL; exit 1 if they "
@@ -105,6 +120,7 @@ def _add_compare(sub) -> None:
                    help="instead: Phong | Blinn | Cook-Torrance specular models side by side, "
                         "Phong shading (default scene: one sphere; with --reference, "
                         "|GL - reference| per model)")
+    _studio(c)
     _common(c)
     c.set_defaults(run=_compare)
 
@@ -198,10 +214,11 @@ def _presets(args) -> int:
 
 def _compare(args) -> int:
     from glshade.compare import shading as compare, models as compare_models
-    from glshade.io.scenefile import load_scene
+    from glshade.io.studio import load_input
 
     module = compare_models if args.models else compare
-    sf = load_scene(args.scene or module.DEFAULT_SCENE)
+    sf = load_input(args.scene or module.DEFAULT_SCENE, args.size or (512, 512), args.preset,
+                    args.shininess, args.crease_angle)
     out = check_output(args.output, sf.inputs, (".png",), "-o")
     if args.repeats < 1:
         raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")

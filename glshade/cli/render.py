@@ -17,7 +17,7 @@ from glshade.io.outputs import UsageError, check_output, distinct
 from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera, orbit
-from glshade.io.scenefile import load_scene
+from glshade.io.studio import load_input
 from glshade.cli.limits import limits_from
 from glshade.model.limits import Limits, check_memory
 
@@ -68,7 +68,8 @@ def eight_bit_only(outs, bits: int) -> bool:
 
 def run(args) -> int:
     """The ``render`` command (see ``glshade render --help``)."""
-    sf = load_scene(args.scene)
+    sf = load_input(args.scene, args.size or (512, 512), args.preset, args.shininess,
+                    args.crease_angle)
     size = args.size or sf.size or (512, 512)
     check_limits(limits_from(args), sf, size, bool(args.size), args.samples)
     if args.turntable is not None:

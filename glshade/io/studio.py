@@ -1,0 +1,78 @@
+"""A mesh file on its own becomes a scene: the default studio (fitted camera, key and fill
+light, a preset material), so ``glshade render part.stl`` needs no scene file.
+
+:func:`load_input` is what the commands call: scene files (.toml, .json) load as they are,
+any mesh format :func:`glshade.load_mesh` reads gets the studio.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from glshade.io.meshfile import load_mesh
+from glshade.io.scenefile import SceneFile, load_scene
+from glshade.io.scenemesh import MESH_FORMATS
+from glshade.model import presets
+from glshade.model import validate as v
+from glshade.model.camera import Camera
+from glshade.model.errors import SceneError
+from glshade.model.lights import DirectionalLight
+from glshade.model.scene import Scene
+
+SCENE_SUFFIXES = (".toml", ".json")
+STUDIO_PRESET = "plastic"
+#: eye -> target of the studio camera: a three-quarter view from the front, up and right
+STUDIO_DIRECTION = (-0.5, -0.4, -1.0)
+#: (right, up, toward the eye) of where each light comes from, in the camera's frame; intensity
+KEY = ((-0.6, 0.7, 0.8), 0.85)
+FILL = ((0.9, 0.1, 0.5), 0.3)
+
+
+def load_input(path, size=None, preset: str | None = None, shininess: float | None = None,
+               crease_angle: float | None = None) -> SceneFile:
+    """A scene file, or a mesh file in :func:`studio_scene`; ``preset``, ``shininess`` and
+    ``crease_angle`` apply to mesh files only. ``size`` (W, H): the aspect the camera frames."""
+    path = Path(path)
+    if path.suffix.lower() in SCENE_SUFFIXES:
+        if (preset, shininess, crease_angle) != (None, None, None):
+            raise SceneError(f"{path}: --preset, --shininess and --crease-angle apply to a mesh "
+                             "file; a scene file names its own materials and normals")
+        return load_scene(path)
+    if path.suffix.lower().lstrip(".") not in MESH_FORMATS:
+        raise SceneError(f"{path}: unsupported file extension {path.suffix or '(none)'!r}; use "
+                         f"a scene file (.toml, .json) or a mesh file "
+                         f"({', '.join('.' + f for f in MESH_FORMATS)})")
+    return studio_scene(path, size, preset, shininess, crease_angle)
+
+
+def studio_scene(path, size=None, preset: str | None = None, shininess: float | None = None,
+                 crease_angle: float | None = None) -> SceneFile:
+    """The mesh file at ``path`` with a fitted camera, a key and a fill light (directional,
+    so any scale works) and material ``preset`` (default "plastic"), ``shininess`` overriding."""
+    path = Path(path)
+    name = v.choice(preset or STUDIO_PRESET, "--preset", tuple(presets.PRESETS))
+    overrides = {}
+    if shininess is not None:
+        overrides["shininess"] = v.finite_float(shininess, "--shininess", minimum=0.0)
+    mesh = load_mesh(path, material=presets.preset(name, **overrides), crease_angle=crease_angle)
+    aspect = 1.0 if size is None else size[0] / size[1]
+    camera = Camera.fit([mesh], direction=STUDIO_DIRECTION, aspect=aspect)
+    scene = Scene(meshes=[mesh], camera=camera, lights=studio_lights(camera),
+                  ambient=(0.15, 0.15, 0.15))
+    return SceneFile(scene=scene, path=path, inputs=(path.resolve(),), size=None)
+
+
+def studio_lights(camera: Camera) -> list[DirectionalLight]:
+    """The key (upper left, in front) and fill (right) lights, placed in ``camera``'s frame."""
+    forward = np.subtract(camera.target, camera.eye)
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, camera.up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    lights = []
+    for (r, u, back), strength in (KEY, FILL):
+        towards_light = r * right + u * up - back * forward
+        lights.append(DirectionalLight(direction=tuple(-towards_light),
+                                       intensity=(strength,) * 3))
+    return lights
