@@ -102,7 +102,8 @@ SCENE_CASES = [
     ("size-zero", "s.toml", 'size = [0, 10]\n' + MESH_OK,
      ": size: width and height must be whole numbers in 1..16384, got [0, 10]"),
     ("scene-extension", "s.yaml", 'meshes: []\n',
-     ": unsupported scene file extension '.yaml'; use .toml or .json"),
+     ": unsupported file extension '.yaml'; use a scene file (.toml, .json) or a mesh file "
+     "(.obj, .ply, .stl, .off, .glb)"),
     ("not-utf8", "s.toml", b'ambient = 0.2\n# \xff\n',
      ": not UTF-8 text (byte 16)"),
 ]
@@ -235,7 +236,7 @@ def test_bad_option(case, tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, expected", [
-    (["render"], "the following arguments are required: scene"),
+    (["render"], "the following arguments are required: SCENE_OR_MESH"),
     (["render", "s.toml", "--size", "0x5"],
      "argument --size: expected WIDTHxHEIGHT in pixels (e.g. 640x480), got '0x5'"),
     # argparse quotes the choices or not depending on the Python version
