@@ -18,7 +18,7 @@ _LAZY = {
     "Camera": "glshade.model.camera",
     "ClosedError": "glshade.model.errors", "EGLError": "glshade.model.errors",
     "GlshadeError": "glshade.model.errors", "SceneError": "glshade.model.errors",
-    "ShaderError": "glshade.model.errors",
+    "ShaderError": "glshade.model.errors", "RenderWarning": "glshade.model.errors",
     "DirectionalLight": "glshade.model.lights", "PointLight": "glshade.model.lights",
     "SpotLight": "glshade.model.lights",
     "Material": "glshade.model.material", "BrdfTable": "glshade.model.brdf_table",
@@ -78,7 +78,8 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.io.meshfile import load_mesh
     from glshade.io.scenefile import load_scene
     from glshade.model.camera import Camera
-    from glshade.model.errors import ClosedError, EGLError, GlshadeError, SceneError, ShaderError
+    from glshade.model.errors import (ClosedError, EGLError, GlshadeError, RenderWarning,
+                                      SceneError, ShaderError)
     from glshade.model.lights import DirectionalLight, PointLight, SpotLight
     from glshade.model.material import Material
     from glshade.model.mesh import Mesh, MeshWarning

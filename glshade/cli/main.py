@@ -1,6 +1,7 @@
 """The glshade command (the same as: python -m glshade).
 
-Exit codes: 0 ok; 1 a comparison over its tolerance; 2 bad input or an environment that
+Exit codes: 0 ok (warnings, one line each on stderr); 1 a comparison over its tolerance, or a
+warning under --strict; 2 bad input or an environment that
 cannot render (the message on stderr names the file, field or option, and the fix; no
 traceback unless --debug); 3 an internal error (a bug: rerun with --debug).
 """
@@ -14,7 +15,8 @@ import traceback
 import warnings
 from pathlib import Path
 
-from glshade.model.errors import GlshadeError
+from glshade.model.errors import GlshadeError, RenderWarning
+from glshade.model.mesh import MeshWarning
 from glshade.io.outputs import UsageError, check_output, parse_size
 from glshade.cli.limits import add_limit_options
 
@@ -54,6 +56,9 @@ def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
         p.add_argument("--srgb", action="store_true",
                        help="sRGB-encode PNG pixels (default: linear, as the library)")
         p.add_argument("--device", type=int, metavar="N", help="EGL device index")
+        p.add_argument("--strict", action="store_true",
+                       help="treat warnings (an empty or unlit frame, degenerate geometry) as "
+                            "errors: exit 1 and write nothing more")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -261,9 +266,15 @@ def main(argv=None) -> int:
     debug = getattr(args, "debug", False)
     with warnings.catch_warnings():
         warnings.simplefilter("default")
+        if getattr(args, "strict", False):
+            warnings.simplefilter("error", RenderWarning)
+            warnings.simplefilter("error", MeshWarning)
         warnings.showwarning = _show_warning
         try:
             return args.run(args)
+        except (RenderWarning, MeshWarning) as exc:   # only with --strict
+            print(f"glshade: error (--strict): {exc}", file=sys.stderr)
+            return EXIT_OVER_TOLERANCE
         except BrokenPipeError:  # e.g. `glshade presets | head`: stop quietly
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             return EXIT_OK

@@ -19,6 +19,7 @@ from glshade.model.errors import ClosedError, SceneError
 from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.lightset import light_block, material_terms
+from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
 from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
 from glshade.model.scene import SHADINGS, Scene
@@ -70,7 +71,9 @@ class Renderer:
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
         self._targets: dict[str, RenderTarget] = {}   # per colour format, made on first use
         with ctx:  # creating left the context current in this thread; entering and leaving it
-            pass   # once releases it, so any thread can make it current for its own calls
+            # once releases it, so any thread can make it current for its own calls (moderngl 5
+            # queries have no release(): the context's release frees this one)
+            self._samples_passed = ctx.query(samples=True)
 
     def _target_error(self, exc, fmt: str) -> LimitError:
         w, h = self.size
@@ -170,10 +173,13 @@ class Renderer:
         ctx.enable(ctx.DEPTH_TEST)
         ctx.depth_func = "<"
         ctx.front_face = "cw"  # counter-clockwise in the image: the framebuffer is flipped
-        self._draw_meshes(prepared)
+        with self._samples_passed:
+            self._draw_meshes(prepared)
         keys = tuple(draw.key for draw in plan.draws)
         target.finish()
         ctx.finish()
+        if not self._samples_passed.samples:   # an occlusion query: cheaper than a mask pass
+            warn_empty(scene, plan, self.size)
         t1 = time.perf_counter()
         rgba = target.read_color()
         # color is a view of the RGB channels (no copy); the array it views also holds alpha

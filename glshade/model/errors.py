@@ -23,3 +23,10 @@ class ShaderError(GlshadeError, RuntimeError):
 
 class ClosedError(GlshadeError, RuntimeError):
     """A renderer or context was used after ``close()``."""
+
+
+class RenderWarning(UserWarning):
+    """A frame that renders but is probably not what was meant: nothing covered (and why), no
+    lights, lights that reach no mesh, a spot cone that misses every mesh. The CLI prints each
+    as one line; ``--strict`` (or ``warnings.simplefilter("error", RenderWarning)``) makes
+    them errors."""

@@ -10,6 +10,7 @@ import warnings
 import numpy as np
 
 from glshade.lighting import CT_NV_MIN
+from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, Light, SpotLight
 from glshade.model.scene import Scene
 
@@ -56,14 +57,22 @@ def light_bound(light: Light, mesh, centre: np.ndarray, radius: float,
         return peak_intensity * reflect
     to_centre = centre - np.asarray(light.position)
     dist = float(np.linalg.norm(to_centre))
-    if isinstance(light, SpotLight) and dist > radius:
-        axis_angle = math.acos(np.clip(np.dot(to_centre / dist, light.direction), -1.0, 1.0))
-        if axis_angle - math.asin(min(radius / dist, 1.0)) > math.radians(light.cutoff):
-            return 0.0                      # the cone misses the bounding sphere
+    if isinstance(light, SpotLight) and cone_misses(light, centre, radius):
+        return 0.0
     d = max(dist - radius, 0.0)
     a, b, c = light.attenuation
     denom = a + b * d + c * d * d
     return math.inf if denom <= 0 else peak_intensity * reflect / denom
+
+
+def cone_misses(light: SpotLight, centre: np.ndarray, radius: float) -> bool:
+    """True if the spot light's cone misses the sphere (centre (3,), radius) entirely."""
+    to_centre = np.asarray(centre) - np.asarray(light.position)
+    dist = float(np.linalg.norm(to_centre))
+    if dist <= radius:
+        return False
+    axis_angle = math.acos(np.clip(np.dot(to_centre / dist, light.direction), -1.0, 1.0))
+    return axis_angle - math.asin(min(radius / dist, 1.0)) > math.radians(light.cutoff)
 
 
 def lights_for(scene: Scene, mesh, threshold_levels: float = LIGHT_THRESHOLD_LEVELS) -> tuple:
@@ -91,7 +100,8 @@ def face_culling(scene: Scene, mesh, mode: str) -> tuple[str, str]:
     if mode != "auto":
         if mode in ("back", "front") and not mesh.is_closed:
             warnings.warn(f"{mesh.name}: cull={mode!r} on a mesh that is not closed "
-                          f"({mesh.closed_note}); culling may open holes", stacklevel=3)
+                          f"({mesh.closed_note}); culling may open holes", RenderWarning,
+                          stacklevel=3)
         return mode, ""
     if not mesh.is_closed:
         return "none", f"mesh {mesh.closed_note}"

@@ -14,7 +14,9 @@ import numpy as np
 
 from glshade.plan.culling import (CULL_MODES, LIGHT_THRESHOLD_LEVELS, face_culling, lights_for,
                                   outside_frustum)
+from glshade.plan.diagnose import warn_lighting
 from glshade.plan.lightset import LightSet, pack_lights
+from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.scene import SHADINGS, Scene
 from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform
@@ -25,7 +27,7 @@ GENERAL_LIGHT_COUNT = 8   # lights per type compiled into the unspecialised prog
 Z_FIGHT_RELATIVE = 1e-3   # warn when the depth buffer cannot resolve 0.1 % of the distance
 
 
-class DepthWarning(UserWarning):
+class DepthWarning(RenderWarning):
     """The camera's near/far make the depth buffer too coarse for the scene (z-fighting)."""
 
 
@@ -58,13 +60,15 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
     choice(shading, "shading", SHADINGS + ("auto",))
     choice(cull, "cull", CULL_MODES)
     aspect = size[0] / size[1]
-    draws, culling, choices = [], [], []
+    draws, culling, choices, lit = [], [], [], []
     for index, mesh in enumerate(scene.meshes):
         tr = mesh_transform(mesh, scene.camera, aspect)
         if outside_frustum(tr.mvp, mesh):
             culling.append("outside frustum")
             continue
-        lights = lights_for(scene, mesh, light_threshold) if specialize else scene.lights
+        reaching = lights_for(scene, mesh, light_threshold)
+        lit.append(reaching)
+        lights = reaching if specialize else scene.lights
         mesh_shading = shading
         if shading == "auto":
             mesh_shading, why = auto_shading(scene, mesh, lights, max_error)
@@ -78,6 +82,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         faces, why = face_culling(scene, mesh, cull)
         culling.append(f"{faces} ({why})" if why else faces)
         draws.append(MeshDraw(index, mesh, tr, key, pack_lights(scene, lights), faces))
+    warn_lighting(scene, lit)
     return DrawPlan(tuple(draws), tuple(culling), tuple(choices))
 
 

@@ -14,6 +14,7 @@ import numpy as np
 from glshade.frame import Frame
 from glshade.lighting import safe_normalize, shade
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
+from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import material_terms
 from glshade.plan.draws import plan_draws
 from glshade.reference.raster import depth_units, rasterize, resolve_depth
@@ -71,6 +72,8 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
                   choices=plan.choices,
                   ambiguous=near_edge.reshape(height, width))
+    if not mask.any():
+        warn_empty(scene, plan, (width, height))
     if depth:
         eye = view_depth_from_window(zbuf, scene.camera)
         frame.depth = np.where(mask, eye, np.inf).reshape(height, width).astype(np.float32)
