@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.frame import Frame, atomic_write, quantize
+from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.io.images import read_image
 from glshade.model.errors import GlshadeError
 from glshade.tolerance import Tolerance, ToleranceError
@@ -152,7 +152,8 @@ class DiffReport:
 
         pixels = heat_rgb(self.error, int(self.error.max()), self.mask_a & ~self.mask_b,
                           self.mask_b & ~self.mask_a)
-        return atomic_write(Path(path), lambda f: Image.fromarray(pixels, "RGB").save(f, "PNG"))
+        return atomic_write(Path(path), lambda f: Image.fromarray(pixels, "RGB").save(
+            f, **pil_png(srgb=True)))            # heat colours are display (sRGB) colours
 
     def __str__(self) -> str:
         lines = [f"diff of {self.size[0]}x{self.size[1]} images",

@@ -189,24 +189,54 @@ class Frame:
         if alpha:
             cover = (self.mask * ((1 << bits) - 1)).astype(pixels.dtype)
             pixels = np.concatenate([pixels, cover[..., None]], axis=-1)
-        return atomic_write(path, lambda f: _write_png(f, pixels))
+        return atomic_write(path, lambda f: _write_png(f, pixels, colour_chunks(srgb)))
 
     def _repr_png_(self) -> bytes:
-        """PNG bytes of :meth:`to_uint8` (linear, like :meth:`save`): Jupyter shows the frame."""
+        """PNG bytes of :meth:`to_uint8` sRGB-encoded (an 8-bit frame: its own levels), with the
+        matching chunk: Jupyter shows the frame as ``glshade render`` writes it (and as a
+        browser shows the README pictures)."""
         import io
 
         buf = io.BytesIO()
-        _write_png(buf, self.to_uint8(self.srgb))
+        srgb = self.srgb if self.color.dtype == np.uint8 else True   # 8-bit: its own levels
+        _write_png(buf, self.to_uint8(srgb), colour_chunks(srgb))
         return buf.getvalue()
 
 
-def _write_png(fileobj, pixels: np.ndarray) -> None:
+def colour_chunks(srgb: bool) -> list[tuple[bytes, bytes]]:
+    """The PNG chunks (tag, data) that say how pixels are encoded, so viewers show them right:
+    sRGB: an ``sRGB`` chunk (perceptual intent) and the gAMA 1/2.2 fallback the PNG spec
+    recommends; linear: ``gAMA`` 1.0 (stored as 100000)."""
+    import struct
+
+    if srgb:
+        return [(b"sRGB", b"\x00"), (b"gAMA", struct.pack(">I", 45455))]
+    return [(b"gAMA", struct.pack(">I", 100000))]
+
+
+def png_info(chunks: list[tuple[bytes, bytes]]):
+    """A Pillow ``PngInfo`` carrying ``chunks`` (before the image data): pass as ``pnginfo=``."""
+    from PIL.PngImagePlugin import PngInfo
+
+    info = PngInfo()
+    for tag, data in chunks:
+        info.add(tag, data)
+    return info
+
+
+def pil_png(srgb: bool) -> dict:
+    """Keyword arguments for Pillow's ``Image.save`` (and matplotlib's ``pil_kwargs``): a PNG
+    with the colour chunks of its encoding (sRGB or linear, see :func:`colour_chunks`)."""
+    return {"format": "PNG", "pnginfo": png_info(colour_chunks(srgb))}
+
+
+def _write_png(fileobj, pixels: np.ndarray, chunks=()) -> None:
     from PIL import Image
 
     h, w, channels = pixels.shape
     if pixels.dtype == np.uint8:
-        Image.fromarray(pixels, mode="RGBA" if channels == 4 else "RGB").save(fileobj,
-                                                                              format="PNG")
+        Image.fromarray(pixels, mode="RGBA" if channels == 4 else "RGB").save(
+            fileobj, format="PNG", pnginfo=png_info(chunks))
         return
     # Pillow cannot write 16-bit RGB(A); write it with the standard library's zlib.
     import struct
@@ -218,6 +248,7 @@ def _write_png(fileobj, pixels: np.ndarray) -> None:
     fileobj.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16,
                                                                      2 if channels == 3 else 6,
                                                                      0, 0, 0))
+                  + b"".join(chunk(tag, data) for tag, data in chunks)
                   + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
 
 

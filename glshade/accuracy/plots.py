@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.accuracy import analysis as an
+from glshade.frame import pil_png
 
 COLORS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728"}
 MARKERS = {"icosphere": "o", "uv_sphere": "s", "torus": "^"}
@@ -129,7 +130,7 @@ def _save(fig, path: Path, tight: bool = True) -> Path:
 
     if tight:
         fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, pil_kwargs={"pnginfo": pil_png(True)["pnginfo"]})
     plt.close(fig)
     return path
 

@@ -5,7 +5,8 @@ scene table), ``output`` (``.png`` or ``.npy``, relative to the manifest's folde
 folders are created) and optional overrides: ``camera`` (keys merged into the scene's camera),
 ``lights`` (replace the scene's), ``material`` (a preset name or table, for every mesh),
 ``ambient``, ``background``, ``shading`` (flat, gouraud, phong, auto; default phong), ``size``
-([width, height]; default the scene's, else 512x512), ``srgb`` and ``bits`` (8 or 16).
+([width, height]; default the scene's, else 512x512), ``srgb`` (default true, or
+the command's --srgb / --linear) and ``bits`` (8 or 16).
 
 Errors give the manifest line (``jobs.jsonl:3: camera.fov_y: ...``); every line is checked
 and the errors are reported together.  Each job gets a hash of everything that decides its
@@ -81,13 +82,15 @@ def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bit
     return hashlib.sha256(canonical(payload).encode()).hexdigest()
 
 
-def load_manifest(path, limits: Limits = Limits()) -> list[Job]:
+def load_manifest(path, limits: Limits = Limits(), srgb: bool = True) -> list[Job]:
     """Every job of the manifest at ``path``; ManifestError listing each bad line, a size
-    over ``limits.max_pixels`` and a scene over ``limits.max_triangles`` included."""
+    over ``limits.max_pixels`` and a scene over ``limits.max_triangles`` included. ``srgb``:
+    the PNG encoding of lines that do not set ``srgb`` (sRGB unless the command says
+    --linear: batch images are for looking at; ``.npy`` outputs are always linear)."""
     path = Path(path)
     if not path.is_file():
         raise ManifestError([f"{path}: no such manifest file"])
-    resolver = _Resolver(path, limits)
+    resolver = _Resolver(path, limits, srgb)
     jobs, errors, seen = [], [], {}
     # JSON Lines ends lines at "\n" only: a string may hold U+2028 or \x0c, which
     # str.splitlines would take for line breaks, and a lone "\r" is no break either
@@ -125,8 +128,8 @@ def _located(path: Path, n: int, message: str) -> str:
 class _Resolver:
     """Turns manifest lines into Jobs; scene files are parsed once, meshes built once."""
 
-    def __init__(self, manifest: Path, limits: Limits = Limits()):
-        self.manifest, self.limits = manifest, limits
+    def __init__(self, manifest: Path, limits: Limits = Limits(), srgb: bool = True):
+        self.manifest, self.limits, self.srgb = manifest, limits, srgb
         self.folder = manifest.parent.resolve()
         self.meshes = MeshCache()
         self._scenes: dict[Path, dict] = {}
@@ -138,7 +141,7 @@ class _Resolver:
         data, scene_path, label = self._scene(t.raw("scene"))
         merged = merge_overrides(data, t)
         shading = t.choice("shading", SHADINGS + ("auto",), "phong")
-        srgb = t.boolean("srgb", False)
+        srgb = t.boolean("srgb", self.srgb)
         bits = t.raw("bits", 8)
         if bits not in (8, 16) or isinstance(bits, bool):
             raise fail("bits", f"must be 8 or 16, got {bits!r}")

@@ -131,7 +131,7 @@ def plan(jobs, summary: Summary) -> list:
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
               progress: bool = True, scheduler: str | None = None,
-              limits: Limits = Limits()) -> Summary:
+              limits: Limits = Limits(), srgb: bool = True) -> Summary:
     """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
 
     workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device
@@ -140,12 +140,13 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     (engine "dask" only; default: a LocalCluster of ``workers`` processes).  limits: the
     pixel and triangle budgets every line is checked against; with the local engine or a
     LocalCluster, ``workers`` times the largest job must fit this machine's memory too.
+    srgb: the PNG encoding of lines that do not set ``srgb``.
     """
     from glshade.batch import engines as batch_engines
 
     start = time.perf_counter()
     run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
-    jobs = load_manifest(manifest, limits)
+    jobs = load_manifest(manifest, limits, srgb)
     if scheduler is None:  # the workers run here: all of them at once must fit in memory
         check_batch_memory(manifest, jobs, workers)
     summary = Summary(manifest=str(manifest), total=len(jobs), engine=engine, workers=workers)

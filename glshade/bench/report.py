@@ -5,6 +5,7 @@ import argparse
 import math
 
 from glshade.bench import speed as bench
+from glshade.frame import pil_png
 
 
 def _growth(points) -> str:
@@ -41,7 +42,7 @@ def _plot(scaling: dict, output: str):
         ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     path = Path(output).with_name("speed_scaling.png")
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=90, pil_kwargs={"pnginfo": pil_png(True)["pnginfo"]})
     plt.close(fig)
     return path
 

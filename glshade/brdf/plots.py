@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.brdf.models import evaluate
+from glshade.frame import pil_png
 from glshade.brdf.checks import albedo, incoming
 
 LOBE_FLOOR = 1e-3   # minimum radius, relative to the lobe's maximum (keeps faces non-degenerate)
@@ -153,6 +154,6 @@ def plot_model(model, params, theta_deg=45.0, out="brdf.png", size=320):
     fig.tight_layout()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
+    fig.savefig(out, pil_kwargs={"pnginfo": pil_png(True)["pnginfo"]})
     plt.close(fig)
     return out

@@ -17,6 +17,16 @@ from glshade.cli.limits import add_limit_options, limits_from
 SWEEPS = ("turntable", "sphere", "materials")
 
 
+def encoding(p, where: str = "") -> None:
+    """``--srgb`` (the default) / ``--linear``: how PNG pixels are encoded (``args.srgb``)."""
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--srgb", dest="srgb", action="store_true", default=True,
+                       help="sRGB-encoded PNGs with an sRGB chunk: what browsers and viewers show "
+                            f"right (the default{'; ' + where if where else ''})")
+    group.add_argument("--linear", dest="srgb", action="store_false",
+                       help="linear PNGs (the renderer's exact 8-bit values) tagged gAMA 1.0")
+
+
 def add_batch(sub, common) -> None:
     """The ``batch`` subcommand; ``common(parser, gl=False)`` adds --debug."""
     b = sub.add_parser("batch", help="render a JSON Lines job manifest with a pool of workers "
@@ -35,6 +45,7 @@ def add_batch(sub, common) -> None:
     b.add_argument("--lp-threads", type=int, metavar="N",
                    help="set LP_NUM_THREADS=N in each worker (llvmpipe's rasteriser threads)")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
+    encoding(b, "for lines that do not set srgb")
     common(b, gl=False)
     add_limit_options(b)
     b.set_defaults(run=run_batch_command)
@@ -61,6 +72,7 @@ def add_sweep(sub, common) -> None:
     s.add_argument("--format", choices=("png", "npy"), default="png")
     s.add_argument("--shading", choices=("flat", "gouraud", "phong", "auto"))
     s.add_argument("--size", metavar="WxH", help="image size (default: the scene's)")
+    encoding(s, "written into every line")
     common(s, gl=False)
     s.set_defaults(run=run_sweep_command)
 
@@ -92,7 +104,8 @@ def run_batch_command(args) -> int:
     with _sigterm_as_interrupt():
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
-                            scheduler=args.scheduler, limits=limits_from(args))
+                            scheduler=args.scheduler, limits=limits_from(args),
+                            srgb=args.srgb)
     print(summary.text())
     return summary.exit_code
 
@@ -113,7 +126,7 @@ def run_sweep_command(args) -> int:
     else:
         key, values = "material", sweeps.materials(_names(args.presets),
                                                    _numbers(args.shininess, "--shininess"))
-    common = {}
+    common = {"srgb": args.srgb} if args.format == "png" else {}
     if args.shading:
         common["shading"] = args.shading
     if args.size:

@@ -19,6 +19,7 @@ from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.io.outputs import UsageError, check_output, parse_size
 from glshade.cli.limits import add_limit_options
+from glshade.cli.batch import encoding
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"}
@@ -53,8 +54,7 @@ def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
     if gl:
         p.add_argument("--size", type=_size, metavar="WxH",
                        help="image size in pixels (default: the scene file's size, else 512x512)")
-        p.add_argument("--srgb", action="store_true",
-                       help="sRGB-encode PNG pixels (default: linear, as the library)")
+        encoding(p)
         p.add_argument("--device", type=int, metavar="N", help="EGL device index")
         p.add_argument("--strict", action="store_true",
                        help="treat warnings (an empty or unlit frame, degenerate geometry) as "

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.diff import diff
-from glshade.frame import Frame, atomic_write, quantize
+from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.model.primitives import icosphere, torus
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
@@ -86,7 +86,7 @@ def main(argv=None) -> int:
 
     panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]],
                          np.asarray(Image.open(heat_path).convert("RGB")), srgb)
-    atomic_write(out / "side_by_side.png", lambda f: Image.fromarray(panel).save(f, "PNG"))
+    atomic_write(out / "side_by_side.png", lambda f: Image.fromarray(panel).save(f, **pil_png(srgb)))
     w = report.worst
     print(f"  |Gouraud - Phong|: max {report.interior.max} levels at (row {w.get('row')}, "
           f"col {w.get('col')}); {np.mean(report.error > 1) * 100:.1f} % of pixels differ by "

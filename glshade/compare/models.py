@@ -125,4 +125,4 @@ def write_panel(c: ModelComparison, path, srgb: bool = False, title: str = "") -
     head = [title or "Phong vs Blinn vs Cook-Torrance",
             f"{c.size[0]}x{c.size[1]} per image, {c.shading} shading, {c.renderer}, "
             f"{'sRGB' if srgb else 'linear'} PNG"]
-    return write_panel_png(cells(c, srgb), head, path)
+    return write_panel_png(cells(c, srgb), head, path, srgb)

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from glshade.diff import heat_rgb  # noqa: F401  (re-exported: the panel draws its maps with it)
-from glshade.frame import atomic_write
+from glshade.frame import atomic_write, pil_png
 
 FONT_SIZE = 13
 LINE = FONT_SIZE + 5       # caption line height, px
@@ -107,13 +107,14 @@ def _ticks(draw, f, top: int, x: int, y0: int, y1: int) -> None:
                   fill=INK, font=f)
 
 
-def write_panel_png(rows: list[list[Cell]], head: list[str], path) -> dict:
-    """Compose ``rows`` under the ``head`` lines and write the PNG atomically; returns the
-    {cell name: (x0, y0, x1, y1)} boxes of the images."""
+def write_panel_png(rows: list[list[Cell]], head: list[str], path, srgb: bool = True) -> dict:
+    """Compose ``rows`` under the ``head`` lines and write the PNG atomically, tagged as
+    ``srgb`` or linear (as its images were quantised); returns the {cell name: (x0, y0, x1,
+    y1)} boxes of the images."""
     from pathlib import Path
 
     from PIL import Image
 
     pixels, boxes = compose(rows, head)
-    atomic_write(Path(path), lambda f: Image.fromarray(pixels).save(f, "PNG"))
+    atomic_write(Path(path), lambda f: Image.fromarray(pixels).save(f, **pil_png(srgb)))
     return boxes

@@ -187,4 +187,4 @@ def write_panel(c: Comparison, path, srgb: bool = False, title: str = "") -> dic
     head = [title or "Gouraud vs Phong",
             f"{c.size[0]}x{c.size[1]} per image, {c.renderer}, "
             f"{'sRGB' if srgb else 'linear'} PNG"]
-    return write_panel_png(cells(c, srgb), head, path)
+    return write_panel_png(cells(c, srgb), head, path, srgb)

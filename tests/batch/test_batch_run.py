@@ -45,7 +45,7 @@ def test_images_match_direct_renders_and_meshes_load_once_per_worker(tmp_path, m
     for i in (0, 1, 3):
         want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer)
         got = np.asarray(Image.open(jobs[i].output))
-        np.testing.assert_array_equal(got, want.to_uint8(), err_msg=f"job {i}")
+        np.testing.assert_array_equal(got, want.to_uint8(srgb=True), err_msg=f"job {i}")  # default
     want = direct(tmp_path, jobs[5].scene, (72, 56), "phong", make_renderer)
     np.testing.assert_array_equal(np.load(jobs[5].output), want.color)
     record = batch_store.read_sidecar(jobs[2].output)

@@ -41,7 +41,9 @@ def test_render_png_and_npy_in_a_subprocess(tmp_path):
     color = np.load(npy)
     assert color.shape == (48, 64, 3) and color.dtype == np.float32
     assert png_depth(png) == 8
-    np.testing.assert_array_equal(np.asarray(Image.open(png)), gs.quantize(color))
+    # the default PNG is sRGB-encoded and says so (issue 15); the .npy stays linear
+    np.testing.assert_array_equal(np.asarray(Image.open(png)), gs.quantize(color, srgb=True))
+    assert Image.open(png).info.get("srgb") == 0
     assert sorted(x.name for x in tmp_path.iterdir()) == ["t.npy", "t.png"]  # no temp files
 
 
@@ -129,7 +131,7 @@ def test_render_default_output_is_the_scene_stem_here(tmp_path, monkeypatch):
 def test_interrupted_write_leaves_no_file(tmp_path, monkeypatch, capsys):
     import glshade.frame
 
-    def half_then_interrupt(f, pixels):
+    def half_then_interrupt(f, pixels, *chunks):
         f.write(b"\x89PNG partial")
         raise KeyboardInterrupt
 
@@ -226,14 +228,16 @@ def test_internal_error_exit_3(monkeypatch, capsys):
     assert "Traceback" in capsys.readouterr().err
 
 
-def test_frame_repr_png_is_the_8_bit_image():
+def test_frame_repr_png_is_the_8_bit_srgb_image():
     frame = gs.Frame(color=np.random.default_rng(0).random((5, 7, 3), np.float32),
                      mask=np.ones((5, 7), bool))
     import io
 
     data = frame._repr_png_()
     assert data.startswith(b"\x89PNG")
-    np.testing.assert_array_equal(np.asarray(Image.open(io.BytesIO(data))), frame.to_uint8())
+    shown = Image.open(io.BytesIO(data))          # what Jupyter shows: sRGB, tagged sRGB
+    np.testing.assert_array_equal(np.asarray(shown), frame.to_uint8(srgb=True))
+    assert shown.info.get("srgb") == 0
 
 
 def test_no_command_writes_over_a_mesh_file(tmp_path):

@@ -35,7 +35,7 @@ def test_panel_is_the_three_models_and_their_reference_diffs(tmp_path, capsys, d
         frames = {m: r.render(default_scene.replace(specular_model=m), "phong")
                   for m in compare_models.MODELS}
     for model, frame in frames.items():
-        np.testing.assert_array_equal(crop(panel, boxes[model]), frame.to_uint8())
+        np.testing.assert_array_equal(crop(panel, boxes[model]), frame.to_uint8(srgb=True))
         ref = gs.render_reference(default_scene.replace(specular_model=model), "phong", SIZE)
         err = gs.diff(frame, ref).error
         heat = crop(panel, boxes[f"{model} vs reference"])

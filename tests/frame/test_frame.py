@@ -330,9 +330,9 @@ def test_save_never_exposes_a_partial_file(tmp_path, monkeypatch):
     real = frame_mod._write_png
     seen = []
 
-    def spy(fileobj, pixels):
+    def spy(fileobj, pixels, *chunks):
         seen.append(path.exists())
-        real(fileobj, pixels)
+        real(fileobj, pixels, *chunks)
 
     monkeypatch.setattr(frame_mod, "_write_png", spy)
     make_frame().save(path)
