@@ -22,6 +22,7 @@ from glshade.accuracy.ladder import ladder
 from glshade.accuracy.exact import render_exact
 from glshade.model.mesh import MeshWarning
 from glshade.gl.renderer import Renderer
+from glshade.io.outputs import size_type
 
 SHADINGS = ("phong", "gouraud", "flat")
 
@@ -165,13 +166,13 @@ def _measurer(renderer, scene, index, surface, shading, size):
 
 
 def main(argv=None) -> int:
-    """``glshade advise SCENE [--max-error E] [--size W H]``; prints the advice."""
+    """``glshade advise SCENE [--max-error E] [--size WxH]``; prints the advice."""
     ap = argparse.ArgumentParser(prog="glshade advise", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene", help="scene file (.toml / .json), read by glshade.io.scenefile")
     ap.add_argument("--max-error", type=float, default=1.0, help="budget in 8-bit levels")
-    ap.add_argument("--size", type=int, nargs=2, metavar=("W", "H"),
-                    help="image size (default: the scene file's, else 512 512)")
+    ap.add_argument("--size", type=size_type, metavar="WxH",
+                    help="image size (default: the scene file's, else 512x512)")
     ap.add_argument("--frames", type=int, default=5, help="timed frames per shading")
     ap.add_argument("--max-triangles", type=int, default=400_000,
                     help="finest tessellation tried, per mesh")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 import traceback
 import warnings
@@ -17,8 +18,9 @@ from pathlib import Path
 
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
-from glshade.io.outputs import UsageError, check_output, parse_size
+from glshade.io.outputs import UsageError, check_output, size_type
 from glshade.cli.limits import add_limit_options
+from glshade.model.validate import did_you_mean
 from glshade.cli.batch import encoding
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
@@ -30,11 +32,31 @@ TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on bo
          "brdf": ("glshade.brdf.command", "BRDF tables (reciprocity, albedo) and lobe plots")}
 
 
-def _size(text: str):
-    try:
-        return parse_size(text)
-    except UsageError as exc:
-        raise argparse.ArgumentTypeError(str(exc).removeprefix("--size: ")) from None
+_size = size_type
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, plus a "did you mean" for a mistyped command, choice or option (difflib)."""
+
+    def error(self, message: str):
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
+        m = re.match(r"unrecognized arguments: (\S+)", message)
+        if m:
+            message += did_you_mean(m.group(1).split("=")[0], self.options())
+        super().error(message)
+
+    def options(self) -> list[str]:
+        """Option strings of this parser and of the subcommand named in ``self.argv``."""
+        out = [o for a in self._actions for o in a.option_strings]
+        argv = getattr(self, "argv", [])
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction) and argv[:1]:
+                sub = action.choices.get(argv[0])
+                if sub is not None:
+                    out += [o for a in sub._actions for o in a.option_strings]
+        return out
 
 
 def _studio(p: argparse.ArgumentParser) -> None:
@@ -63,7 +85,7 @@ def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command; each sets ``run`` to its function."""
-    ap = argparse.ArgumentParser(prog="glshade", description=__doc__.split("\n\n")[0],
+    ap = Parser(prog="glshade", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
     ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
@@ -95,7 +117,8 @@ def _add_render(sub) -> None:
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
-    r.add_argument("--shading", choices=("flat", "gouraud", "phong"), default="phong")
+    r.add_argument("--shading", choices=("flat", "gouraud", "phong", "auto"), default="phong",
+                   help="auto: per mesh, the cheapest shading within 1 level of Phong")
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
     r.add_argument("--bits", type=int, choices=(8, 16), default=8, help="PNG bits per channel")
     r.add_argument("--alpha", action="store_true",
@@ -121,6 +144,8 @@ def _add_compare(sub) -> None:
                    help="add the NumPy reference and its difference from GL; exit 1 if they "
                         "differ beyond the accuracy targets")
     c.add_argument("--repeats", type=int, default=5, help="warm frames timed per shading")
+    c.add_argument("--samples", type=int, default=1, metavar="N",
+                   help="MSAA samples (GL; not with --reference, which compares aliased images)")
     c.add_argument("--models", action="store_true",
                    help="instead: Phong | Blinn | Cook-Torrance specular models side by side, "
                         "Phong shading (default scene: one sphere; with --reference, "
@@ -227,8 +252,11 @@ def _compare(args) -> int:
     out = check_output(args.output, sf.inputs, (".png",), "-o")
     if args.repeats < 1:
         raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")
+    if args.samples != 1 and args.reference:
+        raise UsageError("--samples: --reference compares aliased images (the reference draws "
+                         "samples 1); leave --samples out or drop --reference")
     c = module.run(sf.scene, args.size or sf.size or (512, 512), reference=args.reference,
-                   device=args.device, repeats=args.repeats)
+                   device=args.device, repeats=args.repeats, samples=args.samples)
     title = "Phong vs Blinn vs Cook-Torrance" if args.models else "Gouraud vs Phong"
     module.write_panel(c, out, srgb=args.srgb, title=f"{title}: {sf.path.name}")
     print(module.summary(c))
@@ -258,11 +286,13 @@ def _bench(args) -> int:
 def main(argv=None) -> int:
     """Run the command line ``argv`` (default: sys.argv[1:]); returns the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser()
+    parser.argv = argv
     if argv and argv[0] in TOOLS:   # everything after the name belongs to the tool, --help too
-        args = build_parser().parse_args(argv[:1])
+        args = parser.parse_args(argv[:1])
         args.args = argv[1:]
     else:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     with warnings.catch_warnings():
         warnings.simplefilter("default")

@@ -46,11 +46,11 @@ class ModelComparison:
 
 
 def run(scene: Scene, size, *, shading: str = "phong", reference: bool = False,
-        device: int | None = None, repeats: int = 5) -> ModelComparison:
+        device: int | None = None, repeats: int = 5, samples: int = 1) -> ModelComparison:
     """Render ``scene`` once per specular model (GL; ``repeats`` warm frames timed, median)
     and, with ``reference``, with the NumPy reference too."""
     frames, ms = {}, {}
-    with Renderer(size=size, device=device) as r:
+    with Renderer(size=size, device=device, samples=samples) as r:
         for model in MODELS:
             variant = scene.replace(specular_model=model)
             frames[model], ms[model] = timed_render(r, variant, shading, repeats)

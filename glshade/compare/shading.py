@@ -54,11 +54,11 @@ class Comparison:
 
 
 def run(scene: Scene, size, *, reference: bool = False, device: int | None = None,
-        repeats: int = 5) -> Comparison:
-    """Render ``scene`` with Gouraud and Phong (GL; ``repeats`` warm frames timed, median)
-    and, with ``reference``, with the NumPy reference too."""
+        repeats: int = 5, samples: int = 1) -> Comparison:
+    """Render ``scene`` with Gouraud and Phong (GL with ``samples`` MSAA samples; ``repeats``
+    warm frames timed, median) and, with ``reference``, with the NumPy reference too."""
     frames, ms = {}, {}
-    with Renderer(size=size, device=device) as r:
+    with Renderer(size=size, device=device, samples=samples) as r:
         for shading in SHADINGS:
             frames[shading], ms[shading] = timed_render(r, scene, shading, repeats)
         owner = _owners(r, scene)

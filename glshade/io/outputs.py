@@ -28,15 +28,29 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def size_type(text: str) -> tuple[int, int]:
+    """:func:`parse_size` as an argparse ``type=`` (the message without the option name)."""
+    import argparse
+
+    try:
+        return parse_size(text)
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--size: ")) from None
+
+
 def check_output(path, inputs, suffixes: tuple[str, ...], option: str) -> Path:
-    """``path`` as a Path if it may be written: suffix in ``suffixes``, its folder exists, and
-    it is none of ``inputs`` (compared resolved, and by inode where both exist)."""
+    """``path`` as a Path if it may be written: suffix in ``suffixes``, its folder exists (it is
+    created if missing), and it is none of ``inputs`` (compared resolved, and by inode where both exist)."""
     path = Path(path)
     if path.suffix.lower() not in suffixes:
         raise UsageError(f"{option}: {path}: unsupported extension {path.suffix or '(none)'!r};"
                          f" use {' or '.join(suffixes)}")
     if not path.parent.is_dir():
-        raise UsageError(f"{option}: {path}: folder {path.parent} does not exist")
+        try:                       # every command creates its output folders
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"{option}: {path}: cannot create folder {path.parent} "
+                             f"({exc.strerror or exc})") from None
     if path.is_dir():
         raise UsageError(f"{option}: {path}: is a folder")
     for source in inputs:

@@ -71,8 +71,10 @@ class Table:
         """Raise for the first key not in ``allowed``, listing the allowed keys."""
         unknown = [k for k in self.data if k not in allowed]
         if unknown:
+            hint = v.did_you_mean(unknown[0], allowed)
             raise fail(self.field(unknown[0]),
-                       f"unknown key; allowed: {', '.join(sorted(allowed))}")
+                       f"unknown key{hint and ' (' + hint[2:] + ')'}; allowed: "
+                       f"{', '.join(sorted(allowed))}")
         return self
 
     def field(self, key: str) -> str:

@@ -108,10 +108,21 @@ def _first(indices, n: int = 3) -> str:
 
 
 def choice(value, field: str, allowed: tuple[str, ...]) -> str:
-    """One of ``allowed`` (exact string match)."""
+    """One of ``allowed`` (exact string match); the error suggests the closest."""
     if value not in allowed:
-        raise _fail(field, f"{value!r} is not one of {', '.join(allowed)}")
+        raise _fail(field, f"{value!r} is not one of {', '.join(allowed)}"
+                           f"{did_you_mean(value, allowed)}")
     return value
+
+
+def did_you_mean(word, options) -> str:
+    """``"; did you mean 'x'?"`` for the closest of ``options`` to ``word`` (difflib), or ""."""
+    import difflib
+
+    if not isinstance(word, str):
+        return ""
+    close = difflib.get_close_matches(word, [str(o) for o in options], n=1, cutoff=0.6)
+    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 # the largest image side accepted anywhere (GL backends may lower it to the device's limit)

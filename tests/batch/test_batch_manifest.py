@@ -31,22 +31,23 @@ BAD_LINES = [
     ({"scene": "knot.toml", "output": "b.png", "camera": {"fov_y": 500}},
      "camera.fov_y: must be <= 179, got 500"),
     ({"scene": "knot.toml", "output": "c.png", "sise": [3, 4]},
-     "sise: unknown key; allowed: ambient, background, bits, camera, lights, material, "
+     "sise: unknown key (did you mean 'size'?); allowed: ambient, background, bits, camera, lights, material, "
      "output, scene, shading, size, srgb"),
     ({"scene": {"meshes": [{"primitive": "cub"}]}, "output": "e.png"},
-     "scene.meshes[0].primitive: 'cub' is not one of icosphere, uv_sphere, torus, cube, plane"),
+     "scene.meshes[0].primitive: 'cub' is not one of icosphere, uv_sphere, torus, cube, plane; "
+     "did you mean 'cube'?"),
     ({"scene": "knot.toml", "output": "g.gif"},
      "output: g.gif: unsupported extension '.gif'; use .png or .npy"),
     ({"scene": "knot.toml", "output": "knot.obj.png", "material": {"color": "red"}},
      "material.color: needs a preset (metal, plastic or planet) to say how the colour is used"),
     ({"scene": "knot.toml", "output": "i.png", "shading": "fong"},
-     "shading: 'fong' is not one of flat, gouraud, phong, auto"),
+     "shading: 'fong' is not one of flat, gouraud, phong, auto; did you mean 'phong'?"),
     ({"output": "j.png"}, "scene: missing; a scene file (.toml or .json) or an inline scene "
                           "table"),
     ({"scene": "knot.toml", "output": "k.png", "size": [20000, 30]},
      "size: width and height must be whole numbers in 1..16384, got [20000, 30]"),
     ({"scene": "knot.toml", "output": "l.png", "lights": [{"kind": "spott"}]},
-     "lights[0].kind: 'spott' is not one of point, directional, spot"),
+     "lights[0].kind: 'spott' is not one of point, directional, spot; did you mean 'spot'?"),
     ({"scene": "knot.toml", "output": "m.png", "bits": 12}, "bits: must be 8 or 16, got 12"),
 ]
 
@@ -93,7 +94,7 @@ def test_cli_exits_2_with_the_errors_and_renders_nothing(scenes, capsys):
     assert main(["batch", str(m), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert err == (f"glshade: error: {m}:2: shading: 'fong' is not one of flat, gouraud, "
-                   "phong, auto\n")
+                   "phong, auto; did you mean 'phong'?\n")
     assert not (scenes / "a.png").exists()
     empty = scenes / "empty.jsonl"
     empty.write_text("\n\n")

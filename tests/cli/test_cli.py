@@ -53,7 +53,7 @@ def test_bad_input_in_a_subprocess_is_one_line_without_traceback(tmp_path):
     p = glshade("render", bad, "-o", tmp_path / "x.png")
     assert p.returncode == 2 and p.stdout == ""
     assert p.stderr == (f"glshade: error: {bad}: lights[0].kind: 'spott' is not one of "
-                        "point, directional, spot\n")
+                        "point, directional, spot; did you mean 'spot'?\n")
     p = glshade("--debug", "render", bad, "-o", tmp_path / "x.png")
     assert p.returncode == 2 and "Traceback" in p.stderr
 

@@ -21,17 +21,18 @@ ICO_KEYS = "material, matrix, name, normals, primitive, radius, rotate, scale, s
 # (id, file name, file text, expected message after "glshade: error: {path}")
 SCENE_CASES = [
     ("light-kind-typo", "s.toml", MESH_OK + '[[lights]]\nkind = "point"\n[[lights]]\n'
-     'kind = "spott"\n', ": lights[1].kind: 'spott' is not one of point, directional, spot"),
+     'kind = "spott"\n', ": lights[1].kind: 'spott' is not one of point, directional, spot; "
+     "did you mean 'spot'?"),
     ("light-kind-missing", "s.toml", MESH_OK + '[[lights]]\nposition = [0, 0, 1]\n',
      ": lights[0].kind: missing; one of point, directional, spot"),
     ("light-unknown-key", "s.toml", MESH_OK + '[[lights]]\nkind = "spot"\ncutof = 20\n',
-     ": lights[0].cutof: unknown key; allowed: attenuation, cutoff, direction, exponent, "
+     ": lights[0].cutof: unknown key (did you mean 'cutoff'?); allowed: attenuation, cutoff, direction, exponent, "
      "intensity, kind, position"),
     ("attenuation-zero", "s.toml", MESH_OK + '[[lights]]\nkind = "point"\n'
      'attenuation = [0, 0, 0]\n', ": lights[0].attenuation: all three terms are 0; use "
      "(1, 0, 0) for no falloff or (0, 0, 1) for inverse-square"),
     ("top-level-typo", "s.toml", 'ambiant = 0.2\n' + MESH_OK,
-     ": ambiant: unknown key; allowed: ambient, background, camera, lights, meshes, size, "
+     ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, lights, meshes, size, "
      "specular_model, two_sided"),
     ("toml-syntax", "s.toml", 'ambient = \n' + MESH_OK, ":1:11: TOML syntax error: Invalid value"),
     ("toml-duplicate", "s.toml", MESH_OK + 'subdivisions = 2\n',
@@ -48,7 +49,8 @@ SCENE_CASES = [
      ": meshes[0]: needs exactly one of file (a mesh file: .obj, .ply, .stl, .off, .glb) or "
      "primitive (icosphere, uv_sphere, torus, cube, plane)"),
     ("primitive-typo", "s.toml", '[[meshes]]\nprimitive = "icosphear"\n',
-     ": meshes[0].primitive: 'icosphear' is not one of icosphere, uv_sphere, torus, cube, plane"),
+     ": meshes[0].primitive: 'icosphear' is not one of icosphere, uv_sphere, torus, cube, plane;"
+     " did you mean 'icosphere'?"),
     ("subdivisions-range", "s.toml", '[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 9\n',
      ": meshes[0].subdivisions: must be in 0..7, got 9"),
     ("subdivisions-float", "s.toml", '[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 2.5\n',
@@ -64,19 +66,20 @@ SCENE_CASES = [
     ("normals-file-missing", "s.toml", '[[meshes]]\nfile = "tri.obj"\nnormals = "file"\n',
      ": meshes[0].normals: 'file' but tri has no vertex normals; use smooth or faceted"),
     ("normals-typo", "s.toml", MESH_OK + 'normals = "smoth"\n',
-     ": meshes[0].normals: 'smoth' is not one of file, smooth, faceted"),
+     ": meshes[0].normals: 'smoth' is not one of file, smooth, faceted; did you mean 'smooth'?"),
     ("preset-typo", "s.toml", MESH_OK + 'material = "gld"\n',
-     f": meshes[0].material: 'gld' is not one of {PRESETS}"),
+     f": meshes[0].material: 'gld' is not one of {PRESETS}; did you mean 'gold'?"),
     ("colour-typo", "s.toml", MESH_OK + 'material = { preset = "plastic", color = "redd" }\n',
-     f": meshes[0].material.color: 'redd' is not one of {COLOURS}"),
+     f": meshes[0].material.color: 'redd' is not one of {COLOURS}; did you mean 'red'?"),
     ("colour-without-preset", "s.toml", MESH_OK + 'material = { color = "red" }\n',
      ": meshes[0].material.color: needs a preset (metal, plastic or planet) to say how the "
      "colour is used"),
     ("material-negative", "s.toml", MESH_OK + 'material = { diffuse = [-0.1, 0.5, 0.5] }\n',
      ": meshes[0].material.diffuse: must be >= 0 in every component, got (-0.1, 0.5, 0.5)"),
     ("material-unknown-key", "s.toml", MESH_OK + 'material = { shinyness = 5 }\n',
-     ": meshes[0].material.shinyness: unknown key; allowed: ambient, brdf, color, diffuse, "
-     "emissive, fresnel, ior, masking, preset, roughness, shininess, specular"),
+     ": meshes[0].material.shinyness: unknown key (did you mean 'shininess'?); allowed: "
+     "ambient, brdf, color, diffuse, emissive, fresnel, ior, masking, preset, roughness, "
+     "shininess, specular"),
     ("matrix-and-translate", "s.toml", MESH_OK + 'translate = [1, 0, 0]\nmatrix = [[1, 0, 0, 0],'
      ' [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n', ": meshes[0].matrix: cannot be combined "
      "with translate; use a matrix or translate / rotate / scale"),
@@ -92,13 +95,13 @@ SCENE_CASES = [
     ("camera-projection", "s.toml", MESH_OK + '[camera]\nprojection = "ortho"\n',
      ": camera.projection: 'ortho' is not one of perspective, orthographic"),
     ("camera-unknown-key", "s.toml", MESH_OK + '[camera]\nfov = 30\n',
-     ": camera.fov: unknown key; allowed: eye, far, fit, fov_y, height, near, projection, target, up"),
+     ": camera.fov: unknown key (did you mean 'fov_y'?); allowed: eye, far, fit, fov_y, height, near, projection, target, up"),
     ("camera-eye-string", "s.json", '{"camera": {"eye": "abc"}, "meshes": [{"primitive": '
      '"cube"}]}', ": camera.eye: expected 3 numbers, got 'abc'"),
     ("two-sided-string", "s.toml", 'two_sided = "yes"\n' + MESH_OK,
      ": two_sided: expected true or false, got 'yes'"),
     ("specular-model", "s.toml", 'specular_model = "blin"\n' + MESH_OK,
-     ": specular_model: 'blin' is not one of phong, blinn, cook-torrance"),
+     ": specular_model: 'blin' is not one of phong, blinn, cook-torrance; did you mean 'blinn'?"),
     ("size-zero", "s.toml", 'size = [0, 10]\n' + MESH_OK,
      ": size: width and height must be whole numbers in 1..16384, got [0, 10]"),
     ("scene-extension", "s.yaml", 'meshes: []\n',
@@ -147,8 +150,8 @@ OPTION_CASES = [
     ("scene-missing", lambda t: ["render", t / "none.toml"], "{t}/none.toml: no such scene file"),
     ("output-extension", lambda t: ["render", t / "s.toml", "-o", t / "out.txt"],
      "-o: {t}/out.txt: unsupported extension '.txt'; use .png or .npy"),
-    ("output-folder", lambda t: ["render", t / "s.toml", "-o", t / "nope" / "x.png"],
-     "-o: {t}/nope/x.png: folder {t}/nope does not exist"),
+    ("output-folder", lambda t: ["render", t / "s.toml", "-o", t / "s.toml" / "x.png"],
+     "-o: {t}/s.toml/x.png: cannot create folder {t}/s.toml (File exists)"),
     ("output-twice", lambda t: ["render", t / "s.toml", "-o", t / "x.png", "-o", t / "x.png"],
      "-o: {t}/x.png: given twice"),
     ("size-too-big", lambda t: ["render", t / "s.toml", "--size", "20000x20", "-o", t / "x.png"],
@@ -262,5 +265,6 @@ def test_bad_input_with_debug_shows_the_traceback(tmp_path, capsys):
     assert main(["--debug", "render", str(path)]) == 2
     err = capsys.readouterr().err
     assert "Traceback" in err and err.rstrip().endswith("is not one of icosphere, uv_sphere, "
-                                                        "torus, cube, plane")
+                                                        "torus, cube, plane; did you mean "
+                                                        "'icosphere'?")
     assert not Path("s.png").exists()
