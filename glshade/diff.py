@@ -57,7 +57,7 @@ class Stats:
                 f"at 0: {self.at_0}, at 1: {self.at_1}, at >=2: {self.at_2_or_more}")
 
 
-@dataclass
+@dataclass(repr=False)
 class DiffReport:
     """Result of :func:`diff` (``a`` is the image under test, ``b`` the reference)."""
 
@@ -154,6 +154,13 @@ class DiffReport:
                           self.mask_b & ~self.mask_a)
         return atomic_write(Path(path), lambda f: Image.fromarray(pixels, "RGB").save(
             f, **pil_png(srgb=True)))            # heat colours are display (sRGB) colours
+
+    def __repr__(self) -> str:
+        verdict = "; ".join(self.failures()) or "within the DESIGN targets"
+        return (f"DiffReport({self.size[0]}x{self.size[1]}: interior max {self.interior.max} "
+                f"({self.interior.at_1:,} px at 1, {self.interior.at_2_or_more:,} at >=2 of "
+                f"{self.interior.pixels:,}), silhouette max {self.silhouette.max}, coverage "
+                f"mismatches {self.coverage_mismatches}\n           {verdict})")
 
     def __str__(self) -> str:
         lines = [f"diff of {self.size[0]}x{self.size[1]} images",

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.model.errors import GlshadeError
+from glshade.model.reprs import num, shape
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
@@ -112,7 +113,7 @@ def _srgb8_table() -> np.ndarray:
     return (first << 17) | hi
 
 
-@dataclass
+@dataclass(repr=False)
 class Frame:
     """One rendered image.
 
@@ -141,6 +142,19 @@ class Frame:
     timings: dict = field(default_factory=dict)
     ambiguous: np.ndarray | None = None
     srgb: bool = False
+
+    def __repr__(self) -> str:
+        w, h = self.size
+        covered = int(np.count_nonzero(self.mask))
+        lit = self.color[self.mask] if covered else np.zeros((1, 3))
+        depth = "" if self.__dict__.get("_depth") is None else ", depth read"
+        ms = ", ".join(f"{k.removesuffix('_ms')} {v:.2f}" for k, v in self.timings.items())
+        kind = "linear" if self.color.dtype != np.uint8 else \
+            ("sRGB levels" if self.srgb else "linear levels")
+        return (f"Frame({w}x{h} {self.shading or '?'} from {self.backend or '?'}: {covered:,} px "
+                f"covered ({100 * covered / (w * h):.1f} %), colour {shape(self.color)} {kind} "
+                f"max {num(lit.max())}{depth}, {len(self.keys)} meshes drawn"
+                + (f"\n      ms: {ms}" if ms else "") + ")")
 
     @property
     def size(self) -> tuple[int, int]:

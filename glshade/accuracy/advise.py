@@ -44,7 +44,7 @@ class Choice:
         return self.error is not None
 
 
-@dataclass
+@dataclass(repr=False)
 class Advice:
     """The advisor's answer: ``shading`` and ``scene`` (the chosen tessellations) to render;
     ``choices`` holds every shading considered; ``str(advice)`` explains the pick."""
@@ -54,6 +54,15 @@ class Advice:
     max_error: float
     size: tuple
     choices: dict
+
+    def __repr__(self) -> str:
+        b = self.best
+        pick = "no shading meets the budget" if b is None else \
+            f"{b.shading}: {b.error:.2f} levels at {b.frame_ms:.2f} ms/frame"
+        tried = ", ".join(f"{c.shading} {'ok' if c.feasible else 'over'}"
+                          for c in self.choices.values())
+        return (f"Advice({pick}; budget {self.max_error:g} levels at "
+                f"{self.size[0]}x{self.size[1]}; tried {tried}; str() explains)")
 
     @property
     def best(self) -> Choice | None:

@@ -9,11 +9,12 @@ import numpy as np
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Vec3
+from glshade.model.reprs import num, vec
 
 PROJECTIONS = ("perspective", "orthographic")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Camera:
     """Look-at camera, OpenGL conventions (right-handed, looks down -Z of eye space).
 
@@ -56,6 +57,13 @@ class Camera:
         object.__setattr__(self, "height", v.finite_float(self.height, "camera.height",
                                                           minimum=0.0, strict_min=True))
 
+
+    def __repr__(self) -> str:
+        lens = f"fov_y {num(self.fov_y)}°" if self.projection == "perspective" else \
+            f"height {num(self.height)}"
+        return (f"Camera({self.projection}, {lens}, eye {vec(self.eye)} -> target "
+                f"{vec(self.target)}, up {vec(self.up)}, near {num(self.near)}, far "
+                f"{num(self.far)})")
 
     @classmethod
     def fit(cls, meshes, direction=(0.0, 0.0, -1.0), fov_y: float = 45.0, margin: float = 0.1,

@@ -11,6 +11,7 @@ from typing import Union
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Vec3
+from glshade.model.reprs import num, vec
 
 
 def _attenuation(value) -> Vec3:
@@ -21,7 +22,7 @@ def _attenuation(value) -> Vec3:
     return att
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class PointLight:
     """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units."""
 
@@ -35,8 +36,12 @@ class PointLight:
                                                      nonnegative=True, broadcast=True))
         object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
 
+    def __repr__(self) -> str:
+        return (f"PointLight(position {vec(self.position)}, intensity {vec(self.intensity)}, "
+                f"attenuation {vec(self.attenuation)})")
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, repr=False)
 class DirectionalLight:
     """Light from infinity; ``direction`` is the way the light travels (L = -direction)."""
 
@@ -48,8 +53,12 @@ class DirectionalLight:
         object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
                                                      nonnegative=True, broadcast=True))
 
+    def __repr__(self) -> str:
+        return (f"DirectionalLight(direction {vec(self.direction)}, intensity "
+                f"{vec(self.intensity)})")
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, repr=False)
 class SpotLight:
     """Point light limited to a cone (OpenGL 1.x): ``spot = max(-L.D, 0)^exponent`` inside
     ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90."""
@@ -71,6 +80,11 @@ class SpotLight:
                                                           minimum=0.0, maximum=90.0))
         object.__setattr__(self, "exponent", v.finite_float(self.exponent, "exponent",
                                                             minimum=0.0))
+
+    def __repr__(self) -> str:
+        return (f"SpotLight(position {vec(self.position)}, direction {vec(self.direction)}, "
+                f"cutoff {num(self.cutoff)}°, exponent {num(self.exponent)}, intensity "
+                f"{vec(self.intensity)}, attenuation {vec(self.attenuation)})")
 
     @property
     def cos_cutoff(self) -> float:

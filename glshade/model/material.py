@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from glshade.model import validate as v
 from glshade.model.brdf_table import BrdfTable
 from glshade.model.errors import SceneError
+from glshade.model.reprs import num, vec
 
 SPECULAR_MODELS = ("phong", "blinn", "cook-torrance")
 FRESNELS = ("exact", "schlick")
@@ -22,7 +23,7 @@ ROUGHNESS_MIN = 1e-3
 Vec3 = tuple[float, float, float]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Material:
     """Phong material: ``I = ke + ka*c*Ia + sum att*spot*Il*(kd*c*max(N.L,0) + ks*S)``.
 
@@ -65,6 +66,13 @@ class Material:
         v.choice(self.fresnel, "fresnel", FRESNELS)
         v.choice(self.masking, "masking", MASKINGS)
         object.__setattr__(self, "brdf", _brdf_table(self.brdf))
+
+    def __repr__(self) -> str:
+        ke = f"ke {vec(self.emissive)}, " if any(self.emissive) else ""
+        table = "" if self.brdf is None else f"; brdf {type(self.brdf).__name__}"
+        return (f"Material({ke}ka {vec(self.ambient)}, kd {vec(self.diffuse)}, ks "
+                f"{vec(self.specular)}, ns {num(self.shininess)}; Cook-Torrance m "
+                f"{num(self.roughness)}, ior {num(self.ior)}, masking {self.masking}{table})")
 
 
 def _brdf_table(brdf) -> BrdfTable | None:

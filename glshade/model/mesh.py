@@ -16,13 +16,14 @@ from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
 from glshade.model.normals import creased_normals, merged_with_note
+from glshade.model.reprs import vec
 
 
 class MeshWarning(UserWarning):
     """Suspicious but renderable geometry (zero normals, zero-area faces)."""
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Mesh:
     """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).
 
@@ -137,6 +138,16 @@ class Mesh:
                    material=material or Material(), model_matrix=model_matrix,
                    name=name or (tm.metadata.get("name") or "mesh"),
                    crease_angle=crease_angle, notes=notes)
+
+    def __repr__(self) -> str:
+        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
+        colours = ", vertex colours" if self.colors is not None else ""
+        moved = "" if np.array_equal(self.model_matrix, np.eye(4)) else ", model_matrix set"
+        lines = [f"Mesh({self.name!r}: {len(self.positions):,} vertices, "
+                 f"{self.triangle_count:,} faces, normals {self.normals_source}{colours}, "
+                 f"bbox {vec(lo)}..{vec(hi)}{moved}", f"     {self.material!r}"]
+        lines += [f"     note: {n}" for n in self.notes[:1]]
+        return "\n".join(lines) + ")"
 
     @cached_property
     def origin(self) -> np.ndarray:

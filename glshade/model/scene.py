@@ -14,6 +14,7 @@ from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS, Vec3
 from glshade.model.mesh import Mesh
+from glshade.model.reprs import vec
 
 SHADINGS = ("flat", "gouraud", "phong")
 
@@ -30,7 +31,7 @@ def _as_tuple(value, single, name: str) -> tuple:
         raise SceneError(f"{name}: expected a list, got {type(value).__name__}") from None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Scene:
     """Meshes, lights and a camera.
 
@@ -70,6 +71,18 @@ class Scene:
         v.choice(self.specular_model, "specular_model", SPECULAR_MODELS)
         if not isinstance(self.two_sided, bool):
             raise SceneError(f"two_sided: expected True or False, got {self.two_sided!r}")
+
+    def __repr__(self) -> str:
+        kinds = {}
+        for light in self.lights:
+            name = type(light).__name__.removesuffix("Light").lower()
+            kinds[name] = kinds.get(name, 0) + 1
+        lights = ", ".join(f"{n} {k}" for k, n in kinds.items()) or "no lights"
+        meshes = ", ".join(f"{m.name} ({m.triangle_count:,} faces)" for m in self.meshes[:4])
+        more = f", ... {len(self.meshes) - 4} more" if len(self.meshes) > 4 else ""
+        return (f"Scene({len(self.meshes)} meshes: {meshes}{more}; {lights}; "
+                f"{self.specular_model}{', two-sided' if self.two_sided else ''}, ambient "
+                f"{vec(self.ambient)}\n      {self.camera!r})")
 
     def replace(self, **changes) -> "Scene":
         """A copy with some fields changed (validated again)."""
