@@ -1,10 +1,12 @@
-"""Markdown (and an optional plot) for ``python -m glshade.bench``."""
+"""The speed report of ``python -m glshade.bench``: Markdown, JSON and CSV (see
+:mod:`glshade.bench.writer`) and an optional plot."""
 from __future__ import annotations
 
 import argparse
 import math
 
 from glshade.bench import speed as bench
+from glshade.bench.writer import Report, machine_header
 from glshade.frame import pil_png
 
 
@@ -12,13 +14,6 @@ def _growth(points) -> str:
     """Log-log slope between the first and last point: 1 = linear, 0 = flat."""
     (x0, y0), (x1, y1) = points[0], points[-1]
     return f"{math.log(y1 / y0) / math.log(x1 / x0):.2f}"
-
-
-def _table(rows, columns) -> list[str]:
-    head = "| " + " | ".join(c for c, _ in columns) + " |"
-    rule = "|" + "|".join("---:" for _ in columns) + "|"
-    body = ["| " + " | ".join(fmt(r) for _, fmt in columns) + " |" for r in rows]
-    return [head, rule, *body]
 
 
 def _plot(scaling: dict, output: str):
@@ -47,72 +42,78 @@ def _plot(scaling: dict, output: str):
     return path
 
 
-def report(args) -> str:
-    from glshade.gl.renderer import Renderer
-
-    with Renderer(size=(8, 8)) as r:
-        device = r.info["GL_RENDERER"]
+def report(args) -> Report:
+    """Run every section and collect it (``Report.markdown()``, ``.json()``, ``.csv()``)."""
     levels = [5] if args.quick else [5, 7]
     sizes = [512] if args.quick else [512, 1024]
     frames = 8 if args.quick else args.frames
-    out = [f"# glshade speed ({device})", "", "Wall-clock medians of warm frames, ms; "
-           "A/B columns interleaved frame by frame.", ""]
+    header = machine_header()
+    rep = Report(f"glshade speed ({header['gl_renderer']})", header)
+    rep.text("Wall-clock ms of warm frames: median (min–max, n = frames timed); A/B columns "
+             "interleaved frame by frame. The same numbers are in the .json and .csv beside "
+             "this file.", "")
     ff = bench.first_frame(512)
-    out += ["## First frame (512², 20,480 triangles)", "",
-            f"context {ff['context_ms']:.1f} ms, compile + upload {ff['compile_upload_ms']:.1f} ms,"
-            f" then {ff['steady_ms']:.2f} ms per frame", ""]
-    raw = bench.versus_raw(levels, sizes, frames)
-    out += ["## glshade vs raw moderngl (same draw, same RGBA32F readback)", ""]
-    out += _table(raw, [("size", lambda r: f"{r['size']}²"), ("triangles", lambda r: str(r["triangles"])),
-                        ("glshade ms", lambda r: f"{r['glshade_ms']:.2f}"),
-                        ("raw moderngl ms", lambda r: f"{r['raw_ms']:.2f}"),
-                        ("ratio", lambda r: f"{r['ratio']:.3f}"),
-                        ("image vs raw, max levels", lambda r: str(r["max_levels_vs_raw"]))]) + [""]
-    spec = bench.specialised_vs_general(levels, sizes, frames)
-    out += ["## Specialised vs general program", ""]
-    out += _table(spec, [("scene", lambda r: r["case"]), ("size", lambda r: f"{r['size']}²"),
-                         ("triangles", lambda r: str(r["triangles"])),
-                         ("specialised ms", lambda r: f"{r['specialised_ms']:.2f}"),
-                         ("general ms", lambda r: f"{r['general_ms']:.2f}"),
-                         ("general / specialised", lambda r: f"{r['speedup']:.2f}")]) + [""]
-    sc = bench.scaling([3, 5, 6] if args.quick else [3, 5, 6, 7, 8],
-                       [256, 512] if args.quick else [256, 512, 1024, 2048],
-                       [1, 16] if args.quick else [1, 4, 16, 64, 256], frames)
-    out += ["## Cost vs triangles, pixels, lights (Phong)", ""]
-    for name, unit in (("triangles", "512², 1 light"), ("pixels", "20,480 triangles"),
-                       ("lights", "512², 20,480 triangles")):
-        pts = sc[name]
-        out += [f"* {name} ({unit}): " + ", ".join(f"{x:,} → {y:.2f} ms" for x, y in pts)
-                + f"; log-log slope {_growth(pts)}"]
-    if args.output:
-        plot = _plot(sc, args.output)
-        out += ["", f"![cost vs triangles, pixels and lights]({plot.name})" if plot else
-                "(install matplotlib for the scaling plot)"]
+    rep.text("## First frame (512², 20,480 triangles)", "")
+    rep.table("first frame", [ff], [("context ms", "context_ms", ".1f"),
+                                    ("compile + upload ms", "compile_upload_ms", ".1f"),
+                                    ("steady ms", "steady_ms", ".2f")])
+    rep.text("## glshade vs raw moderngl (same draw, same RGBA32F readback)", "")
+    rep.table("glshade vs raw moderngl", bench.versus_raw(levels, sizes, frames),
+              [("size", "size", lambda v: f"{v}²"), ("triangles", "triangles", ""),
+               ("glshade ms", "glshade_ms", ".2f"), ("raw moderngl ms", "raw_ms", ".2f"),
+               ("ratio", "ratio", ".3f"),
+               ("image vs raw, max levels", "max_levels_vs_raw", "")])
+    rep.text("## Specialised vs general program", "")
+    rep.table("specialised vs general", bench.specialised_vs_general(levels, sizes, frames),
+              [("scene", "case", ""), ("size", "size", lambda v: f"{v}²"),
+               ("triangles", "triangles", ""), ("specialised ms", "specialised_ms", ".2f"),
+               ("general ms", "general_ms", ".2f"),
+               ("general / specialised", "speedup", ".2f")])
+    _scaling(rep, args, frames)
+    ref = bench.reference_cost([3, 5] if args.quick else [3, 5, 6], 256)
+    rep.text("## The oracle's price: NumPy reference vs GL, 256², Phong", "")
+    rep.table("reference vs GL", ref, [("triangles", "triangles", ""), ("GL ms", "gl_ms", ".2f"),
+                                       ("reference ms", "reference_ms", ".0f"),
+                                       ("reference / GL", "ratio", lambda v: f"{v:.0f}×")])
     from glshade.bench import peers
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],
                                   [256] if args.quick else [512, 1024], frames)
-    out += ["", *peers.report_lines(rows, skipped)]
-    ref = bench.reference_cost([3, 5] if args.quick else [3, 5, 6], 256)
-    out += ["", "## The oracle's price: NumPy reference vs GL, 256², Phong", ""]
-    out += _table(ref, [("triangles", lambda r: str(r["triangles"])),
-                        ("GL ms", lambda r: f"{r['gl_ms']:.2f}"),
-                        ("reference ms", lambda r: f"{r['reference_ms']:.0f}"),
-                        ("reference / GL", lambda r: f"{r['ratio']:.0f}×")])
-    return "\n".join(out) + "\n"
+    rep.text("", *peers.report_lines(rows, skipped))     # Markdown only (its own format)
+    return rep
+
+
+def _scaling(rep: Report, args, frames: int) -> None:
+    sc = bench.scaling([3, 5, 6] if args.quick else [3, 5, 6, 7, 8],
+                       [256, 512] if args.quick else [256, 512, 1024, 2048],
+                       [1, 16] if args.quick else [1, 4, 16, 64, 256], frames)
+    rep.text("## Cost vs triangles, pixels, lights (Phong)", "")
+    for name, unit in (("triangles", "512², 1 light"), ("pixels", "20,480 triangles"),
+                       ("lights", "512², 20,480 triangles")):
+        pts = sc[name]
+        rep.text(f"{name} ({unit}): log-log slope {_growth(pts)}", "")
+        rep.table(f"cost vs {name}", [{"x": x, "ms": y} for x, y in pts],
+                  [(name, "x", ","), ("ms", "ms", ".2f")])
+    if args.output:
+        plot = _plot(sc, args.output)
+        rep.text(f"![cost vs triangles, pixels and lights]({plot.name})" if plot else
+                 "(install matplotlib for the scaling plot)", "")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="glshade bench speed", description=bench.__doc__)
     ap.add_argument("--quick", action="store_true", help="small sweeps (about a minute)")
     ap.add_argument("--frames", type=int, default=30, help="frames per median")
-    ap.add_argument("-o", "--output", help="also write the Markdown report here")
+    ap.add_argument("-o", "--output", help="also write the Markdown report here, with the "
+                                           "same numbers as NAME.json and NAME.csv beside it")
     args = ap.parse_args(argv)
-    text = report(args)
-    print(text, end="")
     if args.output:
         from pathlib import Path
 
-        from glshade.frame import atomic_write
-        atomic_write(Path(args.output), lambda f: f.write(text.encode()))
+        Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+    rep = report(args)
+    print(rep.markdown(), end="")
+    if args.output:
+        written = rep.write(args.output)
+        print(f"-> {', '.join(map(str, written))}")
     return 0

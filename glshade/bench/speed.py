@@ -9,12 +9,12 @@ noise hits both alike.  ``--quick`` shrinks every sweep.
 """
 from __future__ import annotations
 
-import statistics
 import time
 
 import numpy as np
 
 from glshade.bench.raw import RawPhong
+from glshade.bench.writer import Timing
 from glshade.diff import diff
 from glshade.model.primitives import icosphere
 from glshade.reference.renderer import render_reference
@@ -35,24 +35,25 @@ def sphere_scene(level: int, lights=None, material=None) -> Scene:
                  camera=Camera(eye=(0, 0, 3.2)))
 
 
-def _median_ms(fn, frames: int) -> float:
+def _median_ms(fn, frames: int) -> Timing:
+    """The median ms of ``frames`` calls (a :class:`Timing`: min, max and count ride along)."""
     times = []
     for _ in range(frames):
         t = time.perf_counter()
         fn()
         times.append(1e3 * (time.perf_counter() - t))
-    return statistics.median(times)
+    return Timing(times)
 
 
-def _ab(fa, fb, frames: int) -> tuple[float, float]:
-    """Medians of two interleaved workloads (ms)."""
+def _ab(fa, fb, frames: int) -> tuple[Timing, Timing]:
+    """Medians of two interleaved workloads (ms, as :class:`Timing`)."""
     ta, tb = [], []
     for _ in range(frames):
         for fn, out in ((fa, ta), (fb, tb)):
             t = time.perf_counter()
             fn()
             out.append(1e3 * (time.perf_counter() - t))
-    return statistics.median(ta), statistics.median(tb)
+    return Timing(ta), Timing(tb)
 
 
 def first_frame(size: int) -> dict:
