@@ -183,7 +183,7 @@ def test_advise_command_reads_a_scene_file(tmp_path, capsys):
                     'material = { ambient = 0.1, diffuse = 0.55, specular = 0.4, '
                     'shininess = 32 }\n\n[[lights]]\nkind = "directional"\n'
                     'direction = [-1, -1, -1.2]\n')
-    status = gs.advise.main([str(path), "--max-error", "2", "--size", "128", "128",
+    status = gs.advise.main([str(path), "--max-error", "2", "--size", "128x128",
                              "--frames", "2", "--max-triangles", "30000"])
     out = capsys.readouterr().out
     assert status == 0 and "-> phong with ball: icosphere level" in out, out
