@@ -26,7 +26,7 @@ def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend
     if isinstance(scene, (str, Path)):
         from glshade.io.scenefile import load_scene
 
-        loaded = load_scene(scene)
+        loaded = load_scene(scene, size)      # a fitted camera frames this size
         scene, size = loaded.scene, size or loaded.size
     size = size or (512, 512)
     if backend == "reference":

@@ -194,7 +194,8 @@ def _build(job, state: _State):
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
-    return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build).scene
+    return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build,
+                       size=tuple(job.size)).scene
 
 
 def _debug_crash(job) -> None:

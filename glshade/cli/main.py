@@ -247,7 +247,7 @@ def _compare(args) -> int:
     from glshade.io.studio import load_input
 
     module = compare_models if args.models else compare
-    sf = load_input(args.scene or module.DEFAULT_SCENE, args.size or (512, 512), args.preset,
+    sf = load_input(args.scene or module.DEFAULT_SCENE, args.size, args.preset,
                     args.shininess, args.crease_angle)
     out = check_output(args.output, sf.inputs, (".png",), "-o")
     if args.repeats < 1:

@@ -68,7 +68,7 @@ def eight_bit_only(outs, bits: int) -> bool:
 
 def run(args) -> int:
     """The ``render`` command (see ``glshade render --help``)."""
-    sf = load_input(args.scene, args.size or (512, 512), args.preset, args.shininess,
+    sf = load_input(args.scene, args.size, args.preset, args.shininess,
                     args.crease_angle)
     size = args.size or sf.size or (512, 512)
     check_limits(limits_from(args), sf, size, bool(args.size), args.samples)

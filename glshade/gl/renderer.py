@@ -121,7 +121,7 @@ class Renderer:
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene  # trimesh loads only for files
 
-            scene = load_scene(scene).scene
+            scene = load_scene(scene, self.size).scene   # a fitted camera frames this size
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADINGS + ("auto",))

@@ -54,12 +54,13 @@ class SceneFile:
     size: tuple[int, int] | None
 
 
-def load_scene(path) -> SceneFile:
-    """Read a ``.toml`` or ``.json`` scene file; raises :class:`SceneFileError`."""
+def load_scene(path, size=None) -> SceneFile:
+    """Read a ``.toml`` or ``.json`` scene file; raises :class:`SceneFileError`. ``size``
+    (W, H): the image a fitted camera frames (default: the file's ``size``, else square)."""
     path = Path(path)
     data = parse_text(read_text(path), path)
     try:
-        return build_scene(data, path)
+        return build_scene(data, path, size=size)
     except SceneFileError:
         raise
     except SceneError as exc:
@@ -124,26 +125,27 @@ def _toml_position(message: str, text: str) -> tuple[int, int, str]:
     return len(lines), len(lines[-1]) + 1, message[:m.start()] if m else message
 
 
-def build_scene(data, path: Path, build=build_mesh) -> SceneFile:
+def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
     """A SceneFile from parsed data; mesh paths resolve relative to ``path``'s folder.
 
     build(table, folder) -> (Mesh, mesh file or None) makes each mesh (a cache may stand in
-    for :func:`glshade.io.scenemesh.build_mesh`, as ``glshade batch`` does)."""
+    for :func:`glshade.io.scenemesh.build_mesh`, as ``glshade batch`` does).  size: the
+    (W, H) a fitted camera frames when the caller knows it (a --size), else the file's."""
     root = Table(data, "", TOP_KEYS)
     items = root.tables("meshes")
     if not items:
         raise fail("meshes", "the scene has no meshes; add at least one [[meshes]] table")
     built = [build(t, path.parent) for t in items]
     lights = [_light(t) for t in root.tables("lights")]
-    size = _size(root)
-    camera = scene_camera(root, [m for m, _ in built], size)
+    file_size = _size(root)
+    camera = scene_camera(root, [m for m, _ in built], size or file_size)
     scene = Scene(meshes=[m for m, _ in built], lights=lights, camera=camera,
                   ambient=root.vec3("ambient", (0.2, 0.2, 0.2), broadcast=True),
                   background=root.vec3("background", (0.0, 0.0, 0.0), broadcast=True),
                   specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
                   two_sided=root.boolean("two_sided", False))
     inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
-    return SceneFile(scene=scene, path=path, inputs=inputs, size=size)
+    return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size)
 
 
 def _size(root: Table) -> tuple[int, int] | None:

@@ -32,13 +32,14 @@ FILL = ((0.9, 0.1, 0.5), 0.3)
 def load_input(path, size=None, preset: str | None = None, shininess: float | None = None,
                crease_angle: float | None = None) -> SceneFile:
     """A scene file, or a mesh file in :func:`studio_scene`; ``preset``, ``shininess`` and
-    ``crease_angle`` apply to mesh files only. ``size`` (W, H): the aspect the camera frames."""
+    ``crease_angle`` apply to mesh files only. ``size`` (W, H) or None: the image a fitted
+    camera frames (None: a scene file's own size, else square)."""
     path = Path(path)
     if path.suffix.lower() in SCENE_SUFFIXES:
         if (preset, shininess, crease_angle) != (None, None, None):
             raise SceneError(f"{path}: --preset, --shininess and --crease-angle apply to a mesh "
                              "file; a scene file names its own materials and normals")
-        return load_scene(path)
+        return load_scene(path, size)
     if path.suffix.lower().lstrip(".") not in MESH_FORMATS:
         raise SceneError(f"{path}: unsupported file extension {path.suffix or '(none)'!r}; use "
                          f"a scene file (.toml, .json) or a mesh file "

@@ -89,3 +89,15 @@ def test_scene_file_camera_errors(tmp_path):
             load_scene(write_scene(tmp_path, text))
     explicit = load_scene(write_scene(tmp_path, "[camera]\neye = [0, 0, 3]\n")).scene.camera
     assert explicit.eye == (0.0, 0.0, 3.0)
+
+
+def test_a_fitted_scene_file_frames_the_size_it_is_rendered_at(make_renderer, tmp_path):
+    """--size / Renderer size, not a square guess: a tall image still frames a wide part."""
+    path = write_scene(tmp_path, "")
+    tall = (60, 160)
+    mask = make_renderer(tall).render(load_scene(path, tall).scene, shading="phong").mask
+    assert framed(mask), mask.mean()
+    square_fit = load_scene(path).scene                   # fitted for a square image
+    clipped = make_renderer(tall).render(square_fit, shading="phong").mask
+    assert clipped[:, 0].any() or clipped[:, -1].any()    # negative control: runs off the sides
+    assert framed(make_renderer(tall).render(path, shading="phong").mask)   # Renderer(path)
