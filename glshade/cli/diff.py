@@ -75,9 +75,36 @@ def read_mask(path, shape: tuple[int, int]) -> np.ndarray:
     return arr != 0
 
 
+def png_encoding(path) -> str | None:
+    """"sRGB" or "linear" as a PNG's colour chunks say (sRGB chunk; gAMA 1.0), else None."""
+    path = Path(path)
+    if path.suffix.lower() != ".png" or not path.is_file():
+        return None
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            info = im.info
+    except Exception:  # unreadable: image() names the problem
+        return None
+    if "srgb" in info:
+        return "sRGB"
+    return "linear" if info.get("gamma") == 1.0 else None
+
+
+def same_encoding(a, b) -> None:
+    """UsageError if A and B are PNGs that say they are encoded differently."""
+    ea, eb = png_encoding(a), png_encoding(b)
+    if ea and eb and ea != eb:
+        raise UsageError(f"A is {ea}-encoded and B {eb} (their PNG colour chunks say so): "
+                         "their levels are not comparable; render both with --linear (the "
+                         "exact values) or both with --srgb")
+
+
 def run(args) -> int:
     """The ``diff`` command (see ``glshade diff --help``)."""
     tol = tolerance(args)
+    same_encoding(args.a, args.b)
     a, b = image(args.a, "A"), image(args.b, "B")
     masks = [read_mask(m, a.shape[:2]) for m in args.mask or []]
     if len(masks) > 2:

@@ -95,3 +95,13 @@ def test_srgb_and_linear_exclude_each_other(capsys):
         main(["render", str(ASSETS / "torus.toml"), "--srgb", "--linear"])
     assert exc.value.code == 2
     assert "not allowed with argument" in capsys.readouterr().err
+
+
+def test_diff_refuses_pngs_of_different_encodings(tmp_path, capsys):
+    lin, srgb = tmp_path / "lin.png", tmp_path / "srgb.png"
+    assert main(["render", str(ASSETS / "torus.toml"), "-o", str(lin), *SMALL, "--linear"]) == 0
+    assert main(["render", str(ASSETS / "torus.toml"), "-o", str(srgb), *SMALL]) == 0
+    capsys.readouterr()
+    assert main(["diff", str(lin), str(srgb)]) == 2
+    assert "A is linear-encoded and B sRGB" in capsys.readouterr().err
+    assert main(["diff", str(srgb), str(srgb)]) == 0 and main(["diff", str(lin), str(lin)]) == 0
