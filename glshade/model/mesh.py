@@ -131,7 +131,8 @@ class Mesh:
         faces = np.asarray(tm.faces, dtype=np.int64)
         if positions.ndim == 2 and faces.ndim == 2 and len(faces) and faces.min() >= 0 \
                 and faces.max() < len(positions) and np.isfinite(positions).all():
-            positions, faces, normals, colors, notes = merged_with_note(positions, faces, normals, colors)
+            positions, faces, normals, colors, notes = merged_with_note(positions, faces,
+                                                                        normals, colors)
         else:  # let validation report what is wrong
             notes = ()
         return cls(positions, faces, normals=normals, colors=colors,
