@@ -21,11 +21,11 @@ from glshade.io.scenefile import load_scene
 ASSETS = Path(__file__).resolve().parents[2] / "assets"
 
 
-def direct(tmp_path, scene: dict, size, shading, make_renderer):
+def direct(tmp_path, scene: dict, size, shading, make_renderer, **kwargs):
     """The frame Renderer draws for scene data written to a scene file of its own."""
     path = tmp_path / "direct.json"
     path.write_text(json.dumps(scene))
-    return make_renderer(tuple(size)).render(load_scene(path).scene, shading)
+    return make_renderer(tuple(size)).render(load_scene(path).scene, shading, **kwargs)
 
 
 def test_images_match_direct_renders_and_meshes_load_once_per_worker(tmp_path, make_renderer):
@@ -43,9 +43,11 @@ def test_images_match_direct_renders_and_meshes_load_once_per_worker(tmp_path, m
     assert all(w["mesh_loads"] == 1 for w in workers.values())  # 2 materials, 1 geometry
     jobs = load_manifest(m)
     for i in (0, 1, 3):
-        want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer)
+        # sRGB by default, drawn into GL's 8-bit sRGB target as batch does (issues 13, 15)
+        want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer,
+                      dtype="uint8", srgb=True)
         got = np.asarray(Image.open(jobs[i].output))
-        np.testing.assert_array_equal(got, want.to_uint8(srgb=True), err_msg=f"job {i}")  # default
+        np.testing.assert_array_equal(got, want.to_uint8(srgb=True), err_msg=f"job {i}")
     want = direct(tmp_path, jobs[5].scene, (72, 56), "phong", make_renderer)
     np.testing.assert_array_equal(np.load(jobs[5].output), want.color)
     record = batch_store.read_sidecar(jobs[2].output)
