@@ -172,17 +172,18 @@ def test_export_writes_one_file_atomically(tmp_path, capsys):
 
 
 def test_export_of_a_mesh_file_and_the_default(tmp_path):
-    assert main(["view", str(ASSETS / "knot.obj"), "--export", str(tmp_path / "k.html")]) == 0
+    k = tmp_path / "new" / "k.html"                       # its folder is created (issue 15)
+    assert main(["view", str(ASSETS / "knot.obj"), "--export", str(k)]) == 0
     assert main(["view", "--export", str(tmp_path / "d.html")]) == 0
-    assert "knot" in (tmp_path / "k.html").read_text(encoding="utf-8")[:2000]
+    assert "knot" in k.read_text(encoding="utf-8")[:2000]
     assert '"size":[512,320]' in (tmp_path / "d.html").read_text(encoding="utf-8")
 
 
 @pytest.mark.parametrize("argv, message", [
     (["--export", "{tmp}/v.png"], "--export: {tmp}/v.png: unsupported extension '.png'; "
                                   "use .html or .htm"),
-    (["--export", "{tmp}/no/v.html"], "--export: {tmp}/no/v.html: folder {tmp}/no does not "
-                                      "exist"),
+    (["--export", "/dev/null/v.html"], "--export: /dev/null/v.html: cannot create folder "
+                                       "/dev/null (File exists)"),   # missing folders are made
     (["{tmp}/missing.obj", "--export", "{tmp}/v.html"], "{tmp}/missing.obj: no such mesh file"),
     (["{tmp}/s.html", "--export", "{tmp}/s.html"], "--export: {tmp}/s.html: is an input of "
                                                    "this command; glshade never overwrites its "
