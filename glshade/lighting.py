@@ -43,6 +43,16 @@ def attenuation(coeffs, d):
     return 1.0 / np.maximum(denom, ATTENUATION_EPS)
 
 
+def range_window(d, r):
+    """Range window max(1 - (d/r)^4, 0)^2 of a light of range r > 0 at distance d (world
+    units): 1 at d = 0, exactly 0 for d >= r; r = inf (no range) gives exactly 1."""
+    d = np.asarray(d, dtype=np.float64)
+    x = d / r
+    x2 = x * x
+    w = np.maximum(1.0 - x2 * x2, 0.0)
+    return np.where(d < r, w * w, 0.0)
+
+
 def spot_factor(L, D, cos_cutoff, exponent):
     """max(-L.D, 0)^exponent inside the cone -L.D >= cos_cutoff, else 0 (exponent 0 gives 1)."""
     c = -_dot(L, D)
@@ -163,15 +173,28 @@ def shade(P, N, V, c, material, lights, key):
     for i in range(key.n_point):
         Lv = lights.point_pos[i] - P
         L = safe_normalize(Lv)
-        att = attenuation(lights.point_att[i], np.sqrt(_dot(Lv, Lv))) if key.attenuated else 1.0
+        att = falloff(lights.point_att[i], lights.point_range[i], Lv, key.attenuated,
+                      key.ranged)
         out = out + light_term(N, L, V, c, att, lights.point_I[i], material, key)
     for i in range(key.n_spot):
         Lv = lights.spot_pos[i] - P
         L = safe_normalize(Lv)
-        att = attenuation(lights.spot_att[i], np.sqrt(_dot(Lv, Lv))) if key.attenuated else 1.0
+        att = falloff(lights.spot_att[i], lights.spot_range[i], Lv, key.attenuated,
+                      key.ranged)
         att = att * spot_factor(L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
         out = out + light_term(N, L, V, c, att, lights.spot_I[i], material, key)
     return out
+
+
+def falloff(coeffs, r, Lv, attenuated=True, ranged=True):
+    """Distance falloff of a point or spot light of range r at offset Lv (..., 3) from P:
+    attenuation(coeffs, d) (if ``attenuated``) times range_window(d, r) (if ``ranged``), else
+    1; d = |Lv|.  The flags are the key's ATTENUATED / RANGED."""
+    if not (attenuated or ranged):
+        return 1.0
+    d = np.sqrt(_dot(Lv, Lv))
+    att = attenuation(coeffs, d) if attenuated else 1.0
+    return att * range_window(d, r) if ranged else att
 
 
 def light_term(N, L, V, c, att, intensity, material, key):

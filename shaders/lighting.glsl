@@ -1,6 +1,6 @@
 // The Phong illumination model in GLSL: the twin of glshade/lighting.py.
 // Same function names, argument order and meaning; the variant prelude (glshade/variant.py)
-// defines NUM_*_LIGHTS, ATTENUATED, USE_SPECULAR, USE_EMISSIVE, SPECULAR_BLINN,
+// defines NUM_*_LIGHTS, ATTENUATED, RANGED, USE_SPECULAR, USE_EMISSIVE, SPECULAR_BLINN,
 // SPECULAR_COOK_TORRANCE, FRESNEL_SCHLICK, SHININESS_ZERO.
 // Directions point away from the surface (L toward the light, V toward the eye); positions
 // are eye-relative world coordinates, so the eye is at the origin.
@@ -39,13 +39,13 @@ layout(std140) uniform Lights {
 #if NUM_POINT_LIGHTS > 0
     vec4 u_point_pos[NUM_POINT_LIGHTS];         // eye-relative
     vec4 u_point_I[NUM_POINT_LIGHTS];
-    vec4 u_point_att[NUM_POINT_LIGHTS];         // (a, b, c)
+    vec4 u_point_att[NUM_POINT_LIGHTS];         // (a, b, c, range; inf: none)
 #endif
 #if NUM_SPOT_LIGHTS > 0
     vec4 u_spot_pos[NUM_SPOT_LIGHTS];
     vec4 u_spot_dir[NUM_SPOT_LIGHTS];           // unit cone axis
     vec4 u_spot_I[NUM_SPOT_LIGHTS];
-    vec4 u_spot_att[NUM_SPOT_LIGHTS];
+    vec4 u_spot_att[NUM_SPOT_LIGHTS];           // (a, b, c, range; inf: none)
     vec4 u_spot_cone[NUM_SPOT_LIGHTS];          // (cos(cutoff), exponent)
 #endif
 };
@@ -62,6 +62,33 @@ vec3 safe_normalize(vec3 v) {
 // 1 / (a + b*d + c*d^2); coeffs = (a, b, c), d = distance in world units.
 float attenuation(vec3 coeffs, float d) {
     return 1.0 / max(coeffs.x + coeffs.y * d + coeffs.z * d * d, ATTENUATION_EPS);
+}
+
+// Range window max(1 - (d/r)^4, 0)^2 at distance d of a light of range r > 0: exactly 0 for
+// d >= r; r = inf (no range) gives exactly 1.
+float range_window(float d, float r) {
+    if (!(d < r)) return 0.0;
+    float x = d / r;
+    float x2 = x * x;
+    float w = max(1.0 - x2 * x2, 0.0);
+    return w * w;
+}
+
+// Distance falloff of a point or spot light at offset Lv from P: attenuation (ATTENUATED)
+// times range_window (RANGED), else 1; coeffs = (a, b, c), r = range (inf: none).
+float falloff(vec3 coeffs, float r, vec3 Lv) {
+#if ATTENUATED || RANGED
+    float d = length(Lv);
+#endif
+#if ATTENUATED
+    float att = attenuation(coeffs, d);
+#else
+    float att = 1.0;
+#endif
+#if RANGED
+    att *= range_window(d, r);
+#endif
+    return att;
 }
 
 // max(-L.D, 0)^exponent inside the cone -L.D >= cos_cutoff, else 0 (exponent 0 gives 1).
@@ -188,11 +215,7 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c) {
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
         vec3 Lv = u_point_pos[i].xyz - P;
         vec3 L = safe_normalize(Lv);
-#if ATTENUATED
-        float att = attenuation(u_point_att[i].xyz, length(Lv));
-#else
-        float att = 1.0;
-#endif
+        float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
         I += light_term(N, L, V, c, att, u_point_I[i].xyz);
     }
 #endif
@@ -200,11 +223,7 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c) {
     for (int i = 0; i < NUM_SPOT_LIGHTS; ++i) {
         vec3 Lv = u_spot_pos[i].xyz - P;
         vec3 L = safe_normalize(Lv);
-#if ATTENUATED
-        float att = attenuation(u_spot_att[i].xyz, length(Lv));
-#else
-        float att = 1.0;
-#endif
+        float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
         att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
         I += light_term(N, L, V, c, att, u_spot_I[i].xyz);
     }

@@ -10,6 +10,9 @@ Convention (glshade's light units): glshade's shading equation is
 explicit BRDFs :func:`phong` / :func:`blinn_phong` below, i.e. glshade's light intensity Il is
 the light's irradiance at normal incidence divided by pi.  With that, kd is the diffuse albedo
 (``lambert`` = kd/pi integrates to kd) and every model here shares the same kd/pi diffuse term.
+A light's falloff -- attenuation, spot factor and the ``range`` window -- scales Il, the
+incident irradiance, and never the BRDF: f is the same for a ranged light, up to d = range,
+where the irradiance (not f) reaches 0.
 
 Cook-Torrance: ``f_s = F*D*G / (4 (N.L)(N.V))`` with the *normalised* Beckmann D, which carries
 the pi (``D = exp(-tan^2(th)/m^2) / (pi m^2 cos^4(th))``, so the integral of D (N.H) dwh is 1).

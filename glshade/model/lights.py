@@ -6,12 +6,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Union
+from typing import Optional, Union
 
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 from glshade.model.material import Vec3
 from glshade.model.reprs import num, vec
+
+
+def _range(value) -> Optional[float]:
+    """None (no range: today's unbounded falloff) or a finite distance > 0 in world units."""
+    if value is None:
+        return None
+    return v.finite_float(value, "range", minimum=0.0, strict_min=True)
 
 
 def _attenuation(value) -> Vec3:
@@ -24,17 +31,23 @@ def _attenuation(value) -> Vec3:
 
 @dataclass(frozen=True, repr=False)
 class PointLight:
-    """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units."""
+    """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units.
+
+    range: None (default: the falloff never reaches 0) or r > 0 in world units: the falloff
+    is multiplied by the window ``max(1 - (d/r)^4, 0)^2`` (three.js, Filament, Godot), exactly 0
+    from d = r on, so the light costs nothing where it cannot reach."""
 
     position: Vec3 = (0.0, 0.0, 5.0)
     intensity: Vec3 = (1.0, 1.0, 1.0)
     attenuation: Vec3 = (1.0, 0.0, 0.0)
+    range: Optional[float] = None
 
     def __post_init__(self):
         object.__setattr__(self, "position", v.vec3(self.position, "position"))
         object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
                                                      nonnegative=True, broadcast=True))
         object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
+        object.__setattr__(self, "range", _range(self.range))
 
     def __repr__(self) -> str:
         return (f"PointLight(position {vec(self.position)}, intensity {vec(self.intensity)}, "
@@ -61,7 +74,8 @@ class DirectionalLight:
 @dataclass(frozen=True, repr=False)
 class SpotLight:
     """Point light limited to a cone (OpenGL 1.x): ``spot = max(-L.D, 0)^exponent`` inside
-    ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90."""
+    ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90.  range: as for
+    :class:`PointLight` (None: unbounded)."""
 
     position: Vec3 = (0.0, 0.0, 5.0)
     direction: Vec3 = (0.0, 0.0, -1.0)
@@ -69,6 +83,7 @@ class SpotLight:
     attenuation: Vec3 = (1.0, 0.0, 0.0)
     cutoff: float = 25.0
     exponent: float = 8.0
+    range: Optional[float] = None
 
     def __post_init__(self):
         object.__setattr__(self, "position", v.vec3(self.position, "position"))
@@ -80,6 +95,7 @@ class SpotLight:
                                                           minimum=0.0, maximum=90.0))
         object.__setattr__(self, "exponent", v.finite_float(self.exponent, "exponent",
                                                             minimum=0.0))
+        object.__setattr__(self, "range", _range(self.range))
 
     def __repr__(self) -> str:
         return (f"SpotLight(position {vec(self.position)}, direction {vec(self.direction)}, "

@@ -42,7 +42,8 @@ def specular_peak(material, model: str) -> float:
 def light_bound(light: Light, mesh, centre: np.ndarray, radius: float,
                 model: str = "phong") -> float:
     """Upper bound of the light's contribution to the mesh, in linear intensity units, for
-    the scene's specular ``model``."""
+    the scene's specular ``model``; exactly 0 for a ranged light whose range sphere cannot
+    reach the mesh's bounding sphere (the window is 0 from d = range on, and <= 1 inside)."""
     peak_intensity = max(light.intensity)
     if peak_intensity == 0.0:
         return 0.0
@@ -57,6 +58,8 @@ def light_bound(light: Light, mesh, centre: np.ndarray, radius: float,
         return peak_intensity * reflect
     to_centre = centre - np.asarray(light.position)
     dist = float(np.linalg.norm(to_centre))
+    if light.range is not None and dist - radius >= light.range:
+        return 0.0                          # the range sphere misses the bounding sphere
     if isinstance(light, SpotLight) and cone_misses(light, centre, radius):
         return 0.0
     d = max(dist - radius, 0.0)

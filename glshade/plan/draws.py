@@ -77,7 +77,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         if not specialize:
             lights = lights + _padding(lights)
             key = replace(variant_key(scene, mesh, mesh_shading, lights), attenuated=True,
-                          specular=True, emissive=True, vertex_colors=True)
+                          ranged=True, specular=True, emissive=True, vertex_colors=True)
         _warn_depth(scene, mesh)
         faces, why = face_culling(scene, mesh, cull)
         culling.append(f"{faces} ({why})" if why else faces)

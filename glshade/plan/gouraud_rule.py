@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glshade.lighting import attenuation, safe_normalize, spot_factor
+from glshade.lighting import falloff, safe_normalize, spot_factor
 from glshade.plan.lightset import pack_lights
 from glshade.plan.transforms import mesh_transform
 
@@ -120,13 +120,14 @@ def _light_directions(scene, P):
     lights = pack_lights(scene)
     for L, inten in zip(lights.dir_L, lights.dir_I):
         yield np.broadcast_to(L, P.shape), np.full(len(P), inten.max())
-    for pos, inten, att in zip(lights.point_pos, lights.point_I, lights.point_att):
+    for pos, inten, att, r in zip(lights.point_pos, lights.point_I, lights.point_att,
+                                  lights.point_range):
         Lv = pos - P
-        yield safe_normalize(Lv), inten.max() * attenuation(att, np.linalg.norm(Lv, axis=1))
+        yield safe_normalize(Lv), inten.max() * falloff(att, r, Lv) * np.ones(len(P))
     for i, pos in enumerate(lights.spot_pos):
         Lv = pos - P
         L = safe_normalize(Lv)
-        w = attenuation(lights.spot_att[i], np.linalg.norm(Lv, axis=1)) * spot_factor(
+        w = falloff(lights.spot_att[i], lights.spot_range[i], Lv) * spot_factor(
             L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
         yield L, lights.spot_I[i].max() * w
 

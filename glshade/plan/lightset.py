@@ -5,6 +5,7 @@ scene far from the origin shades exactly as one at the origin (DESIGN section 3)
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,10 +42,12 @@ def material_terms(material: Material, ambient) -> MaterialTerms:
 
 @dataclass(frozen=True)
 class LightSet:
-    """Lights by type; every field is (n_type, 3) float64 except spot_cos / spot_exp (n_spot,).
+    """Lights by type; every field is (n_type, 3) float64 except spot_cos / spot_exp and
+    point_range / spot_range (n_type,).
 
     dir_L: unit vector toward a directional light (-direction).
     *_pos: eye-relative positions; *_att: (a, b, c); spot_dir: unit cone axis.
+    *_range: the light's range in world units, inf for a light without one.
     """
 
     dir_L: np.ndarray
@@ -58,6 +61,8 @@ class LightSet:
     spot_att: np.ndarray
     spot_cos: np.ndarray
     spot_exp: np.ndarray
+    point_range: np.ndarray
+    spot_range: np.ndarray
 
 
 def pack_lights(scene: Scene, lights=None) -> LightSet:
@@ -79,7 +84,12 @@ def pack_lights(scene: Scene, lights=None) -> LightSet:
         spot_pos=rows(s, lambda x: x.position) - eye, spot_dir=rows(s, lambda x: x.direction),
         spot_I=rows(s, lambda x: x.intensity), spot_att=rows(s, lambda x: x.attenuation),
         spot_cos=rows(s, lambda x: x.cos_cutoff, 0), spot_exp=rows(s, lambda x: x.exponent, 0),
+        point_range=rows(p, _range, 0), spot_range=rows(s, _range, 0),
     )
+
+
+def _range(light) -> float:
+    return math.inf if light.range is None else light.range
 
 
 # Order of the arrays in the GLSL ``Lights`` uniform block (std140, every entry a vec4).
@@ -89,8 +99,11 @@ BLOCK_LAYOUT = (("dir_L", "dir_I"), ("point_pos", "point_I", "point_att"),
 
 def light_block(lights: LightSet) -> np.ndarray:
     """(n_vec4, 4) float32 contents of the ``Lights`` uniform block (empty types omitted);
-    ``spot_cone`` packs (cos cutoff, exponent, 0, 0)."""
+    ``spot_cone`` packs (cos cutoff, exponent, 0, 0); ``*_att`` packs (a, b, c, range) with
+    range = inf for a light without one."""
     arrays = dict(vars(lights))
+    arrays["point_att"] = np.column_stack([lights.point_att, lights.point_range])
+    arrays["spot_att"] = np.column_stack([lights.spot_att, lights.spot_range])
     arrays["spot_cone"] = np.stack([lights.spot_cos, lights.spot_exp], axis=1) \
         if len(lights.spot_cos) else np.zeros((0, 2))
     rows = []

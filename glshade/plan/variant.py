@@ -24,7 +24,8 @@ class VariantKey:
     fresnel: "exact" | "schlick" for cook-torrance, "" for the other models (so materials that
     differ only in an unused Fresnel choice share a program).
     n_directional, n_point, n_spot: light counts.  attenuated: some point/spot light has
-    attenuation other than (1, 0, 0).  specular: ks > 0 and some light present.  emissive:
+    attenuation other than (1, 0, 0).  ranged: some point/spot light has a ``range`` (the
+    range window is compiled in; off, the program is exactly the unranged one).  specular: ks > 0 and some light present.  emissive:
     ke > 0.  two_sided: back faces lit with a flipped normal.  shininess_zero: ns == 0 (no pow;
     phong and blinn only, never set for cook-torrance, which does not use ns).
     vertex_colors: the mesh has per-vertex colours other than all ones.
@@ -40,6 +41,7 @@ class VariantKey:
     n_point: int = 0
     n_spot: int = 0
     attenuated: bool = False
+    ranged: bool = False
     specular: bool = True
     emissive: bool = False
     two_sided: bool = False
@@ -59,6 +61,7 @@ class VariantKey:
             "NUM_POINT_LIGHTS": self.n_point,
             "NUM_SPOT_LIGHTS": self.n_spot,
             "ATTENUATED": int(self.attenuated),
+            "RANGED": int(self.ranged),
             "USE_SPECULAR": int(self.specular),
             "USE_EMISSIVE": int(self.emissive),
             "TWO_SIDED": int(self.two_sided),
@@ -91,6 +94,7 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         n_point=sum(type(x) is PointLight for x in lights),
         n_spot=sum(isinstance(x, SpotLight) for x in lights),
         attenuated=any(x.attenuation != NO_ATTENUATION for x in local),
+        ranged=any(x.range is not None for x in local),
         specular=any(m.specular) and any(any(x.intensity) for x in lights) and not table,
         emissive=any(m.emissive),
         two_sided=scene.two_sided,

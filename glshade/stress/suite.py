@@ -141,10 +141,33 @@ def cases() -> list[Case]:
             PointLight(position=(0.5, 0.5, -4.0))]),
              note="specular jumps to 0 at N.L = 0 (gated); pixels at the jump are ambiguous"),
     ]
+    out += _range_cases(on_surface)
     for ns in (0.0, 1e-3, 1.0, 128.0, 1e4, 1e5):
         out.append(Case(f"shininess {ns:g}", _base(_sphere(shininess=ns)),
                         float_tolerance=max(1e-4, 2e-5 + 2.5e-7 * ns)))
     return out
+
+
+def _range_cases(on_surface) -> list[Case]:
+    """Lights with a range: r tiny (1e-6, a light on the surface), r huge (1e30, which must
+    render exactly as no range), and d = r (the range sphere touching the sphere's nearest
+    point, so the light adds exactly nothing; and d = r on a circle across the visible sphere,
+    where the window reaches 0 with zero slope) -- point and spot."""
+    light = PointLight(position=(1.5, 2.0, 3.0), attenuation=(1, 0.05, 0.02))
+    nearest = float(np.linalg.norm(light.position)) - 1.0     # unit sphere at the origin
+    spot = SpotLight(position=(0.0, 1.0, 2.5), direction=(0.0, -0.4, -1.0), cutoff=35.0,
+                     exponent=2.0, attenuation=(1, 0, 0.05))
+    return [
+        Case("range: tiny (1e-6) on the surface", _base(lights=[
+            PointLight(position=on_surface, range=1e-6), DirectionalLight(intensity=0.3)])),
+        Case("range: huge (1e30) renders as no range", _base(lights=[replace(light, range=1e30)]),
+             baseline=_base(lights=[light])),
+        Case("range: d = r at the nearest point", _base(lights=[replace(light, range=nearest)])),
+        Case("range: d = r across the sphere", _base(lights=[
+            replace(light, range=float(np.linalg.norm(light.position)))])),
+        Case("range: spot, d = r inside the cone", _base(lights=[
+            replace(spot, range=float(np.linalg.norm(spot.position)) - 0.5)])),
+    ]
 
 
 def _rot_x(a):

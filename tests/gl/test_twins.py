@@ -295,3 +295,68 @@ def test_cook_torrance_degenerate_inputs_are_finite(renderer):
         expect = lighting.fresnel_reflectance(np.maximum(eps, 1e-6), 1.5) / \
             (4 * m * m * np.maximum(eps, 1e-4))
         np.testing.assert_allclose(cpu[4:][eps > 0], expect[eps > 0], rtol=1e-6)
+
+
+# --- lights with a range ---------------------------------------------------------------------
+
+def test_range_window(renderer):
+    """range_window over d from 0 to 2r, with d = r exactly and r = inf (no range) included."""
+    rng = np.random.default_rng(9)
+    r = f32(10.0 ** rng.uniform(-6, 6, N))
+    d = f32(r * rng.uniform(0, 2, N))
+    d[:64] = r[:64]                                   # d = r: exactly 0
+    r[64:128] = np.inf                                # no range: exactly 1
+    gpu = run_twin(renderer, "data_out[i] = vec4(range_window(a.x, a.y))",
+                   pack(np.stack([d, r], 1)))[:, 0]
+    cpu = lighting.range_window(d, r)
+    assert np.all(gpu[:64] == 0.0) and np.all(gpu[64:128] == 1.0)
+    assert np.all(gpu[d >= r] == 0.0) and (d >= r).sum() > N // 3
+    # float32 d/r carries ~1 ulp; the window's slope is at most 8 x^3 (1 - x^4) <= 3.3 in x
+    np.testing.assert_allclose(gpu, cpu, atol=1e-6, rtol=0)
+
+
+@pytest.mark.parametrize("attenuated", [False, True])
+def test_falloff(renderer, attenuated):
+    rng = np.random.default_rng(10)
+    coeffs = f32(rng.uniform(0, 0.1, (N, 3)) + [1, 0, 0])
+    Lv = f32(rng.normal(size=(N, 3)) * 3)
+    r = f32(rng.uniform(0.5, 8, N))
+    r[::5] = np.inf
+    key = gs.VariantKey(shading="phong", attenuated=attenuated, ranged=True)
+    gpu = run_twin(renderer, "data_out[i] = vec4(falloff(a.xyz, b.x, c.xyz))",
+                   pack(coeffs, r, Lv), key=key)[:, 0]
+    cpu = lighting.falloff(coeffs, r, Lv, attenuated, True)
+    d = np.linalg.norm(Lv, axis=1)
+    assert np.all(gpu[d > r * (1 + 1e-6)] == 0.0) and (cpu > 0.3).sum() > 100
+    np.testing.assert_allclose(gpu, cpu, atol=2e-6, rtol=1e-5)
+
+
+@pytest.mark.parametrize("model", ["phong", "blinn"])
+def test_shade_with_ranged_lights(renderer, model):
+    """shade() with ranged and unranged point and spot lights whose range spheres cut
+    through the sampled points."""
+    import helpers
+
+    scene = helpers.scene("ico1", "mixed16", model=model)
+    lights = [x if isinstance(x, gs.DirectionalLight) else
+              type(x)(**{**x.__dict__, "range": 3.0 + i % 3 if i % 4 else None})
+              for i, x in enumerate(scene.lights)]
+    scene = scene.replace(lights=lights)
+    mesh = scene.meshes[0]
+    key = gs.variant_key(scene, mesh, "phong")
+    assert key.ranged and key.attenuated and key.n_point and key.n_spot
+    rng = np.random.default_rng(11)
+    P = f32(rng.uniform(-2, 2, (N, 3)) + [0, 0, -3])
+    Nn = f32(unit(rng, N))
+    V = f32(lighting.safe_normalize(-P))
+    c = f32(rng.uniform(0, 1, (N, 3)))
+    values = uniform_values(mesh_transform(mesh, scene.camera, 1.0),
+                            material_terms(mesh.material, scene.ambient))
+    lights = pack_lights(scene)
+    gpu = run_twin(renderer, "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz), 0.0)",
+                   pack(P, Nn, V, c), key=key, uniforms=values, lights=lights)[:, :3]
+    cpu = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights, key)
+    unranged = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights,
+                              gs.VariantKey(**{**key.__dict__, "ranged": False}))
+    assert np.abs(cpu - unranged).max() > 0.01, "the ranges must change the result"
+    np.testing.assert_allclose(gpu, cpu, atol=2e-5 + 1e-7 * mesh.material.shininess, rtol=0)

@@ -24,6 +24,7 @@ def test_every_stress_case_passes(stress_rows):
 def test_report_says_what_it_checked(stress_rows):
     text = stress.markdown(stress_rows)
     assert "far from origin: moved by 1e+07" in text and "shininess 100000" in text
+    assert "range: d = r across the sphere" in text and "range: huge (1e30)" in text
     assert text.count("| pass") == len(stress_rows)
 
 
