@@ -124,7 +124,9 @@ class Frame:
     keys: the variant key of each mesh drawn.  culling: per scene mesh, "none" | "back" |
     "front" | "outside frustum" (not drawn), with the reason in parentheses where cull="auto"
     did not cull.  choices: with shading="auto", per drawn mesh
-    "<shading>: <reason>".  timings: milliseconds per stage.
+    "<shading>: <reason>"; with shading="adaptive", per drawn mesh how its triangles were lit.
+    split: with shading="adaptive", per drawn mesh (vertex-lit, fragment-lit) triangle
+    counts.  timings: milliseconds per stage.
     ambiguous: (H, W) bool or None; the reference backend marks pixels where float32 GL may
     legitimately differ: centres within 1/256 px of an edge of a visible triangle (sub-pixel
     snapping decides coverage) and shading within rounding of a jump of the model (the
@@ -139,6 +141,7 @@ class Frame:
     keys: tuple = ()
     culling: tuple = ()
     choices: tuple = ()
+    split: tuple = ()
     timings: dict = field(default_factory=dict)
     ambiguous: np.ndarray | None = None
     srgb: bool = False

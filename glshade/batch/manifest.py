@@ -4,7 +4,8 @@ A line is an object: ``scene`` (a scene file, relative to the manifest's folder,
 scene table), ``output`` (``.png`` or ``.npy``, relative to the manifest's folder; missing
 folders are created) and optional overrides: ``camera`` (keys merged into the scene's camera),
 ``lights`` (replace the scene's), ``material`` (a preset name or table, for every mesh),
-``ambient``, ``background``, ``shading`` (flat, gouraud, phong, auto; default phong), ``size``
+``ambient``, ``background``, ``shading`` (flat, gouraud, phong, auto, adaptive;
+default phong), ``size``
 ([width, height]; default the scene's, else 512x512), ``srgb`` (default true, or
 the command's --srgb / --linear) and ``bits`` (8 or 16).
 
@@ -26,7 +27,7 @@ from glshade.model.errors import GlshadeError, SceneError
 from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
 from glshade.model.limits import Limits
 from glshade.model.validate import check_size
-from glshade.model.scene import SHADINGS
+from glshade.model.scene import SHADING_CHOICES
 from glshade.io.scenefile import (DuplicateKeyError, build_scene, no_duplicate_keys, parse_text,
                                   read_text)
 from glshade.io.schema import Table, fail
@@ -140,7 +141,7 @@ class _Resolver:
         t.require("output", "the image to write (.png or .npy)")
         data, scene_path, label = self._scene(t.raw("scene"))
         merged = merge_overrides(data, t)
-        shading = t.choice("shading", SHADINGS + ("auto",), "phong")
+        shading = t.choice("shading", SHADING_CHOICES, "phong")
         srgb = t.boolean("srgb", self.srgb)
         bits = t.raw("bits", 8)
         if bits not in (8, 16) or isinstance(bits, bool):

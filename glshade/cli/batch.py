@@ -13,6 +13,7 @@ from pathlib import Path
 
 from glshade.io.outputs import UsageError
 from glshade.cli.limits import add_limit_options, limits_from
+from glshade.model.scene import SHADING_CHOICES
 
 SWEEPS = ("turntable", "sphere", "materials")
 
@@ -70,7 +71,7 @@ def add_sweep(sub, common) -> None:
     s.add_argument("--shininess", default="", help="materials: comma-separated shininess "
                                                    "values (default: each preset's own)")
     s.add_argument("--format", choices=("png", "npy"), default="png")
-    s.add_argument("--shading", choices=("flat", "gouraud", "phong", "auto"))
+    s.add_argument("--shading", choices=SHADING_CHOICES)
     s.add_argument("--size", metavar="WxH", help="image size (default: the scene's)")
     encoding(s, "written into every line")
     common(s, gl=False)

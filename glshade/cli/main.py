@@ -22,6 +22,7 @@ from glshade.io.outputs import UsageError, check_output, size_type
 from glshade.cli.limits import add_limit_options
 from glshade.model.validate import did_you_mean
 from glshade.cli.batch import encoding
+from glshade.model.scene import SHADING_CHOICES
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"}
@@ -117,8 +118,10 @@ def _add_render(sub) -> None:
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
-    r.add_argument("--shading", choices=("flat", "gouraud", "phong", "auto"), default="phong",
-                   help="auto: per mesh, the cheapest shading within 1 level of Phong")
+    r.add_argument("--shading", choices=SHADING_CHOICES, default=None,
+                   help="default: the scene file's shading, else phong; auto: per mesh, "
+                        "the cheapest shading within 1 level of Phong; adaptive: per "
+                        "triangle, vertex-lit where provably within 1 level of Phong")
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
     r.add_argument("--bits", type=int, choices=(8, 16), default=8, help="PNG bits per channel")
     r.add_argument("--alpha", action="store_true",

@@ -72,6 +72,7 @@ def run(args) -> int:
                     args.crease_angle)
     size = args.size or sf.size or (512, 512)
     check_limits(limits_from(args), sf, size, bool(args.size), args.samples)
+    args.shading = args.shading or sf.shading or "phong"
     if args.turntable is not None:
         return _turntable(args, sf, size)
     outs = args.output or [Path(Path(args.scene).stem + ".png")]

@@ -22,10 +22,10 @@ from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
 from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
-from glshade.model.scene import SHADINGS, Scene
+from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
-from glshade.gl.upload import MeshBuffers
+from glshade.gl.upload import MeshBuffers, face_orders
 from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, LimitError, Limits,
                                   check_memory, frame_bytes, gb)
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
@@ -124,7 +124,7 @@ class Renderer:
             scene = load_scene(scene, self.size).scene   # a fitted camera frames this size
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
-        choice(shading, "shading", SHADINGS + ("auto",))
+        choice(shading, "shading", SHADING_CHOICES)
         fmt = target_format(dtype, srgb)
         self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
         args = (scene, shading, cull, light_threshold, specialize, max_error)
@@ -141,11 +141,12 @@ class Renderer:
         """Per draw: (program, uniform values, light block bytes, cull, vertex array, BRDF
         texture or None) -- what a repeated frame of the same scene needs, computed once."""
         prepared = []
-        for draw in plan.draws:
+        for draw, order in zip(plan.draws, face_orders(plan.draws)):
             program = self.programs.get(draw.key)
             values = uniform_values(draw.transform,
                                     material_terms(draw.mesh.material, scene.ambient))
-            vao = self._buffers(draw.mesh).vertex_array(draw.mesh, program, draw.key)
+            vao = self._buffers(draw.mesh).vertex_array(draw.mesh, program, draw.key,
+                                                        order)
             texture = self._brdf_textures.get(draw.mesh.material.brdf) \
                 if draw.key.brdf_table else None
             prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao,
@@ -188,7 +189,7 @@ class Renderer:
         half = 0.5 if rgba.dtype == np.float32 else 128
         frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3], half),
                       shading=shading, backend="gl", keys=keys, culling=plan.culling,
-                      choices=plan.choices, srgb=target.fmt == "srgb8")
+                      choices=plan.choices, split=plan.split, srgb=target.fmt == "srgb8")
         t2 = time.perf_counter()
         if depth:  # read now (the next frame overwrites it), convert on first use
             frame.depth = DepthFromWindow(target.read_depth(),

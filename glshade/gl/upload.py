@@ -32,21 +32,39 @@ class MeshBuffers:
         self._ctx = ctx  # holds no reference to the mesh, so the renderer's cache can be weak
         self._buffers: dict[str, object] = {}
         self._vaos: dict[object, object] = {}
+        self._order = None   # the face order now in the "idx_order" buffer
 
     def _buffer(self, name: str, make) -> object:
         if name not in self._buffers:
             self._buffers[name] = self._ctx.buffer(make())
         return self._buffers[name]
 
-    def vertex_array(self, mesh: Mesh, program, key):
-        """The moderngl VertexArray drawing ``mesh`` (always the same one) with ``program``."""
+    def vertex_array(self, mesh: Mesh, program, key, order=None):
+        """The moderngl VertexArray drawing ``mesh`` (always the same one) with ``program``;
+        with ``order`` = (face order (F,), first, count) from :func:`face_orders`, an
+        :class:`IndexRange` drawing faces order[first:first + count] of one shared vertex
+        buffer and one reordered index buffer (shading="adaptive")."""
+        if order is not None:
+            return self._range(mesh, program, key, *order)
         vao = self._vaos.get(key)
         if vao is None:
             vao = self._make_vao(mesh, program, key)
             self._vaos[key] = vao
         return vao
 
-    def _make_vao(self, m: Mesh, program, key):
+    def _range(self, mesh: Mesh, program, key, faces: np.ndarray, first: int, count: int):
+        data = np.ascontiguousarray(mesh.faces[faces], np.int32).tobytes()
+        index = self._buffer("idx_order", lambda: data)
+        if self._order is not faces:        # a new split (new plan): rewrite the index buffer
+            index.write(data)
+            self._order = faces
+        vao = self._vaos.get(("ordered", key))
+        if vao is None:
+            vao = self._make_vao(mesh, program, key, index)
+            self._vaos[("ordered", key)] = vao
+        return IndexRange(vao, 3 * first, 3 * count)
+
+    def _make_vao(self, m: Mesh, program, key, index=None):
         local = m.positions - m.origin
         if key.shading == "flat":
             corners = m.faces.reshape(-1)
@@ -65,7 +83,8 @@ class MeshBuffers:
                    (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
         if key.vertex_colors:
             content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
-        index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
+        if index is None:
+            index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
         return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,
                                       index_element_size=4)
 
@@ -84,3 +103,32 @@ class MeshBuffers:
             buf.release()
         self._vaos.clear()
         self._buffers.clear()
+        self._order = None
+
+
+class IndexRange:
+    """A vertex array drawn over ``vertices`` indices from index ``first`` (one of the two
+    index ranges of an adaptive mesh); ``render()`` as a VertexArray's."""
+
+    def __init__(self, vao, first: int, vertices: int):
+        self.vao, self.first, self.vertices = vao, first, vertices
+
+    def render(self) -> None:
+        self.vao.render(vertices=self.vertices, first=self.first)
+
+
+def face_orders(draws) -> list:
+    """Per draw: None, or (face order (F,), first, count) for the draws that cover part of a
+    mesh (MeshDraw.faces): the mesh's parts are concatenated in draw order into one face order,
+    and each draw gets its range of it."""
+    out, by_mesh = [None] * len(draws), {}
+    for i, draw in enumerate(draws):
+        if draw.faces is not None:
+            by_mesh.setdefault(draw.index, []).append(i)
+    for members in by_mesh.values():
+        order = np.concatenate([draws[i].faces for i in members])
+        first = 0
+        for i in members:
+            out[i] = (order, first, len(draws[i].faces))
+            first += len(draws[i].faces)
+    return out

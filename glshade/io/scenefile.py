@@ -18,7 +18,7 @@ from glshade.model.validate import check_size
 from glshade.model.camera import PROJECTIONS, Camera
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
-from glshade.model.scene import Scene
+from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.io.schema import Table, fail, prefixed
 from glshade.io.scenemesh import build_mesh
 
@@ -29,7 +29,7 @@ except ModuleNotFoundError:  # Python 3.10
 
 LIGHT_KINDS = {"point": PointLight, "directional": DirectionalLight, "spot": SpotLight}
 TOP_KEYS = ("camera", "meshes", "lights", "ambient", "background", "specular_model",
-            "two_sided", "size")
+            "two_sided", "size", "shading")
 CAMERA_KEYS = tuple(f.name for f in fields(Camera))
 FIT_KEYS = ("fit", "direction", "fov_y", "margin", "projection", "up")
 MAX_SCENE_BYTES = 16 << 20
@@ -45,13 +45,15 @@ class SceneFile:
 
     scene: the validated Scene.  path: the scene file.  inputs: the scene file and every mesh
     file it read, resolved (commands never write over them).  size: the file's default image
-    (width, height) in pixels, or None.
+    (width, height) in pixels, or None.  shading: the file's default shading (one of
+    SHADING_CHOICES, e.g. "adaptive"), or None.
     """
 
     scene: Scene
     path: Path
     inputs: tuple[Path, ...]
     size: tuple[int, int] | None
+    shading: str | None = None
 
 
 def load_scene(path, size=None) -> SceneFile:
@@ -145,7 +147,8 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
                   specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
                   two_sided=root.boolean("two_sided", False))
     inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
-    return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size)
+    return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size,
+                     shading=root.choice("shading", SHADING_CHOICES))
 
 
 def _size(root: Table) -> tuple[int, int] | None:

@@ -16,7 +16,9 @@ from glshade.model.material import SPECULAR_MODELS, Vec3
 from glshade.model.mesh import Mesh
 from glshade.model.reprs import vec
 
-SHADINGS = ("flat", "gouraud", "phong")
+SHADINGS = ("flat", "gouraud", "phong")        # where one draw runs shade()
+# what a render may ask for: a shading, or "auto" (one per mesh) / "adaptive" (per triangle)
+SHADING_CHOICES = SHADINGS + ("auto", "adaptive")
 
 
 def _as_tuple(value, single, name: str) -> tuple:

@@ -18,7 +18,7 @@ from glshade.plan.diagnose import warn_lighting
 from glshade.plan.lightset import LightSet, pack_lights
 from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
-from glshade.model.scene import SHADINGS, Scene
+from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform
 from glshade.model.validate import choice
 from glshade.plan.variant import VariantKey, variant_key
@@ -41,6 +41,8 @@ class MeshDraw:
     key: VariantKey
     lights: LightSet
     cull: str            # "none" | "back" | "front"
+    faces: np.ndarray | None = None   # shading="adaptive": the mesh's face indices this draw
+    #                                   covers (the vertex-lit or the fragment-lit part)
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,9 @@ class DrawPlan:
     draws: tuple[MeshDraw, ...]
     culling: tuple[str, ...]   # per scene mesh: "none" | "back" | "front" | "outside frustum",
     #                            with the reason in parentheses when "auto" did not cull
-    choices: tuple[str, ...] = ()   # shading="auto": per drawn mesh, "<shading>: <why>"
+    choices: tuple[str, ...] = ()   # shading="auto" / "adaptive": per drawn mesh, what and why
+    split: tuple[tuple[int, int], ...] = ()   # shading="adaptive": per drawn mesh, (vertex-lit,
+    #                                           fragment-lit) triangle counts
 
 
 def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str = "auto",
@@ -56,11 +60,13 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
                max_error: float = 1.0) -> DrawPlan:
     """Plan a frame.  ``specialize=False`` compiles every feature in and pads each light type to
     GENERAL_LIGHT_COUNT with zero-intensity lights (the 'general program', for comparison).
-    ``shading="auto"`` picks per mesh (see :func:`auto_shading`) within ``max_error`` levels."""
-    choice(shading, "shading", SHADINGS + ("auto",))
+    ``shading="auto"`` picks per mesh (see :func:`auto_shading`) within ``max_error`` levels;
+    ``shading="adaptive"`` splits each mesh into a vertex-lit and a fragment-lit draw per
+    triangle (see :func:`adaptive_draws`)."""
+    choice(shading, "shading", SHADING_CHOICES)
     choice(cull, "cull", CULL_MODES)
     aspect = size[0] / size[1]
-    draws, culling, choices, lit = [], [], [], []
+    draws, culling, choices, lit, split = [], [], [], [], []
     for index, mesh in enumerate(scene.meshes):
         tr = mesh_transform(mesh, scene.camera, aspect)
         if outside_frustum(tr.mvp, mesh):
@@ -69,7 +75,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         reaching = lights_for(scene, mesh, light_threshold)
         lit.append(reaching)
         lights = reaching if specialize else scene.lights
-        mesh_shading = shading
+        mesh_shading = "gouraud" if shading == "adaptive" else shading
         if shading == "auto":
             mesh_shading, why = auto_shading(scene, mesh, lights, max_error)
             choices.append(f"{mesh_shading}: {why}")
@@ -81,9 +87,39 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         _warn_depth(scene, mesh)
         faces, why = face_culling(scene, mesh, cull)
         culling.append(f"{faces} ({why})" if why else faces)
-        draws.append(MeshDraw(index, mesh, tr, key, pack_lights(scene, lights), faces))
+        draw = MeshDraw(index, mesh, tr, key, pack_lights(scene, lights), faces)
+        if shading == "adaptive":
+            parts, why = adaptive_draws(scene, draw, max_error)
+            draws += parts
+            choices.append(why)
+            split.append(tuple(0 if p is None else len(p) for p in _parts(parts)))
+        else:
+            draws.append(draw)
     warn_lighting(scene, lit)
-    return DrawPlan(tuple(draws), tuple(culling), tuple(choices))
+    return DrawPlan(tuple(draws), tuple(culling), tuple(choices), tuple(split))
+
+
+def adaptive_draws(scene: Scene, draw: MeshDraw, max_error: float) -> tuple[list, str]:
+    """The vertex-lit and fragment-lit draws of one mesh (either may be absent) and a one-line
+    account: each triangle goes vertex-lit where glshade.plan.adaptive bounds |Gouraud -
+    Phong| over it within ``max_error`` levels.  ``draw`` is the mesh's Gouraud draw."""
+    from glshade.plan.adaptive import needs_fragments
+
+    fragment = needs_fragments(draw, max_error)
+    phong = replace(draw, key=replace(draw.key, shading="phong"))
+    parts = [replace(d, faces=np.flatnonzero(mask)) for d, mask in
+             ((draw, ~fragment), (phong, fragment)) if mask.any()]
+    n = len(fragment)
+    why = (f"adaptive: {n - int(fragment.sum())} of {n} triangles vertex-lit, "
+           f"{int(fragment.sum())} fragment-lit (bound of |Gouraud - Phong| <= {max_error:g} "
+           f"levels)")
+    return parts, why
+
+
+def _parts(parts) -> tuple:
+    """(vertex-lit faces or None, fragment-lit faces or None) of one mesh's adaptive draws."""
+    by = {d.key.shading: d.faces for d in parts}
+    return by.get("gouraud"), by.get("phong")
 
 
 def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str]:

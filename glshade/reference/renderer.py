@@ -8,6 +8,7 @@ everything for *shading* is float64.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from glshade.plan.lightset import material_terms
 from glshade.plan.draws import plan_draws
 from glshade.reference.raster import depth_units, rasterize, resolve_depth
 from glshade.model.validate import check_size
-from glshade.model.scene import SHADINGS, Scene
+from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
 from glshade.model.validate import choice
 
@@ -40,13 +41,13 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
                      max_error: float = 1.0) -> Frame:
     """Render ``scene`` in NumPy; same arguments, conventions and outputs as
     :meth:`glshade.Renderer.render` (the same draw plan: lights, culling, variant keys)."""
-    choice(shading, "shading", SHADINGS + ("auto",))
+    choice(shading, "shading", SHADING_CHOICES)
     width, height = check_size(size)
     t0 = time.perf_counter()
     plan = plan_draws(scene, shading, (width, height), cull=cull,
                       light_threshold=light_threshold, specialize=specialize,
                       max_error=max_error)
-    frags = [rasterize(clip_coordinates(d.mesh, d.transform), d.mesh.faces, (width, height),
+    frags = [rasterize(clip_coordinates(d.mesh, d.transform), _faces(d), (width, height),
                        d.cull) for d in plan.draws]
     color = np.broadcast_to(np.asarray(scene.background), (height * width, 3)).copy()
     mask = np.zeros(height * width, dtype=bool)
@@ -54,7 +55,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     near_edge = np.zeros(height * width, dtype=bool)
     if frags:
         owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
-        offsets = np.cumsum([0] + [len(d.mesh.faces) for d in plan.draws])
+        offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
         order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
         winners = resolve_depth(np.concatenate([f.z for f in frags]),
                                 np.concatenate([f.pixel for f in frags]), order)
@@ -62,7 +63,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
         for i, (draw, f) in enumerate(zip(plan.draws, frags)):
             mine = winners[owner[winners] == i] - starts[i]
             px = f.pixel[mine]
-            color[px], risky = shade_fragments(scene, draw, f, mine)
+            color[px], risky = shade_fragments(scene, draw, _mesh_faces(draw, f), mine)
             mask[px] = True
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
@@ -70,7 +71,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=shading, backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
-                  choices=plan.choices,
+                  choices=plan.choices, split=plan.split,
                   ambiguous=near_edge.reshape(height, width))
     if not mask.any():
         warn_empty(scene, plan, (width, height))
@@ -79,6 +80,16 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
         frame.depth = np.where(mask, eye, np.inf).reshape(height, width).astype(np.float32)
     frame.timings = {"total_ms": 1e3 * (time.perf_counter() - t0)}
     return frame
+
+
+def _faces(draw) -> np.ndarray:
+    """(K, 3) vertex indices of the faces ``draw`` covers (all, or its adaptive part)."""
+    return draw.mesh.faces if draw.faces is None else draw.mesh.faces[draw.faces]
+
+
+def _mesh_faces(draw, frags):
+    """``frags`` with face indices into the whole mesh (they index the draw's part)."""
+    return frags if draw.faces is None else replace(frags, face=draw.faces[frags.face])
 
 
 def _near_misses_in_front(fragment_sets, zbuf) -> np.ndarray:
