@@ -122,6 +122,23 @@ def test_render_backends_bits_and_srgb(tmp_path, capsys):
     assert png_depth(deep) == 16
 
 
+def test_render_adaptive_from_the_command_line_and_the_scene_file(tmp_path, capsys):
+    text = (ASSETS / "torus.toml").read_text()
+    scene = tmp_path / "torus.toml"
+    scene.write_text('shading = "adaptive"\n' + text)
+    from_file, flag, phong = tmp_path / "a.npy", tmp_path / "b.npy", tmp_path / "p.npy"
+    assert main(["render", str(scene), "-o", str(from_file), *SMALL]) == 0
+    assert ": adaptive," in capsys.readouterr().out
+    assert main(["render", str(ASSETS / "torus.toml"), "-o", str(flag), "--shading",
+                 "adaptive", *SMALL]) == 0
+    assert main(["render", str(ASSETS / "torus.toml"), "-o", str(phong), *SMALL]) == 0
+    assert np.array_equal(np.load(from_file), np.load(flag))
+    assert np.abs(np.load(flag) - np.load(phong)).max() <= 1.0 / 255
+    scene.write_text('shading = "adaptiv"\n' + text)
+    assert main(["render", str(scene), *SMALL]) == 2
+    assert "shading" in capsys.readouterr().err
+
+
 def test_render_default_output_is_the_scene_stem_here(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["render", str(ASSETS / "knot.toml"), *SMALL]) == 0
