@@ -10,7 +10,7 @@ import numpy as np
 from glshade.accuracy import analysis as an
 from glshade.frame import pil_png
 
-COLORS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728"}
+COLORS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728", "adaptive": "#2ca02c"}
 MARKERS = {"icosphere": "o", "uv_sphere": "s", "torus": "^"}
 LABEL = {"max_f": "largest interior error (levels)", "rmse_f": "interior RMSE (levels)",
          "p99_f": "99th-percentile interior error (levels)"}

@@ -4,7 +4,7 @@ from __future__ import annotations
 from glshade.accuracy import analysis as an
 
 HEADLINE = {"surface": "sphere", "model": "phong", "ns": 32.0}
-SHADINGS = ("phong", "gouraud", "flat")
+SHADINGS = ("phong", "gouraud", "flat", "adaptive")
 METRIC_TEXT = {"max_f": "largest interior error (float, levels)",
                "p99_f": "99th-percentile interior error (float, levels)",
                "rmse_f": "interior RMSE (float, levels)", "max": "largest interior error "

@@ -67,8 +67,8 @@ def parser() -> argparse.ArgumentParser:
                     help="UV-sphere segment counts (rings = segments / 2)")
     ap.add_argument("--torus", type=int, nargs="*", help="torus minor section counts")
     ap.add_argument("--ellipsoid", type=int, nargs="*", help="ellipsoid icosphere levels")
-    ap.add_argument("--shadings", nargs="+", default=["flat", "gouraud", "phong"],
-                    choices=["flat", "gouraud", "phong"])
+    ap.add_argument("--shadings", nargs="+", default=["flat", "gouraud", "phong", "adaptive"],
+                    choices=["flat", "gouraud", "phong", "adaptive"])
     ap.add_argument("--models", nargs="+", choices=["phong", "blinn"])
     ap.add_argument("--shininess", type=float, nargs="+")
     ap.add_argument("--sizes", type=int, nargs="+", help="square image sizes (pixels)")

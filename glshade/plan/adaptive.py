@@ -10,6 +10,8 @@ it; the GL backend draws the two parts as two index ranges of one vertex buffer.
 """
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from glshade.lighting import safe_normalize
@@ -45,9 +47,30 @@ def error_bound(draw) -> np.ndarray:
 
 
 def needs_fragments(draw, max_error: float) -> np.ndarray:
-    """(F,) bool: True where the triangle must be lit per fragment for ``max_error`` levels."""
-    budget = max_error * LEVEL - FLOAT_MARGIN
-    return ~(error_bound(draw) <= budget)
+    """(F,) bool: True where the triangle must be lit per fragment for ``max_error`` levels.
+    Cached per mesh while its transform (the camera), lights, key and budget stay the same, so
+    a renderer switching between shadings, or the reference, does not classify again."""
+    per_mesh = _CACHE.setdefault(draw.mesh, {})
+    key = _cache_key(draw, max_error)
+    if key not in per_mesh:
+        if len(per_mesh) >= CACHE_PER_MESH:
+            per_mesh.pop(next(iter(per_mesh)))
+        budget = max_error * LEVEL - FLOAT_MARGIN
+        mask = ~(error_bound(draw) <= budget)
+        mask.setflags(write=False)
+        per_mesh[key] = mask
+    return per_mesh[key]
+
+
+CACHE_PER_MESH = 4
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _cache_key(draw, max_error: float) -> tuple:
+    tr = draw.transform
+    arrays = (tr.model_rel, tr.normal_matrix) + tuple(vars(draw.lights).values())
+    return (draw.key, float(max_error)) + tuple(np.ascontiguousarray(a).tobytes()
+                                                 for a in arrays)
 
 
 def _light_terms(lights, cones, key):
@@ -127,7 +150,7 @@ def _lobe(cones, eye, to, n_axis, material, key):
     ns = float(material.shininess)
     lv = ab.angle(to.axis, eye.axis) + to.theta + eye.theta       # largest L-V angle
     cos_half = np.cos(np.minimum(lv, np.pi) / 2)                  # cos(a) >= this
-    h_axis = safe_normalize(to.axis + eye.axis)
+    h_axis = ab.unit(to.axis + eye.axis)
     h_speed = (to.speed + eye.speed) / np.maximum(2 * cos_half, 1e-30)
     h_theta = np.where(cos_half > 0.1, (to.theta + eye.theta) / np.maximum(2 * cos_half, 1e-30),
                        np.pi)

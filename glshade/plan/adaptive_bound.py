@@ -28,8 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glshade.lighting import safe_normalize
-
 CURVE = 2.0 / np.sqrt(3.0)   # |u''| <= CURVE |n'|^2 / r^2 for u = normalize(n), n linear
 ANGLE_EPS = 1e-6             # radians kept back at every cone test, for float32 evaluation
 
@@ -57,31 +55,47 @@ class TriangleCones:
     ok: np.ndarray
 
 
+def dot(a, b) -> np.ndarray:
+    """Row-wise dot product of (F, k) arrays (einsum: several times faster than sum(a * b))."""
+    a, b = np.broadcast_arrays(a, b)
+    return np.einsum("ij,ij->i", a, b)
+
+
+def norm(a) -> np.ndarray:
+    return np.sqrt(dot(a, a))
+
+
+def unit(a) -> np.ndarray:
+    """Rows of ``a`` scaled to unit length (zero rows stay zero)."""
+    n = norm(a)
+    return a / np.where(n > 0, n, 1.0)[:, None]
+
+
 def stretch(values: np.ndarray) -> np.ndarray:
     """(F,) operator norm of delta -> sum_k delta_k v_k per unit |delta|_B, for vertex values
     ``values`` (F, 3, k): the largest singular value of [v0 - v1, (v0 + v1 - 2 v2) / sqrt 3]."""
     a = values[:, 0] - values[:, 1]
     b = (values[:, 0] + values[:, 1] - 2.0 * values[:, 2]) / np.sqrt(3.0)
-    aa, bb, ab = np.sum(a * a, -1), np.sum(b * b, -1), np.sum(a * b, -1)
+    aa, bb, ab = dot(a, a), dot(b, b), dot(a, b)
     half = 0.5 * (aa + bb)
     return np.sqrt(half + np.sqrt(np.maximum(0.25 * (aa - bb) ** 2 + ab * ab, 0.0)))
 
 
 def angle(a, b) -> np.ndarray:
-    """Angle (radians) between unit vectors, broadcast over leading axes."""
-    return np.arccos(np.clip(np.sum(a * b, -1), -1.0, 1.0))
+    """(F,) angles (radians) between rows of unit vectors (either may be one (3,) vector)."""
+    return np.arccos(np.clip(dot(np.atleast_2d(a), np.atleast_2d(b)), -1.0, 1.0))
 
 
 def triangle_cones(P: np.ndarray, N: np.ndarray, c: np.ndarray) -> TriangleCones:
     """:class:`TriangleCones` from per-corner positions P, unit normals N, colours c, each
     (F, 3, 3)."""
-    centre = P.mean(axis=1)
-    radius = np.linalg.norm(P - centre[:, None], axis=-1).max(axis=1)
-    n_axis = safe_normalize(N.sum(axis=1))
-    cos_min = np.min(np.sum(N * n_axis[:, None], -1), axis=1)
+    centre = (P[:, 0] + P[:, 1] + P[:, 2]) / 3.0
+    radius = np.max([norm(P[:, k] - centre) for k in range(3)], axis=0)
+    n_axis = unit(N[:, 0] + N[:, 1] + N[:, 2])
+    cos_min = np.min([dot(N[:, k], n_axis) for k in range(3)], axis=0)
     r_min = np.maximum(cos_min, 1e-3)      # |interpolated normal| >= its projection on the axis
     speed_N = stretch(N) / r_min
-    ok = (cos_min > 0.5) & (np.linalg.norm(centre, axis=1) > 2.0 * radius)
+    ok = (cos_min > 0.5) & (norm(centre) > 2.0 * radius)
     c_speed = np.max([stretch(c[..., k:k + 1]) for k in range(3)], axis=0)
     return TriangleCones(centre, radius, stretch(P), n_axis, np.arccos(np.clip(cos_min, -1, 1)),
                          speed_N, CURVE * speed_N ** 2, c.max(axis=(1, 2)), c_speed, ok)
@@ -140,12 +154,12 @@ class Toward:
 def toward_point(cones: TriangleCones, point) -> Toward:
     """Directions from the triangle's points toward ``point`` (3,) (eye-relative)."""
     offset = np.asarray(point, dtype=np.float64) - cones.centre
-    dist = np.linalg.norm(offset, axis=1)
+    dist = norm(offset)
     d_lo = np.maximum(dist - cones.radius, 1e-30)
     speed = cones.stretch_P / d_lo
     theta = np.arcsin(np.clip(cones.radius / np.maximum(dist, 1e-30), 0.0, 1.0))
     theta = np.where(dist > cones.radius, theta, np.pi)
-    return Toward(safe_normalize(offset), theta, speed, CURVE * speed ** 2, d_lo,
+    return Toward(unit(offset), theta, speed, CURVE * speed ** 2, d_lo,
                   dist + cones.radius, cones.stretch_P, cones.stretch_P ** 2 / d_lo)
 
 

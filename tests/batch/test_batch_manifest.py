@@ -41,7 +41,7 @@ BAD_LINES = [
     ({"scene": "knot.toml", "output": "knot.obj.png", "material": {"color": "red"}},
      "material.color: needs a preset (metal, plastic or planet) to say how the colour is used"),
     ({"scene": "knot.toml", "output": "i.png", "shading": "fong"},
-     "shading: 'fong' is not one of flat, gouraud, phong, auto; did you mean 'phong'?"),
+     "shading: 'fong' is not one of flat, gouraud, phong, auto, adaptive; did you mean 'phong'?"),
     ({"output": "j.png"}, "scene: missing; a scene file (.toml or .json) or an inline scene "
                           "table"),
     ({"scene": "knot.toml", "output": "k.png", "size": [20000, 30]},
@@ -94,7 +94,7 @@ def test_cli_exits_2_with_the_errors_and_renders_nothing(scenes, capsys):
     assert main(["batch", str(m), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert err == (f"glshade: error: {m}:2: shading: 'fong' is not one of flat, gouraud, "
-                   "phong, auto; did you mean 'phong'?\n")
+                   "phong, auto, adaptive; did you mean 'phong'?\n")
     assert not (scenes / "a.png").exists()
     empty = scenes / "empty.jsonl"
     empty.write_text("\n\n")

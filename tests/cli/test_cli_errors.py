@@ -27,12 +27,12 @@ SCENE_CASES = [
      ": lights[0].kind: missing; one of point, directional, spot"),
     ("light-unknown-key", "s.toml", MESH_OK + '[[lights]]\nkind = "spot"\ncutof = 20\n',
      ": lights[0].cutof: unknown key (did you mean 'cutoff'?); allowed: attenuation, cutoff, direction, exponent, "
-     "intensity, kind, position"),
+     "intensity, kind, position, range"),
     ("attenuation-zero", "s.toml", MESH_OK + '[[lights]]\nkind = "point"\n'
      'attenuation = [0, 0, 0]\n', ": lights[0].attenuation: all three terms are 0; use "
      "(1, 0, 0) for no falloff or (0, 0, 1) for inverse-square"),
     ("top-level-typo", "s.toml", 'ambiant = 0.2\n' + MESH_OK,
-     ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, lights, meshes, size, "
+     ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, lights, meshes, shading, size, "
      "specular_model, two_sided"),
     ("toml-syntax", "s.toml", 'ambient = \n' + MESH_OK, ":1:11: TOML syntax error: Invalid value"),
     ("toml-duplicate", "s.toml", MESH_OK + 'subdivisions = 2\n',
