@@ -22,28 +22,36 @@ LEVEL = 1.0 / 255.0
 FLOAT_MARGIN = 1e-4   # intensity kept back from the budget for float32 evaluation (0.03 level)
 
 
-def error_bound(draw) -> np.ndarray:
+def error_bound(draw, budget: float = np.inf) -> np.ndarray:
     """(F,) upper bound of |Gouraud - Phong| over each triangle of ``draw`` (a MeshDraw whose
     lights are those reaching the mesh), in linear intensity units; inf where the bound does
-    not apply (degenerate triangles)."""
-    mesh, tr, key, lights = draw.mesh, draw.transform, draw.key, draw.lights
+    not apply (degenerate triangles).  With a finite ``budget``, a triangle whose bound has
+    passed it is not bounded further (it is fragment-lit anyway): some lower bound > budget
+    is returned for it, which saves most of the work with many lights."""
+    mesh, tr, key = draw.mesh, draw.transform, draw.key
     local = mesh.positions - mesh.origin
     P = (local @ tr.model_rel[:3, :3].T + tr.model_rel[:3, 3])[mesh.faces]
     N = safe_normalize(mesh.normals @ tr.normal_matrix.T)[mesh.faces]
     colors = mesh.colors if key.vertex_colors and mesh.colors is not None \
         else np.ones_like(mesh.positions)
     cones = ab.triangle_cones(P, N, colors[mesh.faces])
-    eye = ab.toward_point(cones, np.zeros(3))
-    terms = _light_terms(lights, cones, key)
-    sides = (1.0, -1.0) if key.two_sided else (1.0,)
-    total = np.zeros(len(mesh.faces))
-    for sign in sides:
-        side = np.zeros(len(mesh.faces))
-        for to, weight, zero, rough in terms:
-            side += np.where(zero, 0.0, _term_bound(cones, eye, to, weight, rough, sign,
-                                                    mesh.material, key))
+    start = np.where(cones.ok, 0.0, np.inf)
+    total = start.copy()
+    for sign in ((1.0, -1.0) if key.two_sided else (1.0,)):
+        side = start.copy()
+        for light in _lights(draw.lights):
+            live = np.flatnonzero(side <= budget)
+            if not live.size:
+                break
+            part = ab.subset(cones, live)
+            to = _toward(light, part)
+            lit = np.flatnonzero(~_dark(part, to, sign))    # the rest add exactly 0
+            part, to, live = ab.subset(part, lit), ab.subset(to, lit), live[lit]
+            weight, zero, rough = _light_term(light, part, to, key)
+            side[live] += np.where(zero, 0.0, _term_bound(part, to, weight, rough, sign,
+                                                          mesh.material, key))
         total = np.maximum(total, side)
-    return np.where(cones.ok, total, np.inf)
+    return total
 
 
 def needs_fragments(draw, max_error: float) -> np.ndarray:
@@ -56,7 +64,7 @@ def needs_fragments(draw, max_error: float) -> np.ndarray:
         if len(per_mesh) >= CACHE_PER_MESH:
             per_mesh.pop(next(iter(per_mesh)))
         budget = max_error * LEVEL - FLOAT_MARGIN
-        mask = ~(error_bound(draw) <= budget)
+        mask = ~(error_bound(draw, budget) <= budget)
         mask.setflags(write=False)
         per_mesh[key] = mask
     return per_mesh[key]
@@ -73,33 +81,47 @@ def _cache_key(draw, max_error: float) -> tuple:
                                                  for a in arrays)
 
 
-def _light_terms(lights, cones, key):
-    """Per light: (Toward, weight jet Il*att*spot*window, exactly-zero mask, rough mask)."""
-    out = []
-    none = np.zeros(len(cones.centre), dtype=bool)
+def _lights(lights):
+    """Each light of a LightSet as (position or None, direction toward it or None, intensity,
+    attenuation, range, spot (axis, cos cutoff, exponent) or None)."""
     for L, inten in zip(lights.dir_L, lights.dir_I):
-        one = np.ones(len(none))
-        out.append((ab.toward_direction(cones, L), (inten.max() * one, 0 * one, 0 * one),
-                    none, none))
-    locals_ = [(lights.point_pos[i], lights.point_I[i], lights.point_att[i],
-                lights.point_range[i], None) for i in range(len(lights.point_pos))]
-    locals_ += [(lights.spot_pos[i], lights.spot_I[i], lights.spot_att[i], lights.spot_range[i],
-                 (lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i]))
-                for i in range(len(lights.spot_pos))]
-    for pos, inten, att, r, spot in locals_:
-        to = ab.toward_point(cones, pos)
-        one = np.ones(len(none))
-        weight = (inten.max() * one, 0 * one, 0 * one)
-        if key.attenuated:
-            weight = ab.product(weight, ab.attenuation_jet(att, to))
-        zero, rough = none | (key.ranged & (to.d_lo >= r)), to.theta >= np.pi / 2
-        if key.ranged and np.isfinite(r):
-            weight = ab.product(weight, ab.window_jet(r, to))
-        if spot is not None:
-            spot_w, spot_zero, spot_rough = _spot_jet(to, *spot)
-            weight, zero, rough = ab.product(weight, spot_w), zero | spot_zero, rough | spot_rough
-        out.append((to, weight, zero, rough))
-    return out
+        yield None, L, inten, None, np.inf, None
+    for i in range(len(lights.point_pos)):
+        yield (lights.point_pos[i], None, lights.point_I[i], lights.point_att[i],
+               lights.point_range[i], None)
+    for i in range(len(lights.spot_pos)):
+        yield (lights.spot_pos[i], None, lights.spot_I[i], lights.spot_att[i],
+               lights.spot_range[i], (lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i]))
+
+
+def _toward(light, cones):
+    pos, direction = light[:2]
+    return ab.toward_direction(cones, direction) if pos is None else ab.toward_point(cones, pos)
+
+
+def _dark(cones, to, sign) -> np.ndarray:
+    """(F,) bool: N.L < 0 over the whole triangle (side sign * N): the light adds exactly 0."""
+    phi = ab.angle(sign * cones.n_axis, to.axis)
+    return phi - (cones.n_theta + to.theta + ab.ANGLE_EPS) >= np.pi / 2
+
+
+def _light_term(light, cones, to, key):
+    """(weight jet Il*att*spot*window, exactly-zero mask, rough mask) of one light."""
+    pos, direction, inten, att, r, spot = light
+    one = np.ones(len(cones.centre))
+    weight = (inten.max() * one, 0 * one, 0 * one)
+    none = np.zeros(len(one), dtype=bool)
+    if pos is None:
+        return weight, none, none
+    if key.attenuated:
+        weight = ab.product(weight, ab.attenuation_jet(att, to))
+    zero, rough = none | (key.ranged & (to.d_lo >= r)), to.theta >= np.pi / 2
+    if key.ranged and np.isfinite(r):
+        weight = ab.product(weight, ab.window_jet(r, to))
+    if spot is not None:
+        spot_w, spot_zero, spot_rough = _spot_jet(to, *spot)
+        weight, zero, rough = ab.product(weight, spot_w), zero | spot_zero, rough | spot_rough
+    return weight, zero, rough
 
 
 def _spot_jet(to, direction, cos_cutoff, exponent):
@@ -115,9 +137,10 @@ def _spot_jet(to, direction, cos_cutoff, exponent):
     return jet, outside, rough
 
 
-def _term_bound(cones, eye, to, weight, rough, sign, material, key) -> np.ndarray:
+def _term_bound(cones, to, weight, rough, sign, material, key) -> np.ndarray:
     """(F,) bound on one light's |Gouraud - Phong| on one side (normal sign * N)."""
     n_axis = sign * cones.n_axis
+    eye = ab.toward_point(cones, np.zeros(3))
     phi = ab.angle(n_axis, to.axis)
     spread = cones.n_theta + to.theta + ab.ANGLE_EPS
     dark = phi - spread >= np.pi / 2          # N.L < 0 everywhere: the term is exactly 0

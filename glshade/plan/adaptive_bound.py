@@ -101,6 +101,12 @@ def triangle_cones(P: np.ndarray, N: np.ndarray, c: np.ndarray) -> TriangleCones
                          speed_N, CURVE * speed_N ** 2, c.max(axis=(1, 2)), c_speed, ok)
 
 
+def subset(per_triangle, index: np.ndarray):
+    """A TriangleCones or Toward of the triangles ``index`` only."""
+    return type(per_triangle)(*(getattr(per_triangle, f)[index]
+                                for f in per_triangle.__dataclass_fields__))
+
+
 def product(a, b):
     """Jet (value, |first|, |second| derivative bounds) of the product of two jets."""
     return a[0] * b[0], a[1] * b[0] + a[0] * b[1], a[2] * b[0] + 2 * a[1] * b[1] + a[0] * b[2]
@@ -166,7 +172,7 @@ def toward_point(cones: TriangleCones, point) -> Toward:
 def toward_direction(cones: TriangleCones, direction) -> Toward:
     """A fixed unit direction (a directional light)."""
     zero = np.zeros(len(cones.centre))
-    axis = np.broadcast_to(np.asarray(direction, dtype=np.float64), cones.centre.shape)
+    axis = np.tile(np.asarray(direction, dtype=np.float64), (len(zero), 1))
     return Toward(axis, zero, zero, zero, zero, zero, zero, zero)
 
 
