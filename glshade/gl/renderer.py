@@ -109,7 +109,9 @@ class Renderer:
         "front".  specialize=False draws with the general program (every feature compiled in).
         light_threshold: drop a light for a mesh if it cannot add this many 8-bit levels.
         shading="auto" picks flat / gouraud / phong per mesh to stay within ``max_error``
-        levels of per-fragment lighting (``frame.choices`` says what and why).
+        levels of per-fragment lighting (``frame.choices`` says what and why);
+        shading="adaptive" picks per triangle from a conservative bound of |Gouraud - Phong|
+        (``frame.split``: vertex-lit and fragment-lit triangles per mesh).
         """
         with self.lock:  # the cached plan and the context are this renderer's alone
             return self._render_locked(scene, shading, depth, cull, specialize,

@@ -223,6 +223,7 @@ def test_readme_scene_file_examples_load(tmp_path):
     sf = load_scene(write(tmp_path, "example.toml", toml_text))
     assert [m.name for m in sf.scene.meshes] == ["ball", "knot"] and len(sf.scene.lights) == 2
     assert sf.scene.meshes[0].material == presets.preset("plastic", "red", shininess=64)
+    assert sf.shading == "phong" and sf.scene.lights[0].range == 12.0
     inline = section.split("The same in JSON: `", 1)[1].split("`", 1)[0]
     sf = load_scene(write(tmp_path, "example.json", inline.replace("\n", " ")))
     assert sf.scene.meshes[0].material == presets.preset("gold")
