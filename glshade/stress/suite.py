@@ -27,7 +27,7 @@ from glshade.model.scene import Scene  # noqa: F401
 from glshade.plan.transforms import translation
 
 SIZE = (160, 160)   # big enough that 0.05 % of interior pixels is several pixels
-SHADINGS = ("flat", "gouraud", "phong")
+SHADINGS = ("flat", "gouraud", "phong", "adaptive")
 
 
 @dataclass(frozen=True)

@@ -37,17 +37,24 @@ def _series(rows, shading):
 
 def test_quick_sweep_writes_every_output(quick):
     rows, out, meta = quick
-    assert len(rows) == 5 * 3
+    assert len(rows) == 5 * 4                  # 5 icosphere levels x flat, gouraud, phong, adaptive
     for name in ("accuracy.csv", "accuracy.md", "README-section.md", "headline.png",
                  "pareto.png", "convergence.png"):
         assert (out / name).stat().st_size > 0, name
     assert "llvmpipe" in meta["gl"]["renderer"] or meta["gl"]["renderer"]
     section = (out / "README-section.md").read_text()
     assert "| target (levels) |" in section and "headline.png" in section
-    assert all(r.get("retimed") == "interleaved" for r in rows)    # all 15 are headline rows
+    assert all(r.get("retimed") == "interleaved" for r in rows)    # all 20 are headline rows
     for r in rows:
         assert r["frame_ms"] > 0 and r["draw_ms"] > 0 and r["readback_ms"] >= 0
         assert r["reference_ms"] > 0 and r["interior_px"] > 10_000
+
+
+def test_adaptive_is_within_a_level_of_phong_against_ground_truth(quick):
+    """|adaptive - truth| <= |adaptive - phong| + |phong - truth| <= 1 + phong's error."""
+    rows, _, _ = quick
+    for a, p in zip(_series(rows, "adaptive"), _series(rows, "phong")):
+        assert a["level"] == p["level"] and a["max_f"] <= p["max_f"] + 1.0
 
 
 def test_error_decreases_with_tessellation(quick):

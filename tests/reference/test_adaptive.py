@@ -97,7 +97,7 @@ def test_gl_matches_reference(renderer, lights, model):
     assert gl.split == ref.split and gl.keys == ref.keys
     assert gl.split[0][1] > 0 and (gl.split[0][0] > 0 or lights == "mixed16")
     tol = 3e-5 + 1e-7 * 32 if model != "cook-torrance" else 1e-3
-    gs.assert_close(gl, ref, float_tolerance=tol)
+    gs.assert_close(gl, ref, max_float_error=tol)
 
 
 def test_frame_metadata_and_cache(renderer, monkeypatch):
@@ -128,7 +128,7 @@ def test_two_sided_open_mesh_matches_reference(renderer):
     gl = renderer.render(scene, "adaptive")
     ref = gs.render_reference(scene, "adaptive", renderer.size)
     assert gl.split == ref.split and gl.keys[0].two_sided
-    gs.assert_close(gl, ref, float_tolerance=3e-5 + 1e-7 * 32)
+    gs.assert_close(gl, ref, max_float_error=3e-5 + 1e-7 * 32)
     worst, seam_worst, _, _ = against_phong(renderer, scene)
     assert worst <= 1.0 and seam_worst <= 1.0
 

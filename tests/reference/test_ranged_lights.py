@@ -38,7 +38,7 @@ def test_ranged_lights_match_the_reference(renderer, shading, model):
     gl = renderer.render(scene, shading)
     ref = gs.render_reference(scene, shading, renderer.size)
     assert gl.keys == ref.keys and gl.keys[0].ranged
-    gs.assert_close(gl, ref, float_tolerance=3e-5 + 1e-7 * 32)
+    gs.assert_close(gl, ref, max_float_error=3e-5 + 1e-7 * 32)
     plain = renderer.render(ranged(scene, None), shading)
     assert np.abs(plain.color - gl.color).max() > 0.05, "the ranges must show"
 

@@ -17,7 +17,8 @@ def stress_rows(make_renderer):
 def test_every_stress_case_passes(stress_rows):
     failed = [f"{r['case']} / {r['shading']}: {r['problems']}" for r in stress_rows if not r["passed"]]
     assert not failed, "\n".join(failed)
-    assert len(stress_rows) == 3 * len(stress.cases()) >= 75
+    assert len(stress_rows) == len(stress.SHADINGS) * len(stress.cases()) >= 100
+    assert {r["shading"] for r in stress_rows} == {"flat", "gouraud", "phong", "adaptive"}
     assert all(r["nonfinite"] == 0 for r in stress_rows)
 
 
