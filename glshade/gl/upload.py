@@ -32,7 +32,7 @@ class MeshBuffers:
         self._ctx = ctx  # holds no reference to the mesh, so the renderer's cache can be weak
         self._buffers: dict[str, object] = {}
         self._vaos: dict[object, object] = {}
-        self._order = None   # the face order now in the "idx_order" buffer
+        self._orders: dict[int, np.ndarray] = {}   # face order now in "idx_order_<slot>"
 
     def _buffer(self, name: str, make) -> object:
         if name not in self._buffers:
@@ -41,7 +41,7 @@ class MeshBuffers:
 
     def vertex_array(self, mesh: Mesh, program, key, order=None):
         """The moderngl VertexArray drawing ``mesh`` (always the same one) with ``program``;
-        with ``order`` = (face order (F,), first, count) from :func:`face_orders`, an
+        with ``order`` = (face order (F,), first, count, slot) from :func:`face_orders`, an
         :class:`IndexRange` drawing faces order[first:first + count] of one shared vertex
         buffer and one reordered index buffer (shading="adaptive")."""
         if order is not None:
@@ -52,16 +52,18 @@ class MeshBuffers:
             self._vaos[key] = vao
         return vao
 
-    def _range(self, mesh: Mesh, program, key, faces: np.ndarray, first: int, count: int):
+    def _range(self, mesh: Mesh, program, key, faces: np.ndarray, first: int, count: int,
+               slot: int):
+        """``slot`` (the scene's mesh index) keeps apart the orders of a mesh listed twice."""
         data = np.ascontiguousarray(mesh.faces[faces], np.int32).tobytes()
-        index = self._buffer("idx_order", lambda: data)
-        if self._order is not faces:        # a new split (new plan): rewrite the index buffer
+        index = self._buffer(f"idx_order_{slot}", lambda: data)
+        if self._orders.get(slot) is not faces:    # a new split (new plan): rewrite it
             index.write(data)
-            self._order = faces
-        vao = self._vaos.get(("ordered", key))
+            self._orders[slot] = faces
+        vao = self._vaos.get(("ordered", slot, key))
         if vao is None:
             vao = self._make_vao(mesh, program, key, index)
-            self._vaos[("ordered", key)] = vao
+            self._vaos[("ordered", slot, key)] = vao
         return IndexRange(vao, 3 * first, 3 * count)
 
     def _make_vao(self, m: Mesh, program, key, index=None):
@@ -103,7 +105,7 @@ class MeshBuffers:
             buf.release()
         self._vaos.clear()
         self._buffers.clear()
-        self._order = None
+        self._orders.clear()
 
 
 class IndexRange:
@@ -118,9 +120,9 @@ class IndexRange:
 
 
 def face_orders(draws) -> list:
-    """Per draw: None, or (face order (F,), first, count) for the draws that cover part of a
-    mesh (MeshDraw.faces): the mesh's parts are concatenated in draw order into one face order,
-    and each draw gets its range of it."""
+    """Per draw: None, or (face order (F,), first, count, slot) for the draws that cover part
+    of a mesh (MeshDraw.faces): the mesh's parts are concatenated in draw order into one face
+    order, and each draw gets its range of it; slot is the scene's mesh index."""
     out, by_mesh = [None] * len(draws), {}
     for i, draw in enumerate(draws):
         if draw.faces is not None:
@@ -129,6 +131,6 @@ def face_orders(draws) -> list:
         order = np.concatenate([draws[i].faces for i in members])
         first = 0
         for i in members:
-            out[i] = (order, first, len(draws[i].faces))
+            out[i] = (order, first, len(draws[i].faces), draws[i].index)
             first += len(draws[i].faces)
     return out

@@ -142,3 +142,17 @@ def test_a_wrong_split_fails(renderer, monkeypatch):
         draw.mesh.triangle_count, bool))
     worst, _, _, frame = against_phong(renderer, scene)
     assert frame.split[0][1] == 0 and worst > 1.0
+
+
+def test_several_meshes_and_one_mesh_listed_twice(renderer):
+    """Each adaptive mesh keeps its own face order, also when one Mesh object is drawn twice
+    (one index buffer per scene slot)."""
+    scene = helpers.scene("ico4", "mixed16")
+    m = scene.meshes[0]
+    other = gs.icosphere(4, material=m.material, model_matrix=helpers.translation((0.9, 0, -1)))
+    scene = scene.replace(meshes=[m, other, m])
+    gl = renderer.render(scene, "adaptive")
+    assert len(gl.split) == 3 and gl.split[0] == gl.split[2] != gl.split[1]
+    gs.assert_close(gl, gs.render_reference(scene, "adaptive", renderer.size),
+                    max_float_error=3e-5 + 1e-7 * 32)
+    assert np.abs(gl.color - renderer.render(scene, "phong").color).max() <= 1.0 / 255
