@@ -36,6 +36,9 @@ def error_bound(draw, budget: float = np.inf) -> np.ndarray:
         else np.ones_like(mesh.positions)
     cones = ab.triangle_cones(P, N, colors[mesh.faces])
     start = np.where(cones.ok, 0.0, np.inf)
+    if key.brdf_table and len(draw.lights.dir_L) + len(draw.lights.point_pos) + \
+            len(draw.lights.spot_pos):
+        return np.full(len(mesh.faces), np.inf)    # a tabulated BRDF: no bound, per fragment
     total = start.copy()
     for sign in ((1.0, -1.0) if key.two_sided else (1.0,)):
         side = start.copy()

@@ -105,3 +105,13 @@ def test_cook_torrance_lights_highlights_per_fragment():
     bound, err = bound_and_error(scene)
     assert np.all(err <= bound + 1e-12)
     assert frag.any() and (~frag).any(), "dark triangles still go vertex-lit"
+
+
+def test_tabulated_brdf_is_lit_per_fragment():
+    """The bound models the analytic lobes only: a Material(brdf=BrdfTable) mesh that a light
+    reaches goes wholly to the fragment stage."""
+    table = gs.BrdfTable(np.full((4, 5, 6), 0.2))
+    scene = helpers.scene("ico3", "point")
+    scene = scene.replace(meshes=[gs.icosphere(3, material=gs.Material(brdf=table))])
+    (g,) = gouraud_draws(scene)
+    assert g.key.brdf_table and needs_fragments(g, 1.0).all()
