@@ -13,13 +13,13 @@ from batch_helpers import (check_outputs, orbit_jobs, start_batch, wait_for_side
 from glshade.batch import runner as batch
 from glshade.batch.manifest import load_manifest
 
-N = 32
+N = 96  # enough work that the interruptions land mid-batch even when the poller is starved
 SLOW = {"meshes": [{"primitive": "icosphere", "subdivisions": 5, "material": "gold"}],
         "lights": [{"kind": "point", "position": [2, 2, 3]}], "camera": {"eye": [0, 0, 3]}}
 
 
 def _manifest(tmp_path):
-    m = write_manifest(tmp_path / "jobs.jsonl", orbit_jobs(N, size=(160, 160), scene=SLOW))
+    m = write_manifest(tmp_path / "jobs.jsonl", orbit_jobs(N, size=(256, 256), scene=SLOW))
     return m, load_manifest(m)
 
 
