@@ -46,7 +46,8 @@ class Parser(argparse.ArgumentParser):
         m = re.match(r"unrecognized arguments: (\S+)", message)
         if m:
             message += did_you_mean(m.group(1).split("=")[0], self.options())
-        super().error(message)
+        # one line, as for every other bad input (exit 2); --help has the usage
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
     def options(self) -> list[str]:
         """Option strings of this parser and of the subcommand named in ``self.argv``."""
@@ -68,7 +69,8 @@ def _studio(p: argparse.ArgumentParser) -> None:
                    help="Phong exponent for a mesh file (default: the preset's)")
     p.add_argument("--crease-angle", type=float, metavar="DEG",
                    help="for a mesh file: compute normals that stay split at edges sharper "
-                        "than DEG degrees (default: the file's normals, else smooth)")
+                        "than DEG degrees (default: the file's normals, else 60; 180 smooths "
+                        "every edge)")
 
 
 def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:

@@ -6,6 +6,7 @@ any mesh format :func:`glshade.load_mesh` reads gets the studio.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,9 @@ from glshade.model.scene import Scene
 
 SCENE_SUFFIXES = (".toml", ".json")
 STUDIO_PRESET = "plastic"
+# degrees: a mesh file without normals of its own keeps edges sharper than this split, as
+# modelling tools do (a cube stays a cube); --crease-angle 180 smooths every edge
+STUDIO_CREASE_ANGLE = 60.0
 #: eye -> target of the studio camera: a three-quarter view from the front, up and right
 STUDIO_DIRECTION = (-0.5, -0.4, -1.0)
 #: (right, up, toward the eye) of where each light comes from, in the camera's frame; intensity
@@ -57,6 +61,8 @@ def studio_scene(path, size=None, preset: str | None = None, shininess: float | 
     if shininess is not None:
         overrides["shininess"] = v.finite_float(shininess, "--shininess", minimum=0.0)
     mesh = load_mesh(path, material=presets.preset(name, **overrides), crease_angle=crease_angle)
+    if crease_angle is None and mesh.normals_source != "given":  # keep a box a box
+        mesh = replace(mesh, normals=None, crease_angle=STUDIO_CREASE_ANGLE)
     aspect = 1.0 if size is None else size[0] / size[1]
     camera = Camera.fit([mesh], direction=STUDIO_DIRECTION, aspect=aspect)
     scene = Scene(meshes=[mesh], camera=camera, lights=studio_lights(camera),

@@ -252,7 +252,8 @@ def test_bad_usage_exits_2(argv, expected, capsys):
         main(argv)
     assert info.value.code == 2
     err = capsys.readouterr().err
-    assert err.startswith("usage: glshade") and expected in err.splitlines()[-1], err
+    assert err.startswith("glshade") and len(err.splitlines()) == 1, err  # one line, no usage
+    assert expected in err and err.rstrip().endswith("--help)"), err
 
 
 def test_table_has_enough_cases():

@@ -48,8 +48,10 @@ def test_studio_scene_preset_shininess_and_lights(student_files):
     assert len(sf.scene.lights) == 2 and sf.inputs == ((student_files / "part.stl").resolve(),)
     assert len(mesh.positions) == 642              # the STL's corners merged
     creased = load_input(student_files / "ring.ply", crease_angle=30).scene.meshes[0]
-    assert len(creased.positions) > len(load_input(student_files / "ring.ply")
-                                        .scene.meshes[0].positions)
+    smooth = load_input(student_files / "ring.ply", crease_angle=180).scene.meshes[0]
+    assert len(creased.positions) > len(smooth.positions)
+    default = load_input(student_files / "ring.ply").scene.meshes[0]  # the studio's 60 deg
+    assert len(default.positions) == len(creased.positions)  # the ring's 90 deg edges split
 
 
 def test_compare_a_mesh_file(student_files, tmp_path, capsys):

@@ -118,3 +118,24 @@ def test_crease_angle_from_load_mesh_and_scene_files(tmp_path):
                                      'normals = { smooth = true, crease = 30 }\n')
     with pytest.raises(gs.SceneError, match=r"meshes\[0\]\.normals\.crease: unknown key"):
         load_scene(tmp_path / "s.toml")
+
+
+def test_studio_keeps_a_box_a_box(tmp_path):
+    """A mesh file without normals gets the studio's crease angle (60 deg): a box's 90 deg
+    edges stay sharp (every normal along an axis); 180 smooths them; given normals win."""
+    import trimesh
+
+    from glshade.io.studio import STUDIO_CREASE_ANGLE, studio_scene
+
+    path = tmp_path / "box.stl"
+    trimesh.creation.box().export(path)
+    mesh = studio_scene(path).scene.meshes[0]
+    assert mesh.normals_source == f"area-weighted, crease {STUDIO_CREASE_ANGLE:g}°"
+    assert np.allclose(np.sort(np.abs(mesh.normals), axis=1), [0, 0, 1])  # axis-aligned
+    smooth = studio_scene(path, crease_angle=180).scene.meshes[0]
+    assert not np.allclose(np.sort(np.abs(smooth.normals), axis=1), [0, 0, 1])
+    given = tmp_path / "box.ply"
+    tm = trimesh.creation.box()
+    tm.vertex_normals  # computed, so the PLY stores normals
+    tm.export(given, vertex_normal=True)
+    assert studio_scene(given).scene.meshes[0].normals_source == "given"
