@@ -178,6 +178,7 @@ class DiffReport:
         if self.rounding_ties():
             lines.append(f"  rounding ties (1 level apart, float |a - b| <= "
                          f"{self.tolerance.max_float_error:.3g}): {self.rounding_ties()}")
+        lines.append(f"  verdict: {self.verdict()}")
         return "\n".join(lines)
 
 

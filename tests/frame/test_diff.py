@@ -351,8 +351,10 @@ def test_rounding_ties_count_only_within_the_float_tolerance():
     assert report.interior.at_1 == 1 and report.rounding_ties() == 1
     assert report.passed, report.failures()
     assert "rounding ties" in str(report)
+    assert str(report).splitlines()[-1].startswith("  verdict: PASS (")  # print() says it
     plain = gs.diff(a, b)                              # no float tolerance: 1/1444 > 0.05 %
     assert plain.rounding_ties() == 0 and not plain.passed
+    assert str(plain).splitlines()[-1].startswith("  verdict: FAIL: ")
     b[20, 20] = boundary + np.float32(3e-3)            # still 1 level, but 3e-3 apart in float
     far = gs.diff(a, b, max_float_error=1e-6)
     assert far.interior.at_1 == 1 and far.rounding_ties() == 0
