@@ -107,3 +107,19 @@ def rss_mib() -> float:
     """Resident set size of this process in MiB (Linux /proc)."""
     with open(f"/proc/{os.getpid()}/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def run_compute(ctx, prog, inputs) -> np.ndarray:
+    """Run compute shader ``prog`` over ``inputs`` (N, 4) float32 bound as storage buffer 0,
+    returning buffer 1 as (N, 4) float64 (the twins tests' harness; 64 invocations a group)."""
+    n = len(inputs)
+    buf_in = ctx.buffer(np.ascontiguousarray(inputs, np.float32).tobytes())
+    buf_out = ctx.buffer(reserve=n * 16)
+    buf_in.bind_to_storage_buffer(0)
+    buf_out.bind_to_storage_buffer(1)
+    prog["u_count"].value = n
+    prog.run((n + 63) // 64)
+    out = np.frombuffer(buf_out.read(), np.float32).reshape(n, 4).astype(np.float64)
+    buf_in.release()
+    buf_out.release()
+    return out

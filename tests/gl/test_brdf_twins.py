@@ -4,6 +4,7 @@ cook_torrance with MASKING_SMITH) on the GPU against glshade.lighting, on the sa
 inputs passed through buffers (never literals)."""
 import numpy as np
 
+from helpers import run_compute
 import glshade as gs
 from glshade import lighting
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
@@ -33,15 +34,8 @@ def run(renderer, body, inputs, table=None, key=KEY):
         if table is not None:
             textures.get(table).use(BRDF_TEXTURE_UNIT)
             prog["u_brdf_table"].value = BRDF_TEXTURE_UNIT
-        n = len(inputs)
-        buf_in = ctx.buffer(np.ascontiguousarray(inputs, np.float32).tobytes())
-        buf_out = ctx.buffer(reserve=n * 16)
-        buf_in.bind_to_storage_buffer(0)
-        buf_out.bind_to_storage_buffer(1)
-        prog["u_count"].value = n
-        prog.run((n + 63) // 64)
-        out = np.frombuffer(buf_out.read(), np.float32).reshape(n, 4).astype(np.float64)
-        for obj in (prog, buf_in, buf_out, textures):
+        out = run_compute(ctx, prog, inputs)
+        for obj in (prog, textures):
             obj.release()
         return out
 

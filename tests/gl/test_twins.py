@@ -6,6 +6,7 @@ import pytest
 
 import glshade as gs
 from glshade import lighting
+from helpers import run_compute
 from glshade.gl.glsl import assemble
 from glshade.plan.lightset import material_terms, pack_lights
 from glshade.gl.programs import LightBuffer, uniform_values, write_uniforms
@@ -42,15 +43,8 @@ def _run(ctx, body, inputs, key, uniforms, lights):
     if lights is not None:
         prog["Lights"].binding = 0
         light_buffer.bind(lights)
-    n = len(inputs)
-    buf_in = ctx.buffer(np.ascontiguousarray(inputs, np.float32).tobytes())
-    buf_out = ctx.buffer(reserve=n * 16)
-    buf_in.bind_to_storage_buffer(0)
-    buf_out.bind_to_storage_buffer(1)
-    prog["u_count"].value = n
-    prog.run((n + 63) // 64)
-    out = np.frombuffer(buf_out.read(), np.float32).reshape(n, 4).astype(np.float64)
-    for obj in (prog, buf_in, buf_out, light_buffer):
+    out = run_compute(ctx, prog, inputs)
+    for obj in (prog, light_buffer):
         obj.release()
     return out
 
