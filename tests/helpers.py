@@ -123,3 +123,16 @@ def run_compute(ctx, prog, inputs) -> np.ndarray:
     buf_in.release()
     buf_out.release()
     return out
+
+
+def float_error_ratio(gl, ref) -> float:
+    """max over interior, unambiguous pixels of |I_gl - I_ref| / (3e-5 + 1e-4 |I_ref|)."""
+    both = gl.mask & ref.mask & ~ref.ambiguous
+    padded = np.pad(gl.mask & ref.mask, 1, constant_values=True)
+    h, w = both.shape
+    inner = both.copy()
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            inner &= padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
+    a, b = gl.color[inner].astype(np.float64), ref.color[inner].astype(np.float64)
+    return float((np.abs(a - b) / (3e-5 + 1e-4 * np.abs(b))).max())

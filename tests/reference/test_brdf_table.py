@@ -14,6 +14,7 @@ from glshade.brdf.merl import tabulate
 from glshade.brdf.tables import table_from_function
 from glshade.gl.brdf_texture import BrdfTextures
 from glshade.plan.culling import lights_for
+from helpers import float_error_ratio
 
 
 def ct(wi, wo):
@@ -33,19 +34,6 @@ def with_brdf(scene, brdf, **material):
     m = scene.meshes[0]
     mat = dataclasses.replace(m.material, brdf=brdf, **material)
     return scene.replace(meshes=[dataclasses.replace(m, material=mat)])
-
-
-def float_error_ratio(gl, ref) -> float:
-    """max over interior, unambiguous pixels of |I_gl - I_ref| / (3e-5 + 1e-4 |I_ref|)."""
-    both = gl.mask & ref.mask & ~ref.ambiguous
-    padded = np.pad(gl.mask & ref.mask, 1, constant_values=True)
-    h, w = both.shape
-    inner = both.copy()
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            inner &= padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
-    a, b = gl.color[inner].astype(np.float64), ref.color[inner].astype(np.float64)
-    return float((np.abs(a - b) / (3e-5 + 1e-4 * np.abs(b))).max())
 
 
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])

@@ -18,6 +18,7 @@ import helpers
 from glshade import lighting
 from glshade.brdf import models as brdf
 from glshade.plan.culling import beckmann_peak, lights_for, specular_peak
+from helpers import float_error_ratio
 
 SHADINGS = ("flat", "gouraud", "phong")
 LIGHTS = ("point", "directional", "spot", "mixed16")
@@ -34,19 +35,6 @@ def ct_scene(mesh="ico3", lights="point", projection="perspective", roughness=0.
     mat = dataclasses.replace(m.material, roughness=roughness, ior=ior, fresnel=fresnel,
                               **{"specular": KS, **material})
     return scene.replace(meshes=[dataclasses.replace(m, material=mat)])
-
-
-def float_error_ratio(gl, ref) -> float:
-    """max over interior, unambiguous pixels of |I_gl - I_ref| / (3e-5 + 1e-4 |I_ref|)."""
-    both = gl.mask & ref.mask & ~ref.ambiguous
-    padded = np.pad(gl.mask & ref.mask, 1, constant_values=True)
-    h, w = both.shape
-    inner = both.copy()
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            inner &= padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
-    a, b = gl.color[inner].astype(np.float64), ref.color[inner].astype(np.float64)
-    return float((np.abs(a - b) / (3e-5 + 1e-4 * np.abs(b))).max())
 
 
 def check_gl_vs_reference(renderer, scene, shading):
