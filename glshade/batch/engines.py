@@ -1,6 +1,7 @@
 """Where batch jobs run: ``local`` (a pool of worker processes) or ``dask`` (Dask
 distributed).  Each engine is ``run(jobs, workers, config, collect, replan, scheduler=None)
--> restarts``: it calls ``collect(JobResult)`` once per finished job and keeps at most a few
+-> restarts``: it calls ``collect(JobResult)`` once per finished job (``replan(jobs, collect)``
+returns the jobs still to render and collects those already finished) and keeps at most a few
 jobs per worker in flight, so a manifest of millions of lines never sits in a queue whole.
 A job that crashes its worker is quarantined (:mod:`glshade.batch.isolate`): the jobs in
 flight on a dying worker run again alone, and the one that crashes alone too is recorded as
@@ -10,7 +11,8 @@ Processes are never forked from the batch process (forking a process that holds 
 context or a driver's threads is unsafe): they come from a fork server that has imported
 glshade and nothing of GL (:func:`_context`), and each worker makes its own context in the
 one thread that uses it.  A local worker that dies (SIGKILL, out of memory) breaks the pool:
-the outputs are checked again (``replan``), the suspects run alone, the pool is rebuilt and
+the outputs are checked again (``replan``, which collects the jobs that finished but
+whose results were lost as done), the suspects run alone, the pool is rebuilt and
 the rest goes on; crashes no suspect explains are retried at most ``MAX_RESTARTS`` times.
 Dask reschedules the tasks of a lost worker itself, and quarantines the ones it gives up on
 (KilledWorker).
@@ -85,7 +87,8 @@ def run_local(jobs, workers: int, config, collect, replan, scheduler=None) -> in
         if broken is None:
             break
         restarts += 1
-        pending = {j.line: j for j in replan(list(pending.values()))}  # some may have finished
+        # some finished before the pool broke: replan collects those as done
+        pending = {j.line: j for j in replan(list(pending.values()), finished)}
         suspects = [j for j in broken[1] if j.line in pending]
         crashed = _quarantine(suspects, workers, config, finished)
         if suspects and crashed == len(suspects) and not any(done):

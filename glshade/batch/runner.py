@@ -118,15 +118,29 @@ class Summary:
         return "\n".join(lines)
 
 
-def plan(jobs, summary: Summary) -> list:
+def plan(jobs, summary: Summary, collect=None) -> list:
     """The jobs still to render: temporaries of the outputs removed, verified ones counted
-    as skipped in ``summary``."""
+    as skipped in ``summary`` -- or, given ``collect`` (a replan after a worker died, when
+    the verified ones were finished by this run and their results lost with the worker),
+    collected as done by the worker their sidecar names."""
     summary.cleaned += batch_store.clean_temporaries(j.output for j in jobs)
     with ThreadPoolExecutor(min(8, os.cpu_count() or 1)) as pool:  # decoding frees the GIL
         finished = list(pool.map(batch_store.verify, jobs))
     todo = [j for j, ok in zip(jobs, finished) if not ok]
-    summary.skipped += len(jobs) - len(todo)
+    if collect is None:
+        summary.skipped += len(jobs) - len(todo)
+    else:
+        for job in (j for j, ok in zip(jobs, finished) if ok):
+            collect(_recovered(job))
     return todo
+
+
+def _recovered(job) -> JobResult:
+    """The result of a job whose output verifies but whose JobResult was lost."""
+    record = batch_store.read_sidecar(job.output) or {}
+    return JobResult(line=job.line, output=job.output, status="done",
+                     worker=str(record.get("worker", "parent")), pid=record.get("pid", 0),
+                     device=None, times={"total": float(record.get("seconds", 0.0))})
 
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
@@ -164,7 +178,8 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     try:
         if todo:
             summary.restarts = run(todo, workers, config, collect,
-                                   lambda rest: plan(rest, summary), scheduler=scheduler)
+                                   lambda rest, found: plan(rest, summary, found),
+                                   scheduler=scheduler)
             # every job came back: what remains are temporaries of writers that died
             summary.cleaned += batch_store.clean_temporaries(j.output for j in todo)
     except KeyboardInterrupt:

@@ -11,6 +11,7 @@ from pathlib import Path
 from batch_helpers import (check_outputs, orbit_jobs, start_batch, wait_for_sidecars,
                            wait_session_gone, write_manifest)
 from glshade.batch import runner as batch
+from glshade.batch import store as batch_store
 from glshade.batch.manifest import load_manifest
 
 N = 96  # enough work that the interruptions land mid-batch even when the poller is starved
@@ -57,8 +58,9 @@ def test_sigkill_of_a_worker_mid_batch(tmp_path):
     # the pool is rebuilt, the outputs checked again, and the batch finishes
     assert proc.returncode == 0, stdout + stderr
     assert "1 pool restart(s) after a worker died" in stdout
-    done, skipped, failed = _counts(stdout)
-    assert failed == 0 and done + skipped == N
+    # the jobs that finished before the kill and whose results died with the worker are done
+    # by this run, not skipped (a replan that counted them as skipped failed CI once)
+    assert _counts(stdout) == (N, 0, 0), stdout
     before = check_outputs(jobs, tmp_path / "out")
     assert before == {"images": N, "verified": N, "temporaries": 0}
     _resume(m, jobs, tmp_path / "out", before)
@@ -91,3 +93,20 @@ def test_ctrl_c_then_sigkill_of_the_main_process_then_resume(tmp_path):
     before = check_outputs(jobs, out)  # each output complete and valid, or absent
     assert done + 4 <= before["verified"] < N
     _resume(m, jobs, out, before)
+
+
+def test_a_replan_collects_the_outputs_this_run_finished_as_done(tmp_path):
+    """After a worker died, outputs it finished (their JobResults lost with it) are collected
+    as done by the worker their sidecar names; a plan at the start of a run skips them."""
+    m = write_manifest(tmp_path / "jobs.jsonl", orbit_jobs(3, size=(16, 16)))
+    jobs = load_manifest(m)
+    assert batch.run_batch(m, progress=False).done == 3
+    summary = batch.Summary(manifest=str(m), total=3, engine="local", workers=1)
+    found = []
+    assert batch.plan(jobs, summary, found.append) == [] and summary.skipped == 0
+    workers = [batch_store.read_sidecar(j.output)["worker"] for j in jobs]
+    assert [(r.line, r.status, r.worker) for r in found] == \
+        [(j.line, "done", w) for j, w in zip(jobs, workers)]
+    assert batch.plan(jobs, summary) == [] and summary.skipped == 3
+    (tmp_path / "out" / Path(jobs[1].output).name).write_bytes(b"damaged")
+    assert batch.plan(jobs, summary, found.append) == [jobs[1]]  # not verified: render again
