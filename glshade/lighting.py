@@ -28,12 +28,25 @@ def _dot(a, b):
 
 
 def safe_normalize(v):
-    """v / |v|, or 0 where max|v_i| < 1e-20 (scaled first, so 1e30 does not overflow)."""
+    """v / |v|, or 0 where max|v_i| < 1e-20 (scaled first, so 1e30 does not overflow).
+
+    v: (..., 3).  Written out per component (NumPy's reductions over an axis of 3 cost more
+    than the arithmetic); the same operations in the same order as max(|v|) and sum(u * u)."""
     v = np.asarray(v, dtype=np.float64)
-    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    if v.ndim == 1:
+        return safe_normalize(v[None])[0]
+    a = np.abs(v)
+    m = np.maximum(a[..., 0], a[..., 1])
+    np.maximum(m, a[..., 2], out=m)
     ok = m >= SAFE_NORMALIZE_EPS
-    u = v * (1.0 / np.where(ok, m, 1.0))
-    return np.where(ok, u / np.sqrt(np.maximum(_dot(u, u)[..., None], 1.0)), 0.0)
+    u = v * np.divide(1.0, m, out=np.ones_like(m), where=ok)[..., None]
+    d = u[..., 0] * u[..., 0]
+    d += u[..., 1] * u[..., 1]
+    d += u[..., 2] * u[..., 2]
+    np.maximum(d, 1.0, out=d)
+    u /= np.sqrt(d, out=d)[..., None]
+    u[~ok] = 0.0
+    return u
 
 
 def attenuation(coeffs, d):

@@ -219,12 +219,16 @@ class Mesh:
 
 
 def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """(F, 3) float64 (v1 - v0) x (v2 - v0), written out (np.cross is several times slower)."""
-    p0 = positions[faces[:, 0]]
-    a, b = positions[faces[:, 1]] - p0, positions[faces[:, 2]] - p0
-    out = np.empty_like(a)
+    """(F, 3) float64 (v1 - v0) x (v2 - v0), written out per coordinate on contiguous
+    columns (np.cross, or the same on (F, 3) rows, is several times slower)."""
+    cols = np.ascontiguousarray(positions.T)
+    corners = [np.ascontiguousarray(faces[:, k]) for k in range(3)]
+    p0 = [c[corners[0]] for c in cols]
+    a = [c[corners[1]] - o for c, o in zip(cols, p0)]
+    b = [c[corners[2]] - o for c, o in zip(cols, p0)]
+    out = np.empty((len(faces), 3))
     for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        np.subtract(a[:, j] * b[:, k], a[:, k] * b[:, j], out=out[:, i])
+        np.subtract(a[j] * b[k], a[k] * b[j], out=out[:, i])
     return out
 
 
@@ -254,10 +258,14 @@ def edge_pairing(faces: np.ndarray, n: int) -> str:
     keys ``(min * n + max) * 2 + (a > b)``: a closed, consistent mesh sorts into pairs with the
     same edge and direction bits 0, 1."""
     a, b = faces.reshape(-1), faces[:, [1, 2, 0]].reshape(-1)
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    keys = np.sort((lo * n + hi) * 2 + (a > b))
-    if len(keys) % 2 or np.any(lo == hi):
+    keys, hi = np.minimum(a, b), np.maximum(a, b)
+    if len(keys) % 2 or np.any(keys == hi):
         return "not watertight"
+    keys *= 2 * n        # written in place: (lo * n + hi) * 2 + (a > b)
+    hi *= 2
+    keys += hi
+    keys += a > b
+    keys.sort()
     edge = keys >> 1
     first, second = edge[0::2], edge[1::2]
     if np.any(first != second) or np.any(second[:-1] == first[1:]):
@@ -292,7 +300,8 @@ def _model_matrix(m) -> np.ndarray:
 
 
 def _warn_degenerate(mesh: Mesh) -> None:
-    zero_n = np.nonzero(~np.any(mesh.normals != 0, axis=1))[0]
+    n = mesh.normals
+    zero_n = np.nonzero((n[:, 0] == 0) & (n[:, 1] == 0) & (n[:, 2] == 0))[0]
     if len(zero_n):
         used = np.zeros(len(mesh.positions), bool)
         used[mesh.faces.reshape(-1)] = True
@@ -302,7 +311,9 @@ def _warn_degenerate(mesh: Mesh) -> None:
                       f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
                       f"(ambient and emissive only)", MeshWarning, stacklevel=3)
     # the faces face_normals leaves at zero (lighting.safe_normalize's threshold)
-    zero_f = np.nonzero(np.abs(mesh._face_cross).max(axis=1) < SAFE_NORMALIZE_EPS)[0]
+    a = np.abs(mesh._face_cross)
+    zero_f = np.nonzero((a[:, 0] < SAFE_NORMALIZE_EPS) & (a[:, 1] < SAFE_NORMALIZE_EPS)
+                        & (a[:, 2] < SAFE_NORMALIZE_EPS))[0]
     if len(zero_f):
         warnings.warn(f"{mesh.name}: {len(zero_f)} faces have zero area "
                       f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",

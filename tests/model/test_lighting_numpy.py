@@ -77,6 +77,22 @@ def test_safe_normalize_broadcasts_over_leading_axes():
     np.testing.assert_allclose(n, 1.0, atol=1e-15)
 
 
+def test_safe_normalize_is_bit_identical_to_the_reduction_formula():
+    """The per-component form (for speed) gives the bits of max(|v|) and sum(u * u)."""
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=(20000, 3)) * 10.0 ** rng.uniform(-40, 40, size=(20000, 1))
+    v[:50] = 0.0
+    v[50:100, 1:] = 0.0
+    v[100:150] *= 1e-22
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    ok = m >= lt.SAFE_NORMALIZE_EPS
+    u = v * (1.0 / np.where(ok, m, 1.0))
+    plain = np.where(ok, u / np.sqrt(np.maximum(np.sum(u * u, axis=-1)[..., None], 1.0)), 0.0)
+    got = lt.safe_normalize(v)
+    assert got.tobytes() == plain.tobytes()
+    assert lt.safe_normalize(v[7]).tobytes() == plain[7].tobytes()  # one vector
+
+
 # --------------------------------------------------------------------------- attenuation
 
 def test_attenuation_formula():
