@@ -79,7 +79,9 @@ def report(args) -> Report:
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],
                                   [256] if args.quick else [512, 1024], frames)
-    rep.text("", *peers.report_lines(rows, skipped))     # Markdown only (its own format)
+    rep.text("", *peers.report_lines(rows, skipped))     # the Markdown in its own layout
+    rep.data("peers", rows)
+    rep.data("peers skipped", [{"system": k, "reason": v} for k, v in skipped.items()])
     return rep
 
 

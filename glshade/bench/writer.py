@@ -80,6 +80,11 @@ class Report:
         self.lines += ["| " + " | ".join(_cell(r[k], f) for _, k, f in columns) + " |"
                        for r in rows] + [""]
 
+    def data(self, section: str, rows: list[dict]) -> None:
+        """Rows (flat dicts of plain values) for the JSON and CSV only: for sections whose
+        Markdown is written with :meth:`text` in a layout of their own (the peer table)."""
+        self.tables.append((section, rows, None))
+
     def markdown(self) -> str:
         return "\n".join(self.lines).rstrip("\n") + "\n"
 
@@ -89,6 +94,9 @@ class Report:
         for section, rows, columns in self.tables:
             for r in rows:
                 rec = {"section": section}
+                if columns is None:   # data(): the row as it is
+                    out.append({**rec, **r})
+                    continue
                 for header, key, _ in columns:
                     value = r[key]
                     if isinstance(value, Timing):

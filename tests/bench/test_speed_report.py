@@ -44,6 +44,25 @@ def test_markdown_json_and_csv_carry_the_same_numbers(tmp_path):
     assert (js.name, cs.name) == ("speed.json", "speed.csv")
 
 
+def test_data_sections_reach_json_and_csv_but_not_the_markdown(tmp_path):
+    """The peer table writes its own Markdown; its rows go to JSON and CSV through data()."""
+    rep = Report("speed", {"date_utc": "x"})
+    rep.text("| my own layout |")
+    rows = [{"system": "glshade 8-bit", "triangles": 1280, "size": 512, "cpu_ms": 1.5},
+            {"system": "pyrender (4x MSAA)", "triangles": 1280, "size": 512, "cpu_ms": 9.0}]
+    rep.data("peers", rows)
+    rep.data("peers skipped", [{"system": "VTK", "reason": "not installed"}])
+    md, js, cs = rep.write(tmp_path / "speed.md")
+    assert "pyrender" not in md.read_text() and "| my own layout |" in md.read_text()
+    data = json.loads(js.read_text())
+    assert data["sections"]["peers"] == rows
+    assert data["sections"]["peers skipped"] == [{"system": "VTK", "reason": "not installed"}]
+    table = list(csv.DictReader(cs.open()))
+    assert [(r["section"], r["system"], r["cpu_ms"]) for r in table[:2]] == \
+        [("peers", "glshade 8-bit", "1.5"), ("peers", "pyrender (4x MSAA)", "9.0")]
+    assert table[2]["reason"] == "not installed"
+
+
 def test_bench_main_writes_all_three(tmp_path, monkeypatch, capsys):
     from glshade.bench import report
 
