@@ -31,6 +31,7 @@ from glshade.batch import store as batch_store
 from glshade.batch.isolate import quarantine
 from glshade.batch.worker import JobResult, init_local_worker, run_job
 from glshade.model.errors import GlshadeError
+from glshade.model.limits import MEMORY_FRACTION, frame_bytes
 from glshade.io.outputs import UsageError
 
 MAX_RESTARTS = 3
@@ -242,7 +243,8 @@ def _client(distributed, target, scheduler):
 
 def check_cluster(client, scheduler: str, jobs) -> None:
     """ClusterError unless the cluster has a worker and every worker has glshade (this
-    version) and every mesh file of ``jobs`` (same path, same bytes)."""
+    version), every mesh file of ``jobs`` (same path, same bytes) and, for each of its
+    threads, the memory for a frame of the largest job."""
     from glshade.batch import probe
     from glshade.version import __version__
 
@@ -256,15 +258,38 @@ def check_cluster(client, scheduler: str, jobs) -> None:
                     for m, digest in zip(j.scene.get("meshes", []), j.mesh_files) if digest})
     probe.by_value()
     answers = client.run(probe.check_worker, __version__, files, on_error="return")
-    names = {a: w.get("name") for a, w in client.scheduler_info()["workers"].items()}
+    memory = client.run(probe.available_memory, on_error="return")
+    workers = client.scheduler_info()["workers"]
     problems = []
     for address, answer in sorted(answers.items()):
         found = answer if isinstance(answer, list) else \
             [f"the check itself failed ({type(answer).__name__}: {answer})"]
-        problems += [f"worker {address} (name {names.get(address)}): {p}" for p in found]
+        found += _memory_problems(workers.get(address, {}), memory.get(address), jobs)
+        name = workers.get(address, {}).get("name")
+        problems += [f"worker {address} (name {name}): {p}" for p in found]
     if problems:
         raise ClusterError(f"--scheduler {scheduler}: {len(problems)} problem(s) on the "
                            "cluster; nothing was rendered:\n  " + "\n  ".join(problems))
+
+
+def _memory_problems(worker: dict, available, jobs) -> list[str]:
+    """[] if the worker's threads can each hold a frame of the largest job within
+    MEMORY_FRACTION of the lesser of its Dask memory limit and its machine's MemAvailable."""
+    limits = [x for x in (worker.get("memory_limit"), available) if isinstance(x, int) and x > 0]
+    if not limits:
+        return []
+    largest = max(jobs, key=lambda j: j.size[0] * j.size[1])
+    threads = int(worker.get("nthreads") or 1)
+    need, have = threads * frame_bytes(largest.size), min(limits)
+    if need <= MEMORY_FRACTION * have:
+        return []
+    w, h = largest.size
+    mb = lambda n: f"{n / 1e6:,.0f} MB"  # noqa: E731 -- close figures: no GB rounding
+    return [f"line {largest.line}: {threads} thread(s) x {w}x{h} images need {mb(need)} "
+            f"(colour + depth + readback) but glshade may use {mb(MEMORY_FRACTION * have)} "
+            f"there ({MEMORY_FRACTION:.0%} of {mb(have)}, the lesser of its memory limit and "
+            "MemAvailable); give the worker more memory (dask worker --memory-limit), fewer "
+            "threads (--nthreads), or render that line smaller"]
 
 
 def _dask_loop(client, distributed, queue, window: int, config, collect) -> None:

@@ -1,5 +1,6 @@
-"""What a Dask worker must have before a batch sends it jobs: glshade (the same version) and
-every mesh file of the manifest at the same path with the same bytes.
+"""What a Dask worker must have before a batch sends it jobs: glshade (the same version),
+every mesh file of the manifest at the same path with the same bytes, and the memory for its
+threads' frames (:func:`available_memory`).
 
 :func:`check_worker` runs *on* each worker, before any job, through ``Client.run``.  It must
 work where glshade is missing, so this module imports nothing of glshade and is pickled by
@@ -38,6 +39,18 @@ def check_worker(version: str, files: list) -> list:
             problems.append(f"{path}: the scene's mesh file differs there from the batch's "
                             "copy (SHA-256); give every worker the same files")
     return problems
+
+
+def available_memory() -> int | None:
+    """This worker machine's ``MemAvailable`` in bytes (Linux), or None where unknown."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
 
 
 def by_value() -> None:

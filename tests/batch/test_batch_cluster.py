@@ -65,10 +65,10 @@ class Cluster:
     def log(self, name) -> str:
         return (self.folder / f"{name}.log").read_text()[-3000:]
 
-    def worker(self, name: str, env=None, wrap=()):
+    def worker(self, name: str, env=None, wrap=(), options=("--nthreads", "1")):
         """A ``dask worker`` without a nanny (SIGKILL ends it for good), one thread."""
         self.workers[name] = self._start(
-            [DASK, "worker", self.address, "--name", name, "--nthreads", "1", "--no-nanny",
+            [DASK, "worker", self.address, "--name", name, *options, "--no-nanny",
              "--host", "127.0.0.1", "--no-dashboard", "--death-timeout", "60",
              "--local-directory", str(self.folder / f"dask-{name}")], f"worker-{name}", env,
             wrap)
@@ -221,4 +221,24 @@ def test_workers_without_glshade_or_without_the_files_are_named(cluster, tmp_pat
                     r"there \(ModuleNotFoundError: No module named 'glshade(\.version)?'\)", bare)
     nofiles, = [x for x in lines if "(name nofiles)" in x]
     assert f"{tmp_path / 'data' / 'tetra.obj'}: the scene's mesh file is missing there" in nofiles
+    assert not (tmp_path / "out").exists()  # nothing written
+
+
+def test_a_worker_without_the_memory_for_the_largest_job_is_named(cluster, tmp_path):
+    """Memory is checked where the frames render: each thread of each worker needs one frame
+    of the largest job within its Dask memory limit and its machine's MemAvailable."""
+    cluster.worker("small", options=("--nthreads", "2", "--memory-limit", "300MB"))
+    cluster.worker("roomy", options=("--nthreads", "1", "--memory-limit", "4GB"))
+    cluster.wait_for_workers(2)
+    lines = orbit_jobs(4, size=(64, 64))
+    lines[2]["size"] = [2048, 2048]   # 151 MB a frame: 2 threads need 302 MB > 80 % of 300 MB
+    m = write_manifest(tmp_path / "jobs.jsonl", lines)
+    rc, out, err = _finish(_batch(m, cluster.address), timeout=120)
+    assert rc == 2, out + err
+    assert "1 problem(s) on the cluster; nothing was rendered" in err, err
+    small, = [x for x in err.splitlines() if "(name small)" in x]
+    assert "line 3: 2 thread(s) x 2048x2048 images need 302 MB" in small, small
+    assert "glshade may use 240 MB there (80% of 300 MB" in small, small
+    assert "--memory-limit" in small and "--nthreads" in small, small
+    assert "(name roomy)" not in err
     assert not (tmp_path / "out").exists()  # nothing written
