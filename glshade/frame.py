@@ -60,7 +60,7 @@ def _chunked(c: np.ndarray, bits: int, srgb: bool) -> np.ndarray:
     out = np.empty(flat.shape, np.uint8 if bits == 8 else np.uint16)
     tmp = np.empty(min(_CHUNK, flat.size), np.float32)
     kernel = _srgb8_chunk if srgb else _linear_chunk
-    with np.errstate(invalid="ignore"):  # signalling NaNs; NaN becomes 0 either way
+    with np.errstate(invalid="ignore", over="ignore"):  # NaN -> 0; x * 255 -> inf -> 255
         for i in range(0, flat.size, _CHUNK):
             n = min(_CHUNK, flat.size - i)
             kernel(flat[i:i + n], out[i:i + n], tmp[:n], bits)

@@ -390,3 +390,16 @@ def test_float64_srgb_keeps_the_float64_encoding():
     # float64 input is sRGB-encoded before rounding to float32, as the definition says
     c = np.random.default_rng(7).uniform(0, 1, (50, 40, 3))
     np.testing.assert_array_equal(gs.quantize(c, srgb=True), definition(c, True))
+
+
+@pytest.mark.parametrize("bits", [8, 16])
+def test_quantize_of_huge_and_nan_values_is_silent(bits):
+    """3e38 * 255 overflows to inf in float32: that is 255 (or 65535), with no RuntimeWarning."""
+    import warnings
+
+    c = np.float32([[[3e38, -3e38, np.nan], [np.inf, 0.5, -np.inf]]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        q = gs.quantize(c, bits=bits)
+    top = (1 << bits) - 1
+    assert q.tolist() == [[[top, 0, 0], [top, round(0.5 * top), 0]]]
