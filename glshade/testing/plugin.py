@@ -4,7 +4,8 @@ Options: ``--glshade-update`` (write missing or changed baselines, and say which
 ``--glshade-artifacts DIR`` (failure pictures; default: a folder in pytest's temporary
 directory), ``--glshade-summary html`` (DIR/summary.html of all failures),
 ``--glshade-backend gl|reference``.  ini: ``glshade_baseline_dir`` (default ``__baselines__``),
-``glshade_baseline_format`` (png or npy), ``glshade_size`` (default 256x256).
+``glshade_baseline_format`` (png or npy), ``glshade_size`` (default 256x256),
+``glshade_dtype`` (auto: 8-bit frames for png baselines, float for npy; or float32, uint8).
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from glshade.testing.artifacts import write_summary
-from glshade.testing.render import SnapshotRenderer
+from glshade.testing.render import SnapshotRenderer, session_dtype
 from glshade.testing.snapshot import GlshadeSnapshot, SnapshotSession, rerun_command
 
 SESSION = pytest.StashKey[SnapshotSession]()
@@ -34,14 +35,21 @@ def pytest_addoption(parser) -> None:
     parser.addini("glshade_baseline_format", "png (RGBA 8-bit) or npy (float32)",
                   default="png")
     parser.addini("glshade_size", "glshade_renderer image size WxH", default="256x256")
+    parser.addini("glshade_dtype", "glshade_renderer frames: auto (uint8 for png baselines, "
+                  "float32 for npy), float32 or uint8", default="auto")
+
+
+def _format(config) -> str:
+    fmt = config.getini("glshade_baseline_format").strip().lower()
+    if fmt not in ("png", "npy"):
+        raise pytest.UsageError(f"glshade_baseline_format: expected png or npy, got {fmt!r}")
+    return fmt
 
 
 def _session(config, basetemp: Path) -> SnapshotSession:
     if SESSION not in config.stash:
         opt = config.option
-        fmt = config.getini("glshade_baseline_format").strip().lower()
-        if fmt not in ("png", "npy"):
-            raise pytest.UsageError(f"glshade_baseline_format: expected png or npy, got {fmt!r}")
+        fmt = _format(config)
         extra = [] if opt.glshade_backend == "gl" else ["--glshade-backend", opt.glshade_backend]
         config.stash[SESSION] = SnapshotSession(
             update=opt.glshade_update,
@@ -61,14 +69,20 @@ def glshade_snapshot(request) -> GlshadeSnapshot:
 
 @pytest.fixture(scope="session")
 def glshade_renderer(request):
-    """One renderer for the session (``--glshade-backend``; size: ini ``glshade_size``)."""
+    """One renderer for the session (``--glshade-backend``; size: ini ``glshade_size``; frame
+    dtype: ini ``glshade_dtype``, see :func:`glshade.testing.render.session_dtype`)."""
     from glshade.io.outputs import UsageError, parse_size
 
+    config = request.config
     try:
-        size = parse_size(request.config.getini("glshade_size"))
+        size = parse_size(config.getini("glshade_size"))
     except UsageError as exc:
         raise pytest.UsageError(f"glshade_size: {exc}".replace("--size: ", "")) from None
-    r = SnapshotRenderer(request.config.option.glshade_backend, size)
+    try:
+        dtype = session_dtype(config.getini("glshade_dtype"), _format(config))
+    except ValueError as exc:
+        raise pytest.UsageError(str(exc)) from None
+    r = SnapshotRenderer(config.option.glshade_backend, size, dtype)
     yield r
     r.close()
 

@@ -1,4 +1,9 @@
-"""The session renderer of the pytest plugin: one backend, one GL context per image size."""
+"""The session renderer of the pytest plugin: one backend, one GL context per image size.
+
+Frames are 8-bit (``dtype="uint8"``: GL quantises into an RGBA8 target) when the session's
+baselines are 8-bit PNGs, which is all such a comparison reads; float (``"float32"``) when they
+are ``.npy``, or when the ini ``glshade_dtype`` or a call's ``dtype=`` asks for float.
+"""
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,27 +11,44 @@ from pathlib import Path
 from glshade.model.errors import EGLError
 
 DEFAULT_SIZE = (256, 256)
+DTYPES = ("auto", "float32", "uint8")
 
 
-def render_frame(renderer, scene, shading: str, **options):
-    """The Frame a snapshot test compares: the float path (``Frame.color`` float32), which the
-    baseline writer quantises.  The one place to switch to a quantised render path."""
-    return renderer.render(scene, shading, **options)
+def session_dtype(setting: str, baseline_format: str) -> str:
+    """The frame dtype of ``glshade_renderer`` for the ini ``glshade_dtype`` (one of
+    :data:`DTYPES`) and ``glshade_baseline_format`` ("png" or "npy"): "auto" renders 8-bit
+    exactly when the baselines are PNGs (8-bit levels of the same pixels, bit for bit)."""
+    setting = setting.strip().lower() or "auto"
+    if setting not in DTYPES:
+        raise ValueError(f"glshade_dtype: expected auto, float32 or uint8, got {setting!r}")
+    if setting == "auto":
+        return "uint8" if baseline_format == "png" else "float32"
+    return setting
+
+
+def render_frame(renderer, scene, shading: str, dtype: str, **options):
+    """The Frame a snapshot test compares: ``dtype`` "uint8" (``Frame.color`` (H, W, 3) uint8
+    levels, equal to ``to_uint8()`` of the float frame) or "float32" (linear float colour)."""
+    return renderer.render(scene, shading, dtype=dtype, **options)
 
 
 class SnapshotRenderer:
-    """``render(scene_or_path, shading="phong", size=None, **options) -> Frame`` on
+    """``render(scene_or_path, shading="phong", size=None, dtype=None, **options) -> Frame`` on
     ``backend`` "gl" or "reference".  size None: the scene file's size, else ``default_size``.
-    GL renderers are made on first use of a size and kept until :meth:`close`."""
+    dtype None: ``default_dtype`` (the plugin passes :func:`session_dtype`).  GL renderers are
+    made on first use of a size and kept until :meth:`close`."""
 
-    def __init__(self, backend: str = "gl", default_size=DEFAULT_SIZE):
+    def __init__(self, backend: str = "gl", default_size=DEFAULT_SIZE,
+                 default_dtype: str = "float32"):
         if backend not in ("gl", "reference"):
             raise ValueError(f"--glshade-backend: expected gl or reference, got {backend!r}")
         self.backend = backend
         self.default_size = tuple(default_size)
+        self.default_dtype = default_dtype
         self._renderers: dict[tuple[int, int], object] = {}
 
-    def render(self, scene, shading: str = "phong", size=None, **options):
+    def render(self, scene, shading: str = "phong", size=None, dtype: str | None = None,
+               **options):
         """A Frame of ``scene`` (a :class:`glshade.Scene` or a scene file path)."""
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene
@@ -34,7 +56,8 @@ class SnapshotRenderer:
             loaded = load_scene(scene)
             scene, size = loaded.scene, size or loaded.size
         size = tuple(size or self.default_size)
-        return render_frame(self._renderer(size), scene, shading, **options)
+        return render_frame(self._renderer(size), scene, shading, dtype or self.default_dtype,
+                            **options)
 
     def _renderer(self, size):
         if size not in self._renderers:
@@ -65,9 +88,11 @@ class ReferenceRenderer:
         self.size = tuple(size)
 
     def render(self, scene, shading: str = "phong", **options):
-        from glshade.reference.renderer import render_reference
+        """``glshade.render`` on the reference backend (dtype "uint8": quantised by
+        :meth:`Frame.to_uint8`, as the GL target quantises)."""
+        from glshade.render import render
 
-        return render_reference(scene, shading, self.size, **options)
+        return render(scene, shading, self.size, backend="reference", **options)
 
     def close(self) -> None:
         """Nothing to free (no GL)."""

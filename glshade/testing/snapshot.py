@@ -6,7 +6,10 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from glshade.diff import SizeMismatchError, diff
+from glshade.frame import Frame
 from glshade.testing.artifacts import Failure, write_failure, write_image
 from glshade.tolerance import Tolerance
 
@@ -75,6 +78,8 @@ class GlshadeSnapshot:
         when the baseline was just written (--glshade-update)."""
         __tracebackhide__ = True
         tol = Tolerance.of(tolerance, **fields)
+        check_float_for_npy(image, "." + format if format else self.session.extension,
+                            self.nodeid)
         path = self._next_path(name, "." + format if format else None)
         self.session.compared += 1
         if not path.exists():
@@ -118,6 +123,15 @@ class GlshadeSnapshot:
         if report is not None:
             lines.append(str(report))
         return "\n".join(lines)
+
+
+def check_float_for_npy(image, extension: str, nodeid: str) -> None:
+    """An ``.npy`` baseline holds float colour: an 8-bit Frame cannot be compared with it (its
+    float checks would silently not run) nor written as one.  Raises ValueError with the fix."""
+    if extension == ".npy" and isinstance(image, Frame) and image.color.dtype == np.uint8:
+        raise ValueError(f"{nodeid}: a float (.npy) baseline was asked for but the frame is "
+                         "8-bit (dtype='uint8'); render it with glshade_renderer.render(..., "
+                         "dtype='float32'), or set the ini glshade_dtype = float32")
 
 
 def rerun_command(rootpath: Path, invocation_dir: Path, extra: list[str]):

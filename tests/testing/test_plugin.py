@@ -127,9 +127,10 @@ import glshade as gs
 def test_two(glshade_renderer, glshade_snapshot):
     scene = gs.Scene(meshes=[gs.icosphere(1.0, 2)])
     frame = glshade_renderer.render(scene, "gouraud")
-    assert frame.size == (40, 30)
+    assert frame.size == (40, 30) and frame.color.dtype == np.uint8   # png baselines: 8-bit
     glshade_snapshot.assert_match(frame)
-    glshade_snapshot.assert_match(frame, format="npy")
+    glshade_snapshot.assert_match(glshade_renderer.render(scene, "gouraud", dtype="float32"),
+                                  format="npy")
     glshade_snapshot.assert_match(frame.to_uint8(), name="rgb")
     import sys
     assert "moderngl" not in sys.modules     # the reference backend needs no GL at all
