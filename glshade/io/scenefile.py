@@ -1,10 +1,11 @@
 """Scene files: TOML or JSON, one schema (README "Scene files"), read into a :class:`Scene`.
 
 Errors name the file, the field path and the problem (``scene.toml: lights[1].kind: 'spott'
-is not one of point, directional, spot``); syntax errors give line and column
-(``scene.toml:3:7: TOML syntax error: ...``).  A scene file is data only: nothing in it runs
-code, and the only files read are the scene file and the mesh files it names (a mesh's own
-references -- OBJ material libraries, textures, external glTF buffers -- are refused).
+is not one of point, directional, spot``); syntax errors give line, column, the line and
+what to fix (``scene.toml:3:7: TOML syntax error: Invalid value in `ambient =`; fix: ...``).
+A scene file is data only: nothing in it runs code, and the only files read are the scene
+file and the mesh files it names (a mesh's own references -- OBJ material libraries,
+textures, external glTF buffers -- are refused).
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.io.schema import Table, fail, prefixed
 from glshade.io.scenemesh import build_mesh
+from glshade.io.toml_hints import describe
 
 try:
     import tomllib
@@ -100,7 +102,8 @@ def parse_text(text: str, path: Path) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         line, col, message = _toml_position(str(exc), text)
-        raise SceneFileError(f"{path}:{line}:{col}: TOML syntax error: {message}") from None
+        raise SceneFileError(f"{path}:{line}:{col}: TOML syntax error: "
+                             f"{describe(message, text, line)}") from None
 
 
 class DuplicateKeyError(ValueError):

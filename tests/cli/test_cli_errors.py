@@ -34,9 +34,13 @@ SCENE_CASES = [
     ("top-level-typo", "s.toml", 'ambiant = 0.2\n' + MESH_OK,
      ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, lights, meshes, shading, size, "
      "specular_model, two_sided"),
-    ("toml-syntax", "s.toml", 'ambient = \n' + MESH_OK, ":1:11: TOML syntax error: Invalid value"),
+    ("toml-syntax", "s.toml", 'ambient = \n' + MESH_OK, ":1:11: TOML syntax error: Invalid value "
+     "in `ambient =`; fix: put a value after '=': a number (0.15), a string in double quotes "
+     '("plastic"), true or false, an array ([0, 0, 4]) or an inline table ({ preset = "gold" })'),
     ("toml-duplicate", "s.toml", MESH_OK + 'subdivisions = 2\n',
-     ":4:17: TOML syntax error: Cannot overwrite a value"),
+     ":4:17: TOML syntax error: Cannot overwrite a value in `subdivisions = 2`; fix: "
+     "'subdivisions' is already set in this table: keep one (each [[meshes]] or [[lights]] "
+     "header starts a new entry)"),
     ("json-syntax", "s.json", '{\n  "ambient": 0.2,\n}\n',
      ":3:1: JSON syntax error: Expecting property name enclosed in double quotes"),
     ("json-duplicate", "s.json", '{"ambient": 0.2, "ambient": 0.3, "meshes": []}',
