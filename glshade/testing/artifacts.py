@@ -9,13 +9,16 @@ from pathlib import Path
 import numpy as np
 
 from glshade.diff import DiffReport, heat_rgb
-from glshade.frame import Frame, atomic_write, quantize
+from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.io.images import read_image
 
 FONT_SIZE = 13
 LINE = FONT_SIZE + 5   # caption line height, px
 MARGIN = 10            # px around and between the pictures
 MIN_WIDTH = 192        # pictures narrower than this are enlarged by a whole factor
+# the sRGB level showing each linear level (the panel is one sRGB picture: heat colours are
+# display colours, frames and baselines hold linear levels)
+SRGB_OF_LINEAR = quantize(np.arange(256) / 255.0, srgb=True)
 
 
 @dataclass
@@ -31,7 +34,8 @@ class Failure:
 
 def write_image(image, path: Path) -> Path:
     """Write a Frame (RGBA: coverage in alpha) or an (H, W, 3 | 4) array as ``.png`` (8-bit;
-    float and 16-bit values quantised) or ``.npy`` (float32 for floats), atomically."""
+    float and 16-bit values quantised; linear levels, tagged so) or ``.npy`` (float32 for
+    floats), atomically."""
     if isinstance(image, Frame):
         return image.save(path, alpha=True)
     arr = np.asarray(image)
@@ -50,10 +54,12 @@ def _levels(arr: np.ndarray) -> np.ndarray:
 
 
 def _write_png(path: Path, pixels: np.ndarray) -> Path:
+    """An 8-bit PNG of linear levels, tagged linear (gAMA 1.0) as Frame.save tags them."""
     from PIL import Image
 
     mode = "RGBA" if pixels.shape[2] == 4 else "RGB"
-    return atomic_write(path, lambda f: Image.fromarray(pixels, mode).save(f, "PNG"))
+    return atomic_write(path, lambda f: Image.fromarray(pixels, mode).save(
+        f, **pil_png(srgb=False)))
 
 
 def rgb_levels(image) -> np.ndarray:
@@ -72,7 +78,7 @@ def write_failure(folder: Path, expected, actual, report: DiffReport | None,
     exp, act = rgb_levels(expected), rgb_levels(actual)
     files = {"expected": _write_png(folder / "expected.png", exp),
              "actual": write_image(actual, folder / "actual.png")}
-    cells = [("expected (baseline)", exp), ("actual", act)]
+    cells = [("expected (baseline)", SRGB_OF_LINEAR[exp]), ("actual", SRGB_OF_LINEAR[act])]
     if report is not None:
         files["heatmap"] = report.heatmap(folder / "heatmap.png")
         heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
@@ -86,9 +92,9 @@ def write_failure(folder: Path, expected, actual, report: DiffReport | None,
 
 
 def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]) -> Path:
-    """Pictures side by side (enlarged alike, nearest neighbour, if small), a caption (lines
-    split at newlines) above each and the ``head`` lines above all; ASCII text in Pillow's
-    built-in font."""
+    """Pictures (sRGB levels) side by side (enlarged alike, nearest neighbour, if small), a
+    caption (lines split at newlines) above each and the ``head`` lines above all; ASCII text
+    in Pillow's built-in font.  The PNG carries the sRGB and gAMA chunks (:func:`pil_png`)."""
     from PIL import Image, ImageDraw, ImageFont
 
     factor = max(1, -(-MIN_WIDTH // max(c[1].shape[1] for c in cells)))
@@ -111,7 +117,7 @@ def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]
     if factor > 1:
         draw.text((MARGIN, MARGIN + len(head) * LINE), f"(pictures enlarged x{factor})",
                   fill=(90, 90, 90), font=font)
-    return atomic_write(path, lambda f: canvas.save(f, "PNG"))
+    return atomic_write(path, lambda f: canvas.save(f, **pil_png(srgb=True)))
 
 
 def _fit(text: str, width: int, font) -> str:
