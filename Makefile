@@ -38,11 +38,14 @@ fuzz: system $(STAMP)
 	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz
 
 # speed bench, the accuracy sweep (issue 4; its plot and FLIP packages come with the
-# test extra, a superset of the bench extra), both into docs/bench/; then the BRDF report
-# (issue 17) into docs/brdf/arbitrary.md
+# test extra), both into docs/bench/; then the BRDF report (issue 17) into docs/brdf/arbitrary.md.
+# The bench extra adds meshoptimizer (vertex-cache rows; compiled, so it may fail: then they
+# are skipped and the report says so); the plugin's per-test cost goes to docs/bench/plugin.md
 bench: system $(STAMP)
 	mkdir -p docs/bench
+	$(VBIN)/python -m pip install --quiet ".[bench]" || echo "bench: the bench extra (meshoptimizer) did not install; its rows are skipped"
 	$(VBIN)/python -m glshade.bench -o docs/bench/speed.md
+	$(VBIN)/python -m glshade.bench.plugin -o docs/bench/plugin.md
 	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
 	$(VBIN)/python -m glshade.bench.brdf_report --out docs/brdf
 

@@ -69,8 +69,8 @@ def lines(rows: list[dict], tests: int) -> list[str]:
            "| size | triangles | float32 frames ms | uint8 frames ms | float / uint8 | saved ms |",
            "|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
-        out.append(f"| {r['size']}² | {r['triangles']:,} | {r['float_ms'].cell()} | {r['uint8_ms'].cell()} | "
-                   f"{r['ratio']:.2f} | {r['saved_ms']:.2f} |")
+        out.append(f"| {r['size']}² | {r['triangles']:,} | {r['float_ms'].cell()} | "
+                   f"{r['uint8_ms'].cell()} | {r['ratio']:.2f} | {r['saved_ms']:.2f} |")
     return out
 
 

@@ -75,6 +75,11 @@ def report(args) -> Report:
     rep.table("reference vs GL", ref, [("triangles", "triangles", ""), ("GL ms", "gl_ms", ".2f"),
                                        ("reference ms", "reference_ms", ".0f"),
                                        ("reference / GL", "ratio", lambda v: f"{v:.0f}×")])
+    from glshade.bench import vertex_cache
+
+    rep.text("", *vertex_cache.lines(sum((vertex_cache.measure(
+        5 if args.quick else 7, size, 2 if args.quick else 6, 3 if args.quick else 10)
+        for size in ([256] if args.quick else [512, 1024])), [])))
     from glshade.bench import peers
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],
