@@ -47,17 +47,23 @@ def _cell(paths: dict, scene, session, folder: Path, tests: int) -> dict:
     update = SnapshotSession(**{**session.__dict__, "update": True})
     _snapshot(update, folder).assert_match(paths["float32"].render(scene))   # the baseline
     times = {dt: [] for dt in paths}
+    render = {dt: [] for dt in paths}
     for _ in range(tests + 1):                     # the first round warms both paths up
         for dt, renderer in paths.items():
             t = time.perf_counter()
-            report = _snapshot(session, folder).assert_match(renderer.render(scene))
+            frame = renderer.render(scene)
+            t1 = time.perf_counter()
+            report = _snapshot(session, folder).assert_match(frame)
             times[dt].append(1e3 * (time.perf_counter() - t))
+            render[dt].append(1e3 * (t1 - t))
             if not report.passed:
                 raise AssertionError(f"{dt}: the frame does not match its own baseline")
     f, u = Timing(times["float32"][1:]), Timing(times["uint8"][1:])
+    rf, ru = Timing(render["float32"][1:]), Timing(render["uint8"][1:])
     for path in folder.rglob("*.png"):
         path.unlink()
-    return {"float_ms": f, "uint8_ms": u, "ratio": f / u, "saved_ms": f - u}
+    return {"float_ms": f, "uint8_ms": u, "ratio": f / u, "saved_ms": f - u,
+            "render_float_ms": rf, "render_uint8_ms": ru, "render_ratio": rf / ru}
 
 
 def lines(rows: list[dict], tests: int) -> list[str]:
@@ -66,11 +72,13 @@ def lines(rows: list[dict], tests: int) -> list[str]:
     out = ["## The pytest plugin: ms per snapshot test, float vs 8-bit frames", "",
            f"render + `assert_match` against a PNG baseline; median (min–max) of {tests} tests "
            f"per path, interleaved; load average {load} ({os.cpu_count()} CPUs)", "",
-           "| size | triangles | float32 frames ms | uint8 frames ms | float / uint8 | saved ms |",
-           "|---:|---:|---:|---:|---:|---:|"]
+           "| size | triangles | float32 frames ms | uint8 frames ms | float / uint8 | saved ms "
+           "| of which render: float / uint8 ms |", "|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         out.append(f"| {r['size']}² | {r['triangles']:,} | {r['float_ms'].cell()} | "
-                   f"{r['uint8_ms'].cell()} | {r['ratio']:.2f} | {r['saved_ms']:.2f} |")
+                   f"{r['uint8_ms'].cell()} | {r['ratio']:.2f} | {r['saved_ms']:.2f} | "
+                   f"{float(r['render_float_ms']):.2f} / {float(r['render_uint8_ms']):.2f} "
+                   f"({r['render_ratio']:.2f}×) |")
     return out
 
 
