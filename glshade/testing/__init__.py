@@ -8,7 +8,8 @@ it adds options and fixtures only, so it does nothing until a test asks for its 
   baseline ``<test folder>/__baselines__/<module>/<test>[-<name>].png`` (RGBA: coverage in
   alpha) within a :class:`glshade.Tolerance`;
 * ``glshade_renderer`` (session scope): ``render(scene_or_path, shading="phong", size=None,
-  **options) -> Frame`` on the backend ``--glshade-backend`` picks (one EGL context per size);
+  dtype=None, **options) -> Frame`` on the backend ``--glshade-backend`` picks (one EGL context
+  per size); 8-bit frames for PNG baselines, float for ``.npy`` ones or ``dtype="float32"``;
 * ``pytest --glshade-update`` writes missing or changed baselines; ``--glshade-artifacts DIR``
   and ``--glshade-summary html`` say where failure pictures and their summary page go.
 """
