@@ -77,9 +77,11 @@ def report(args) -> Report:
                                        ("reference / GL", "ratio", lambda v: f"{v:.0f}×")])
     from glshade.bench import vertex_cache
 
-    rep.text("", *vertex_cache.lines(sum((vertex_cache.measure(
-        5 if args.quick else 7, size, 2 if args.quick else 6, 3 if args.quick else 10)
-        for size in ([256] if args.quick else [512, 1024])), [])))
+    orders = sum((vertex_cache.measure(5 if args.quick else 7, size, 2 if args.quick else 6,
+                                       3 if args.quick else 10)
+                  for size in ([256] if args.quick else [512, 1024])), [])
+    rep.text("", *vertex_cache.lines(orders))
+    rep.data("vertex cache", [vertex_cache.record(r) for r in orders])
     from glshade.bench import peers
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],

@@ -152,6 +152,14 @@ def measure(level: int, size: int, rounds: int, frames: int) -> list[dict]:
     return rows
 
 
+def record(row: dict) -> dict:
+    """A row of :func:`measure` as plain values (the JSON and CSV of the speed report)."""
+    return {"size": row["size"], "order": row["order"], "triangles": row["triangles"],
+            "fifo32_acmr": row["acmr"], "vsplit_acmr": row["vsplit"],
+            "reorder_ms": row["reorder_ms"], "ms": float(row["ms"]), "ratio": row["ratio"],
+            "pixels_differ": row["pixels_differ"]}
+
+
 def lines(rows: list[dict]) -> list[str]:
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     out = [f"## Vertex-cache ordering ({rows[0]['triangles']:,}-triangle icosphere, 8-bit "

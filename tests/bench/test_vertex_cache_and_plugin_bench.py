@@ -31,6 +31,8 @@ def test_every_order_draws_the_same_image():
     assert "| 64² | original | " in text and "original + fetch: 64² " in text
     # the scene the table times is the one the bench names (1,280 triangles at level 3)
     assert rows[0]["triangles"] == 1280
+    rec = vc.record(rows[0])
+    assert rec["order"] == "original" and rec["ratio"] == 1.0 and isinstance(rec["ms"], float)
 
 
 def test_plugin_bench_times_both_paths_against_one_baseline():
