@@ -23,7 +23,8 @@ THETAS = (30.0, 60.0)
 
 
 def closed_form(result: GonioResult):
-    """f(wi, wo) of the geometry's exact answer (single bounce), or None (brushed metal)."""
+    """f(wi, wo) of the geometry's exact answer (single bounce), or None (brushed metal,
+    velvet: velvet is drawn beside the Lambertian of its albedo instead)."""
     p = result.params
     if result.geometry == "lambert-plane":
         return lambda wi, wo: A.lambert(wi, wo, p["rho"])
@@ -55,6 +56,11 @@ def curves(path):
             out.append((f"closed form{single}, L = {r.L}",
                         lambda wi, wo: evaluate_matrix(band, r.L, wi, wo), "--"))
         out.append((f"closed form{single}", exact, ":"))
+    elif r.geometry == "velvet":        # no closed form: the Lambertian of the same albedo
+        rho = r.albedo
+        out.append((f"Lambertian, same albedo {rho:.3f}",
+                    lambda wi, wo: np.where((wi[..., 2] > 0) & (wo[..., 2] > 0), rho / np.pi,
+                                            0.0), ":"))
     albedo = lambda th: r.directional_albedo(np.cos(np.radians(th)))  # noqa: E731
     params = ", ".join(f"{k}={v}" for k, v in r.params.items() if k != "max_bounces")
     title = f"simulated {r.geometry} ({params}); {r.rays} rays, max se {r.max_se():.1e}"

@@ -23,11 +23,10 @@ Rays are split into ``batches`` independent batches (each with its own generator
 ``default_rng([seed, b])``); the per-coefficient standard error is the batch standard
 deviation / sqrt(batches).
 
-Micro-geometries (each with a closed-form answer except the last):
-  LambertPlane(rho)                 f = rho/pi
-  BeckmannMicrosurface(m, ...)      single bounce: D G1(wi) G1(wo) / (4 cos cos), F = 1
-  VGrooves(m, ...)                  single bounce: D G_vcavity / (4 cos cos), F = 1
-  BrushedMetal(depth, ...)          parallel circular-arc mirror grooves (anisotropic)
+The micro-geometries are in :mod:`glshade.brdf.micro` (Lambert plane, Beckmann
+microsurface, V-grooves, brushed metal, velvet); evaluation and baking of the matrix in
+:mod:`glshade.brdf.sheval`, the exact references in :mod:`glshade.brdf.exact` (all
+re-exported here).
 """
 from __future__ import annotations
 
@@ -41,12 +40,18 @@ from pathlib import Path
 import numpy as np
 
 from glshade.brdf import sh
+from glshade.brdf.exact import (lambert_matrix, lambert_predicted_se, project_isotropic,
+                                white_furnace)
+from glshade.brdf.sampling import sample_cosine
+from glshade.brdf.sheval import (GONIO_TABLE_SHAPE, azimuthal_average, bake, direction,
+                                 evaluate_matrix, gonio_table, kernel_from_matrix)
 from glshade.frame import atomic_write
-from glshade.brdf.tables import table_from_function
-from glshade.brdf.micro import sample_cosine
 
 FORMAT = "glshade-gonio-1"
-GONIO_TABLE_SHAPE = (32, 32, 64)   # an L <= 16 SH BRDF varies slowly: 32 theta bins suffice
+__all__ = ["FORMAT", "GONIO_TABLE_SHAPE", "GonioResult", "azimuthal_average", "bake",
+           "direction", "evaluate_matrix", "gonio_table", "kernel_from_matrix",
+           "lambert_matrix", "lambert_predicted_se", "project_isotropic", "simulate",
+           "white_furnace"]
 
 
 # --------------------------------------------------------------------------- the SH matrix
@@ -274,151 +279,3 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         albedo_se=float(np.std(w_batch, ddof=1) / np.sqrt(batches)), lost=lost,
         mean_bounces=bounce_sum / rays, seconds=time.perf_counter() - t0,
         extra={} if symmetrise else {"symmetrised": False})
-
-
-# --------------------------------------------------------------------------- evaluation
-
-
-def kernel_from_matrix(C, L, wi, wo):
-    """K_L(wi, wo) = Y(wi) C Y(wo)^T for broadcastable (..., 3) direction arrays, (...,)."""
-    wi, wo = np.broadcast_arrays(np.asarray(wi, float), np.asarray(wo, float))
-    shape = wi.shape[:-1]
-    yi = sh.sh_eval(wi.reshape(-1, 3), L)
-    yo = sh.sh_eval(wo.reshape(-1, 3), L)
-    return np.einsum("nj,jk,nk->n", yi, np.asarray(C), yo).reshape(shape)
-
-
-def evaluate_matrix(C, L, wi, wo, cos_min=0.05):
-    """f(wi, wo) = max(K_L, 0) / (max(cos_i, cos_min) max(cos_o, cos_min)), (...,) in 1/sr.
-
-    0 unless both cosines are > 0.  K_L is clamped at 0 (truncation ringing makes it
-    negative in places); cos_min bounds the division at grazing angles, where the
-    truncated K_L does not vanish: so f <= max K_L / cos_min^2 everywhere.  f cos(theta_i),
-    what a renderer multiplies by the light, is then <= max K_L / cos_min."""
-    wi, wo = np.broadcast_arrays(np.asarray(wi, float), np.asarray(wo, float))
-    k = np.maximum(kernel_from_matrix(C, L, wi, wo), 0.0)
-    ci, co = wi[..., 2], wo[..., 2]
-    f = k / (np.maximum(ci, cos_min) * np.maximum(co, cos_min))
-    return np.where((ci > 0.0) & (co > 0.0), f, 0.0)
-
-
-def _dir(theta, phi):
-    st = np.sin(theta)
-    return np.stack([st * np.cos(phi), st * np.sin(phi), np.cos(theta)], axis=-1)
-
-
-def bake(result, n_theta=32, n_phi=64, cos_min=0.05):
-    """Tabulate f of a :class:`GonioResult` at bin centres.
-
-    Isotropic: table (n_theta, n_theta, n_phi) over (theta_i, theta_o, phi_d), theta in
-    [0, pi/2), phi_d = phi_o - phi_i in [0, pi] (the mirror symmetry of the reduced form).
-    Anisotropic: (n_theta, n_phi, n_theta, n_phi) over (theta_i, phi_i, theta_o, phi_o),
-    phi in [0, 2 pi).  Returns dict(table=..., theta=centres, phi=centres, axes=names)."""
-    th = (np.arange(n_theta) + 0.5) * (0.5 * np.pi / n_theta)
-    C = result.full()
-    if result.isotropic:
-        ph = (np.arange(n_phi) + 0.5) * (np.pi / n_phi)
-        ti, to, pd = np.meshgrid(th, th, ph, indexing="ij")
-        wi = _dir(ti, np.zeros_like(ti))
-        wo = _dir(to, pd)
-        axes = ("theta_i", "theta_o", "phi_d")
-    else:
-        ph = (np.arange(n_phi) + 0.5) * (2.0 * np.pi / n_phi)
-        ti, pi_, to, po = np.meshgrid(th, ph, th, ph, indexing="ij")
-        wi = _dir(ti, pi_)
-        wo = _dir(to, po)
-        axes = ("theta_i", "phi_i", "theta_o", "phi_o")
-    table = evaluate_matrix(C, result.L, wi, wo, cos_min=cos_min)
-    return {"table": table, "theta": th, "phi": ph, "axes": axes, "cos_min": cos_min}
-
-
-# --------------------------------------------------------------------------- exact references
-
-
-def project_isotropic(f, L, n_theta=64, n_phi=128):
-    """Packed isotropic SH matrix of K = f cos cos for a BRDF callable f(wi, wo) (...,),
-    by quadrature: Gauss-Legendre in z_i, z_o on [0, 1], midpoint in phi_d on [0, 2 pi):
-
-        B_m[l, l'] = 2 pi int int int P_l^m(z_i) P_l'^m(z_o) K cos(m phi_d) dz_i dz_o dphi_d.
-    """
-    z, wz = sh.gauss_legendre(n_theta, 0.0, 1.0)
-    ph = (np.arange(n_phi) + 0.5) * (2.0 * np.pi / n_phi)
-    zi, zo, pd = np.meshgrid(z, z, ph, indexing="ij")
-    si, so = np.sqrt(1 - zi * zi), np.sqrt(1 - zo * zo)
-    wi = np.stack([si, np.zeros_like(si), zi], axis=-1)
-    wo = np.stack([so * np.cos(pd), so * np.sin(pd), zo], axis=-1)
-    K = f(wi, wo) * zi * zo
-    P = sh.legendre_normalized(z, L)
-    out = []
-    dphi = 2.0 * np.pi / n_phi
-    for m in range(L + 1):
-        km = np.tensordot(K, np.cos(m * ph), axes=([2], [0])) * dphi      # (n_theta, n_theta)
-        pw = P[m] * wz[:, None]                                             # (n_theta, L+1-m)
-        out.append((2.0 * np.pi * pw.T @ km @ pw).ravel())
-    return np.concatenate(out)
-
-
-def lambert_matrix(rho, L):
-    """Exact packed isotropic C of the Lambertian plane: only B_0 = (rho/pi) a a^T."""
-    a = sh.hemisphere_cos_moments(L)
-    packed = np.zeros(sh.iso_size(L))
-    packed[: (L + 1) ** 2] = (rho / np.pi * np.outer(a, a)).ravel()
-    return packed
-
-
-def lambert_predicted_se(rho, L, rays, n=128):
-    """Predicted standard error of the (symmetrised, isotropic) estimate for the Lambertian
-    plane, packed like C.
-
-    wi, wo are independent with pdf cos/pi; the rotation-averaged sample is
-    X_ll' = pi rho P_l^m(z_i) P_l'^m(z_o) cos(m dphi), dphi uniform, and the symmetrised
-    S = (X_ll' + X_l'l)/2 has E[S^2] = pi^2 rho^2 c_m (M_ll M_l'l' + M_ll'^2) / 2 with
-    M_ll' = E[P_l^m P_l'^m] (z ~ 2 z dz), c_0 = 1, c_m = 1/2; se = sqrt((E[S^2] - B^2)/rays)."""
-    z, wz = sh.gauss_legendre(n, 0.0, 1.0)
-    P = sh.legendre_normalized(z, L)
-    exact = lambert_matrix(rho, L)
-    out = []
-    for m in range(L + 1):
-        M = (P[m] * (2.0 * wz * z)[:, None]).T @ P[m]
-        d = np.diag(M)
-        c2 = 1.0 if m == 0 else 0.5
-        out.append((np.pi ** 2 * rho ** 2 * c2 * 0.5 * (np.outer(d, d) + M * M)).ravel())
-    var = np.concatenate(out) - exact ** 2
-    return np.sqrt(np.maximum(var, 0.0) / rays)
-
-
-def white_furnace(geometry, rays_per_bin=20_000, bins=8, seed=0):
-    """Directional albedo int f cos(theta_o) dwo by tracing: incidence with cos(theta_i)
-    uniform in each of ``bins`` bins of [0, 1], phi uniform; the albedo is the mean
-    throughput.  Returns (cos_centres (bins,), albedo (bins,), standard error (bins,))."""
-    rng = np.random.default_rng([int(seed), 7919])
-    edges = np.linspace(0.0, 1.0, bins + 1)
-    alb, se = np.empty(bins), np.empty(bins)
-    for b in range(bins):
-        c = edges[b] + (edges[b + 1] - edges[b]) * rng.random(rays_per_bin)
-        c = np.maximum(c, 1e-6)
-        phi = 2.0 * np.pi * rng.random(rays_per_bin)
-        s = np.sqrt(1.0 - c * c)
-        wi = np.stack([s * np.cos(phi), s * np.sin(phi), c], axis=-1)
-        _, w, _ = geometry.trace(wi, rng)
-        alb[b] = w.mean()
-        se[b] = w.std(ddof=1) / np.sqrt(rays_per_bin)
-    return 0.5 * (edges[1:] + edges[:-1]), alb, se
-
-
-def azimuthal_average(result) -> np.ndarray:
-    """Full SH matrix of a GonioResult, averaged over rotations about the normal (the
-    isotropic part: matching |m| blocks only; an isotropic result is returned as it is)."""
-    if result.isotropic:
-        return result.full()
-    return sh.iso_to_full(sh.full_to_iso(result.full(), result.L), result.L)
-
-
-def gonio_table(result, shape=GONIO_TABLE_SHAPE, cos_min=0.05):
-    """Bake a simulated :class:`GonioResult` (grey) into a table:
-    f = max(K_L, 0) / (max(cos_i, cos_min) max(cos_o, cos_min)) at the bin centres
-    (:func:`evaluate_matrix`).  An anisotropic result is baked as its
-    :func:`azimuthal_average` (the renderers have no tangent frame yet)."""
-    C = azimuthal_average(result)
-    return table_from_function(lambda wi, wo: evaluate_matrix(C, result.L, wi, wo, cos_min),
-                               shape, name=f"simulated {result.geometry}")
