@@ -169,10 +169,12 @@ def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact"
     return np.where(nl > 0.0, s, 0.0)
 
 
-def shade(P, N, V, c, material, lights, key):
+def shade(P, N, V, c, material, lights, key, T=None):
     """Outgoing intensity I (..., 3) at points P with unit normals N, view directions V.
 
-    P, N, V: (..., 3); c: (..., 3) per-point colour multiplying ka and kd.
+    P, N, V: (..., 3); c: (..., 3) per-point colour multiplying ka and kd; T: (..., 3)
+    tangents (any length, not orthogonalised), used only by an anisotropic table
+    (key.brdf_aniso).
     material: :class:`glshade.plan.lightset.MaterialTerms`; lights: :class:`glshade.plan.lightset.LightSet`
     (eye-relative positions); key: :class:`glshade.plan.variant.VariantKey` -- terms the key
     leaves out are skipped here exactly as the GLSL ``#if`` blocks skip them.
@@ -182,20 +184,21 @@ def shade(P, N, V, c, material, lights, key):
     if key.emissive:
         out = out + material.ke
     for i in range(key.n_directional):
-        out = out + light_term(N, lights.dir_L[i], V, c, 1.0, lights.dir_I[i], material, key)
+        out = out + light_term(N, lights.dir_L[i], V, c, 1.0, lights.dir_I[i], material, key,
+                               T)
     for i in range(key.n_point):
         Lv = lights.point_pos[i] - P
         L = safe_normalize(Lv)
         att = falloff(lights.point_att[i], lights.point_range[i], Lv, key.attenuated,
                       key.ranged)
-        out = out + light_term(N, L, V, c, att, lights.point_I[i], material, key)
+        out = out + light_term(N, L, V, c, att, lights.point_I[i], material, key, T)
     for i in range(key.n_spot):
         Lv = lights.spot_pos[i] - P
         L = safe_normalize(Lv)
         att = falloff(lights.spot_att[i], lights.spot_range[i], Lv, key.attenuated,
                       key.ranged)
         att = att * spot_factor(L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
-        out = out + light_term(N, L, V, c, att, lights.spot_I[i], material, key)
+        out = out + light_term(N, L, V, c, att, lights.spot_I[i], material, key, T)
     return out
 
 
@@ -210,9 +213,13 @@ def falloff(coeffs, r, Lv, attenuated=True, ranged=True):
     return att * range_window(d, r) if ranged else att
 
 
-def light_term(N, L, V, c, att, intensity, material, key):
+def light_term(N, L, V, c, att, intensity, material, key, T=None):
     """att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c *
-    tabulated_brdf for a tabulated material (key.brdf_table); att scalar or (...,)."""
+    tabulated_brdf for a tabulated material (key.brdf_table), tabulated_brdf_aniso with the
+    tangents T for an anisotropic one (key.brdf_aniso); att scalar or (...,)."""
+    if key.brdf_aniso:
+        term = c * tabulated_brdf_aniso(N, T, L, V, material.brdf)
+        return np.asarray(att)[..., None] * intensity * term
     if key.brdf_table:
         term = c * tabulated_brdf(N, L, V, material.brdf)
         return np.asarray(att)[..., None] * intensity * term
@@ -292,4 +299,49 @@ def tabulated_brdf(N, L, V, table):
     """pi * f(L, V) * max(N.L, 0) (..., 3) of a tabulated BRDF (glshade's units: ks*S of the
     analytic models); f = :func:`brdf_lookup` at :func:`rusinkiewicz` (N, L, V)."""
     f = brdf_lookup(rusinkiewicz(N, L, V), table)
+    return np.pi * f * diffuse(N, L)[..., None]
+
+
+# --- anisotropic tables (glshade.model.brdf_aniso: equal-area disk about N, tangent frame) ---
+
+def disk_coordinates(N, Tp, B, W):
+    """(a, b) (..., 2) of unit directions W: (W.Tp, W.B) / sqrt(1 + max(N.W, 0)), the
+    Lambert equal-area projection about N in the frame (Tp, B, N) (unit disk for W above the
+    horizon; a direction below maps where its mirror image above does)."""
+    s = 1.0 / np.sqrt(1.0 + np.maximum(_dot(N, W), 0.0))
+    return np.stack([_dot(W, Tp) * s, _dot(W, B) * s], axis=-1)
+
+
+def aniso_coordinates(N, T, L, V):
+    """(a_i, b_i, a_o, b_o) (..., 4) of the pair (L, V): :func:`disk_coordinates` in the frame
+    Tp = safe_normalize(T - (N.T) N), B = N x Tp (both zero where T is parallel to N: every
+    direction then maps to the centre; finite)."""
+    N, T, L, V = (np.asarray(a, dtype=np.float64) for a in (N, T, L, V))
+    Tp = safe_normalize(T - _dot(N, T)[..., None] * N)
+    B = np.cross(N, Tp)
+    return np.concatenate(np.broadcast_arrays(disk_coordinates(N, Tp, B, L),
+                                              disk_coordinates(N, Tp, B, V)), axis=-1)
+
+
+def aniso_lookup(coords, table):
+    """f (..., 3) in 1/sr: ``table`` (n, n, n, n, 3) 4-linearly interpolated at ``coords``
+    (a_i, b_i, a_o, b_o) (..., 4); texel coordinate u = (n - 1) (c + 1) / 2 per axis, clamped
+    (:func:`table_axis`).  Weights multiply in the GLSL twin's order."""
+    coords = np.asarray(coords, dtype=np.float64)
+    n = table.shape[0]
+    axes = [table_axis(0.5 * (n - 1) * (coords[..., k] + 1.0), n, False) for k in range(4)]
+    out = 0.0
+    for bits in np.ndindex(2, 2, 2, 2):
+        idx, w = [], 1.0
+        for (i0, i1, t), bit in zip(axes, bits):
+            idx.append(i1 if bit else i0)
+            w = w * (t if bit else 1.0 - t)
+        out = out + w[..., None] * table[tuple(idx)].astype(np.float64)
+    return out
+
+
+def tabulated_brdf_aniso(N, T, L, V, table):
+    """pi * f(L, V) * max(N.L, 0) (..., 3) of an anisotropic table (glshade's units), with
+    f = :func:`aniso_lookup` at :func:`aniso_coordinates` (N, T, L, V)."""
+    f = aniso_lookup(aniso_coordinates(N, T, L, V), table)
     return np.pi * f * diffuse(N, L)[..., None]

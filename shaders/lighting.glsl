@@ -184,14 +184,19 @@ float specular(vec3 N, vec3 L, vec3 V, float ns, float roughness, float ior) {
 #endif
 }
 
-#if BRDF_TABLE
+#if BRDF_ANISO
+vec3 tabulated_brdf_aniso(vec3 N, vec3 T, vec3 L, vec3 V);   // defined at the end of this file
+#elif BRDF_TABLE
 vec3 tabulated_brdf(vec3 N, vec3 L, vec3 V);   // defined at the end of this file
 #endif
 
 // att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c * tabulated_brdf
-// for a tabulated material (BRDF_TABLE).
-vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity) {
-#if BRDF_TABLE
+// for a tabulated material (BRDF_TABLE), tabulated_brdf_aniso with the tangent T for an
+// anisotropic one (BRDF_ANISO; T is unused otherwise).
+vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 T) {
+#if BRDF_ANISO
+    return att * intensity * c * tabulated_brdf_aniso(N, T, L, V);
+#elif BRDF_TABLE
     return att * intensity * c * tabulated_brdf(N, L, V);
 #endif
     vec3 term = u_kd * c * diffuse(N, L);
@@ -201,22 +206,23 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity) {
     return att * intensity * term;
 }
 
-// Outgoing intensity at eye-relative point P, unit normal N, unit view direction V, colour c.
-vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c) {
+// Outgoing intensity at eye-relative point P, unit normal N, unit view direction V, colour c;
+// T: the tangent (any length), read only by an anisotropic table (BRDF_ANISO).
+vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
     vec3 I = u_ka * c * u_Ia;
 #if USE_EMISSIVE
     I += u_ke;
 #endif
 #if NUM_DIRECTIONAL_LIGHTS > 0
     for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; ++i)
-        I += light_term(N, u_dir_L[i].xyz, V, c, 1.0, u_dir_I[i].xyz);
+        I += light_term(N, u_dir_L[i].xyz, V, c, 1.0, u_dir_I[i].xyz, T);
 #endif
 #if NUM_POINT_LIGHTS > 0
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
         vec3 Lv = u_point_pos[i].xyz - P;
         vec3 L = safe_normalize(Lv);
         float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
-        I += light_term(N, L, V, c, att, u_point_I[i].xyz);
+        I += light_term(N, L, V, c, att, u_point_I[i].xyz, T);
     }
 #endif
 #if NUM_SPOT_LIGHTS > 0
@@ -225,7 +231,7 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c) {
         vec3 L = safe_normalize(Lv);
         float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
         att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
-        I += light_term(N, L, V, c, att, u_spot_I[i].xyz);
+        I += light_term(N, L, V, c, att, u_spot_I[i].xyz, T);
     }
 #endif
     return I;
@@ -252,7 +258,11 @@ vec3 rusinkiewicz(vec3 N, vec3 L, vec3 V) {
 }
 
 #if BRDF_TABLE
-uniform sampler3D u_brdf_table;   // RGB32F, size (n_p, n_d, n_h), read with texelFetch only
+uniform sampler3D u_brdf_table;   // RGB32F, size (n_p, n_d, n_h) (anisotropic: (n, n, n * n)),
+                                  // read with texelFetch only
+#endif
+
+#if BRDF_TABLE && !BRDF_ANISO
 
 // f (1/sr): the table trilinearly interpolated at angles = (theta_h, theta_d, phi_d); texel
 // coordinates u_h = n_h sqrt(theta_h / (pi/2)) - 1/2, u_d = n_d theta_d / (pi/2) - 1/2
@@ -289,5 +299,66 @@ vec3 brdf_lookup(vec3 angles) {
 // models); f = brdf_lookup at rusinkiewicz(N, L, V).
 vec3 tabulated_brdf(vec3 N, vec3 L, vec3 V) {
     return PI * brdf_lookup(rusinkiewicz(N, L, V)) * diffuse(N, L);
+}
+#endif
+
+// --- anisotropic tables (glshade/model/brdf_aniso.py: equal-area disk about N) ----------
+
+#if BRDF_ANISO
+// (a, b) of the unit direction W: (W.Tp, W.B) / sqrt(1 + max(N.W, 0)), the Lambert
+// equal-area projection about N in the frame (Tp, B, N).
+vec2 disk_coordinates(vec3 N, vec3 Tp, vec3 B, vec3 W) {
+    float s = 1.0 / sqrt(1.0 + max(dot(N, W), 0.0));
+    return vec2(dot(W, Tp) * s, dot(W, B) * s);
+}
+
+// (a_i, b_i, a_o, b_o) of the pair (L, V); Tp = safe_normalize(T - (N.T) N), B = N x Tp.
+vec4 aniso_coordinates(vec3 N, vec3 T, vec3 L, vec3 V) {
+    vec3 Tp = safe_normalize(T - dot(N, T) * N);
+    vec3 B = cross(N, Tp);
+    return vec4(disk_coordinates(N, Tp, B, L), disk_coordinates(N, Tp, B, V));
+}
+
+// Lower and upper index of the interpolation cell at texel coordinate u (nodes at integers),
+// clamped to [0, n-1], and the upper weight t (glshade.lighting.table_axis, not periodic).
+ivec2 table_axis(float u, int n, out float t) {
+    float x = clamp(u, 0.0, float(n - 1));
+    float f = min(floor(x), float(n - 2));
+    t = x - f;
+    return ivec2(int(f), int(f) + 1);
+}
+
+// f (1/sr): the (n, n, n, n) table 4-linearly interpolated at c = (a_i, b_i, a_o, b_o);
+// u = (n - 1) (c + 1) / 2 per axis (clamped).  Texel (b_o, a_o, a_i * n + b_i).
+vec3 aniso_lookup(vec4 c) {
+    int n = textureSize(u_brdf_table, 0).x;
+    float h = 0.5 * float(n - 1);
+    float t[4];
+    ivec2 ia = table_axis(h * (c.x + 1.0), n, t[0]);
+    ivec2 ib = table_axis(h * (c.y + 1.0), n, t[1]);
+    ivec2 ic = table_axis(h * (c.z + 1.0), n, t[2]);
+    ivec2 id = table_axis(h * (c.w + 1.0), n, t[3]);
+    vec3 out_f = vec3(0.0);
+    for (int a = 0; a < 2; ++a) {
+        float wa = a == 0 ? 1.0 - t[0] : t[0];
+        for (int b = 0; b < 2; ++b) {
+            float wb = wa * (b == 0 ? 1.0 - t[1] : t[1]);
+            for (int k = 0; k < 2; ++k) {
+                float wc = wb * (k == 0 ? 1.0 - t[2] : t[2]);
+                for (int d = 0; d < 2; ++d) {
+                    float w = wc * (d == 0 ? 1.0 - t[3] : t[3]);
+                    ivec3 texel = ivec3(id[d], ic[k], ia[a] * n + ib[b]);
+                    out_f += w * texelFetch(u_brdf_table, texel, 0).rgb;
+                }
+            }
+        }
+    }
+    return out_f;
+}
+
+// pi * f(L, V) * max(N.L, 0) of an anisotropic table (glshade's units); f = aniso_lookup at
+// aniso_coordinates(N, T, L, V).
+vec3 tabulated_brdf_aniso(vec3 N, vec3 T, vec3 L, vec3 V) {
+    return PI * aniso_lookup(aniso_coordinates(N, T, L, V)) * diffuse(N, L);
 }
 #endif

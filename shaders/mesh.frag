@@ -6,6 +6,11 @@
 #if SHADING_PHONG
 in vec3 v_position;
 in vec3 v_normal;
+#if BRDF_ANISO
+in vec3 v_tangent;
+#else
+const vec3 v_tangent = vec3(0.0);
+#endif
 #if VERTEX_COLORS
 in vec3 v_color;
 #else
@@ -28,7 +33,7 @@ void main() {
     if (!gl_FrontFacing) N = -N;
 #endif
     vec3 V = safe_normalize(-v_position);
-    f_color = vec4(shade(v_position, N, V, v_color), 1.0);
+    f_color = vec4(shade(v_position, N, V, v_color, v_tangent), 1.0);
 #else
     f_color = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
 #endif

@@ -16,10 +16,16 @@ in vec3 in_centroid;            // face centroid, mesh-local
 #if VERTEX_COLORS
 in vec3 in_color;
 #endif
+#if BRDF_ANISO
+in vec3 in_tangent;             // mesh-local tangent (face mean for flat shading)
+#endif
 
 #if SHADING_PHONG
 out vec3 v_position;
 out vec3 v_normal;
+#if BRDF_ANISO
+out vec3 v_tangent;
+#endif
 #if VERTEX_COLORS
 out vec3 v_color;
 #endif
@@ -39,9 +45,17 @@ void main() {
 #endif
     gl_Position = u_mvp * vec4(in_position, 1.0);
     vec3 N = safe_normalize(u_normal_matrix * in_normal);
+#if BRDF_ANISO
+    vec3 T = mat3(u_model_rel) * in_tangent;   // tangents move with the surface
+#else
+    vec3 T = vec3(0.0);
+#endif
 #if SHADING_PHONG
     v_position = (u_model_rel * vec4(in_position, 1.0)).xyz;
     v_normal = N;
+#if BRDF_ANISO
+    v_tangent = T;
+#endif
 #if VERTEX_COLORS
     v_color = c;
 #endif
@@ -52,9 +66,9 @@ void main() {
     vec3 P = (u_model_rel * vec4(in_position, 1.0)).xyz;
 #endif
     vec3 V = safe_normalize(-P);
-    v_front = shade(P, N, V, c);
+    v_front = shade(P, N, V, c, T);
 #if TWO_SIDED
-    v_back = shade(P, -N, V, c);
+    v_back = shade(P, -N, V, c, T);
 #else
     v_back = v_front;
 #endif

@@ -43,12 +43,14 @@ from glshade.brdf import sh
 from glshade.brdf.exact import (lambert_matrix, lambert_predicted_se, project_isotropic,
                                 white_furnace)
 from glshade.brdf.sampling import sample_cosine
-from glshade.brdf.sheval import (GONIO_TABLE_SHAPE, azimuthal_average, bake, direction,
-                                 evaluate_matrix, gonio_table, kernel_from_matrix)
+from glshade.brdf.sheval import (ANISO_NODES, GONIO_TABLE_SHAPE, anisotropic_table,
+                                 azimuthal_average, bake, direction, evaluate_matrix,
+                                 gonio_table, kernel_from_matrix)
 from glshade.frame import atomic_write
 
 FORMAT = "glshade-gonio-1"
-__all__ = ["FORMAT", "GONIO_TABLE_SHAPE", "GonioResult", "azimuthal_average", "bake",
+__all__ = ["ANISO_NODES", "FORMAT", "GONIO_TABLE_SHAPE", "GonioResult",
+           "anisotropic_table", "azimuthal_average", "bake",
            "direction", "evaluate_matrix", "gonio_table", "kernel_from_matrix",
            "lambert_matrix", "lambert_predicted_se", "project_isotropic", "simulate",
            "white_furnace"]
@@ -110,6 +112,16 @@ class GonioResult:
         if "_table" not in self.__dict__:
             self.__dict__["_table"] = gonio_table(self)
         return self.__dict__["_table"]
+
+    def anisotropic_table(self, n=ANISO_NODES):
+        """f as an :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` measured against
+        the tangent (the geometry's x axis), n nodes per disk axis, baked once per n and
+        cached: ``Material(brdf=result.anisotropic_table())`` on a mesh with tangents renders
+        the surface's anisotropy (:func:`glshade.brdf.sheval.anisotropic_table`)."""
+        cache = self.__dict__.setdefault("_aniso", {})
+        if int(n) not in cache:
+            cache[int(n)] = anisotropic_table(self, int(n))
+        return cache[int(n)]
 
     def directional_albedo(self, cos_theta_i, cos_min=1e-3):
         """int K_L(wi, wo) dwo / cos(theta_i) for wi at cos_theta_i (phi = 0), (...,): uses

@@ -7,8 +7,10 @@ import numpy as np
 
 from glshade.brdf import sh
 from glshade.brdf.tables import table_from_function
+from glshade.model.brdf_aniso import AnisotropicBrdfTable, node_directions
 
 GONIO_TABLE_SHAPE = (32, 32, 64)   # an L <= 16 SH BRDF varies slowly: 32 theta bins suffice
+ANISO_NODES = 32                   # 32^4 RGB32F texels: 12 MiB; ~5-7 deg per node step
 
 
 def kernel_from_matrix(C, L, wi, wo):
@@ -81,3 +83,18 @@ def gonio_table(result, shape=GONIO_TABLE_SHAPE, cos_min=0.05):
     C = azimuthal_average(result)
     return table_from_function(lambda wi, wo: evaluate_matrix(C, result.L, wi, wo, cos_min),
                                shape, name=f"simulated {result.geometry}")
+
+
+def anisotropic_table(result, n=ANISO_NODES, cos_min=0.05) -> AnisotropicBrdfTable:
+    """Bake a simulated :class:`GonioResult` (grey; isotropic or not) into the renderers'
+    anisotropic table (n nodes per disk axis): f = max(K_L, 0) / (max(cos_i, cos_min)
+    max(cos_o, cos_min)) at the nodes (:func:`evaluate_matrix`), the local x axis being the
+    tangent (brushed metal's grooves run along it).  K on the grid is Y C Y^T with
+    Y (n^2, (L+1)^2): one matrix product, not a per-pair sum."""
+    w = node_directions(n).reshape(-1, 3)
+    Y = sh.sh_eval(w, result.L)
+    K = np.maximum(Y @ result.full() @ Y.T, 0.0)
+    c = np.maximum(w[:, 2], cos_min)
+    f = K / (c[:, None] * c[None, :])
+    return AnisotropicBrdfTable(f.reshape(n, n, n, n),
+                                name=f"simulated {result.geometry} (anisotropic)")

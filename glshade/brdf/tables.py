@@ -12,6 +12,7 @@ import numpy as np
 
 from glshade.brdf.merl import from_half_diff
 from glshade.lighting import rusinkiewicz, table_cell
+from glshade.model.brdf_aniso import AnisotropicBrdfTable, node_directions
 from glshade.model.brdf_table import BrdfTable, bin_centres, fill_missing
 
 
@@ -38,6 +39,17 @@ def table_from_function(f, shape=(90, 90, 180), name="table", chunk=16) -> BrdfT
                              f" non-finite values; a BRDF table must be finite")
         out[a:a + chunk] = np.maximum(v, 0.0)
     return BrdfTable(fill_missing(out, valid), name=name)
+
+
+def aniso_table_from_function(f, n=32, name="anisotropic table") -> AnisotropicBrdfTable:
+    """Sample f(wi, wo) -> (...,) or (..., 3) (1/sr; local frame, tangent = +x, N = +z) at
+    the nodes of an anisotropic table with n nodes per disk axis
+    (:func:`~glshade.model.brdf_aniso.node_directions`); negative values become 0."""
+    w = node_directions(n)
+    v = np.asarray(f(w[:, :, None, None], w[None, None]), dtype=np.float64)
+    if not np.all(np.isfinite(v)):
+        raise ValueError("aniso_table_from_function: f returned non-finite values")
+    return AnisotropicBrdfTable(np.maximum(v, 0.0), name=name)
 
 
 def interpolation_bound(f, table: BrdfTable, wi, wo) -> np.ndarray:

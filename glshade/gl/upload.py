@@ -2,7 +2,8 @@
 
 Positions are stored relative to the mesh origin (float64 subtraction first, then float32).
 Indexed buffers serve Gouraud and Phong; flat shading draws a de-indexed copy whose vertices
-carry their face's normal, centroid and mean colour, so one colour per face is computed.
+carry their face's normal, centroid and mean colour (and mean tangent), so one colour per face
+is computed.
 """
 from __future__ import annotations
 
@@ -80,11 +81,16 @@ class MeshBuffers:
             if key.vertex_colors:
                 content.append((self._buffer("flat_col", lambda: _f4(np.repeat(
                     _colors(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_color"))
+            if key.brdf_aniso:
+                content.append((self._buffer("flat_tan", lambda: _f4(np.repeat(
+                    m.tangents[m.faces].mean(axis=1), 3, 0))), "3f", "in_tangent"))
             return self._ctx.vertex_array(program, _active(program, content))
         content = [(self._buffer("pos", lambda: _f4(local)), "3f", "in_position"),
                    (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
         if key.vertex_colors:
             content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
+        if key.brdf_aniso:
+            content.append((self._buffer("tan", lambda: _f4(m.tangents)), "3f", "in_tangent"))
         if index is None:
             index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
         return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,

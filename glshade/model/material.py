@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from glshade.model import validate as v
+from glshade.model.brdf_aniso import AnisotropicBrdfTable
 from glshade.model.brdf_table import BrdfTable
 from glshade.model.errors import SceneError
 from glshade.model.reprs import num, vec
@@ -40,6 +41,9 @@ class Material:
     ``GonioResult`` and the ``MerlBRDF`` of ``read_merl``), converted here.  It replaces
     diffuse and specular (and the scene's specular model) for this material:
     each light adds ``att*spot*Il*c*pi*f(L, V)*max(N.L, 0)``; emissive and ambient still apply.
+    An :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` (e.g. a simulated anisotropic
+    ``GonioResult.anisotropic_table()``) is measured against the mesh's tangents, which every
+    mesh using it must have (``Mesh.tangents``).
     """
 
     emissive: Vec3 = (0.0, 0.0, 0.0)
@@ -51,7 +55,7 @@ class Material:
     ior: float = 1.5
     fresnel: str = "exact"
     masking: str = "v-cavity"
-    brdf: BrdfTable | None = None
+    brdf: BrdfTable | AnisotropicBrdfTable | None = None
 
     def __post_init__(self):
         for name in ("emissive", "ambient", "diffuse", "specular"):
@@ -75,13 +79,14 @@ class Material:
                 f"{num(self.roughness)}, ior {num(self.ior)}, masking {self.masking}{table})")
 
 
-def _brdf_table(brdf) -> BrdfTable | None:
-    """``brdf`` as a BrdfTable (None stays None)."""
-    if brdf is None or isinstance(brdf, BrdfTable):
+def _brdf_table(brdf) -> BrdfTable | AnisotropicBrdfTable | None:
+    """``brdf`` as a BrdfTable (None and anisotropic tables stay as they are)."""
+    if brdf is None or isinstance(brdf, (BrdfTable, AnisotropicBrdfTable)):
         return brdf
     convert = getattr(brdf, "to_brdf_table", None)
     if convert is None:
-        raise SceneError(f"brdf: expected a glshade.BrdfTable or an object with "
+        raise SceneError(f"brdf: expected a glshade.BrdfTable, an AnisotropicBrdfTable or an "
+                         f"object with "
                          f"to_brdf_table() (glshade.brdf.read_merl's MerlBRDF, a simulated "
                          f"GonioResult), got {type(brdf).__name__}")
     table = convert()

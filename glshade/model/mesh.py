@@ -1,7 +1,8 @@
 """Triangle meshes: validated float64 geometry and normals (files are read by glshade.io.meshfile).
 
 Shapes: positions (N, 3) float64 object space; faces (F, 3) int64, counter-clockwise = front;
-normals (N, 3) unit (or zero where undefined); colors (N, 3) linear RGB multiplying ka and kd.
+normals (N, 3) unit (or zero where undefined); colors (N, 3) linear RGB multiplying ka and kd;
+tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.tangents).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from glshade.model.errors import SceneError
 from glshade.model.material import Material
 from glshade.model.normals import creased_normals, merged_with_note
 from glshade.model.reprs import vec
+from glshade.model.tangents import checked_tangents, tangents_from_axis
 
 
 class MeshWarning(UserWarning):
@@ -32,6 +34,10 @@ class Mesh:
     split normals (their vertices are duplicated, so ``positions`` may grow).
     Given normals are stored normalised (float64); zero-length ones stay zero (and warn).
     ``notes`` says what loading did to the geometry (merged or split vertices).
+    tangents: optional (N, 3) per-vertex tangents (any length; stored unit), needed by
+    anisotropic BRDFs (``Material(brdf=AnisotropicBrdfTable)``); :meth:`with_tangents` derives
+    them from a fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong
+    shape are SceneErrors naming ``tangents``.
     Meshes compare by identity, so renderers can cache their GPU buffers.
     """
 
@@ -44,6 +50,7 @@ class Mesh:
     name: str = "mesh"
     crease_angle: float | None = None
     notes: tuple[str, ...] = ()
+    tangents: np.ndarray | None = None
 
     def __post_init__(self):
         pos = v.float_array(self.positions, "positions", (-1, 3))
@@ -62,6 +69,9 @@ class Mesh:
             colors = v.float_array(self.colors, "colors", (len(pos), 3), nonnegative=True)
             object.__setattr__(self, "colors", colors)
         object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
+        if self.tangents is not None:
+            object.__setattr__(self, "tangents", v.float_array(self.tangents, "tangents",
+                                                               (len(pos), 3)))
         source = "given"
         if self.crease_angle is not None:
             normals, source = self._creased(), f"area-weighted, crease {self.crease_angle:g}°"
@@ -76,7 +86,28 @@ class Mesh:
             normals.setflags(write=False)
         object.__setattr__(self, "normals", normals)
         object.__setattr__(self, "normals_source", source)
+        if self.tangents is not None:
+            object.__setattr__(self, "tangents", checked_tangents(
+                self.tangents, normals, self._used_vertices))
         _warn_degenerate(self)
+
+    def with_tangents(self, axis=(1.0, 0.0, 0.0)) -> "Mesh":
+        """This mesh with tangents derived from the fixed object-space ``axis`` projected onto
+        each vertex's tangent plane (a brushing direction); SceneError naming ``axis`` where it
+        is parallel to a normal."""
+        import dataclasses
+
+        t = tangents_from_axis(self.normals, axis, self._used_vertices)
+        out = dataclasses.replace(self, positions=self.positions, faces=self.faces,
+                                  normals=self.normals, crease_angle=None, tangents=t)
+        object.__setattr__(out, "normals_source", self.normals_source)
+        return out
+
+    @property
+    def _used_vertices(self) -> np.ndarray:
+        used = np.zeros(len(self.positions), bool)
+        used[self.faces.reshape(-1)] = True
+        return used
 
     def _creased(self) -> np.ndarray:
         """Split vertices at creases (re-indexing positions, faces, colours); the normals."""
@@ -92,6 +123,8 @@ class Mesh:
         object.__setattr__(self, "faces", faces)
         if self.colors is not None:
             object.__setattr__(self, "colors", self.colors[index])
+        if self.tangents is not None:
+            object.__setattr__(self, "tangents", self.tangents[index])
         if len(index) > n_before:
             object.__setattr__(self, "notes", self.notes + (
                 f"split {n_before} vertices into {len(index)} at edges sharper than "

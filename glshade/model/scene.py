@@ -10,6 +10,7 @@ from typing import Sequence
 
 from glshade.model import validate as v
 from glshade.model.camera import Camera
+from glshade.model.brdf_aniso import AnisotropicBrdfTable
 from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS, Vec3
@@ -56,6 +57,10 @@ class Scene:
         for i, m in enumerate(meshes):
             if not isinstance(m, Mesh):
                 raise SceneError(f"meshes[{i}]: expected a glshade.Mesh, got {type(m).__name__}")
+            if isinstance(m.material.brdf, AnisotropicBrdfTable) and m.tangents is None:
+                raise SceneError(f"meshes[{i}].tangents: {m.name!r} has an anisotropic BRDF, "
+                                 "which needs per-vertex tangents; pass Mesh(tangents=(N, 3) "
+                                 "array) or use mesh.with_tangents(axis=(1, 0, 0))")
         object.__setattr__(self, "meshes", meshes)
         lights = _as_tuple(self.lights, (PointLight, DirectionalLight, SpotLight), "lights")
         for i, light in enumerate(lights):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from glshade.model.brdf_aniso import AnisotropicBrdfTable
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.scene import SHADINGS, Scene
 from glshade.model.validate import choice
@@ -32,6 +33,8 @@ class VariantKey:
     brdf_table: the material has a tabulated BRDF (``Material.brdf``), which replaces the
     diffuse and specular terms (specular and shininess_zero are then False, fresnel "").
     masking: Cook-Torrance's G, "v-cavity" | "smith" ("" for the other models, like fresnel).
+    brdf_aniso: the table is anisotropic (``AnisotropicBrdfTable``; brdf_table is then True
+    too): the mesh's tangents are a vertex attribute and the lookup is 4-D.
     """
 
     shading: str
@@ -49,6 +52,7 @@ class VariantKey:
     vertex_colors: bool = False
     brdf_table: bool = False
     masking: str = ""
+    brdf_aniso: bool = False
 
     def prelude(self) -> str:
         """``#define`` lines inserted right after ``#version`` in every stage."""
@@ -69,6 +73,7 @@ class VariantKey:
             "VERTEX_COLORS": int(self.vertex_colors),
             "BRDF_TABLE": int(self.brdf_table),
             "MASKING_SMITH": int(self.masking == "smith"),
+            "BRDF_ANISO": int(self.brdf_aniso),
         }
         return "".join(f"#define {name} {value}\n" for name, value in flags.items())
 
@@ -102,4 +107,5 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         vertex_colors=mesh.has_vertex_colors,
         brdf_table=table,
         masking=m.masking if cook_torrance else "",
+        brdf_aniso=isinstance(m.brdf, AnisotropicBrdfTable),
     )

@@ -144,18 +144,22 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     colors = mesh.colors if key.vertex_colors and mesh.colors is not None else ones
     ns = material.ns
 
+    lin = tr.model_rel[:3, :3]
+    T_v = mesh.tangents @ lin.T if key.brdf_aniso else None   # tangents move with the surface
     if key.shading == "flat":
         P = to_world(local[mesh.faces].mean(axis=1))
         N = safe_normalize(mesh.face_normals @ tr.normal_matrix.T)
         c = colors[mesh.faces].mean(axis=1)
+        T = None if T_v is None else (mesh.tangents[mesh.faces].mean(axis=1) @ lin.T)
         risky = unstable(P, N, safe_normalize(-P), lights, key, ns, VERTEX_EPS)
-        return (_two_sided_pick(P, N, c, material, lights, key, frags.face[sel], front),
+        return (_two_sided_pick(P, N, c, material, lights, key, frags.face[sel], front, T=T),
                 risky[frags.face[sel]])
     P_v = to_world(local)
     N_v = safe_normalize(mesh.normals @ tr.normal_matrix.T)
     if key.shading == "gouraud":
         risky = unstable(P_v, N_v, safe_normalize(-P_v), lights, key, ns, VERTEX_EPS)
-        return (_two_sided_pick(P_v, N_v, colors, material, lights, key, faces, front, bary),
+        return (_two_sided_pick(P_v, N_v, colors, material, lights, key, faces, front, bary,
+                                T=T_v),
                 risky[faces].any(axis=1))
     P = np.sum(P_v[faces] * bary, axis=1)
     n_lerp = np.sum(N_v[faces] * bary, axis=1)
@@ -163,19 +167,21 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     if key.two_sided:
         N = np.where(front[:, None], N, -N)
     c = np.sum(colors[faces] * bary, axis=1)
+    T = None if T_v is None else np.sum(T_v[faces] * bary, axis=1)
     V = safe_normalize(-P)
     # an interpolated normal near zero (opposite vertex normals) has no stable direction
     risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS) | \
         (np.linalg.norm(n_lerp, axis=1) < 0.1)
-    return shade(P, N, V, c, material, lights, key), risky
+    return shade(P, N, V, c, material, lights, key, T), risky
 
 
-def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None):
+def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None, T=None):
     """Shade at vertices or faces (front, and back with -N when two-sided), then pick per
-    fragment by facing; ``bary`` (K, 3, 1) interpolates per-vertex colours (Gouraud)."""
+    fragment by facing; ``bary`` (K, 3, 1) interpolates per-vertex colours (Gouraud); T:
+    the tangents at P (anisotropic tables)."""
     V = safe_normalize(-P)
-    front_c = shade(P, N, V, c, material, lights, key)
-    back_c = shade(P, -N, V, c, material, lights, key) if key.two_sided else front_c
+    front_c = shade(P, N, V, c, material, lights, key, T)
+    back_c = shade(P, -N, V, c, material, lights, key, T) if key.two_sided else front_c
 
     def at(values):
         return values[index] if bary is None else np.sum(values[index] * bary, axis=1)

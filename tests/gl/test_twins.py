@@ -155,7 +155,8 @@ def test_shade_with_all_light_types(renderer, model):
     values = uniform_values(mesh_transform(mesh, scene.camera, 1.0),
                             material_terms(mesh.material, scene.ambient))
     lights = pack_lights(scene)
-    gpu = run_twin(renderer, "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz), 0.0)",
+    gpu = run_twin(renderer,
+                   "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0)), 0.0)",
                    pack(P, Nn, V, c), key=key, uniforms=values, lights=lights)[:, :3]
     cpu = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights, key)
     assert np.isfinite(gpu).all()
@@ -347,7 +348,8 @@ def test_shade_with_ranged_lights(renderer, model):
     values = uniform_values(mesh_transform(mesh, scene.camera, 1.0),
                             material_terms(mesh.material, scene.ambient))
     lights = pack_lights(scene)
-    gpu = run_twin(renderer, "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz), 0.0)",
+    gpu = run_twin(renderer,
+                   "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0)), 0.0)",
                    pack(P, Nn, V, c), key=key, uniforms=values, lights=lights)[:, :3]
     cpu = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights, key)
     unranged = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights,
