@@ -22,6 +22,7 @@ _LAZY = {
     "DirectionalLight": "glshade.model.lights", "PointLight": "glshade.model.lights",
     "SpotLight": "glshade.model.lights",
     "Material": "glshade.model.material", "BrdfTable": "glshade.model.brdf_table",
+    "AnisotropicBrdfTable": "glshade.model.brdf_aniso",
     "Mesh": "glshade.model.mesh", "MeshWarning": "glshade.model.mesh",
     "Scene": "glshade.model.scene",
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
@@ -77,6 +78,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.gl.renderer import Renderer
     from glshade.io.meshfile import load_mesh
     from glshade.io.scenefile import load_scene
+    from glshade.model.brdf_aniso import AnisotropicBrdfTable
     from glshade.model.camera import Camera
     from glshade.model.errors import (ClosedError, EGLError, GlshadeError, RenderWarning,
                                       SceneError, ShaderError)

@@ -13,7 +13,7 @@ import numpy as np
 from glshade.brdf import analytic as A
 from glshade.brdf import gonio as G
 from glshade.brdf import micro, models, sh
-from glshade.brdf.tables import table_from_function
+from glshade.brdf.tables import aniso_table_from_function, table_from_function
 from glshade.lighting import cook_torrance, fresnel_reflectance, safe_normalize
 
 Z = np.array([0.0, 0.0, 1.0])
@@ -76,7 +76,8 @@ GEOMETRIES = {"lambert-plane": lambda: micro.LambertPlane(0.5),
               "beckmann single m=0.5": lambda: micro.BeckmannMicrosurface(0.5, "single"),
               "beckmann multi m=0.5": lambda: micro.BeckmannMicrosurface(0.5, "multi"),
               "v-grooves multi m=0.5": lambda: micro.VGrooves(0.5, "multi"),
-              "brushed-metal depth=0.3": lambda: micro.BrushedMetal()}
+              "brushed-metal depth=0.3": lambda: micro.BrushedMetal(),
+              "velvet r=0.15 h=4": lambda: micro.Velvet()}
 
 
 def rays_per_second(n=100_000):
@@ -95,7 +96,7 @@ def l8_target(target=1e-3):
     """Rays and seconds for an isotropic L = 8 matrix at max se <= target (pilot, then the
     predicted count)."""
     rows = []
-    for name in ("beckmann multi m=0.5", "v-grooves multi m=0.5"):
+    for name in ("beckmann multi m=0.5", "v-grooves multi m=0.5", "velvet r=0.15 h=4"):
         t0 = time.perf_counter()
         r = G.simulate(GEOMETRIES[name](), L=8, rays=40_000, seed=1)
         while r.max_se() > target:
@@ -106,10 +107,14 @@ def l8_target(target=1e-3):
     return rows
 
 
+TANGENT_AXIS = (0.1234, 1.0, 0.0567)   # on no vertex normal of the benchmark icosphere
+
+
 def frame_cost(size=512, frames=30, subdivisions=5):
     """Median GL frame time (ms, draw + readback) of an icosphere at size^2, one point light,
-    Phong and Gouraud shading: Cook-Torrance against a 90x90x180 and a 32x32x64 table, frames
-    interleaved; returns rows with the ratio to Cook-Torrance."""
+    Phong and Gouraud shading: Cook-Torrance against a 90x90x180 and a 32x32x64 isotropic
+    table and a 32^4 anisotropic table (with tangents) of the same Cook-Torrance, frames
+    interleaved; returns rows with the ratio to Cook-Torrance and to the 32x32x64 table."""
     from glshade.gl.renderer import Renderer
     from glshade.model.camera import Camera
     from glshade.model.lights import PointLight
@@ -120,16 +125,20 @@ def frame_cost(size=512, frames=30, subdivisions=5):
     ct = Material(diffuse=0.3, specular=0.7, roughness=0.3)
     f = lambda wi, wo: models.cook_torrance(wi, wo, kd=0.3, ks=0.7, m=0.3)  # noqa: E731
     big, small = table_from_function(f), table_from_function(f, (32, 32, 64))
+    aniso = aniso_table_from_function(f, 32)
     mesh = icosphere(subdivisions, material=ct)
     light = [PointLight(position=(2, 3, 4), intensity=1.0, attenuation=(1, 0, 0))]
     cam = Camera(eye=(0, 0, 3.2), target=(0, 0, 0), fov_y=45)
 
-    def scene(material, model):
-        return Scene(meshes=[dataclasses.replace(mesh, material=material)], lights=light,
-                        camera=cam, specular_model=model)
+    def scene(material, model, tangents=False):
+        m = dataclasses.replace(mesh, material=material)
+        return Scene(meshes=[m.with_tangents(TANGENT_AXIS) if tangents else m], lights=light,
+                     camera=cam, specular_model=model)
     cases = {"cook-torrance": scene(ct, "cook-torrance"),
              "table 90x90x180": scene(dataclasses.replace(ct, brdf=big), "phong"),
-             "table 32x32x64": scene(dataclasses.replace(ct, brdf=small), "phong")}
+             "table 32x32x64": scene(dataclasses.replace(ct, brdf=small), "phong"),
+             "anisotropic table 32^4": scene(dataclasses.replace(ct, brdf=aniso), "phong",
+                                             tangents=True)}
     rows = []
     with Renderer(size=(size, size)) as r:
         for shading in ("phong", "gouraud"):
@@ -142,8 +151,44 @@ def frame_cost(size=512, frames=30, subdivisions=5):
                     r.render(s, shading)
                     times[k].append(1e3 * (time.perf_counter() - t))
             base = statistics.median(times["cook-torrance"])
+            iso = statistics.median(times["table 32x32x64"])
             for k in cases:
                 ms = statistics.median(times[k])
                 rows.append({"shading": shading, "material": k, "ms": ms, "ratio": ms / base,
-                             "triangles": len(mesh.faces)})
+                             "vs_iso": ms / iso, "triangles": len(mesh.faces)})
+    return rows
+
+
+def _cone_ratio(geo, theta_i, cone, n, seed):
+    """f averaged over an exit cone (theta_lo, theta_hi, phi centre deg or None, width deg)
+    divided by rho(theta_i)/pi, from n traced rays at incidence theta_i (deg, phi = 0)."""
+    rng = np.random.default_rng(seed)
+    t = math.radians(theta_i)
+    wo, w, _ = geo.trace(np.tile([math.sin(t), 0.0, math.cos(t)], (n, 1)), rng)
+    lo, hi, pc, width = cone
+    tho = np.degrees(np.arccos(np.clip(wo[:, 2], -1, 1)))
+    sel = (tho >= lo) & (tho < hi)
+    span = 2 * math.pi
+    if pc is not None:
+        ph = np.degrees(np.arctan2(wo[:, 1], wo[:, 0]))
+        sel &= np.abs((ph - pc + 180) % 360 - 180) < width / 2
+        span = math.radians(width)
+    proj = span * 0.5 * (math.sin(math.radians(hi)) ** 2 - math.sin(math.radians(lo)) ** 2)
+    return float((w * sel).sum() / n / proj / (w.mean() / math.pi))
+
+
+def velvet_signature(n=200_000):
+    """Velvet against a Lambertian of the same albedo: back-scatter, forward scatter, the
+    view straight down, and the directional albedo at 0 and 80 deg (rows for the report)."""
+    geos = {"velvet": micro.Velvet(), "lambert": micro.LambertPlane(0.5)}
+    cones = {"f toward the light (wo near wi) / (rho/pi)": (67.5, 82.5, 0.0, 30.0),
+             "f at the mirror direction / (rho/pi)": (67.5, 82.5, 180.0, 30.0),
+             "f straight up (theta_o < 15 deg) / (rho/pi)": (0.0, 15.0, None, 360.0)}
+    rows = [{"measure": k, **{g: _cone_ratio(geo, 75.0, c, n, 3) for g, geo in geos.items()}}
+            for k, c in cones.items()]
+    rng = np.random.default_rng(4)
+    for th in (0.0, 80.0):
+        wi = np.tile([math.sin(math.radians(th)), 0.0, math.cos(math.radians(th))], (n, 1))
+        rows.append({"measure": f"directional albedo at theta_i = {th:g} deg",
+                     **{g: float(geo.trace(wi, rng)[1].mean()) for g, geo in geos.items()}})
     return rows

@@ -1,8 +1,8 @@
 """``python -m glshade.bench.brdf_report --out docs/brdf``: docs/brdf/arbitrary.md (issue 17):
 checks, SH truncation, rays/s, frame-time cost (glshade/bench/brdf_numbers.py), lobe plots of
 simulated BRDFs beside their closed forms (glshade/brdf/fileplot.py), and a rendered
-comparison panel (Phong, Cook-Torrance, a simulated surface, a MERL-format table; Gouraud
-and Phong, GL, each checked against the reference)."""
+comparison panel (Phong, Cook-Torrance, simulated velvet, simulated brushed metal with
+tangents, a MERL-format table; Gouraud and Phong, GL, each checked against the reference)."""
 from __future__ import annotations
 
 import argparse
@@ -31,7 +31,10 @@ from glshade.reference.renderer import render_reference
 LOBES = {"lambert": (micro.LambertPlane(0.7), 6),
          "beckmann-single": (micro.BeckmannMicrosurface(0.4, "single"), 8),
          "v-grooves-multi": (micro.VGrooves(0.4, "multi"), 8),
-         "brushed-metal": (micro.BrushedMetal(depth=0.5), 8)}
+         "brushed-metal": (micro.BrushedMetal(depth=0.5), 8),
+         "velvet": (micro.Velvet(), 8)}
+BRUSHED = micro.BrushedMetal(depth=0.25, reflectance=0.9, jitter=0.8)
+BRUSH_AXIS = (0.05, 1.0, 0.02)      # brushed along y (tilted off the icosphere's vertices)
 
 
 def lobe_plots(out: Path, rays: int) -> list[str]:
@@ -52,15 +55,18 @@ def merl_ct(wi, wo):
 
 
 def panel_materials(tmp: Path, rays: int):
-    """[(title, scene material, specular model)] of the comparison panel."""
+    """[(title, scene material, specular model, tangent axis or None)] of the panel."""
     write_merl(tmp / "ct.binary", tabulate(merl_ct))
-    brushed = gonio.simulate(micro.BrushedMetal(depth=0.5), L=8, rays=rays, seed=7)
+    velvet = gonio.simulate(micro.Velvet(), L=8, rays=rays, seed=8)
+    brushed = gonio.simulate(BRUSHED, L=12, rays=rays, seed=7)
     base = dict(ambient=0.08, diffuse=(0.5, 0.25, 0.1), specular=0.5)
-    return [("Phong ns=32", Material(shininess=32, **base), "phong"),
-            ("Cook-Torrance m=0.2", Material(roughness=0.2, **base), "cook-torrance"),
-            ("simulated brushed metal (L=8)", Material(ambient=0.08, brdf=brushed), "phong"),
+    return [("Phong ns=32", Material(shininess=32, **base), "phong", None),
+            ("Cook-Torrance m=0.2", Material(roughness=0.2, **base), "cook-torrance", None),
+            ("simulated velvet (L=8)", Material(ambient=0.08, brdf=velvet), "phong", None),
+            ("simulated brushed metal (L=12, tangents)",
+             Material(ambient=0.08, brdf=brushed.anisotropic_table()), "phong", BRUSH_AXIS),
             ("MERL-format table (CT m=0.15)",
-             Material(ambient=0.08, brdf=read_merl(tmp / "ct.binary")), "phong")]
+             Material(ambient=0.08, brdf=read_merl(tmp / "ct.binary")), "phong", None)]
 
 
 def comparison_panel(out: Path, rays: int, size=256) -> list[str]:
@@ -73,10 +79,11 @@ def comparison_panel(out: Path, rays: int, size=256) -> list[str]:
         mats = panel_materials(Path(tmp), rays)
         for shading in ("gouraud", "phong"):
             row = []
-            for title, mat, model in mats:
-                scene = Scene(meshes=[dataclasses.replace(mesh, material=mat)],
-                                 lights=light, camera=cam, specular_model=model,
-                                 background=(1, 1, 1))
+            for title, mat, model, axis in mats:
+                m = dataclasses.replace(mesh, material=mat)
+                scene = Scene(meshes=[m.with_tangents(axis) if axis else m],
+                              lights=light, camera=cam, specular_model=model,
+                              background=(1, 1, 1))
                 gl = r.render(scene, shading)
                 d = diff(gl, render_reference(scene, shading, (size, size)))
                 check = (f"GL vs reference: interior max {d.interior.max} level(s), "
@@ -87,7 +94,7 @@ def comparison_panel(out: Path, rays: int, size=256) -> list[str]:
                                 [title, f"{shading}; vs ref: max {d.interior.max},",
                                  f"{d.interior.at_1} px at 1, cov. {d.coverage_mismatches}"]))
             rows.append(row)
-    write_panel_png(rows, ["glshade: four BRDFs, Gouraud (top) and Phong (bottom), ico3 "
+    write_panel_png(rows, ["glshade: five BRDFs, Gouraud (top) and Phong (bottom), ico3 "
                            "(1280 triangles), GL backend, sRGB"], out / "panel.png")
     return lines
 
@@ -103,6 +110,7 @@ def main(argv=None) -> int:
     load = [os.getloadavg()]
     numbers = {"checks": B.checks(rays=rays), "truncation": B.truncation(),
                "rays": B.rays_per_second(), "l8": B.l8_target(),
+               "velvet": B.velvet_signature(40_000 if args.quick else 200_000),
                "frames": B.frame_cost(frames=5 if args.quick else 30)}
     load.append(os.getloadavg())
     lobes = lobe_plots(out, rays)

@@ -15,6 +15,9 @@ def _load(load):
 
 
 def markdown(n, lobes, panel, load) -> str:
+    velvet = _table(["measure (theta_i = 75 deg unless stated)", "velvet", "Lambertian"],
+                    [[r["measure"], f"{r['velvet']:.2f}", f"{r['lambert']:.2f}"]
+                     for r in n["velvet"]])
     checks = _table(["check (L = 6, 200k rays, 32 batches)", "max abs dC", "max se", "max abs z",
                      "rms z", "max abs C"],
                     [[r["check"], f"{r['max_dC']:.1e}", f"{r['max_se']:.1e}",
@@ -29,9 +32,10 @@ def markdown(n, lobes, panel, load) -> str:
     l8 = _table(["geometry", "rays", "max se", "s (final run)", "s (pilot + final)"],
                 [[r["geometry"], f"{r['rays']:,}", f"{r['max_se']:.1e}",
                   f"{r['seconds_final']:.1f}", f"{r['seconds_total']:.1f}"] for r in n["l8"]])
-    frames = _table(["shading", "material", "median ms / frame", "vs Cook-Torrance"],
-                    [[r["shading"], r["material"], f"{r['ms']:.2f}", f"{r['ratio']:.2f}x"]
-                     for r in n["frames"]])
+    frames = _table(["shading", "material", "median ms / frame", "vs Cook-Torrance",
+                     "vs table 32x32x64"],
+                    [[r["shading"], r["material"], f"{r['ms']:.2f}", f"{r['ratio']:.2f}x",
+                      f"{r['vs_iso']:.2f}x"] for r in n["frames"]])
     tri = n["frames"][0]["triangles"]
     return f"""# Arbitrary BRDFs: simulated (Westin, Arvo, Torrance 1992) and measured (MERL)
 
@@ -54,7 +58,26 @@ Reciprocity is exact by construction ((C + C^T)/2; `test_reciprocity_exact`), an
 reciprocal before that step within MC error (`test_simulation_reciprocal_before_symmetrisation`).
 White furnace: lossless multi-bounce surfaces have albedo 1 (every ray escapes), single bounce
 < 1, brushed metal <= 0.95, tabulated MERL-format tables <= 1 for Lambert and Cook-Torrance
-(`tests/brdf/test_gonio.py`, `test_merl.py`).
+(`tests/brdf/test_gonio.py`, `test_merl.py`); velvet with lossless fibres and base has albedo
+1 up to the rays still inside after 64 bounces (> 0.998), absorbing velvet < 1 at every angle
+(`tests/brdf/test_velvet.py`).
+
+## Velvet (no closed form): the signature, measured
+
+`micro.Velvet(radius=0.15, height=4, fibre_albedo=0.8, base_albedo=0.1)`: one vertical
+Lambertian fibre per unit cell (axis jittered inside its cell from a hash of the cell, top
+coverage pi r^2 = 7 %), a dark Lambertian base, each ray's azimuth turned at random (so the
+forest is isotropic), traced exactly: per event the ray meets the fibre side of its cell (the
+entering root of the ray-cylinder quadratic), the cell wall, the base or the top plane.
+Against a Lambertian of the same directional albedo, from traced rays (`cone_ratio` in
+`tests/brdf/test_velvet.py`; the Lambertian plane through the same measurement gives 1 and 1):
+
+{velvet}
+
+So velvet is dark looking straight down (the base between the fibres), brightens toward
+grazing (the lit fibre sides) and sends light back toward a grazing light (the lit sides face
+it) rather than forward; by reciprocity the rising albedo is the bright rim of a lit velvet
+object (the panel below).
 
 ## SH truncation against the band limit L
 
@@ -83,23 +106,32 @@ Each figure: f in the plane of incidence at theta_i = 30 and 60 deg -- the simul
 band L), the closed form projected on the same L, and the closed form itself -- and the
 directional albedo of the simulated BRDF (SH truncation gives the few-% wiggle about 1 and the
 rise at grazing incidence, where cos_min = 0.05 bounds the division). Brushed metal has no
-closed form; it is plotted as simulated (its azimuthal average is what the renderers show).
+closed form; it is plotted as simulated (in the plane of incidence across the grooves).
+Velvet has none either; it is plotted beside the Lambertian of its own albedo: its lobe leans
+back toward the light at both angles, and its directional albedo rises from ~0.1 at normal
+incidence to ~0.5 near grazing, where the Lambertian's stays flat.
 
-## Rendered comparison: four BRDFs, Gouraud and Phong
+## Rendered comparison: five BRDFs, Gouraud and Phong
 
 ![panel](panel.png)
 
 {chr(10).join("* " + x for x in panel)}
 
-The simulated brushed metal is rendered as its azimuthal average (isotropic table): the
-renderers have no tangent frame yet. The MERL-format table was written by `write_merl`, read by
-`read_merl` and rendered as `Material(brdf=read_merl(path))`. What the brushed-metal cells
-show is the L = 8 SH matrix as it is: its mirror-like grooves have a lobe far sharper than
-band 8 can hold, so the Phong image shows the truncation's rings around the highlight, the
-bright rim comes from f = K_L / (max(cos_i, 0.05) max(cos_o, 0.05)) at grazing view (the
-same rise is in the albedo curves above 85 deg), and Gouraud (top) turns the highlight into
-the hexagon of the icosphere's vertices. A higher band limit (the 3 sqrt(s) rule) or a fitted
-analytic lobe would be needed for a faithful brushed-metal picture.
+Velvet renders through the isotropic table (`Material(brdf=result)`): dark where the surface
+faces the eye, brighter toward the limb, and darkest about the mirror direction (velvet
+scatters back, not forward). Brushed metal renders **anisotropically**:
+`Material(brdf=result.anisotropic_table())` on `mesh.with_tangents((0.05, 1, 0.02))` (brushed
+along y): its highlight is a streak across the brushing direction, and turning the tangents
+turns it (`tests/reference/test_aniso.py`). The anisotropic table is f over both directions'
+equal-area disk coordinates about N in the tangent frame, 32 nodes per axis (32^4 RGB32F
+texels, 12 MiB, one 3-D texture of 32 x 32 x 1024), interpolated 4-linearly with texelFetch in
+both twins (`glshade.lighting.aniso_lookup` and its GLSL twin); the coordinates are dot
+products, a square root and a division, with no atan and no singular point. What the
+brushed-metal cells show is the L = 12 SH matrix as it is: the grooves are perfect mirrors
+along their length, a lobe no band limit holds, so the stripes stacked along the brushing
+direction are the truncation's rings; and Gouraud (top) samples the streak at the
+icosphere's vertices. The MERL-format table was written by `write_merl`, read by
+`read_merl` and rendered as `Material(brdf=read_merl(path))`.
 
 ## MERL round trip (tests/brdf/test_merl_render.py)
 
@@ -117,7 +149,8 @@ A file of another roughness (m = 0.35 for 0.3) breaks the bound (negative contro
 ## Frame-time cost of a tabulated BRDF (GL, {tri} triangles, 512 x 512, one point light)
 
 Median of interleaved frames (draw + readback), Cook-Torrance against tables of the same
-Cook-Torrance:
+Cook-Torrance (the anisotropic one on the same mesh with tangents, so it also carries the
+tangent attribute):
 
 {frames}
 """

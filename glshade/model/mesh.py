@@ -95,12 +95,12 @@ class Mesh:
         """This mesh with tangents derived from the fixed object-space ``axis`` projected onto
         each vertex's tangent plane (a brushing direction); SceneError naming ``axis`` where it
         is parallel to a normal."""
-        import dataclasses
+        import copy
 
         t = tangents_from_axis(self.normals, axis, self._used_vertices)
-        out = dataclasses.replace(self, positions=self.positions, faces=self.faces,
-                                  normals=self.normals, crease_angle=None, tangents=t)
-        object.__setattr__(out, "normals_source", self.normals_source)
+        t.setflags(write=False)
+        out = copy.copy(self)       # the same validated geometry, bit for bit; a new identity
+        object.__setattr__(out, "tangents", t)
         return out
 
     @property
@@ -176,6 +176,7 @@ class Mesh:
     def __repr__(self) -> str:
         lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
         colours = ", vertex colours" if self.colors is not None else ""
+        colours += ", tangents" if self.tangents is not None else ""
         moved = "" if np.array_equal(self.model_matrix, np.eye(4)) else ", model_matrix set"
         lines = [f"Mesh({self.name!r}: {len(self.positions):,} vertices, "
                  f"{self.triangle_count:,} faces, normals {self.normals_source}{colours}, "

@@ -21,5 +21,5 @@ def test_rays_per_second_rows():
 
 def test_small_panel(tmp_path):
     lines = comparison_panel(tmp_path, rays=8000, size=48)
-    assert len(lines) == 8 and all("coverage mismatches 0" in x for x in lines)
+    assert len(lines) == 10 and all("coverage mismatches 0" in x for x in lines)
     assert (tmp_path / "panel.png").stat().st_size > 5000

@@ -153,6 +153,15 @@ def test_bad_tangents_name_the_field(make, words):
     assert words in str(info.value)
 
 
+def test_with_tangents_keeps_the_geometry():
+    m = gs.icosphere(2)
+    t = m.with_tangents((0.05, 1.0, 0.02))
+    assert np.array_equal(t.positions, m.positions) and np.array_equal(t.normals, m.normals)
+    assert t.normals_source == m.normals_source and "tangents" in repr(t)
+    assert np.allclose(np.sum(t.tangents * t.normals, 1), 0, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(t.tangents, axis=1), 1.0)
+
+
 def test_axis_parallel_to_a_normal_is_an_error():
     with pytest.raises(gs.SceneError, match=r"axis: \(1, 0, 0\) is parallel"):
         gs.icosphere(2).with_tangents((1.0, 0.0, 0.0))      # (1, 0, 0) is a vertex
