@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 import zipfile
 from pathlib import Path
 
@@ -15,7 +16,7 @@ import numpy as np
 
 from glshade.io.merlfile import read_merl
 from glshade.model.brdf_table import BrdfTable
-from glshade.model.errors import SceneError
+from glshade.model.errors import RenderWarning, SceneError
 
 BRDF_FORMATS = (".binary", ".npz")
 
@@ -44,4 +45,10 @@ def _npz_table(path: Path) -> BrdfTable:
                              "`glshade brdf simulate ... -o F.npz` (GonioResult.save)")
         values = z["table"]
         meta = json.loads(bytes(z["meta"]).decode("utf-8")) if "meta" in z.files else {}
-    return BrdfTable(values, name=f"simulated {meta.get('geometry', path.stem)}")
+    geometry = meta.get("geometry", path.stem)
+    if meta.get("isotropic") is False:  # scene files carry no tangents: say what is drawn
+        warnings.warn(f"{path}: {geometry} is anisotropic, but a scene file renders its "
+                      "azimuthal average (scene files carry no tangents); for the anisotropy, "
+                      "in Python: Material(brdf=GonioResult.load(path).anisotropic_table()) on "
+                      "mesh.with_tangents(axis)", RenderWarning, stacklevel=2)
+    return BrdfTable(values, name=f"simulated {geometry}")

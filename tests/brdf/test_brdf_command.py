@@ -95,3 +95,23 @@ def test_scene_file_names_a_brdf_file(tmp_path):
     (tmp_path / "s.toml").write_text(SCENE.format(name="other.npz"))
     with pytest.raises(gs.SceneError, match="no 'table' array"):
         load_scene(tmp_path / "s.toml")
+
+
+def test_an_anisotropic_simulation_named_in_a_scene_file_says_it_is_averaged(tmp_path):
+    """Scene files carry no tangents: brushed metal renders as its azimuthal average, and the
+    load says so (an isotropic simulation loads silently: the negative control)."""
+    import warnings
+
+    from glshade.brdf.micro import BrushedMetal
+
+    gonio.simulate(BrushedMetal(), L=4, rays=4000, seed=2).save(tmp_path / "brushed.npz")
+    (tmp_path / "s.toml").write_text(SCENE.format(name="brushed.npz"))
+    with pytest.warns(gs.RenderWarning, match=r"brushed\.npz: brushed-metal is anisotropic, "
+                      r"but a scene file renders its azimuthal average .*with_tangents"):
+        table = load_scene(tmp_path / "s.toml").scene.meshes[0].material.brdf
+    assert isinstance(table, gs.BrdfTable)
+    gonio.simulate(gs_geometry(), L=4, rays=4000, seed=1).save(tmp_path / "sim.npz")
+    (tmp_path / "s.toml").write_text(SCENE.format(name="sim.npz"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        load_scene(tmp_path / "s.toml")
