@@ -1,10 +1,12 @@
-# glshade: `make demo` renders the default scene into out/, `make test` runs the suite.
+# glshade: `make demo` installs the core package and renders the default scene into out/,
+# `make test` installs the test extras too and runs the suite.
 # Both create .venv/ (with PYTHON, default python3) and install glshade into it, non-editable,
 # so the tests exercise the installed wheel (shaders as package data included).
 PYTHON ?= python3
 VENV ?= .venv
 VBIN := $(VENV)/bin
 STAMP := $(VENV)/.glshade-installed
+CORE_STAMP := $(VENV)/.glshade-core
 SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/compare/scenes/*) \
            $(wildcard glshade/view/assets/*) \
            $(wildcard shaders/*)
@@ -23,8 +25,19 @@ $(STAMP): $(SOURCES)
 	$(VBIN)/python -m pip install --quiet --no-deps --force-reinstall .
 	touch $(STAMP)
 
-demo: system $(STAMP)
+# what rendering needs and no more: the core install, no browser, no test packages
+$(CORE_STAMP): $(SOURCES)
+	@sh scripts/setup-system.sh $(PYTHON) core
+	test -x $(VBIN)/python || $(PYTHON) -m venv $(VENV)
+	$(VBIN)/python -m pip install --quiet --upgrade pip
+	$(VBIN)/python -m pip install --quiet .
+	$(VBIN)/python -m pip install --quiet --no-deps --force-reinstall .
+	touch $(CORE_STAMP)
+
+demo: $(CORE_STAMP)
+	@sh scripts/setup-system.sh $(PYTHON) core
 	$(VBIN)/python -m glshade.compare.demo --out out
+	@echo "glshade is in $(VENV)/: run $(VBIN)/glshade --help (or: . $(VENV)/bin/activate)"
 
 # the import walls first (pyproject.toml [tool.importlinter], docs/architecture.md), then pytest
 test: system $(STAMP)

@@ -2,9 +2,10 @@
 # Checks what glshade needs from the operating system and installs it with apt where it can:
 # a Python >= 3.10 that can create virtual environments, Mesa's EGL + llvmpipe, and Debian's
 # chromium (the browser tests of `glshade view` drive it with Playwright; no browser download).
-# Usage: scripts/setup-system.sh PYTHON
+# Usage: scripts/setup-system.sh PYTHON [core]   (core: what rendering needs, no browser)
 set -eu
 PYTHON=${1:-python3}
+MODE=${2:-all}
 EGL_PACKAGES="libegl1 libegl-mesa0 libgl1-mesa-dri"
 # libgles2: ANGLE's gl-egl path runs WebGL2 on Mesa's GLES; fonts: the page's text
 BROWSER_PACKAGES="chromium libgles2 fonts-liberation"
@@ -62,6 +63,6 @@ browser_present() {
     fi
     command -v chromium >/dev/null 2>&1
 }
-if ! browser_present; then
+if [ "$MODE" != core ] && ! browser_present; then
     need "Chromium (the browser tests of glshade view)" $BROWSER_PACKAGES
 fi
