@@ -37,6 +37,25 @@ def test_setup_prints_the_apt_command_when_chromium_is_missing_and_not_root(tmp_
     assert "sudo apt-get install chromium libgles2 fonts-liberation" in out.stderr
 
 
+def test_core_mode_needs_no_chromium(tmp_path):
+    """`make demo` checks only what rendering needs (scripts/setup-system.sh PYTHON core)."""
+    bin_ = tmp_path / "bin"
+    bin_.mkdir()
+    (bin_ / "id").write_text("#!/bin/sh\necho 1000\n")
+    (bin_ / "dpkg-query").write_text(
+        '#!/bin/sh\nfor a; do p=$a; done\ncase $p in chromium) exit 1;; esac\n'
+        'printf "install ok installed"\n')
+    for f in bin_.iterdir():
+        f.chmod(0o755)
+    env = {**os.environ, "PATH": f"{bin_}:{os.environ['PATH']}"}
+    out = subprocess.run(["sh", str(SETUP), "python3", "core"], capture_output=True,
+                         text=True, env=env, timeout=300)
+    assert (out.returncode, out.stdout, out.stderr) == (0, "", ""), out
+    full = subprocess.run(["sh", str(SETUP), "python3"], capture_output=True, text=True,
+                          env=env, timeout=300)
+    assert full.returncode == 1 and "Chromium" in full.stderr   # the control: all mode checks
+
+
 def test_a_missing_chromium_fails_naming_the_step(playwright, tmp_path):
     with pytest.raises(pytest.fail.Exception, match=r"step 2 of 4 \(chromium\).*apt-get "
                                                     r"install chromium"):
