@@ -16,6 +16,7 @@ from glshade.version import __version__
 
 _LAZY = {
     "Camera": "glshade.model.camera",
+    "ClipControlError": "glshade.model.errors",
     "ClosedError": "glshade.model.errors", "EGLError": "glshade.model.errors",
     "GlshadeError": "glshade.model.errors", "SceneError": "glshade.model.errors",
     "ShaderError": "glshade.model.errors", "RenderWarning": "glshade.model.errors",
@@ -80,8 +81,8 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.io.scenefile import load_scene
     from glshade.model.brdf_aniso import AnisotropicBrdfTable
     from glshade.model.camera import Camera
-    from glshade.model.errors import (ClosedError, EGLError, GlshadeError, RenderWarning,
-                                      SceneError, ShaderError)
+    from glshade.model.errors import (ClipControlError, ClosedError, EGLError, GlshadeError,
+                                      RenderWarning, SceneError, ShaderError)
     from glshade.model.lights import DirectionalLight, PointLight, SpotLight
     from glshade.model.material import Material
     from glshade.model.mesh import Mesh, MeshWarning

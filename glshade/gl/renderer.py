@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.gl import clip_control
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
 from glshade.gl.context import GLContext
 from glshade.model.errors import ClosedError, SceneError
@@ -69,7 +70,7 @@ class Renderer:
         self._light_buffer = LightBuffer(ctx)
         self._brdf_textures = BrdfTextures(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
-        self._targets: dict[str, RenderTarget] = {}   # per colour format, made on first use
+        self._targets: dict[tuple, RenderTarget] = {}  # per (colour format, depth mode)
         with ctx:  # creating left the context current in this thread; entering and leaving it
             # once releases it, so any thread can make it current for its own calls (moderngl 5
             # queries have no release(): the context's release frees this one)
@@ -128,6 +129,8 @@ class Renderer:
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
         choice(shading, "shading", SHADING_CHOICES)
         fmt = target_format(dtype, srgb)
+        if scene.camera.depth == "reversed":
+            clip_control.require_clip_control(ctx)   # before any GL work for this frame
         self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
         args = (scene, shading, cull, light_threshold, specialize, max_error)
         with ctx:  # make this renderer's context current (several may exist), then restore
@@ -137,7 +140,8 @@ class Renderer:
                                   light_threshold=light_threshold, specialize=specialize,
                                   max_error=max_error)
                 self._last = (args, plan, self._prepare(scene, plan))
-            return self._render(ctx, scene, *self._last[1:], shading, depth, self._target(fmt))
+            return self._render(ctx, scene, *self._last[1:], shading, depth,
+                                self._target(fmt, scene.camera.depth))
 
     def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
         """Per draw: (program, uniform values, light block bytes, cull, vertex array, BRDF
@@ -155,28 +159,44 @@ class Renderer:
                              texture))
         return prepared
 
-    def _target(self, fmt: str) -> RenderTarget:
-        """The target of colour format ``fmt``, allocated on first use; a device that cannot
-        allocate it (llvmpipe: no 16384x8192 RGBA32F texture) gives a LimitError naming size."""
+    def _target(self, fmt: str, depth: str = "standard") -> RenderTarget:
+        """The target of colour format ``fmt`` and camera depth mode ``depth``, allocated on
+        first use; a device that cannot allocate it (llvmpipe: no 16384x8192 RGBA32F texture)
+        gives a LimitError naming size."""
         import moderngl  # here, not at the top: without it GLContext raises EGLError first
 
-        target = self._targets.get(fmt)
+        target = self._targets.get((fmt, depth))
         if target is None:
             try:
-                target = RenderTarget(self._gl.ctx, self.size, self.samples, fmt)
+                target = RenderTarget(self._gl.ctx, self.size, self.samples, fmt, depth)
             except moderngl.Error as exc:
                 raise self._target_error(exc, fmt) from None
-            self._targets[fmt] = target
+            self._targets[(fmt, depth)] = target
         return target
+
+    def depth_report(self, depth: str = "reversed", dtype: str = "float32") -> dict:
+        """What GL reports for the depth set-up of a frame whose camera has depth mode
+        ``depth`` (the same calls a frame makes, undone afterwards): ``clip_depth_mode``
+        ("ZERO_TO_ONE" / "NEGATIVE_ONE_TO_ONE"), ``depth_func`` (GL enum), ``formats`` (GL
+        internal formats of the depth texture and, with MSAA, the depth renderbuffer)."""
+        choice(depth, "depth", ("standard", "reversed"))
+        with self.lock, self._gl.ctx as ctx:
+            if depth == "reversed":
+                clip_control.require_clip_control(ctx)
+            target = self._target(target_format(dtype, False), depth)
+            with clip_control.depth_test(ctx, depth == "reversed"):
+                mode = clip_control.get_integer(clip_control.GL_CLIP_DEPTH_MODE)
+                func = clip_control.get_integer(clip_control.GL_DEPTH_FUNC)
+            return {"clip_depth_mode": "ZERO_TO_ONE" if mode == clip_control.GL_ZERO_TO_ONE
+                    else "NEGATIVE_ONE_TO_ONE", "depth_func": func,
+                    "formats": target.depth_formats()}
 
     def _render(self, ctx, scene: Scene, plan: DrawPlan, prepared, shading: str,
                 depth: bool, target: RenderTarget) -> Frame:
         t0 = time.perf_counter()
         target.begin(scene.background)
-        ctx.enable(ctx.DEPTH_TEST)
-        ctx.depth_func = "<"
         ctx.front_face = "cw"  # counter-clockwise in the image: the framebuffer is flipped
-        with self._samples_passed:
+        with clip_control.depth_test(ctx, target.depth == "reversed"), self._samples_passed:
             self._draw_meshes(prepared)
         keys = tuple(draw.key for draw in plan.draws)
         target.finish()

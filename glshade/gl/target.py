@@ -1,5 +1,5 @@
-"""Offscreen render targets: colour (RGBA32F, RGBA8 or sRGB8_A8) + 24-bit depth, optional
-MSAA, and readback.
+"""Offscreen render targets: colour (RGBA32F, RGBA8 or sRGB8_A8) + depth (24-bit, or float32
+for reversed-Z), optional MSAA, and readback.
 
 GL's rows start at the bottom, but glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so
 the framebuffer's first row is the image's top row and readback needs no flip or copy.
@@ -7,11 +7,17 @@ the framebuffer's first row is the image's top row and readback needs no flip or
 Formats: "f4" keeps the shader's float output unclamped (the oracle path); "u1" lets GL clamp
 and quantise to 8 bits (a quarter of the bytes to write and read back); "srgb8" also has GL
 sRGB-encode on write (GL_FRAMEBUFFER_SRGB is enabled only while this target draws).
+
+Depth: "standard" is moderngl's GL_DEPTH_COMPONENT24, cleared to 1; "reversed" re-specifies
+the depth texture (and the MSAA depth renderbuffer, so the resolve blit's formats match) as
+GL_DEPTH_COMPONENT32F before the framebuffers are made, cleared to 0.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from glshade.gl.clip_control import (make_float_depth_renderbuffer, make_float_depth_texture,
+                                     renderbuffer_internal_format, texture_internal_format)
 from glshade.model.validate import check_frame_dtype
 
 FORMATS = ("f4", "u1", "srgb8")
@@ -22,19 +28,24 @@ GL_FRAMEBUFFER_SRGB = 0x8DB9
 class RenderTarget:
     """Framebuffers of one size and colour format in one context; readback into new arrays."""
 
-    def __init__(self, ctx, size: tuple[int, int], samples: int = 1, fmt: str = "f4"):
+    def __init__(self, ctx, size: tuple[int, int], samples: int = 1, fmt: str = "f4",
+                 depth: str = "standard"):
         if fmt not in FORMATS:
             raise ValueError(f"fmt: expected one of {FORMATS}, got {fmt!r}")
-        self.size, self.samples, self.fmt = size, samples, fmt
+        self.size, self.samples, self.fmt, self.depth = size, samples, fmt, depth
         self._ctx = ctx
         self._color = self._color_buffer(size, 0, renderbuffer=False)
         self._depth = ctx.depth_texture(size)
+        if depth == "reversed":
+            make_float_depth_texture(self._depth)
         self.fbo = ctx.framebuffer(color_attachments=[self._color],
                                    depth_attachment=self._depth)
         self._msaa = None
         if samples > 1:
             self._msaa_color = self._color_buffer(size, samples, renderbuffer=True)
             self._msaa_depth = ctx.depth_renderbuffer(size, samples=samples)
+            if depth == "reversed":
+                make_float_depth_renderbuffer(self._msaa_depth, samples)
             self._msaa = ctx.framebuffer(color_attachments=[self._msaa_color],
                                          depth_attachment=self._msaa_depth)
 
@@ -50,15 +61,16 @@ class RenderTarget:
         return np.float32 if self.fmt == "f4" else np.uint8
 
     def begin(self, background) -> None:
-        """Bind the draw framebuffer and clear colour to ``background`` (alpha 0), depth to 1.
-        An sRGB target turns GL_FRAMEBUFFER_SRGB on, so the clear colour is encoded too."""
+        """Bind the draw framebuffer and clear colour to ``background`` (alpha 0), depth to 1
+        (0 for reversed-Z).  An sRGB target turns GL_FRAMEBUFFER_SRGB on, so the clear colour
+        is encoded too."""
         fbo = self._msaa or self.fbo
         fbo.use()
         fbo.viewport = (0, 0) + tuple(self.size)
         if self.fmt == "srgb8":
             self._ctx.enable_direct(GL_FRAMEBUFFER_SRGB)
         r, g, b = background
-        fbo.clear(r, g, b, 0.0, depth=1.0)
+        fbo.clear(r, g, b, 0.0, depth=0.0 if self.depth == "reversed" else 1.0)
 
     def finish(self) -> None:
         """Resolve multisampling (if any) into the single-sample framebuffer."""
@@ -80,6 +92,13 @@ class RenderTarget:
         z = np.empty((h, w), dtype=np.float32)
         self.fbo.read_into(z, components=1, attachment=-1, dtype="f4")
         return z
+
+    def depth_formats(self) -> tuple[int, ...]:
+        """GL's internal format of the depth texture (and of the MSAA depth renderbuffer)."""
+        out = (texture_internal_format(self._depth),)
+        if self._msaa is not None:
+            out += (renderbuffer_internal_format(self._msaa_depth),)
+        return out
 
     @property
     def object_count(self) -> int:

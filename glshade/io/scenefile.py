@@ -16,7 +16,7 @@ from pathlib import Path
 
 from glshade.model.errors import SceneError
 from glshade.model.validate import check_size
-from glshade.model.camera import PROJECTIONS, Camera
+from glshade.model.camera import DEPTH_MODES, PROJECTIONS, Camera
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
@@ -33,7 +33,8 @@ LIGHT_KINDS = {"point": PointLight, "directional": DirectionalLight, "spot": Spo
 TOP_KEYS = ("camera", "meshes", "lights", "ambient", "background", "specular_model",
             "two_sided", "size", "shading")
 CAMERA_KEYS = tuple(f.name for f in fields(Camera))
-FIT_KEYS = ("fit", "direction", "fov_y", "margin", "projection", "up")
+FIT_KEYS = ("fit", "direction", "fov_y", "margin", "projection", "up", "depth")
+CAMERA_CHOICES = {"projection": PROJECTIONS, "depth": DEPTH_MODES}
 MAX_SCENE_BYTES = 16 << 20
 
 
@@ -183,7 +184,7 @@ def _light(t: Table):
 
 def scene_camera(root: Table, meshes, size) -> Camera:
     """``camera = "fit"``, no camera (the same), ``[camera] fit = true`` with optional
-    direction / fov_y / margin / projection / up, or an explicit look-at ``[camera]``."""
+    direction / fov_y / margin / projection / up / depth, or an explicit look-at ``[camera]``."""
     raw = root.raw("camera")
     aspect = 1.0 if size is None else size[0] / size[1]
     if raw is None or raw == "fit":
@@ -196,8 +197,9 @@ def scene_camera(root: Table, meshes, size) -> Camera:
     t.boolean("fit", True)           # a non-boolean fit is an error
     kwargs = {k: t.vec3(k) for k in ("direction", "up") if t.has(k)}
     kwargs.update({k: t.number(k, 0.0) for k in ("fov_y", "margin") if t.has(k)})
-    if t.has("projection"):
-        kwargs["projection"] = t.choice("projection", PROJECTIONS)
+    for name, allowed in CAMERA_CHOICES.items():
+        if t.has(name):
+            kwargs[name] = t.choice(name, allowed)
     with prefixed("camera"):
         return Camera.fit(meshes, aspect=aspect, **kwargs)
 
@@ -208,8 +210,8 @@ def _camera(t: Table) -> Camera:
     for f in fields(Camera):
         if not t.has(f.name):
             continue
-        if f.name == "projection":
-            kwargs[f.name] = t.choice(f.name, PROJECTIONS)
+        if f.name in CAMERA_CHOICES:
+            kwargs[f.name] = t.choice(f.name, CAMERA_CHOICES[f.name])
         elif isinstance(f.default, tuple):
             kwargs[f.name] = t.vec3(f.name)
         else:

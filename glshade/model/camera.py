@@ -12,6 +12,7 @@ from glshade.model.material import Vec3
 from glshade.model.reprs import num, vec
 
 PROJECTIONS = ("perspective", "orthographic")
+DEPTH_MODES = ("standard", "reversed")
 
 
 @dataclass(frozen=True, repr=False)
@@ -21,6 +22,10 @@ class Camera:
     fov_y: full vertical field of view in degrees (perspective).
     height: full view height in world units (orthographic).
     near, far: clip distances along the view axis, 0 < near < far.
+    depth: "standard" (24-bit depth, window depth 0 at near, ``less`` test) or "reversed"
+    (reversed-Z: float32 depth, glClipControl ZERO_TO_ONE, window depth 1 at near and 0 at far,
+    ``greater`` test), which resolves about 1e-7 of the distance at every distance; see
+    :func:`glshade.plan.transforms.depth_step`.
     """
 
     eye: Vec3 = (0.0, 0.0, 3.0)
@@ -31,6 +36,7 @@ class Camera:
     far: float = 100.0
     projection: str = "perspective"
     height: float = 2.0
+    depth: str = "standard"
 
     def __post_init__(self):
         for name in ("eye", "target", "up"):
@@ -46,6 +52,7 @@ class Camera:
             raise SceneError("camera.up: is zero or parallel to the view direction; "
                              "choose an up vector that is not along target - eye")
         v.choice(self.projection, "camera.projection", PROJECTIONS)
+        v.choice(self.depth, "camera.depth", DEPTH_MODES)
         object.__setattr__(self, "fov_y", v.finite_float(self.fov_y, "camera.fov_y",
                                                          minimum=0.0, strict_min=True,
                                                          maximum=179.0))
@@ -63,18 +70,19 @@ class Camera:
             f"height {num(self.height)}"
         return (f"Camera({self.projection}, {lens}, eye {vec(self.eye)} -> target "
                 f"{vec(self.target)}, up {vec(self.up)}, near {num(self.near)}, far "
-                f"{num(self.far)})")
+                f"{num(self.far)}{', reversed-Z' if self.depth == 'reversed' else ''})")
 
     @classmethod
     def fit(cls, meshes, direction=(0.0, 0.0, -1.0), fov_y: float = 45.0, margin: float = 0.1,
             *, projection: str = "perspective", up=(0.0, 1.0, 0.0),
-            aspect: float = 1.0) -> "Camera":
+            aspect: float = 1.0, depth: str = "standard") -> "Camera":
         """A camera looking along ``direction`` (world, eye -> target) that frames every mesh.
 
         The world bounding boxes of ``meshes`` (a Mesh or a sequence) fit inside the view with
         ``margin`` (a fraction of the half-width) to spare on the tighter side; ``aspect`` is
         the image width / height. Works at any scale and distance from the origin: near and
         far hug the boxes. Orthographic cameras get the ``height`` that frames them.
+        ``depth``: the camera's depth mode ("standard" or "reversed").
         """
         corners = world_corners(meshes)
         fwd = v.vec3(direction, "direction")
@@ -84,6 +92,7 @@ class Camera:
         fov_y = v.finite_float(fov_y, "fov_y", minimum=0.0, strict_min=True, maximum=179.0)
         margin = v.finite_float(margin, "margin", minimum=0.0, maximum=10.0)
         aspect = v.finite_float(aspect, "aspect", minimum=0.0, strict_min=True)
+        v.choice(depth, "depth", DEPTH_MODES)
         basis = _view_basis(np.asarray(fwd, float), np.asarray(v.vec3(up, "up"), float))
         target = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
         x, y, z = ((corners - target) @ basis.T).T         # right, up, along the view
@@ -97,12 +106,12 @@ class Camera:
             dist = 2 * radius
             height = 2 * (1 + margin) * max(float(np.max(np.abs(y))),
                                             float(np.max(np.abs(x))) / aspect, 1e-3 * radius)
-        depth = dist + z                                   # > 0 for every corner
-        far = 1.01 * float(depth.max()) + 1e-6 * radius
-        near = max(0.99 * float(depth.min()), 1e-6 * far)
+        along = dist + z                                   # > 0 for every corner
+        far = 1.01 * float(along.max()) + 1e-6 * radius
+        near = max(0.99 * float(along.min()), 1e-6 * far)
         eye = target - dist * basis[2]
         return cls(eye=tuple(eye), target=tuple(target), up=tuple(basis[1]), fov_y=fov_y,
-                   near=near, far=far, projection=projection, height=height)
+                   near=near, far=far, projection=projection, height=height, depth=depth)
 
 
 def world_corners(meshes) -> np.ndarray:

@@ -21,6 +21,11 @@ class ShaderError(GlshadeError, RuntimeError):
     """A GLSL program failed to compile or link; the message carries the variant key and log."""
 
 
+class ClipControlError(GlshadeError, RuntimeError):
+    """Reversed-Z (``Camera(depth="reversed")``) needs glClipControl and float depth, and this
+    GL device lacks one; the message names what is missing and what to use instead."""
+
+
 class ClosedError(GlshadeError, RuntimeError):
     """A renderer or context was used after ``close()``."""
 

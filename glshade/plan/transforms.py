@@ -38,7 +38,10 @@ def view_rotation(camera: Camera) -> np.ndarray:
 
 
 def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
-    """(4, 4) eye -> clip, OpenGL [-1, 1] depth range; ``aspect`` = width / height."""
+    """(4, 4) eye -> clip; ``aspect`` = width / height.  Standard depth: OpenGL's matrix, clip
+    volume -w <= z <= w (near -> NDC z -1, far -> +1).  ``camera.depth == "reversed"``: the
+    same x, y rows with z remapped for glClipControl ZERO_TO_ONE, clip volume 0 <= z <= w and
+    near -> NDC z 1, far -> 0 (float32 depth then keeps ~1e-7 relative precision throughout)."""
     if camera.projection == "perspective":
         m = pyrr.matrix44.create_perspective_projection(camera.fov_y, aspect, camera.near,
                                                         camera.far, dtype=np.float64)
@@ -48,7 +51,19 @@ def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
         m = pyrr.matrix44.create_orthogonal_projection(-half_w, half_w, -half_h, half_h,
                                                        camera.near, camera.far,
                                                        dtype=np.float64)
-    return np.ascontiguousarray(m.T)
+    m = np.ascontiguousarray(m.T)
+    if camera.depth == "reversed":
+        m[2] = _reversed_z_row(camera)
+    return m
+
+
+def _reversed_z_row(camera: Camera) -> np.ndarray:
+    """(4,) the clip-z row of the reversed projection.  Perspective (w = d = -z_eye):
+    z_ndc = n (f - d) / ((f - n) d); orthographic (w = 1): z_ndc = (f - d) / (f - n)."""
+    n, f = camera.near, camera.far
+    if camera.projection == "perspective":
+        return np.array([0.0, 0.0, n / (f - n), n * f / (f - n)])
+    return np.array([0.0, 0.0, 1.0 / (f - n), f / (f - n)])
 
 
 @dataclass(frozen=True)
@@ -76,9 +91,16 @@ def mesh_transform(mesh, camera: Camera, aspect: float) -> MeshTransform:
 
 
 def view_depth_from_window(z_window: np.ndarray, camera: Camera) -> np.ndarray:
-    """Eye-space distance along the view axis (world units) from GL window depth in [0, 1]."""
+    """Eye-space distance along the view axis (world units) from GL window depth in [0, 1]
+    (standard: NDC z = 2 z_window - 1; reversed-Z with ZERO_TO_ONE: NDC z = z_window)."""
     n, f = camera.near, camera.far
     z = np.array(z_window, dtype=np.float64)   # one float64 buffer, updated in place
+    if camera.depth == "reversed":
+        z *= f - n
+        if camera.projection == "perspective":   # d = n f / (z (f - n) + n)
+            z += n
+            return np.divide(n * f, z, out=z)
+        return np.subtract(f, z, out=z)          # d = f - z (f - n)
     z *= 2.0
     z -= 1.0                                   # NDC z
     z *= f - n
@@ -90,14 +112,34 @@ def view_depth_from_window(z_window: np.ndarray, camera: Camera) -> np.ndarray:
     return z
 
 
-DEPTH_BITS = 24
+DEPTH_BITS = 24   # standard depth: a 24-bit unsigned normalised depth buffer (reversed: float32)
+
+
+def window_depth(camera: Camera, z) -> np.ndarray:
+    """Window depth in [0, 1] (float64) of eye distance(s) ``z`` along the view axis."""
+    n, f = camera.near, camera.far
+    z = np.asarray(z, dtype=np.float64)
+    if camera.projection == "perspective":
+        ndc = n * (f - z) / ((f - n) * z) if camera.depth == "reversed" else \
+            (f + n - 2.0 * f * n / z) / (f - n)
+    else:
+        ndc = (f - z) / (f - n) if camera.depth == "reversed" else (2.0 * z - f - n) / (f - n)
+    return ndc if camera.depth == "reversed" else 0.5 * ndc + 0.5
 
 
 def depth_step(camera: Camera, z: float) -> float:
-    """Smallest separation in world units (along the view axis) that the 24-bit depth buffer
-    resolves at eye distance ``z``: one depth unit divided by d(z_window)/dz."""
+    """Smallest separation in world units (along the view axis) that the camera's depth
+    buffer resolves at eye distance ``z``: one stored depth unit divided by d(z_window)/dz.
+
+    Standard: the unit is 1 / (2^24 - 1) (24-bit depth), so the step grows as z^2 / near.
+    Reversed-Z: the unit is one float32 ulp of the window depth at z, so the step is at most
+    about 1.2e-7 z at every distance (less near far; the float32 vertex transform adds a few
+    ulps of noise, about 1e-7 z, on top)."""
     n, f = camera.near, camera.far
-    unit = 1.0 / ((1 << DEPTH_BITS) - 1)
-    if camera.projection == "perspective":
+    if camera.depth == "reversed":
+        unit = float(np.spacing(np.float32(window_depth(camera, z))))
+    else:
+        unit = 1.0 / ((1 << DEPTH_BITS) - 1)
+    if camera.projection == "perspective":   # |d z_window / dz| = n f / ((f - n) z^2), both
         return unit * z * z * (f - n) / (f * n)
-    return unit * (f - n)
+    return unit * (f - n)                      # |d z_window / dz| = 1 / (f - n), both

@@ -1,15 +1,19 @@
 """A vectorised NumPy triangle rasterizer that follows llvmpipe's rules (DESIGN section 5).
 
 * window coordinates in float32 as GL computes them: ndc = clip.xyz / clip.w, then
-  x_win = ndc.x * W/2 + W/2 (and likewise y, z_win = ndc.z * 0.5 + 0.5);
+  x_win = ndc.x * W/2 + W/2 (and likewise y, z_win = ndc.z * 0.5 + 0.5; with reversed-Z's
+  glClipControl ZERO_TO_ONE, z_win = ndc.z);
 * vertices snapped to 1/256 px (round to nearest), integer edge functions at pixel centres;
 * a centre exactly on an edge is covered if the edge is a *left* edge or a horizontal *bottom*
   edge in GL window coordinates (y up);
 * glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so window row y is image row y
   (row 0 = top) and front faces are *clockwise* in window coordinates -- counter-clockwise in
   the image; a "bottom" edge in window coordinates is a top edge in the image;
-* triangles clipped against the near and far planes in clip space; perspective-correct
-  barycentrics from the unsnapped window coordinates; depth linear in screen space.
+* triangles clipped against the near and far planes in clip space (-w <= z <= w, or
+  0 <= z <= w with ZERO_TO_ONE); perspective-correct barycentrics from the unsnapped window
+  coordinates; depth linear in screen space;
+* the depth test: standard depth stores 24-bit units and passes ``less``; reversed-Z stores
+  float32 and passes ``greater``.  Either way, at equal stored depth the first drawn wins.
 
 Pixels are addressed as row-major indices into an (H, W) image with row 0 = top.
 Clip coordinates passed in must already carry the flip.
@@ -49,12 +53,14 @@ class Fragments:
 
 
 def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
-              cull: str = "none") -> Fragments:
+              cull: str = "none", depth: str = "standard") -> Fragments:
     """Fragments of triangles ``faces`` (F, 3) over vertices with clip coordinates (V, 4);
-    ``cull`` "back" / "front" drops clockwise / counter-clockwise triangles as GL does."""
-    tri_clip, weights, face_id = clip_triangles(clip[faces])
+    ``cull`` "back" / "front" drops clockwise / counter-clockwise triangles as GL does;
+    ``depth`` is the camera's depth mode ("reversed": ZERO_TO_ONE clip volume and window z)."""
+    zero_to_one = depth == "reversed"
+    tri_clip, weights, face_id = clip_triangles(clip[faces], zero_to_one)
     width, height = size
-    win = window_coordinates(tri_clip, width, height)
+    win = window_coordinates(tri_clip, width, height, zero_to_one)
     parts = [_raster_chunk(win, tri_clip[..., 3], weights, face_id, sl, width, height, cull)
              for sl in _chunks(win, width, height)]
     if not parts:
@@ -64,25 +70,30 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
     return Fragments(*(np.concatenate(arrays) for arrays in zip(*parts)))
 
 
-def window_coordinates(tri_clip: np.ndarray, width: int, height: int) -> np.ndarray:
-    """(T, 3, 3) float32 window (x, y, z) from (T, 3, 4) clip coordinates, as GL does it."""
+def window_coordinates(tri_clip: np.ndarray, width: int, height: int,
+                       zero_to_one: bool = False) -> np.ndarray:
+    """(T, 3, 3) float32 window (x, y, z) from (T, 3, 4) clip coordinates, as GL does it
+    (``zero_to_one``: glClipControl's ZERO_TO_ONE depth mode, z_win = ndc.z)."""
     c = tri_clip.astype(np.float32)
     ndc = c[..., :3] / c[..., 3:4]
-    scale = np.array([width / 2, height / 2, 0.5], dtype=np.float32)
-    offset = np.array([width / 2, height / 2, 0.5], dtype=np.float32)
+    z_scale = 1.0 if zero_to_one else 0.5
+    scale = np.array([width / 2, height / 2, z_scale], dtype=np.float32)
+    offset = np.array([width / 2, height / 2, 1.0 - z_scale], dtype=np.float32)
     return ndc * scale + offset
 
 
-def clip_triangles(tri: np.ndarray):
-    """Clip (F, 3, 4) triangles against the near (z >= -w) and far (z <= w) planes.
+def clip_triangles(tri: np.ndarray, zero_to_one: bool = False):
+    """Clip (F, 3, 4) triangles against the planes z >= -w (z >= 0 if ``zero_to_one``) and
+    z <= w: near and far, or far and near under reversed-Z.
 
     Returns (T, 3, 4) clip coordinates, (T, 3, 3) barycentric weights of each new vertex with
     respect to its original face, and (T,) original face indices.  Winding is preserved.
     """
     weights = np.broadcast_to(np.eye(3), (len(tri), 3, 3)).copy()
     face = np.arange(len(tri))
-    for sign in (1.0, -1.0):  # near: w + z >= 0; far: w - z >= 0
-        dist = tri[..., 3] + sign * tri[..., 2]
+    low = 0.0 if zero_to_one else 1.0
+    for w_sign, z_sign in ((low, 1.0), (1.0, -1.0)):  # low * w + z >= 0; w - z >= 0
+        dist = w_sign * tri[..., 3] + z_sign * tri[..., 2]
         tri, weights, face = _clip_plane(tri, weights, face, dist)
     return tri, weights, face
 
@@ -207,13 +218,27 @@ def depth_units(z_window: np.ndarray) -> np.ndarray:
     return np.rint(np.clip(z_window, 0.0, 1.0) * float((1 << 24) - 1))
 
 
-def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray) -> np.ndarray:
-    """Indices of the fragments that win a ``less`` depth test against a 24-bit depth buffer.
+def depth_key(z_window: np.ndarray, depth: str = "standard") -> np.ndarray:
+    """The stored depth as a key where the smaller one passes the depth test: 24-bit units
+    (standard, ``less``) or minus the float32 value (reversed-Z, ``greater``)."""
+    if depth == "reversed":
+        return -np.clip(z_window, 0.0, 1.0).astype(np.float32).astype(np.float64)
+    return depth_units(z_window)
 
-    Fragments are drawn in ``order`` (ascending); at equal quantised depth the first drawn wins.
+
+def clear_depth(depth: str = "standard") -> float:
+    """The window depth a cleared depth buffer holds: 1 (standard) or 0 (reversed-Z)."""
+    return 0.0 if depth == "reversed" else 1.0
+
+
+def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
+                  depth: str = "standard") -> np.ndarray:
+    """Indices of the fragments that win the depth test of the camera's ``depth`` mode.
+
+    Fragments are drawn in ``order`` (ascending); at equal stored depth the first drawn wins
+    (both ``less`` and ``greater`` are strict).
     """
-    zq = depth_units(z_window)
-    idx = np.lexsort((order, zq, pixel))
+    idx = np.lexsort((order, depth_key(z_window, depth), pixel))
     first = np.ones(len(idx), dtype=bool)
     first[1:] = pixel[idx[1:]] != pixel[idx[:-1]]
     return idx[first]

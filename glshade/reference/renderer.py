@@ -18,7 +18,7 @@ from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import material_terms
 from glshade.plan.draws import plan_draws
-from glshade.reference.raster import depth_units, rasterize, resolve_depth
+from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
 from glshade.model.validate import check_size
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
@@ -47,18 +47,19 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     plan = plan_draws(scene, shading, (width, height), cull=cull,
                       light_threshold=light_threshold, specialize=specialize,
                       max_error=max_error)
+    mode = scene.camera.depth
     frags = [rasterize(clip_coordinates(d.mesh, d.transform), _faces(d), (width, height),
-                       d.cull) for d in plan.draws]
+                       d.cull, mode) for d in plan.draws]
     color = np.broadcast_to(np.asarray(scene.background), (height * width, 3)).copy()
     mask = np.zeros(height * width, dtype=bool)
-    zbuf = np.ones(height * width)
+    zbuf = np.full(height * width, clear_depth(mode))
     near_edge = np.zeros(height * width, dtype=bool)
     if frags:
         owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
         offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
         order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
         winners = resolve_depth(np.concatenate([f.z for f in frags]),
-                                np.concatenate([f.pixel for f in frags]), order)
+                                np.concatenate([f.pixel for f in frags]), order, mode)
         starts = np.cumsum([0] + [len(f.pixel) for f in frags])
         for i, (draw, f) in enumerate(zip(plan.draws, frags)):
             mine = winners[owner[winners] == i] - starts[i]
@@ -67,7 +68,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
             mask[px] = True
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
-        near_edge |= _near_misses_in_front(frags, zbuf)
+        near_edge |= _near_misses_in_front(frags, zbuf, mode)
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=shading, backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
@@ -92,12 +93,12 @@ def _mesh_faces(draw, frags):
     return frags if draw.faces is None else replace(frags, face=draw.faces[frags.face])
 
 
-def _near_misses_in_front(fragment_sets, zbuf) -> np.ndarray:
+def _near_misses_in_front(fragment_sets, zbuf, mode: str) -> np.ndarray:
     """(H*W,) bool: pixels that a triangle *almost* covers (centre within 1/256 px outside an
     edge) in front of what was drawn there -- where GL's snapping could draw that triangle."""
     out = np.zeros(len(zbuf), dtype=bool)
     for frags in fragment_sets:
-        front = depth_units(frags.miss_z) <= depth_units(zbuf[frags.miss_pixel])
+        front = depth_key(frags.miss_z, mode) <= depth_key(zbuf[frags.miss_pixel], mode)
         out[frags.miss_pixel[front]] = True
     return out
 
