@@ -99,7 +99,7 @@ SCENE_CASES = [
     ("camera-projection", "s.toml", MESH_OK + '[camera]\nprojection = "ortho"\n',
      ": camera.projection: 'ortho' is not one of perspective, orthographic"),
     ("camera-unknown-key", "s.toml", MESH_OK + '[camera]\nfov = 30\n',
-     ": camera.fov: unknown key (did you mean 'fov_y'?); allowed: eye, far, fit, fov_y, height, near, projection, target, up"),
+     ": camera.fov: unknown key (did you mean 'fov_y'?); allowed: depth, eye, far, fit, fov_y, height, near, projection, target, up"),
     ("camera-eye-string", "s.json", '{"camera": {"eye": "abc"}, "meshes": [{"primitive": '
      '"cube"}]}', ": camera.eye: expected 3 numbers, got 'abc'"),
     ("two-sided-string", "s.toml", 'two_sided = "yes"\n' + MESH_OK,

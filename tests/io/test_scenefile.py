@@ -237,3 +237,17 @@ def test_every_mesh_format_loads_from_bytes(ext, tmp_path):
     sf = load_scene(write(tmp_path, "s.toml", f'[[meshes]]\nfile = "k.{ext}"\n'))
     assert sf.scene.meshes[0].triangle_count == 3200
     assert sf.inputs[1] == (tmp_path / f"k.{ext}").resolve()
+
+
+def test_camera_depth_mode(tmp_path):
+    """``depth = "reversed"`` in an explicit or a fitted [camera]; a typo names the field."""
+    base = '[[meshes]]\nprimitive = "icosphere"\n'
+    sf = load_scene(write(tmp_path, "a.toml", base + '[camera]\neye = [0, 0, 5]\n'
+                                                     'depth = "reversed"\n'))
+    assert sf.scene.camera == gs.Camera(eye=(0, 0, 5), depth="reversed")
+    sf = load_scene(write(tmp_path, "b.toml", base + '[camera]\nfit = true\ndepth = "reversed"\n'))
+    assert sf.scene.camera.depth == "reversed"
+    assert load_scene(write(tmp_path, "c.toml", base)).scene.camera.depth == "standard"
+    with pytest.raises(gs.SceneError, match=r"camera\.depth: 'reverse' is not one of standard, "
+                                            r"reversed; did you mean 'reversed'\?"):
+        load_scene(write(tmp_path, "d.toml", base + '[camera]\nfit = true\ndepth = "reverse"\n'))
