@@ -142,6 +142,7 @@ def cases() -> list[Case]:
              note="specular jumps to 0 at N.L = 0 (gated); pixels at the jump are ambiguous"),
     ]
     out += _range_cases(on_surface)
+    out += _depth_cases()
     for ns in (0.0, 1e-3, 1.0, 128.0, 1e4, 1e5):
         out.append(Case(f"shininess {ns:g}", _base(_sphere(shininess=ns)),
                         float_tolerance=max(1e-4, 2e-5 + 2.5e-7 * ns)))
@@ -170,6 +171,39 @@ def _range_cases(on_surface) -> list[Case]:
     ]
 
 
+def _depth_cases() -> list[Case]:
+    """Reversed-Z at near/far = 1e6 (0.01 .. 1e4): a lit square 0.01 % of its distance in
+    front of a lit wall, both tilted, at 5 near, at 50 and at 5000; each must render as the
+    same scene with standard depth and a near/far of 4 (where 24-bit depth resolves it), and
+    the sphere scene must render as with its own near/far."""
+    out = []
+    for z in (0.05, 50.0, 5000.0):
+        def scene(depth, near, far, z=z):
+            tilt = _rot_x(0.17) @ _rot_y(0.09)
+            wall = plane(0.3 * z, 4, material=MATERIAL, model_matrix=translation((0, 0, -z)) @ tilt)
+            square = plane(0.08 * z, 4, material=replace(MATERIAL, diffuse=(0.2, 0.6, 0.3)),
+                           model_matrix=translation((0, 0, -z * (1 - 1e-4))) @ tilt)
+            lights = [DirectionalLight(direction=(-0.3, -0.4, -1.0), intensity=0.4),
+                      PointLight(position=(0.05 * z, 0.08 * z, 0.0), intensity=0.5,
+                                 attenuation=(1, 0, 0))]
+            cam = Camera(eye=(0, 0, 0), target=(0, 0, -1), fov_y=20.0, near=near, far=far,
+                         depth=depth)
+            return Scene(meshes=[wall, square], lights=lights, camera=cam, ambient=0.5)
+        out.append(Case(f"depth: reversed-Z, near/far 1e6, 0.01 % gap at distance {z:g}",
+                        scene("reversed", 0.01, 1e4), baseline=scene("standard", z / 2, 2 * z)))
+    base = _base()
+    out.append(Case("depth: reversed-Z, near/far 1e6, the sphere",
+                    base.replace(camera=replace(base.camera, near=0.01, far=1e4,
+                                                depth="reversed")), baseline=base))
+    return out
+
+
+def _rot_y(a):
+    m = np.eye(4)
+    m[0, 0], m[0, 2], m[2, 0], m[2, 2] = np.cos(a), np.sin(a), -np.sin(a), np.cos(a)
+    return m
+
+
 def _rot_x(a):
     m = np.eye(4)
     m[1:3, 1:3] = [[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]
@@ -193,11 +227,13 @@ def run(renderer: Renderer, selected=None) -> list[dict]:
         if selected and not any(word in case.name for word in selected):
             continue
         for shading in SHADINGS:
-            rows.append(_check(renderer, case, shading))
+            rows.append(check_case(renderer, case, shading))
     return rows
 
 
-def _check(renderer, case: Case, shading: str) -> dict:
+def check_case(renderer, case: Case, shading: str) -> dict:
+    """One row of the report: ``case`` rendered with ``shading`` on GL and the reference (and
+    its baseline on GL), judged against the DESIGN section 6 targets."""
     gl = renderer.render(case.scene, shading, **case.options)
     ref = render_reference(case.scene, shading, renderer.size, **case.options)
     nonfinite = int((~np.isfinite(gl.color)).sum() + (~np.isfinite(ref.color)).sum())

@@ -1,10 +1,12 @@
 """The stress suite (glshade.stress) and load: every hostile case passes on both backends with
 no non-finite value; long runs keep memory flat and leave no GL objects behind."""
 import gc
+import warnings
 
 import pytest
 
 import glshade as gs
+from glshade.plan.draws import DepthWarning
 from glshade.stress import suite as stress
 from helpers import rss_mib
 
@@ -26,7 +28,25 @@ def test_report_says_what_it_checked(stress_rows):
     text = stress.markdown(stress_rows)
     assert "far from origin: moved by 1e+07" in text and "shininess 100000" in text
     assert "range: d = r across the sphere" in text and "range: huge (1e30)" in text
+    assert "depth: reversed-Z, near/far 1e6, 0.01 % gap at distance 5000" in text
     assert text.count("| pass") == len(stress_rows)
+
+
+def test_the_reversed_z_cases_fail_with_standard_depth(make_renderer):
+    """Negative control: the same 0.01 % gaps with standard 24-bit depth z-fight (both
+    against the reference and against the baseline), so the reversed-Z cases test something."""
+    from dataclasses import replace
+
+    r = make_renderer(stress.SIZE)
+    cases = [c for c in stress.cases() if "0.01 % gap at distance" in c.name]
+    assert len(cases) == 3
+    for case in cases[1:]:      # 50 and 5000 (at 0.05, 24-bit depth still resolves the gap)
+        standard = replace(case, scene=case.scene.replace(
+            camera=replace(case.scene.camera, depth="standard")))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DepthWarning)   # at 5000 only: 0.1 % z-fights
+            row = stress.check_case(r, standard, "phong")
+        assert not row["passed"] and "vs baseline" in row["problems"], row["problems"]
 
 
 def test_ten_thousand_frames_keep_memory_flat(make_renderer):
