@@ -70,6 +70,7 @@ def report(args) -> Report:
                ("general ms", "general_ms", ".2f"),
                ("general / specialised", "speedup", ".2f")])
     _scaling(rep, args, frames)
+    _reversed_z(rep, levels, sizes, frames)
     ref = bench.reference_cost([3, 5] if args.quick else [3, 5, 6], 256)
     rep.text("## The oracle's price: NumPy reference vs GL, 256², Phong", "")
     rep.table("reference vs GL", ref, [("triangles", "triangles", ""), ("GL ms", "gl_ms", ".2f"),
@@ -90,6 +91,20 @@ def report(args) -> Report:
     rep.data("peers", rows)
     rep.data("peers skipped", [{"system": k, "reason": v} for k, v in skipped.items()])
     return rep
+
+
+def _reversed_z(rep: Report, levels, sizes, frames: int) -> None:
+    rep.text("## Reversed-Z vs standard depth (float32 depth + glClipControl vs 24-bit)", "",
+             "Same scene and camera but `Camera(depth=...)`; `depth=True` columns include "
+             "reading the depth buffer and converting it to eye depth (`frame.depth`).", "")
+    rep.table("reversed-Z vs standard depth", bench.reversed_z_cost(levels, sizes, frames),
+              [("size", "size", lambda v: f"{v}²"), ("triangles", "triangles", ""),
+               ("standard ms", "standard_ms", ".2f"), ("reversed-Z ms", "reversed_ms", ".2f"),
+               ("reversed / standard", "ratio", ".3f"),
+               ("standard, depth=True ms", "standard_depth_ms", ".2f"),
+               ("reversed-Z, depth=True ms", "reversed_depth_ms", ".2f"),
+               ("ratio, depth=True", "depth_ratio", ".3f"),
+               ("image vs standard, max levels", "max_levels", "")])
 
 
 def _scaling(rep: Report, args, frames: int) -> None:

@@ -3,7 +3,8 @@
 Sections, all measured in one run on this machine: first-frame cost; glshade against raw
 moderngl doing the same draw and readback (the floor); the specialised program against the
 general one (every feature compiled in, 8 lights per type) on scenes missing features; cost
-against triangles, pixels and lights; the NumPy reference's time for the same frames.
+against triangles, pixels and lights; reversed-Z against standard depth; the NumPy reference's
+time for the same frames.
 Wall-clock medians of warm frames; A/B pairs are interleaved frame by frame so the machine's
 noise hits both alike.  ``--quick`` shrinks every sweep.
 """
@@ -133,6 +134,29 @@ def scaling(levels, sizes, light_counts, frames: int) -> dict:
             r.render(scene)
             out["pixels"].append((size * size, _median_ms(lambda: r.render(scene), frames)))
     return out
+
+
+def reversed_z_cost(levels, sizes, frames: int) -> list[dict]:
+    """Reversed-Z (float32 depth, clip control, ``greater``) against standard 24-bit depth:
+    the same sphere and camera but for ``Camera.depth``, interleaved frame by frame, colour only
+    and with ``depth=True`` (the depth readback); the two images must be the same."""
+    from dataclasses import replace
+
+    rows = []
+    for size in sizes:
+        with Renderer(size=(size, size)) as r:
+            for level in levels:
+                std = sphere_scene(level)
+                rev = std.replace(camera=replace(std.camera, depth="reversed"))
+                same = diff(r.render(std), r.render(rev)).interior.max
+                a, b = _ab(lambda: r.render(std), lambda: r.render(rev), frames)
+                da, db = _ab(lambda: r.render(std, depth=True).depth,
+                             lambda: r.render(rev, depth=True).depth, frames)
+                rows.append({"size": size, "triangles": LEVEL_TRIANGLES[level],
+                             "standard_ms": a, "reversed_ms": b, "ratio": b / a,
+                             "standard_depth_ms": da, "reversed_depth_ms": db,
+                             "depth_ratio": db / da, "max_levels": same})
+    return rows
 
 
 def reference_cost(levels, size: int) -> list[dict]:

@@ -77,3 +77,11 @@ def test_bench_main_writes_all_three(tmp_path, monkeypatch, capsys):
     assert sorted(p.name for p in out.parent.iterdir()) == ["speed.csv", "speed.json",
                                                             "speed.md"]
     assert "2.00 (1.00–3.00, n=3)" in capsys.readouterr().out
+
+
+def test_reversed_z_rows_are_side_by_side_and_render_the_same_image():
+    rows = speed.reversed_z_cost([3], [64], 3)
+    (row,) = rows
+    assert row["max_levels"] == 0 and row["standard_ms"].frames == row["reversed_ms"].frames == 3
+    assert row["ratio"] == pytest.approx(float(row["reversed_ms"]) / float(row["standard_ms"]))
+    assert row["depth_ratio"] > 0
