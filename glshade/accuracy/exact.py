@@ -21,7 +21,7 @@ from glshade.plan.lightset import material_terms, pack_lights
 from glshade.model.validate import check_size
 from glshade.model.material import Material
 from glshade.model.scene import Scene
-from glshade.plan.transforms import projection_matrix, translation, view_rotation
+from glshade.plan.transforms import ndc_near_far, projection_matrix, translation, view_rotation
 from glshade.plan.variant import variant_key
 
 FAMILIES = {"sphere": ("icosphere", "uv_sphere"), "torus": ("torus",)}
@@ -158,7 +158,7 @@ def camera_rays(camera, size):
     ndc = np.stack([2 * cols.ravel() / width - 1, 2 * rows.ravel() / height - 1], axis=1)
     inv = np.linalg.inv(projection_matrix(camera, width / height) @ view_rotation(camera))
     ends = []
-    for z in (-1.0, 1.0):
+    for z in ndc_near_far(camera):
         h = np.hstack([ndc, np.full((len(ndc), 1), z), np.ones((len(ndc), 1))]) @ inv.T
         ends.append(h[:, :3] / h[:, 3:])
     return ends[0], ends[1] - ends[0]

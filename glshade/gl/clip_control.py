@@ -77,7 +77,8 @@ def require_clip_control(ctx) -> None:
         raise ClipControlError(
             f"camera.depth: 'reversed' needs glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE), but "
             f"{missing}; use Camera(depth='standard') (24-bit depth: raise near instead), "
-            "render with backend='reference', or use a driver with GL 4.5 (Mesa >= 20)")
+            "render with backend='reference', or use a driver with GL 4.5 (Mesa 22.3's "
+            "llvmpipe has it)")
 
 
 def set_zero_to_one(enabled: bool) -> None:

@@ -23,6 +23,7 @@ from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
 from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
+from glshade.model.camera import DEPTH_MODES
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
@@ -103,6 +104,8 @@ class Renderer:
         :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
 
         depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
+        The scene's ``camera.depth`` picks the buffer: 24-bit (standard) or reversed-Z
+        (float32, clip control ZERO_TO_ONE; :class:`ClipControlError` where GL lacks it).
         dtype: "float32" (default: linear, unclamped colour, the oracle) or "uint8": GL clamps
         and quantises into an RGBA8 target and ``frame.color`` is (H, W, 3) uint8 levels, equal
         to ``to_uint8()`` of the float frame.  srgb (uint8 only): GL sRGB-encodes on write.
@@ -179,7 +182,7 @@ class Renderer:
         ``depth`` (the same calls a frame makes, undone afterwards): ``clip_depth_mode``
         ("ZERO_TO_ONE" / "NEGATIVE_ONE_TO_ONE"), ``depth_func`` (GL enum), ``formats`` (GL
         internal formats of the depth texture and, with MSAA, the depth renderbuffer)."""
-        choice(depth, "depth", ("standard", "reversed"))
+        choice(depth, "depth", DEPTH_MODES)
         with self.lock, self._gl.ctx as ctx:
             if depth == "reversed":
                 clip_control.require_clip_control(ctx)

@@ -57,6 +57,11 @@ def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
     return m
 
 
+def ndc_near_far(camera: Camera) -> tuple[float, float]:
+    """NDC z of the near and the far plane: (-1, 1) standard, (1, 0) reversed-Z."""
+    return (1.0, 0.0) if camera.depth == "reversed" else (-1.0, 1.0)
+
+
 def _reversed_z_row(camera: Camera) -> np.ndarray:
     """(4,) the clip-z row of the reversed projection.  Perspective (w = d = -z_eye):
     z_ndc = n (f - d) / ((f - n) d); orthographic (w = 1): z_ndc = (f - d) / (f - n)."""

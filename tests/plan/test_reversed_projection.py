@@ -2,6 +2,7 @@
 0 under ZERO_TO_ONE, eye depth inverts window depth in both modes, depth_step follows the
 float32 ulp, and the z-fighting warning uses the camera's own depth mode."""
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -80,3 +81,15 @@ def test_camera_depth_is_validated_and_shown():
     assert "reversed-Z" in repr(gs.Camera(depth="reversed")) and "reversed" not in repr(gs.Camera())
     fitted = gs.Camera.fit(gs.icosphere(1), depth="reversed")
     assert fitted.depth == "reversed" and fitted.near == gs.Camera.fit(gs.icosphere(1)).near
+
+
+@pytest.mark.parametrize("projection", PROJECTIONS)
+def test_camera_rays_are_the_same_in_both_modes(projection):
+    """The analytic oracle unprojects pixels between the near and far planes: the NDC z of
+    those planes depends on the depth mode (ndc_near_far), the rays must not."""
+    from glshade.accuracy.exact import camera_rays
+
+    c = gs.Camera(eye=(0.3, 0.4, 3.6), projection=projection, near=0.5, far=20.0)
+    (o1, d1), (o2, d2) = (camera_rays(x, (16, 12)) for x in (c, replace(c, depth="reversed")))
+    np.testing.assert_allclose(o2, o1, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(d2, d1, rtol=1e-9, atol=1e-12)
