@@ -9,6 +9,7 @@ import sys
 from ctypes import CFUNCTYPE, POINTER, byref, c_char_p, c_int, c_uint, c_void_p
 from importlib import metadata
 
+from glshade.gl.clip_control import clip_control_missing
 from glshade.gl.context import APT_FIX, GLContext
 from glshade.model.limits import DEFAULT_MAX_PIXELS
 from glshade.model.errors import EGLError
@@ -58,7 +59,8 @@ def gl_info(device: int | None) -> dict:
         return {"device": gl.info["device"], "vendor": info["GL_VENDOR"], "renderer": info["GL_RENDERER"],
                 "version": info["GL_VERSION"],
                 "max_size": min(info["GL_MAX_TEXTURE_SIZE"], *info["GL_MAX_VIEWPORT_DIMS"]),
-                "max_samples": info.get("GL_MAX_SAMPLES", 1)}
+                "max_samples": info.get("GL_MAX_SAMPLES", 1),
+                "clip_control_missing": clip_control_missing(gl.ctx)}
 
 
 def versions() -> dict[str, str]:
@@ -99,4 +101,8 @@ def run(args) -> int:
     print(f"  limits: image sides up to {g['max_size']} px (GL), a pixel budget of "
           f"{DEFAULT_MAX_PIXELS:,} px per image (8192x8192; --max-pixels), MSAA up to "
           f"{g['max_samples']} samples")
+    missing = g["clip_control_missing"]
+    print("  reversed-Z (camera depth = \"reversed\"): " +
+          ("available (glClipControl, float32 depth)" if missing is None else
+           f"unavailable: {missing}"))
     return 0

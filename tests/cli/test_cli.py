@@ -95,6 +95,7 @@ def test_info_presets_and_console_script(tmp_path):
     assert "EGL devices:" in p.stdout and "GL (default, EGL device" in p.stdout
     assert "limits: image sides up to" in p.stdout and "pixel budget of 67,108,864" in p.stdout \
         and "numpy " in p.stdout
+    assert 'reversed-Z (camera depth = "reversed"): available (glClipControl' in p.stdout
     pyproject = (REPO / "pyproject.toml").read_text()
     assert 'glshade = "glshade.cli.main:main"' in pyproject
     script = Path(sys.executable).with_name("glshade")

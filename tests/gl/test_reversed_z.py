@@ -201,3 +201,32 @@ def test_reversed_z_silences_the_z_fighting_warning(small):
         warnings.simplefilter("error", DepthWarning)
         frame = small.render(two_planes(replace(cam, depth="reversed"), 1000.0, 0.1))
     assert front_wins(frame) == 1.0
+
+
+def test_scene_file_reversed_z_through_the_cli(tmp_path, monkeypatch, capsys):
+    """``glshade render`` of a scene file whose camera says ``depth = "reversed"`` draws with
+    reversed-Z (the 0.01 % gap at 5000 resolves); without clip control it exits 2 with one
+    line naming the missing extension, and writes nothing."""
+    from glshade.cli.main import main
+
+    scene = tmp_path / "far.toml"
+    scene.write_text(
+        'size = [48, 48]\n[camera]\neye = [0, 0, 0]\ntarget = [0, 0, -1]\nfov_y = 10\n'
+        'near = 0.01\nfar = 1e4\ndepth = "reversed"\n'
+        '[[meshes]]\nprimitive = "plane"\nsize = 1500\ntranslate = [0, 0, -5000]\n'
+        'material = { emissive = [1, 0, 0], ambient = 0, diffuse = 0, specular = 0 }\n'
+        '[[meshes]]\nprimitive = "plane"\nsize = 1500\ntranslate = [0, 0, -4999.5]\n'
+        'material = { emissive = [0, 1, 0], ambient = 0, diffuse = 0, specular = 0 }\n'
+        '[[lights]]\nkind = "directional"\nintensity = 0\n')
+    out = tmp_path / "far.npy"
+    assert main(["render", str(scene), "-o", str(out)]) == 0, capsys.readouterr().err
+    image = np.load(out)
+    assert np.all(image[..., 1] == 1.0) and np.all(image[..., 0] == 0.0)
+    monkeypatch.setattr(cc, "clip_control_missing", lambda ctx: "the GL device (test) has "
+                        "neither GL 4.5 nor GL_ARB_clip_control")
+    out.unlink()
+    capsys.readouterr()
+    assert main(["render", str(scene), "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "GL_ARB_clip_control" in err[0] and "depth='standard'" in err[0]
+    assert not out.exists()
