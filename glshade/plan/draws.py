@@ -193,7 +193,10 @@ def _warn_depth(scene: Scene, mesh) -> None:
     z = min(max(z, cam.near), cam.far)
     step = depth_step(cam, z)
     if step > Z_FIGHT_RELATIVE * z:
-        warnings.warn(f"camera near={cam.near:g}, far={cam.far:g}: at distance {z:g} the 24-bit "
-                      f"depth buffer resolves only {step:.3g} world units, so surfaces of "
-                      f"{mesh.name} closer than that will z-fight; raise near (depth precision "
-                      "grows with near, not with far)", DepthWarning, stacklevel=4)
+        buffer, fix = ("float32 (reversed-Z)", "") if cam.depth == "reversed" else \
+            ("24-bit", ", or use reversed-Z: Camera(depth=\"reversed\")")
+        warnings.warn(f"camera near={cam.near:g}, far={cam.far:g}: at distance {z:g} the "
+                      f"{buffer} depth buffer resolves only {step:.3g} world units, so surfaces "
+                      f"of {mesh.name} closer than that will z-fight; raise near (depth "
+                      f"precision grows with near, not with far){fix}", DepthWarning,
+                      stacklevel=4)

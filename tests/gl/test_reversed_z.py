@@ -195,7 +195,8 @@ def test_capability_check_reads_version_and_extensions():
 def test_reversed_z_silences_the_z_fighting_warning(small):
     """near 1e-4, far 1e4 z-fights with 24-bit depth (DepthWarning); reversed-Z resolves it."""
     cam = gs.Camera(eye=(0, 0, 0), target=(0, 0, -1), fov_y=10.0, near=1e-4, far=1e4)
-    with pytest.warns(DepthWarning, match="z-fight"):
+    with pytest.warns(DepthWarning, match=r'24-bit depth.*z-fight.*or use reversed-Z: '
+                                          r'Camera\(depth="reversed"\)'):
         assert front_wins(small.render(two_planes(cam, 1000.0, 0.1))) < 1.0
     with warnings.catch_warnings():
         warnings.simplefilter("error", DepthWarning)
@@ -230,3 +231,16 @@ def test_scene_file_reversed_z_through_the_cli(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "GL_ARB_clip_control" in err[0] and "depth='standard'" in err[0]
     assert not out.exists()
+
+
+def test_uint8_frames_with_reversed_z(renderer):
+    """The 8-bit target gets the float32 depth attachment too: its pixels equal to_uint8() of
+    the reversed-Z float frame exactly, and its eye depth is the same."""
+    scene = helpers.scene("torus", "spot")
+    rev = scene.replace(camera=replace(scene.camera, depth="reversed"))
+    f = renderer.render(rev, "phong", depth=True)
+    b = renderer.render(rev, "phong", depth=True, dtype="uint8")
+    assert np.array_equal(b.color, f.to_uint8()) and np.array_equal(b.mask, f.mask)
+    assert np.array_equal(b.depth, f.depth)
+    assert renderer.depth_report("reversed", dtype="uint8")["formats"] == \
+        (cc.GL_DEPTH_COMPONENT32F,)
