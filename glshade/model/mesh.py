@@ -197,10 +197,15 @@ class Mesh:
                          for z in (lo[2], hi[2])])
 
     @cached_property
+    def world_corners(self) -> np.ndarray:
+        """(8, 3) float64 corners of the object-space bounding box, in world units."""
+        return (self.local_corners + self.origin) @ self.model_matrix[:3, :3].T \
+            + self.model_matrix[:3, 3]
+
+    @cached_property
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
         """(centre (3,), radius) in world units enclosing the transformed bounding box."""
-        corners = (self.local_corners + self.origin) @ self.model_matrix[:3, :3].T \
-            + self.model_matrix[:3, 3]
+        corners = self.world_corners
         centre = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
         return centre, float(np.linalg.norm(corners - centre, axis=1).max())
 

@@ -110,10 +110,10 @@ def face_culling(scene: Scene, mesh, mode: str) -> tuple[str, str]:
         return "none", f"mesh {mesh.closed_note}"
     if scene.two_sided:
         return "none", "two-sided lighting shows back faces"
-    centre, radius = mesh.bounding_sphere
     cam = scene.camera
     forward = np.asarray(cam.target) - np.asarray(cam.eye)
     forward /= np.linalg.norm(forward)
-    if float(np.dot(centre - np.asarray(cam.eye), forward)) - radius <= cam.near:
+    # the box's nearest corner along the view axis (a fitted camera's near plane hugs it)
+    if float(((mesh.world_corners - np.asarray(cam.eye)) @ forward).min()) <= cam.near:
         return "none", "the near plane may cut the mesh open"
     return "back", ""

@@ -72,6 +72,25 @@ def test_auto_culling_stays_off_where_it_could_show(renderer):
         renderer.render(scene.replace(meshes=[gs.plane()]), cull="back")
 
 
+def test_auto_culling_judges_the_near_plane_by_the_box_not_its_sphere(renderer):
+    """A fitted camera's near plane hugs the bounding box: back faces are still culled; the
+    limit is the box's nearest corner along the view axis (the sphere around the box reaches
+    closer and kept culling off)."""
+    scene = helpers.scene("ico3", "point")
+    fitted = scene.replace(camera=gs.Camera.fit(scene.meshes))
+    frame = renderer.render(fitted)
+    assert frame.culling == ("back",)
+    gs.assert_close(frame, renderer.render(fitted, cull="none"))
+    mesh = scene.meshes[0]
+    nearest = 3.0 - mesh.world_corners[:, 2].max()            # eye (0, 0, 3) looking down -z
+    centre, radius = mesh.bounding_sphere
+    assert 3.0 - centre[2] - radius < nearest - 0.05          # the sphere would say "cut"
+    for near, culling in ((nearest - 0.01, "back"),
+                          (nearest + 0.01, "none (the near plane may cut the mesh open)")):
+        cam = gs.Camera(eye=(0, 0, 3), target=(0, 0, 0), near=near, far=10.0)
+        assert renderer.render(scene.replace(camera=cam)).culling == (culling,)
+
+
 def test_meshes_outside_the_frustum_are_not_drawn(renderer):
     scene = helpers.scene("ico3", "point")
     behind = gs.icosphere(2, model_matrix=translation((0, 0, 10.0)))   # behind the camera
