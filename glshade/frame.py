@@ -126,7 +126,8 @@ class Frame:
     did not cull.  choices: with shading="auto", per drawn mesh
     "<shading>: <reason>"; with shading="adaptive", per drawn mesh how its triangles were lit.
     split: with shading="adaptive", per drawn mesh (vertex-lit, fragment-lit) triangle
-    counts.  timings: milliseconds per stage.
+    counts.  light_lists: per tiled draw (``light_lists=``), a glshade.plan.tiles.TileStats:
+    lights binned, tiles, mean and max list length.  timings: milliseconds per stage.
     ambiguous: (H, W) bool or None; the reference backend marks pixels where float32 GL may
     legitimately differ: centres within 1/256 px of an edge of a visible triangle (sub-pixel
     snapping decides coverage) and shading within rounding of a jump of the model (the
@@ -142,6 +143,7 @@ class Frame:
     culling: tuple = ()
     choices: tuple = ()
     split: tuple = ()
+    light_lists: tuple = ()
     timings: dict = field(default_factory=dict)
     ambiguous: np.ndarray | None = None
     srgb: bool = False

@@ -177,7 +177,9 @@ def shade(P, N, V, c, material, lights, key, T=None):
     (key.brdf_aniso).
     material: :class:`glshade.plan.lightset.MaterialTerms`; lights: :class:`glshade.plan.lightset.LightSet`
     (eye-relative positions); key: :class:`glshade.plan.variant.VariantKey` -- terms the key
-    leaves out are skipped here exactly as the GLSL ``#if`` blocks skip them.
+    leaves out are skipped here exactly as the GLSL ``#if`` blocks skip them.  With key.tiled
+    the GLSL twin sums its tile's list; the reference passes that subset as ``lights`` (with
+    the key's counts set to it), so both sum the same lights.
     """
     P, N, V, c = (np.asarray(a, dtype=np.float64) for a in (P, N, V, c))
     out = material.ka * c * material.Ia
@@ -187,19 +189,27 @@ def shade(P, N, V, c, material, lights, key, T=None):
         out = out + light_term(N, lights.dir_L[i], V, c, 1.0, lights.dir_I[i], material, key,
                                T)
     for i in range(key.n_point):
-        Lv = lights.point_pos[i] - P
-        L = safe_normalize(Lv)
-        att = falloff(lights.point_att[i], lights.point_range[i], Lv, key.attenuated,
-                      key.ranged)
-        out = out + light_term(N, L, V, c, att, lights.point_I[i], material, key, T)
+        out = out + point_light(i, P, N, V, c, material, lights, key, T)
     for i in range(key.n_spot):
-        Lv = lights.spot_pos[i] - P
-        L = safe_normalize(Lv)
-        att = falloff(lights.spot_att[i], lights.spot_range[i], Lv, key.attenuated,
-                      key.ranged)
-        att = att * spot_factor(L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
-        out = out + light_term(N, L, V, c, att, lights.spot_I[i], material, key, T)
+        out = out + spot_light(i, P, N, V, c, material, lights, key, T)
     return out
+
+
+def point_light(i, P, N, V, c, material, lights, key, T=None):
+    """The term (..., 3) of point light i of ``lights`` at P (T: as for :func:`shade`)."""
+    Lv = lights.point_pos[i] - P
+    L = safe_normalize(Lv)
+    att = falloff(lights.point_att[i], lights.point_range[i], Lv, key.attenuated, key.ranged)
+    return light_term(N, L, V, c, att, lights.point_I[i], material, key, T)
+
+
+def spot_light(i, P, N, V, c, material, lights, key, T=None):
+    """The term (..., 3) of spot light i of ``lights`` at P (T: as for :func:`shade`)."""
+    Lv = lights.spot_pos[i] - P
+    L = safe_normalize(Lv)
+    att = falloff(lights.spot_att[i], lights.spot_range[i], Lv, key.attenuated, key.ranged)
+    att = att * spot_factor(L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
+    return light_term(N, L, V, c, att, lights.spot_I[i], material, key, T)
 
 
 def falloff(coeffs, r, Lv, attenuated=True, ranged=True):

@@ -51,6 +51,29 @@ layout(std140) uniform Lights {
 };
 #endif
 
+#if TILED
+// Tiled light lists (glshade/plan/tiles.py): one draw's int32 data from texel u_tile_base on,
+// row-major in rows of 4096 texels; tile t's header (start, n_point, n_spot) at 3t, its point
+// indices from start, its spot indices after them (offsets relative to u_tile_base).
+uniform isampler2D u_light_lists;
+uniform int u_tile_base;
+int tile_start = 0;          // the list shade() sums: set by select_tile
+int tile_point_count = 0;
+int tile_spot_count = 0;
+
+int light_list_entry(int k) {
+    k += u_tile_base;
+    return texelFetch(u_light_lists, ivec2(k & 4095, k >> 12), 0).x;
+}
+
+// Make shade() sum tile t's point and spot lights only.
+void select_tile(int t) {
+    tile_start = light_list_entry(3 * t);
+    tile_point_count = light_list_entry(3 * t + 1);
+    tile_spot_count = light_list_entry(3 * t + 2);
+}
+#endif
+
 // v / |v|, or 0 where max|v_i| < 1e-20 (scaled first, so 1e30 does not overflow).
 vec3 safe_normalize(vec3 v) {
     float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
@@ -206,8 +229,30 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 
     return att * intensity * term;
 }
 
+#if NUM_POINT_LIGHTS > 0
+// The term of point light i of the block at P.
+vec3 point_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
+    vec3 Lv = u_point_pos[i].xyz - P;
+    vec3 L = safe_normalize(Lv);
+    float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
+    return light_term(N, L, V, c, att, u_point_I[i].xyz, T);
+}
+#endif
+
+#if NUM_SPOT_LIGHTS > 0
+// The term of spot light i of the block at P.
+vec3 spot_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
+    vec3 Lv = u_spot_pos[i].xyz - P;
+    vec3 L = safe_normalize(Lv);
+    float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
+    att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
+    return light_term(N, L, V, c, att, u_spot_I[i].xyz, T);
+}
+#endif
+
 // Outgoing intensity at eye-relative point P, unit normal N, unit view direction V, colour c;
-// T: the tangent (any length), read only by an anisotropic table (BRDF_ANISO).
+// T: the tangent (any length), read only by an anisotropic table (BRDF_ANISO).  TILED: summing
+// the point and spot lights of the tile select_tile chose.
 vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
     vec3 I = u_ka * c * u_Ia;
 #if USE_EMISSIVE
@@ -218,21 +263,22 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
         I += light_term(N, u_dir_L[i].xyz, V, c, 1.0, u_dir_I[i].xyz, T);
 #endif
 #if NUM_POINT_LIGHTS > 0
-    for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
-        vec3 Lv = u_point_pos[i].xyz - P;
-        vec3 L = safe_normalize(Lv);
-        float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
-        I += light_term(N, L, V, c, att, u_point_I[i].xyz, T);
-    }
+#if TILED   // the tile's list: a run-time bound, indices from the list texture
+    for (int k = 0; k < tile_point_count; ++k)
+        I += point_light(light_list_entry(tile_start + k), P, N, V, c, T);
+#else
+    for (int i = 0; i < NUM_POINT_LIGHTS; ++i)
+        I += point_light(i, P, N, V, c, T);
+#endif
 #endif
 #if NUM_SPOT_LIGHTS > 0
-    for (int i = 0; i < NUM_SPOT_LIGHTS; ++i) {
-        vec3 Lv = u_spot_pos[i].xyz - P;
-        vec3 L = safe_normalize(Lv);
-        float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
-        att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
-        I += light_term(N, L, V, c, att, u_spot_I[i].xyz, T);
-    }
+#if TILED
+    for (int k = 0; k < tile_spot_count; ++k)
+        I += spot_light(light_list_entry(tile_start + tile_point_count + k), P, N, V, c, T);
+#else
+    for (int i = 0; i < NUM_SPOT_LIGHTS; ++i)
+        I += spot_light(i, P, N, V, c, T);
+#endif
 #endif
     return I;
 }

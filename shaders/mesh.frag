@@ -25,6 +25,9 @@ flat in vec3 v_back;
 #endif
 
 layout(location = 0) out vec4 f_color;
+#if TILED
+uniform ivec2 u_tile_grid;   // (tile size in pixels, tile columns)
+#endif
 
 void main() {
 #if SHADING_PHONG
@@ -33,6 +36,11 @@ void main() {
     if (!gl_FrontFacing) N = -N;
 #endif
     vec3 V = safe_normalize(-v_position);
+#if TILED
+    // gl_FragCoord is in the flipped framebuffer: its y counts image rows from the top
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    select_tile((pixel.y / u_tile_grid.x) * u_tile_grid.y + pixel.x / u_tile_grid.x);
+#endif
     f_color = vec4(shade(v_position, N, V, v_color, v_tangent), 1.0);
 #else
     f_color = vec4(gl_FrontFacing ? v_front : v_back, 1.0);

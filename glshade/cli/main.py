@@ -25,7 +25,8 @@ from glshade.cli.batch import encoding
 from glshade.model.scene import SHADING_CHOICES
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
-BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"}
+BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy",
+           "many-lights": "glshade.bench.many_lights"}
 # commands that hand their arguments to a module's main(argv); `glshade NAME --help` is theirs
 TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on both backends"),
          "advise": ("glshade.accuracy.advise",
@@ -191,8 +192,9 @@ def _add_presets(sub) -> None:
 
 
 def _add_bench(sub) -> None:
-    b = sub.add_parser("bench", help="benchmarks: speed (glshade.bench.report) or accuracy "
-                                     "(glshade.bench.accuracy); options go to them")
+    b = sub.add_parser("bench", help="benchmarks: speed (glshade.bench.report), accuracy "
+                                     "(glshade.bench.accuracy) or many-lights "
+                                     "(glshade.bench.many_lights); options go to them")
     b.add_argument("which", choices=tuple(BENCHES))
     b.add_argument("args", nargs=argparse.REMAINDER, help="passed on (try: -h)")
     b.set_defaults(run=_bench)

@@ -6,6 +6,7 @@ import numpy as np
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT
 from glshade.model.errors import ShaderError
 from glshade.gl.glsl import program_sources
+from glshade.gl.light_lists import LIGHT_LISTS_UNIT
 from glshade.plan.lightset import LightSet, MaterialTerms, light_block
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, MeshTransform
 from glshade.plan.variant import VariantKey
@@ -42,6 +43,9 @@ class ProgramCache:
         sampler = program.get("u_brdf_table", None)
         if sampler is not None:
             sampler.value = BRDF_TEXTURE_UNIT
+        lists = program.get("u_light_lists", None)
+        if lists is not None:
+            lists.value = LIGHT_LISTS_UNIT
         return program
 
     def __len__(self) -> int:
@@ -63,6 +67,12 @@ def uniform_values(transform: MeshTransform, material: MaterialTerms) -> dict[st
         "u_roughness": np.array(material.roughness), "u_ior": np.array(material.ior),
     }
     return {k: np.ascontiguousarray(v, dtype=np.float32) for k, v in values.items()}
+
+
+def tile_uniforms(lists, base: int) -> dict[str, np.ndarray]:
+    """The uniforms of a tiled draw: its lists' first texel and (tile size, tile columns)."""
+    return {"u_tile_base": np.array(base, np.int32),
+            "u_tile_grid": np.array([lists.tile, lists.cols], np.int32)}
 
 
 def write_uniforms(program, values: dict[str, np.ndarray]) -> None:

@@ -16,13 +16,15 @@ import numpy as np
 from glshade.gl import clip_control
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
 from glshade.gl.context import GLContext
+from glshade.gl.light_lists import LightListTexture
 from glshade.model.errors import ClosedError, SceneError
 from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
-from glshade.gl.programs import LightBuffer, ProgramCache, uniform_values, write_uniforms
+from glshade.gl.programs import (LightBuffer, ProgramCache, tile_uniforms, uniform_values,
+                                 write_uniforms)
 from glshade.model.camera import DEPTH_MODES
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.gl.target import RenderTarget, target_format
@@ -70,6 +72,7 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._brdf_textures = BrdfTextures(ctx)
+        self.light_lists = LightListTexture(ctx)
         self._last = None   # (render arguments, plan, prepared draws) of the previous frame
         self._targets: dict[tuple, RenderTarget] = {}  # per (colour format, depth mode)
         with ctx:  # creating left the context current in this thread; entering and leaving it
@@ -99,7 +102,7 @@ class Renderer:
     def render(self, scene: Scene | str | Path, shading: str = "phong", *, depth: bool = False,
                cull: str = "auto", specialize: bool = True,
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
-               dtype: str = "float32", srgb: bool = False) -> Frame:
+               dtype: str = "float32", srgb: bool = False, light_lists: str = "auto") -> Frame:
         """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
         :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
 
@@ -116,13 +119,16 @@ class Renderer:
         levels of per-fragment lighting (``frame.choices`` says what and why);
         shading="adaptive" picks per triangle from a conservative bound of |Gouraud - Phong|
         (``frame.split``: vertex-lit and fragment-lit triangles per mesh).
+        light_lists: "auto" (default; tiled where it pays), "tiled" or "all": whether each
+        fragment-lit draw sums only the point / spot lights whose range reaches its screen
+        tile (glshade.plan.tiles; ``frame.light_lists`` says what the lists held).
         """
         with self.lock:  # the cached plan and the context are this renderer's alone
             return self._render_locked(scene, shading, depth, cull, specialize,
-                                       light_threshold, max_error, dtype, srgb)
+                                       light_threshold, max_error, dtype, srgb, light_lists)
 
     def _render_locked(self, scene, shading, depth, cull, specialize, light_threshold,
-                       max_error, dtype, srgb) -> Frame:
+                       max_error, dtype, srgb, light_lists) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene  # trimesh loads only for files
@@ -135,25 +141,30 @@ class Renderer:
         if scene.camera.depth == "reversed":
             clip_control.require_clip_control(ctx)   # before any GL work for this frame
         self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
-        args = (scene, shading, cull, light_threshold, specialize, max_error)
+        args = (scene, shading, cull, light_threshold, specialize, max_error, light_lists)
         with ctx:  # make this renderer's context current (several may exist), then restore
             if self._last is None or self._last[0] != args:
                 self._last = None            # let the previous scene's meshes go first
                 plan = plan_draws(scene, shading, self.size, cull=cull,
                                   light_threshold=light_threshold, specialize=specialize,
-                                  max_error=max_error)
+                                  max_error=max_error, light_lists=light_lists)
                 self._last = (args, plan, self._prepare(scene, plan))
             return self._render(ctx, scene, *self._last[1:], shading, depth,
                                 self._target(fmt, scene.camera.depth))
 
     def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
         """Per draw: (program, uniform values, light block bytes, cull, vertex array, BRDF
-        texture or None) -- what a repeated frame of the same scene needs, computed once."""
+        texture or None) -- what a repeated frame of the same scene needs, computed once
+        (tiled draws' light lists are uploaded here, once per plan)."""
         prepared = []
+        tiled = [d.tiles for d in plan.draws if d.tiles is not None]
+        bases = iter(self.light_lists.upload(tiled))
         for draw, order in zip(plan.draws, face_orders(plan.draws)):
             program = self.programs.get(draw.key)
             values = uniform_values(draw.transform,
                                     material_terms(draw.mesh.material, scene.ambient))
+            if draw.tiles is not None:
+                values.update(tile_uniforms(draw.tiles, next(bases)))
             vao = self._buffers(draw.mesh).vertex_array(draw.mesh, program, draw.key,
                                                         order)
             texture = self._brdf_textures.get(draw.mesh.material.brdf) \
@@ -214,7 +225,8 @@ class Renderer:
         half = 0.5 if rgba.dtype == np.float32 else 128
         frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3], half),
                       shading=shading, backend="gl", keys=keys, culling=plan.culling,
-                      choices=plan.choices, split=plan.split, srgb=target.fmt == "srgb8")
+                      choices=plan.choices, split=plan.split, srgb=target.fmt == "srgb8",
+                      light_lists=plan.light_lists)
         t2 = time.perf_counter()
         if depth:  # read now (the next frame overwrites it), convert on first use
             frame.depth = DepthFromWindow(target.read_depth(),
@@ -225,6 +237,7 @@ class Renderer:
 
     def _draw_meshes(self, prepared) -> None:
         ctx = self._gl.ctx
+        self.light_lists.use()
         for program, values, light_bytes, cull, vao, texture in prepared:
             write_uniforms(program, values)
             if texture is not None:
@@ -258,7 +271,7 @@ class Renderer:
             return 0
         return (len(self.programs) + self._light_buffer.object_count
                 + sum(t.object_count for t in self._targets.values())
-                + self._brdf_textures.object_count
+                + self._brdf_textures.object_count + self.light_lists.object_count
                 + sum(buffers.object_count for _, buffers in self._meshes.values()))
 
     @property
@@ -282,6 +295,7 @@ class Renderer:
                 self.programs.release()
                 self._light_buffer.release()
                 self._brdf_textures.release()
+                self.light_lists.release()
             for target in getattr(self, "_targets", {}).values():
                 target.release()
         self._gl.close()

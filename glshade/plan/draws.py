@@ -19,6 +19,7 @@ from glshade.plan.lightset import LightSet, pack_lights
 from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.scene import SHADING_CHOICES, Scene
+from glshade.plan.tiles import LIGHT_LISTS, TileLists, tile_draw
 from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform
 from glshade.model.validate import choice
 from glshade.plan.variant import VariantKey, variant_key
@@ -43,6 +44,7 @@ class MeshDraw:
     cull: str            # "none" | "back" | "front"
     faces: np.ndarray | None = None   # shading="adaptive": the mesh's face indices this draw
     #                                   covers (the vertex-lit or the fragment-lit part)
+    tiles: TileLists | None = None    # key.tiled: the point / spot lights of each screen tile
 
 
 @dataclass(frozen=True)
@@ -53,18 +55,21 @@ class DrawPlan:
     choices: tuple[str, ...] = ()   # shading="auto" / "adaptive": per drawn mesh, what and why
     split: tuple[tuple[int, int], ...] = ()   # shading="adaptive": per drawn mesh, (vertex-lit,
     #                                           fragment-lit) triangle counts
+    light_lists: tuple = ()   # per tiled draw, its glshade.plan.tiles.TileStats
 
 
 def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str = "auto",
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, specialize: bool = True,
-               max_error: float = 1.0) -> DrawPlan:
+               max_error: float = 1.0, light_lists: str = "auto") -> DrawPlan:
     """Plan a frame.  ``specialize=False`` compiles every feature in and pads each light type to
     GENERAL_LIGHT_COUNT with zero-intensity lights (the 'general program', for comparison).
     ``shading="auto"`` picks per mesh (see :func:`auto_shading`) within ``max_error`` levels;
     ``shading="adaptive"`` splits each mesh into a vertex-lit and a fragment-lit draw per
-    triangle (see :func:`adaptive_draws`)."""
+    triangle (see :func:`adaptive_draws`).  ``light_lists`` ("auto" | "tiled" | "all"): whether
+    fragment-lit draws sum only their screen tile's lights (see glshade.plan.tiles.tile_draw)."""
     choice(shading, "shading", SHADING_CHOICES)
     choice(cull, "cull", CULL_MODES)
+    choice(light_lists, "light_lists", LIGHT_LISTS)
     aspect = size[0] / size[1]
     draws, culling, choices, lit, split = [], [], [], [], []
     for index, mesh in enumerate(scene.meshes):
@@ -96,7 +101,9 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         else:
             draws.append(draw)
     warn_lighting(scene, lit)
-    return DrawPlan(tuple(draws), tuple(culling), tuple(choices), tuple(split))
+    tiled = [tile_draw(d, scene.camera, size, light_lists) for d in draws]
+    return DrawPlan(tuple(d for d, _ in tiled), tuple(culling), tuple(choices), tuple(split),
+                    tuple(stats for _, stats in tiled if stats is not None))
 
 
 def adaptive_draws(scene: Scene, draw: MeshDraw, max_error: float) -> tuple[list, str]:

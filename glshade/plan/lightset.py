@@ -88,6 +88,18 @@ def pack_lights(scene: Scene, lights=None) -> LightSet:
     )
 
 
+def light_subset(lights: LightSet, point: np.ndarray, spot: np.ndarray) -> LightSet:
+    """The lights of ``lights`` at indices ``point`` (into the point lights) and ``spot``
+    (into the spot lights), in that order; directional lights are kept."""
+    fields = dict(vars(lights))
+    for name, value in fields.items():
+        if name.startswith("point_"):
+            fields[name] = value[point]
+        elif name.startswith("spot_"):
+            fields[name] = value[spot]
+    return LightSet(**fields)
+
+
 def _range(light) -> float:
     return math.inf if light.range is None else light.range
 

@@ -35,6 +35,8 @@ class VariantKey:
     masking: Cook-Torrance's G, "v-cavity" | "smith" ("" for the other models, like fresnel).
     brdf_aniso: the table is anisotropic (``AnisotropicBrdfTable``; brdf_table is then True
     too): the mesh's tangents are a vertex attribute and the lookup is 4-D.
+    tiled: the fragment stage sums only its screen tile's point and spot lights
+    (glshade.plan.tiles; the light counts stay the block's sizes).
     """
 
     shading: str
@@ -53,6 +55,7 @@ class VariantKey:
     brdf_table: bool = False
     masking: str = ""
     brdf_aniso: bool = False
+    tiled: bool = False
 
     def prelude(self) -> str:
         """``#define`` lines inserted right after ``#version`` in every stage."""
@@ -74,6 +77,7 @@ class VariantKey:
             "BRDF_TABLE": int(self.brdf_table),
             "MASKING_SMITH": int(self.masking == "smith"),
             "BRDF_ANISO": int(self.brdf_aniso),
+            "TILED": int(self.tiled),
         }
         return "".join(f"#define {name} {value}\n" for name, value in flags.items())
 

@@ -16,7 +16,7 @@ from glshade.frame import Frame
 from glshade.lighting import safe_normalize, shade
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
-from glshade.plan.lightset import material_terms
+from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.draws import plan_draws
 from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
 from glshade.model.validate import check_size
@@ -38,7 +38,7 @@ def clip_coordinates(mesh, transform) -> np.ndarray:
 def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
                      depth: bool = False, cull: str = "auto", specialize: bool = True,
                      light_threshold: float = LIGHT_THRESHOLD_LEVELS,
-                     max_error: float = 1.0) -> Frame:
+                     max_error: float = 1.0, light_lists: str = "auto") -> Frame:
     """Render ``scene`` in NumPy; same arguments, conventions and outputs as
     :meth:`glshade.Renderer.render` (the same draw plan: lights, culling, variant keys)."""
     choice(shading, "shading", SHADING_CHOICES)
@@ -46,7 +46,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     t0 = time.perf_counter()
     plan = plan_draws(scene, shading, (width, height), cull=cull,
                       light_threshold=light_threshold, specialize=specialize,
-                      max_error=max_error)
+                      max_error=max_error, light_lists=light_lists)
     mode = scene.camera.depth
     frags = [rasterize(clip_coordinates(d.mesh, d.transform), _faces(d), (width, height),
                        d.cull, mode) for d in plan.draws]
@@ -72,7 +72,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=shading, backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
-                  choices=plan.choices, split=plan.split,
+                  choices=plan.choices, split=plan.split, light_lists=plan.light_lists,
                   ambiguous=near_edge.reshape(height, width))
     if not mask.any():
         warn_empty(scene, plan, (width, height))
@@ -170,10 +170,51 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     c = np.sum(colors[faces] * bary, axis=1)
     T = None if T_v is None else np.sum(T_v[faces] * bary, axis=1)
     V = safe_normalize(-P)
+    if draw.tiles is not None:
+        color, risky = shade_tiled(P, N, V, c, material, draw, frags.pixel[sel], T)
+    else:
+        color = shade(P, N, V, c, material, lights, key, T)
+        risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS)
     # an interpolated normal near zero (opposite vertex normals) has no stable direction
-    risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS) | \
-        (np.linalg.norm(n_lerp, axis=1) < 0.1)
-    return shade(P, N, V, c, material, lights, key, T), risky
+    return color, risky | (np.linalg.norm(n_lerp, axis=1) < 0.1)
+
+
+def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`shade` and :func:`unstable` of fragments (K, 3) at row-major ``pixel`` (K,) of a
+    tiled draw, each summing only its tile's lights (draw.tiles), as the GL fragment stage
+    does; tiles with the same list are shaded together (T: tangents (K, 3) or None)."""
+    lists, key = draw.tiles, draw.key
+    tiles, at = np.unique(lists.tile_of_pixels(pixel), return_inverse=True)
+    header = lists.header()[tiles]
+    groups, group_of_tile = _same_lists(lists, tiles, header)
+    group = group_of_tile[at]
+    order = np.argsort(group, kind="stable")
+    bounds = np.cumsum([0] + list(np.bincount(group, minlength=len(groups))))
+    color = np.empty_like(P)
+    risky = np.zeros(len(P), dtype=bool)
+    for g, (point, spot) in enumerate(groups):
+        idx = order[bounds[g]:bounds[g + 1]]
+        subset = light_subset(draw.lights, point, spot)
+        sub_key = replace(key, n_point=len(point), n_spot=len(spot))
+        color[idx] = shade(P[idx], N[idx], V[idx], c[idx], material, subset, sub_key,
+                           None if T is None else T[idx])
+        risky[idx] = unstable(P[idx], N[idx], V[idx], subset, sub_key, material.ns,
+                              FRAGMENT_EPS)
+    return color, risky
+
+
+def _same_lists(lists, tiles, header) -> tuple[list, np.ndarray]:
+    """Distinct (point indices, spot indices) lists among ``tiles`` and each tile's group."""
+    seen, groups, group_of_tile = {}, [], np.empty(len(tiles), dtype=np.int64)
+    for i, t in enumerate(tiles):
+        start, n_point, n_spot = header[i]
+        entry = lists.data[start:start + n_point + n_spot]
+        tag = (int(n_point), entry.tobytes())
+        if tag not in seen:
+            seen[tag] = len(groups)
+            groups.append(lists.lights_of(int(t)))
+        group_of_tile[i] = seen[tag]
+    return groups, group_of_tile
 
 
 def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None, T=None):
