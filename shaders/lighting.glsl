@@ -52,25 +52,22 @@ layout(std140) uniform Lights {
 #endif
 
 #if TILED
-// Tiled light lists (glshade/plan/tiles.py): one draw's int32 data from texel u_tile_base on,
-// row-major in rows of 4096 texels; tile t's header (start, n_point, n_spot) at 3t, its point
-// indices from start, its spot indices after them (offsets relative to u_tile_base).
+// Tiled light lists (glshade/plan/tiles.py): one draw's RGBA32I texels from u_tile_base on, in
+// rows of 1024; texel t = tile t's header (point_start, n_point, spot_start, n_spot), the
+// point indices four to a texel from point_start, the spot indices from spot_start (texel
+// offsets relative to u_tile_base).
 uniform isampler2D u_light_lists;
 uniform int u_tile_base;
-int tile_start = 0;          // the list shade() sums: set by select_tile
-int tile_point_count = 0;
-int tile_spot_count = 0;
+ivec4 tile_header = ivec4(0);   // the list shade() sums: set by select_tile
 
-int light_list_entry(int k) {
+ivec4 light_list_texel(int k) {
     k += u_tile_base;
-    return texelFetch(u_light_lists, ivec2(k & 4095, k >> 12), 0).x;
+    return texelFetch(u_light_lists, ivec2(k & 1023, k >> 10), 0);
 }
 
 // Make shade() sum tile t's point and spot lights only.
 void select_tile(int t) {
-    tile_start = light_list_entry(3 * t);
-    tile_point_count = light_list_entry(3 * t + 1);
-    tile_spot_count = light_list_entry(3 * t + 2);
+    tile_header = light_list_texel(t);
 }
 #endif
 
@@ -230,9 +227,19 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 
 }
 
 #if NUM_POINT_LIGHTS > 0
+// Skip the rest of a light's term where it is provably beyond its range r (d^2 > r^2 with a
+// margin over float32 rounding, so d > r and the range window would give exactly 0): the
+// same value, and in a tile's list most pixels are beyond most lights.
+#if TILED && RANGED
+#define BEYOND_RANGE(Lv, r) (dot(Lv, Lv) > (r) * (r) * 1.0001)
+#else
+#define BEYOND_RANGE(Lv, r) false
+#endif
+
 // The term of point light i of the block at P.
 vec3 point_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
     vec3 Lv = u_point_pos[i].xyz - P;
+    if (BEYOND_RANGE(Lv, u_point_att[i].w)) return vec3(0.0);
     vec3 L = safe_normalize(Lv);
     float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
     return light_term(N, L, V, c, att, u_point_I[i].xyz, T);
@@ -243,6 +250,7 @@ vec3 point_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
 // The term of spot light i of the block at P.
 vec3 spot_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
     vec3 Lv = u_spot_pos[i].xyz - P;
+    if (BEYOND_RANGE(Lv, u_spot_att[i].w)) return vec3(0.0);
     vec3 L = safe_normalize(Lv);
     float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
     att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
@@ -263,9 +271,9 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
         I += light_term(N, u_dir_L[i].xyz, V, c, 1.0, u_dir_I[i].xyz, T);
 #endif
 #if NUM_POINT_LIGHTS > 0
-#if TILED   // the tile's list: a run-time bound, indices from the list texture
-    for (int k = 0; k < tile_point_count; ++k)
-        I += point_light(light_list_entry(tile_start + k), P, N, V, c, T);
+#if TILED   // the tile's list: a run-time bound, index k in texel k / 4, component k % 4
+    for (int k = 0; k < tile_header.y; ++k)
+        I += point_light(light_list_texel(tile_header.x + (k >> 2))[k & 3], P, N, V, c, T);
 #else
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i)
         I += point_light(i, P, N, V, c, T);
@@ -273,8 +281,8 @@ vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
 #endif
 #if NUM_SPOT_LIGHTS > 0
 #if TILED
-    for (int k = 0; k < tile_spot_count; ++k)
-        I += spot_light(light_list_entry(tile_start + tile_point_count + k), P, N, V, c, T);
+    for (int k = 0; k < tile_header.w; ++k)
+        I += spot_light(light_list_texel(tile_header.z + (k >> 2))[k & 3], P, N, V, c, T);
 #else
     for (int i = 0; i < NUM_SPOT_LIGHTS; ++i)
         I += spot_light(i, P, N, V, c, T);

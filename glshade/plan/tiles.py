@@ -5,11 +5,13 @@ range sphere (an unranged light's is infinite) is bounded conservatively on scre
 light goes into each tile its bound touches inside the mesh's own bound.  A light outside its
 range adds exactly 0 (the window is 0 from d = range on), so summing a tile's list instead of
 every light changes nothing.  Both backends read the same lists: the GL fragment stage from an
-R32I texture with ``texelFetch``, the NumPy reference by evaluating the same subset per pixel.
+RGBA32I texture with ``texelFetch``, the NumPy reference by evaluating the same subset per pixel.
 
-A draw's list data is one int32 array, self-relative (the GL backend adds the draw's base):
-``[header (3 * n_tiles) | indices]``; tile t's header is (start, n_point, n_spot), its point
-indices are ``data[start : start + n_point]`` and its spot indices follow.
+A draw's list data is an (n_texels, 4) int32 array of 4-int texels, self-relative (the GL
+backend adds the draw's first texel): texel t < n_tiles is tile t's header (point_start,
+n_point, spot_start, n_spot), and the tile's point indices fill texels point_start, ... four
+to a texel (one fetch reads four; the last texel is padded with 0), its spot indices likewise
+from spot_start.  llvmpipe pays ~20 ns per texelFetch per pixel at 512², so fetches count.
 """
 from __future__ import annotations
 
@@ -18,19 +20,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from glshade.model.camera import Camera
+from glshade.plan.tile_depth import (expand_rects, geometry_boxes, pixel_rects,
+                                     spheres_meet_boxes, view_points)
 from glshade.plan.transforms import projection_matrix, view_rotation
 
-TILE_SIZE = 16           # pixels per tile side
+TILE_SIZE = 8            # pixels per tile side
 LIGHT_LISTS = ("auto", "tiled", "all")
 TILED_MIN_LIGHTS = 8     # light_lists="auto" tiles a fragment-lit draw with >= this many point /
 TILED_MAX_FRACTION = 0.5  # spot lights whose mean list is <= this fraction of them
-PAD_PX = 1.0             # screen bounds grow by this many pixels (float32 vertex rounding)
 EMPTY = np.array([0, -1, 0, -1], dtype=np.int64)   # a rect that touches no tile
 
 
 @dataclass(frozen=True)
 class TileLists:
-    """One draw's light lists.  data: (3 * n_tiles + n_entries,) int32 as the module says;
+    """One draw's light lists.  data: (n_texels, 4) int32 as the module says;
     cols, rows: the tile grid; width: image width in pixels; n_lights: point + spot lights
     binned; bound: the mesh's tile rect (col0, col1, row0, row1); tile: pixels per side."""
 
@@ -47,8 +50,12 @@ class TileLists:
         return self.cols * self.rows
 
     def header(self) -> np.ndarray:
-        """(n_tiles, 3) int32: (start, n_point, n_spot) per tile."""
-        return self.data[:3 * self.n_tiles].reshape(-1, 3)
+        """(n_tiles, 4) int32: (point_start, n_point, spot_start, n_spot) per tile."""
+        return self.data[:self.n_tiles]
+
+    def lengths(self) -> np.ndarray:
+        """(n_tiles,) point + spot lights in each tile's list."""
+        return self.data[:self.n_tiles, 1] + self.data[:self.n_tiles, 3]
 
     def tile_of_pixels(self, pixel: np.ndarray) -> np.ndarray:
         """(K,) tile index of row-major pixel indices (row 0 = top)."""
@@ -57,9 +64,10 @@ class TileLists:
 
     def lights_of(self, tile: int) -> tuple[np.ndarray, np.ndarray]:
         """(point indices, spot indices) into the draw's LightSet for one tile."""
-        start, n_point, n_spot = (int(x) for x in self.header()[tile])
-        return (self.data[start:start + n_point],
-                self.data[start + n_point:start + n_point + n_spot])
+        point_start, n_point, spot_start, n_spot = (int(x) for x in self.header()[tile])
+        flat = self.data.reshape(-1)
+        return (flat[4 * point_start:4 * point_start + n_point],
+                flat[4 * spot_start:4 * spot_start + n_spot])
 
 
 @dataclass(frozen=True)
@@ -103,10 +111,8 @@ def sphere_rects(centres: np.ndarray, radii: np.ndarray, camera: Camera,
         whole = ~np.isfinite(r)
         x = (v[:, 0, None] + np.array([-1.0, 1.0]) * r[:, None]) * proj[0, 0] + proj[0, 3]
         y = (v[:, 1, None] + np.array([-1.0, 1.0]) * r[:, None]) * proj[1, 1] + proj[1, 3]
-    cols = (x + 1.0) * (0.5 * w) + np.array([-PAD_PX, PAD_PX])
-    rows = (1.0 - y[:, ::-1]) * (0.5 * h) + np.array([-PAD_PX, PAD_PX])   # row 0 = top
     with np.errstate(invalid="ignore"):
-        out = np.column_stack([_tile_range(cols, w, tile), _tile_range(rows, h, tile)])
+        out = pixel_rects((x + 1.0) * (0.5 * w), (1.0 - y[:, ::-1]) * (0.5 * h), size, tile)
     n_cols, n_rows = -(-w // tile), -(-h // tile)
     out[whole] = (0, n_cols - 1, 0, n_rows - 1)
     out[gone] = EMPTY
@@ -125,58 +131,73 @@ def _tangent_slopes(a: np.ndarray, depth: np.ndarray, r: np.ndarray,
     return np.column_stack([(a * z - root) / denom, (a * z + root) / denom])
 
 
-def _tile_range(px: np.ndarray, extent: int, tile: int) -> np.ndarray:
-    """(n, 2) first / last tile touched by pixel intervals px (n, 2), clipped to the screen;
-    first > last where the interval misses it (NaN rows become (0, 0), overwritten later)."""
-    last_tile = -(-extent // tile) - 1
-    lo = np.floor(np.nan_to_num(px[:, 0], nan=0.0) / tile)
-    hi = np.floor(np.nan_to_num(px[:, 1], nan=0.0) / tile)
-    off = (px[:, 1] < 0) | (px[:, 0] > extent)
-    lo, hi = np.clip(lo, 0, last_tile), np.clip(hi, 0, last_tile)
-    return np.column_stack([np.where(off, 1, lo), np.where(off, 0, hi)]).astype(np.int64)
-
-
 def bin_lights(rects: np.ndarray, n_point: int, bound: np.ndarray, size: tuple[int, int],
-               tile: int = TILE_SIZE) -> TileLists:
+               tile: int = TILE_SIZE, meets=None) -> TileLists:
     """The lists of one draw: rects (n_point + n_spot, 4) from :func:`sphere_rects` (points
-    first), clipped to ``bound`` (4,), the mesh's own rect; each list sorted, points first."""
+    first), clipped to ``bound`` (4,), the mesh's own rect, and kept where ``meets(tiles,
+    lights)`` (a finer test of (tile, light) pairs, or None); each list sorted, points first."""
     w, h = size
     cols, rows = -(-w // tile), -(-h // tile)
-    c0, r0 = np.maximum(rects[:, 0], bound[0]), np.maximum(rects[:, 2], bound[2])
-    c1, r1 = np.minimum(rects[:, 1], bound[1]), np.minimum(rects[:, 3], bound[3])
-    wide, high = np.maximum(c1 - c0 + 1, 0), np.maximum(r1 - r0 + 1, 0)
-    count = wide * high
-    light = np.repeat(np.arange(len(rects)), count)
-    k = np.arange(len(light)) - np.repeat(np.cumsum(count) - count, count)
-    row, col = np.divmod(k, np.maximum(wide[light], 1))
-    tiles = (r0[light] + row) * cols + c0[light] + col
+    clipped = np.column_stack([np.maximum(rects[:, 0], bound[0]),
+                               np.minimum(rects[:, 1], bound[1]),
+                               np.maximum(rects[:, 2], bound[2]),
+                               np.minimum(rects[:, 3], bound[3])])
+    tiles, light = expand_rects(clipped, cols)
+    if meets is not None and len(tiles):
+        keep = meets(tiles, light)
+        tiles, light = tiles[keep], light[keep]
     order = np.argsort(tiles * max(len(rects), 1) + light, kind="stable")
     tiles, light = tiles[order], light[order]
+    data = pack_lists(tiles, light, n_point, cols * rows)
+    return TileLists(data, cols, rows, w, len(rects), tuple(int(b) for b in bound), tile)
+
+
+def pack_lists(tiles: np.ndarray, light: np.ndarray, n_point: int, n_tiles: int) -> np.ndarray:
+    """(n_texels, 4) int32 list data (module docstring) of (tile, light) pairs sorted by tile,
+    then light (lights >= n_point are spots, indexed from n_point)."""
     spot = light >= n_point
-    n_p = np.bincount(tiles[~spot], minlength=cols * rows)
-    n_s = np.bincount(tiles[spot], minlength=cols * rows)
-    start = 3 * cols * rows + np.cumsum(n_p + n_s) - (n_p + n_s)
-    header = np.column_stack([start, n_p, n_s]).reshape(-1)
-    index = np.where(spot, light - n_point, light)
-    return TileLists(np.concatenate([header, index]).astype(np.int32), cols, rows, w,
-                     len(rects), tuple(int(b) for b in bound), tile)
+    n_p = np.bincount(tiles[~spot], minlength=n_tiles)
+    n_s = np.bincount(tiles[spot], minlength=n_tiles)
+    texels_p, texels_s = -(-n_p // 4), -(-n_s // 4)
+    point_start = n_tiles + np.cumsum(texels_p + texels_s) - (texels_p + texels_s)
+    spot_start = point_start + texels_p
+    header = np.column_stack([point_start, n_p, spot_start, n_s])
+    # position of each entry: its run's first slot plus its rank within the run
+    run = tiles * 2 + spot
+    first = np.searchsorted(run, run)            # sorted: index of the run's first entry
+    rank = np.arange(len(run)) - first
+    slot = 4 * np.where(spot, spot_start[tiles], point_start[tiles]) + rank
+    total = n_tiles + int((texels_p + texels_s).sum())
+    flat = np.zeros(4 * total, dtype=np.int32)
+    flat[:4 * n_tiles] = header.reshape(-1)
+    flat[slot] = np.where(spot, light - n_point, light)
+    return flat.reshape(-1, 4)
 
 
 def draw_lists(lights, centre: np.ndarray, radius: float, camera: Camera,
-               size: tuple[int, int], tile: int = TILE_SIZE) -> TileLists:
+               size: tuple[int, int], tile: int = TILE_SIZE, geometry=None) -> TileLists:
     """Bin a draw's point and spot lights (``lights``: its LightSet, eye-relative) into tiles
-    inside the screen bound of the mesh's bounding sphere (``centre`` eye-relative)."""
+    inside the screen bound of the mesh's bounding sphere (``centre`` eye-relative); with
+    ``geometry`` = (vertices (V, 3) eye-relative world, faces (F, 3)) a light also has to reach
+    the tile's geometry (glshade.plan.tile_depth)."""
     centres = np.concatenate([lights.point_pos, lights.spot_pos]).reshape(-1, 3)
     radii = np.concatenate([lights.point_range, lights.spot_range])
     rects = sphere_rects(centres, radii, camera, size, tile)
     bound = sphere_rects(centre[None], np.array([radius]), camera, size, tile)[0]
-    return bin_lights(rects, len(lights.point_pos), bound, size, tile)
+    if geometry is None:
+        return bin_lights(rects, len(lights.point_pos), bound, size, tile)
+    lo, hi = geometry_boxes(view_points(geometry[0], camera), geometry[1], camera, size, tile)
+    view = view_points(centres, camera)
+
+    def meets(tiles, light):
+        return spheres_meet_boxes(view[light], radii[light], lo[tiles], hi[tiles])
+
+    return bin_lights(rects, len(lights.point_pos), bound, size, tile, meets)
 
 
 def tile_stats(index: int, lists: TileLists) -> TileStats:
     """Summary of one draw's lists: mean and max over the tiles inside the mesh's bound."""
-    header = lists.header()
-    grid = (header[:, 1] + header[:, 2]).reshape(lists.rows, lists.cols)
+    grid = lists.lengths().reshape(lists.rows, lists.cols)
     c0, c1, r0, r1 = lists.bound
     used = grid[r0:r1 + 1, c0:c1 + 1].reshape(-1) if c0 <= c1 and r0 <= r1 else grid[:0, 0]
     mean = float(used.mean()) if len(used) else 0.0
@@ -200,8 +221,17 @@ def tile_draw(draw, camera: Camera, size: tuple[int, int], mode: str):
         return draw, None
     centre, radius = draw.mesh.bounding_sphere
     eye = np.asarray(camera.eye, dtype=np.float64)
-    lists = draw_lists(draw.lights, centre - eye, radius, camera, size)
+    lists = draw_lists(draw.lights, centre - eye, radius, camera, size,
+                       geometry=draw_geometry(draw))
     stats = tile_stats(draw.index, lists)
     if mode == "auto" and stats.mean > TILED_MAX_FRACTION * n:
         return draw, None
     return replace(draw, key=replace(key, tiled=True), tiles=lists), stats
+
+
+def draw_geometry(draw) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices (V, 3) eye-relative world, faces (F, 3)) of the triangles a draw covers."""
+    mesh, m = draw.mesh, draw.transform.model_rel
+    local = mesh.positions - mesh.origin
+    faces = mesh.faces if draw.faces is None else mesh.faces[draw.faces]
+    return local @ m[:3, :3].T + m[:3, 3], faces

@@ -185,8 +185,7 @@ def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, 
     does; tiles with the same list are shaded together (T: tangents (K, 3) or None)."""
     lists, key = draw.tiles, draw.key
     tiles, at = np.unique(lists.tile_of_pixels(pixel), return_inverse=True)
-    header = lists.header()[tiles]
-    groups, group_of_tile = _same_lists(lists, tiles, header)
+    groups, group_of_tile = _same_lists(lists, tiles)
     group = group_of_tile[at]
     order = np.argsort(group, kind="stable")
     bounds = np.cumsum([0] + list(np.bincount(group, minlength=len(groups))))
@@ -203,16 +202,15 @@ def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, 
     return color, risky
 
 
-def _same_lists(lists, tiles, header) -> tuple[list, np.ndarray]:
+def _same_lists(lists, tiles) -> tuple[list, np.ndarray]:
     """Distinct (point indices, spot indices) lists among ``tiles`` and each tile's group."""
     seen, groups, group_of_tile = {}, [], np.empty(len(tiles), dtype=np.int64)
     for i, t in enumerate(tiles):
-        start, n_point, n_spot = header[i]
-        entry = lists.data[start:start + n_point + n_spot]
-        tag = (int(n_point), entry.tobytes())
+        point, spot = lists.lights_of(int(t))
+        tag = (point.tobytes(), spot.tobytes())
         if tag not in seen:
             seen[tag] = len(groups)
-            groups.append(lists.lights_of(int(t)))
+            groups.append((point, spot))
         group_of_tile[i] = seen[tag]
     return groups, group_of_tile
 

@@ -97,7 +97,7 @@ def test_lights_that_cannot_reach_the_view_are_culled(centre, radius, why):
     rect = sphere_rects(np.array([centre]), np.array([radius]), camera, SIZE)[0]
     assert rect[0] > rect[1] or rect[2] > rect[3], why
     lists = bin_lights(rect[None], 1, np.array([0, COLS - 1, 0, ROWS - 1]), SIZE)
-    assert lists.header()[:, 1:].sum() == 0
+    assert lists.lengths().sum() == 0
 
 
 def test_unranged_lights_are_in_every_tile():

@@ -66,8 +66,7 @@ def test_tiled_equals_all_lights(gl, scene, reference_tiled):
 def drop_last_entry(lists):
     """The lists with every non-empty tile's last point light left out."""
     data = lists.data.copy()
-    header = data[:3 * lists.n_tiles].reshape(-1, 3)
-    header[:, 1] = np.maximum(header[:, 1] - 1, 0)
+    data[:lists.n_tiles, 1] = np.maximum(data[:lists.n_tiles, 1] - 1, 0)
     return dataclasses.replace(lists, data=data)
 
 
