@@ -106,6 +106,40 @@ def sweep(sizes=(512, 1024), counts=LIGHT_COUNTS, shadings=("phong", "gouraud"),
     return rows
 
 
+def loop_cost(size: int = 512, counts=(1, 16, 64), frames: int = 7) -> list[dict]:
+    """The two light loops at the same light count: every light reaching every pixel (range
+    1000), summed by the compile-time loop ("all") or read from the tile lists ("tiled": an
+    index texelFetch and a run-time bound per light); rows (lights, all_ms, tiled_ms) and
+    the per-light slopes over the counts."""
+    from glshade.gl.renderer import Renderer
+
+    rows = []
+    with Renderer(size=(size, size)) as naive, Renderer(size=(size, size)) as tiled:
+        for n in counts:
+            scene = many_light_scene(n, light_range=1000.0)
+            ms = time_frames({"all": naive, "tiled": tiled}, scene, "phong", frames)
+            rows.append({"size": size, "lights": n, "all_ms": ms["all"], "tiled_ms": ms["tiled"]})
+    span = rows[-1]["lights"] - rows[0]["lights"]
+    for mode in ("all", "tiled"):
+        slope = (rows[-1][f"{mode}_ms"] - rows[0][f"{mode}_ms"]) / max(span, 1)
+        for r in rows:
+            r[f"{mode}_ms_per_light"] = slope
+    return rows
+
+
+def loop_table(rows: list[dict]) -> str:
+    lines = ["| size | lights (all reach every pixel) | compile-time loop ms | tile-list loop ms "
+             "| list / compile-time |", "|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['size']}² | {r['lights']} | {r['all_ms']:.1f} | {r['tiled_ms']:.1f} "
+                     f"| {r['tiled_ms'] / r['all_ms']:.2f}× |")
+    r = rows[-1]
+    lines.append(f"\nPer light (slope {rows[0]['lights']} → {r['lights']}): compile-time loop "
+                 f"{r['all_ms_per_light']:.2f} ms, tile-list loop {r['tiled_ms_per_light']:.2f} "
+                 f"ms ({r['tiled_ms_per_light'] / r['all_ms_per_light']:.2f}×).")
+    return "\n".join(lines)
+
+
 COLUMNS = ("| size | shading | lights | all ms | tiled ms | all / 1 light | tiled / 1 light "
            "| all / tiled | floor list mean | max | plan + bin ms (once) |\n"
            "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -130,13 +164,18 @@ def main(argv=None) -> int:
                         choices=["phong", "gouraud", "adaptive"])
     parser.add_argument("--frames", type=int, default=7)
     parser.add_argument("--range", type=float, default=LIGHT_RANGE, dest="light_range")
+    parser.add_argument("--loops", action="store_true",
+                        help="also time the two light loops with every light at every pixel")
     parser.add_argument("-o", "--output", help="also write the table to this Markdown file")
     args = parser.parse_args(argv)
     load = os.getloadavg()[0]
     rows = sweep(args.sizes, args.lights, args.shadings, args.frames, args.light_range)
     text = (f"1-minute load average {load:.1f} at the start, {os.getloadavg()[0]:.1f} at the "
-            f"end ({os.cpu_count()} cores); range {args.light_range:g}, medians of up to "
-            f"{args.frames} warm frames, all / tiled interleaved.\n\n" + table(rows))
+            f"end of the sweep ({os.cpu_count()} cores); range {args.light_range:g}, medians "
+            f"of up to {args.frames} warm frames, all / tiled interleaved.\n\n" + table(rows))
+    if args.loops:
+        text += "\n\n" + loop_table(loop_cost(args.sizes[0], frames=args.frames)) + \
+            f"\n\nLoad average {os.getloadavg()[0]:.1f} after the loop rows."
     print(text)
     if args.output:
         from pathlib import Path
