@@ -1,6 +1,8 @@
 """Binning of light range spheres into screen tiles (glshade.plan.tiles): conservative bounds
 (checked against points sampled inside each sphere and projected as GL does), spheres that
 reach the near plane, lights off screen, and the list layout both backends read."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -117,7 +119,9 @@ def test_lists_hold_each_light_in_exactly_its_rect_tiles_points_first():
                 and max(r0, bound[2]) <= row <= min(r1, bound[3])]
         assert list(point) + [2 + s for s in spot] == want, t
     assert lists.lights_of(0)[0].tolist() == [0] and lists.lights_of(0)[1].tolist() == [2]
-    assert lists.tile_of_pixels(np.array([0, 17, 16 * SIZE[0] + 33])).tolist() == [0, 1, COLS + 2]
+    T = TILE_SIZE
+    pixels = np.array([0, T + 1, T * SIZE[0] + 2 * T + 1])
+    assert lists.tile_of_pixels(pixels).tolist() == [0, 1, COLS + 2]
 
 
 def test_draw_lists_and_stats_of_a_scene():
@@ -157,3 +161,85 @@ def test_only_fragment_lit_draws_with_enough_ranged_lights_are_tiled_on_auto():
     draw, stats = tile_draw(plan_draws(few, "gouraud", (160, 120)).draws[0], few.camera,
                             (160, 120), "tiled")
     assert stats is None and not draw.key.tiled
+
+
+def project_to_tiles(points_eye_rel, camera, size, tile=TILE_SIZE):
+    """(K,) tile index of eye-relative points (row 0 = top), -1 where off screen / clipped."""
+    clip = np.hstack([points_eye_rel, np.ones((len(points_eye_rel), 1))]) @ \
+        (projection_matrix(camera, size[0] / size[1]) @ view_rotation(camera)).T
+    seen = (clip[:, 3] > 0) & np.all(np.abs(clip[:, :3]) <= clip[:, 3:], axis=1)
+    ndc = clip[:, :2] / np.where(seen, clip[:, 3], 1.0)[:, None]
+    col = np.floor((ndc[:, 0] + 1) / 2 * size[0]).astype(int)
+    row = np.floor((1 - ndc[:, 1]) / 2 * size[1]).astype(int)
+    seen &= (col >= 0) & (col < size[0]) & (row >= 0) & (row < size[1])
+    cols = -(-size[0] // tile)
+    return np.where(seen, (row // tile) * cols + col // tile, -1)
+
+
+@pytest.mark.parametrize("mesh_index", [0, 7])
+def test_every_light_reaching_a_visible_surface_point_is_in_its_tile(mesh_index):
+    """End to end, with the per-tile geometry boxes: points sampled on the floor (0) and on a
+    sphere (7) of the benchmark scene; each light within range of a point is in the list of
+    the tile the point projects to (perspective, and an orthographic view)."""
+    from glshade.bench.many_lights import many_light_scene
+    from glshade.plan.draws import plan_draws
+
+    rng = np.random.default_rng(mesh_index)
+    base = many_light_scene(256, seed=mesh_index)
+    ortho = dataclasses.replace(base.camera, projection="orthographic", height=30.0)
+    checked = 0
+    for scene in (base, base.replace(camera=ortho)):
+        size = (240, 180)
+        plan = plan_draws(scene, "phong", size, light_lists="tiled")
+        draw = [d for d in plan.draws if d.index == mesh_index][0]
+        from glshade.plan.tiles import draw_geometry
+
+        verts, faces = draw_geometry(draw)
+        w = rng.dirichlet(np.ones(3), size=20000)
+        tri = rng.integers(0, len(faces), 20000)
+        pts = np.einsum("kj,kjd->kd", w, verts[faces[tri]])
+        tiles = project_to_tiles(pts, scene.camera, size)
+        lights = draw.lights
+        d = np.linalg.norm(pts[:, None, :] - lights.point_pos[None], axis=2)
+        for k in np.flatnonzero(tiles >= 0):
+            reach = np.flatnonzero(d[k] < lights.point_range)
+            listed = draw.tiles.lights_of(int(tiles[k]))[0]
+            assert np.isin(reach, listed).all(), (k, reach, listed)
+            checked += len(reach)
+    assert checked > 1000          # many (point, light) pairs were checked
+    # and the lists are tight: far fewer than every light
+    assert np.mean(draw.tiles.lengths()) < 0.2 * len(lights.point_pos)
+
+
+def reached_but_unlisted(lists, pts, tiles, lights) -> int:
+    """Sample points that a light reaches whose tile's list lacks it."""
+    d = np.linalg.norm(pts[:, None, :] - lights.point_pos[None], axis=2)
+    bad = 0
+    for k in np.flatnonzero(tiles >= 0):
+        reach = np.flatnonzero(d[k] < lights.point_range)
+        bad += int(not np.isin(reach, lists.lights_of(int(tiles[k]))[0]).all())
+    return bad
+
+
+def test_the_end_to_end_check_catches_a_list_missing_one_light():
+    """Negative control for the check above: one reached light dropped from one tile."""
+    from glshade.bench.many_lights import many_light_scene
+    from glshade.plan.draws import plan_draws
+    from glshade.plan.tiles import draw_geometry, pack_lists
+
+    scene, size = many_light_scene(256), (240, 180)
+    draw = plan_draws(scene, "phong", size, light_lists="tiled").draws[0]
+    lists = draw.tiles
+    verts, faces = draw_geometry(draw)
+    rng = np.random.default_rng(0)
+    pts = np.einsum("kj,kjd->kd", rng.dirichlet(np.ones(3), 5000),
+                    verts[faces[rng.integers(0, len(faces), 5000)]])
+    tiles = project_to_tiles(pts, scene.camera, size)
+    assert reached_but_unlisted(lists, pts, tiles, draw.lights) == 0
+    d = np.linalg.norm(pts - draw.lights.point_pos[:, None], axis=2)   # (lights, K)
+    light, k = np.argwhere((d < draw.lights.point_range[:, None]) & (tiles >= 0))[0]
+    pairs = [(t, i) for t in range(lists.n_tiles) for i in lists.lights_of(t)[0]
+             if (t, i) != (tiles[k], light)]
+    t_arr, l_arr = (np.array(x) for x in zip(*pairs))
+    broken = dataclasses.replace(lists, data=pack_lists(t_arr, l_arr, 256, lists.n_tiles))
+    assert reached_but_unlisted(broken, pts, tiles, draw.lights) > 0
