@@ -18,8 +18,9 @@ def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend
     """Render ``scene`` once: a :class:`Scene`, or a scene file path (``.toml`` / ``.json``,
     read with :func:`glshade.load_scene`).  size: (width, height); None means the scene file's
     ``size`` if it has one, else 512x512.  ``options`` (depth, cull, specialize,
-    light_threshold, max_error, light_lists, dtype, srgb) as for :meth:`Renderer.render` (the reference backend renders
-    float and, with dtype="uint8", quantises with :meth:`Frame.to_uint8`).  For many frames
+    light_threshold, max_error, light_lists, dtype, srgb) as for :meth:`Renderer.render`
+    (the reference backend renders float and, with dtype="uint8", quantises with
+    :meth:`Frame.to_uint8`).  For many frames
     keep a :class:`Renderer`: this call creates and closes an EGL context each time it uses
     GL."""
     choice(backend, "backend", BACKENDS)
