@@ -226,7 +226,6 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 
     return att * intensity * term;
 }
 
-#if NUM_POINT_LIGHTS > 0
 // Skip the rest of a light's term where it is provably beyond its range r (d^2 > r^2 with a
 // margin over float32 rounding, so d > r and the range window would give exactly 0): the
 // same value, and in a tile's list most pixels are beyond most lights.
@@ -236,6 +235,7 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 
 #define BEYOND_RANGE(Lv, r) false
 #endif
 
+#if NUM_POINT_LIGHTS > 0
 // The term of point light i of the block at P.
 vec3 point_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
     vec3 Lv = u_point_pos[i].xyz - P;
