@@ -114,16 +114,18 @@ def test_lists_upload_once_per_plan(make_renderer):
     assert objects > 0 and r.gl_objects() == 0
 
 
-@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+@pytest.mark.parametrize("projection", ["perspective", "orthographic", "reversed-Z"])
 def test_lights_around_the_near_plane_and_orthographic_views(gl, scene, projection):
     """Ranged lights whose spheres hold the eye or cross the near plane (every tile, then the
-    geometry boxes), in a perspective and an orthographic view: GL with lists against the
+    geometry boxes), in a perspective (standard and reversed-Z depth) and an orthographic view: GL with lists against the
     reference with the same lists, and against all lights."""
     cam = scene.camera
     near = [gs.PointLight(position=tuple(np.add(cam.eye, offset)), intensity=(0.6, 0.5, 0.4),
                           range=r) for offset, r in (((0, 0, 0), 30.0), ((0, 2, -1.5), 4.0))]
     if projection == "orthographic":
         cam = dataclasses.replace(cam, projection="orthographic", height=36.0)
+    elif projection == "reversed-Z":
+        cam = dataclasses.replace(cam, depth="reversed")
     s = scene.replace(lights=scene.lights + tuple(near), camera=cam)
     frame = gl.render(s, "phong", light_lists="tiled")
     assert frame.keys[0].tiled
