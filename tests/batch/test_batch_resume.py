@@ -15,8 +15,11 @@ from glshade.batch import store as batch_store
 from glshade.batch.manifest import load_manifest
 
 N = 96  # enough work that the interruptions land mid-batch even when the poller is starved
+# 16 lights: ~2x the single-light job (8-bit outputs made jobs fast enough that, under a full
+# suite's load, a batch could finish between the poll and the Ctrl-C)
 SLOW = {"meshes": [{"primitive": "icosphere", "subdivisions": 5, "material": "gold"}],
-        "lights": [{"kind": "point", "position": [2, 2, 3]}], "camera": {"eye": [0, 0, 3]}}
+        "lights": [{"kind": "point", "position": [2, 2, 3 + 0.01 * i]} for i in range(16)],
+        "camera": {"eye": [0, 0, 3]}}
 
 
 def _manifest(tmp_path):
