@@ -21,7 +21,7 @@ from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.io.schema import Table, fail, prefixed
-from glshade.io.scenemesh import build_mesh
+from glshade.io.scenemesh import build_mesh, mesh_keys
 from glshade.io.toml_hints import describe
 
 try:
@@ -155,6 +155,20 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
                      shading=root.choice("shading", SHADING_CHOICES))
 
 
+def camera_keys(camera: dict) -> tuple[str, ...]:
+    """The keys of a ``[camera]`` table: a fitted camera's or an explicit look-at's."""
+    return FIT_KEYS if camera.get("fit", False) is not False else CAMERA_KEYS + ("fit",)
+
+
+def light_keys(light: dict) -> tuple[str, ...]:
+    """The keys of a ``[[lights]]`` table: its kind's, or any light's if the kind is not
+    (yet) known, so a typo is named before the kind is checked."""
+    kind = light.get("kind")
+    classes = [LIGHT_KINDS[kind]] if isinstance(kind, str) and kind in LIGHT_KINDS \
+        else list(LIGHT_KINDS.values())
+    return ("kind",) + tuple(dict.fromkeys(f.name for c in classes for f in fields(c)))
+
+
 def _size(root: Table) -> tuple[int, int] | None:
     value = root.raw("size")
     if value is None:
@@ -166,10 +180,9 @@ def _size(root: Table) -> tuple[int, int] | None:
 
 
 def _light(t: Table):
+    t.only(light_keys(t.data))
     t.require("kind", f"one of {', '.join(LIGHT_KINDS)}")
     cls = LIGHT_KINDS[t.choice("kind", tuple(LIGHT_KINDS))]
-    names = [f.name for f in fields(cls)]
-    t.only(["kind"] + names)
     kwargs = {}
     for f in fields(cls):
         if not t.has(f.name):
@@ -193,7 +206,7 @@ def scene_camera(root: Table, meshes, size) -> Camera:
         raise fail("camera", f'expected "fit" or a table, got {raw!r}')
     if not isinstance(raw, dict) or raw.get("fit", False) is False:
         return _camera(root.table("camera", CAMERA_KEYS + ("fit",)))
-    t = root.table("camera", FIT_KEYS)
+    t = root.table("camera", camera_keys(raw))
     t.boolean("fit", True)           # a non-boolean fit is an error
     kwargs = {k: t.vec3(k) for k in ("direction", "up") if t.has(k)}
     kwargs.update({k: t.number(k, 0.0) for k in ("fov_y", "margin") if t.has(k)})

@@ -25,6 +25,7 @@ from glshade.plan.transforms import translation
 
 MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")
 NORMALS = ("file", "smooth", "faceted")
+NORMALS_KEYS = ("smooth", "crease_angle")      # normals = { smooth = true, crease_angle = 30 }
 COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")
 MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular", "shininess",
                  "roughness", "ior", "fresnel",   # the last three: Cook-Torrance
@@ -45,17 +46,29 @@ PRIMITIVES = {
 }
 
 
+def mesh_keys(data: dict) -> tuple[str, ...]:
+    """The keys a ``[[meshes]]`` table ``data`` may have: a mesh file's, a known primitive's
+    or, before it is clear which (neither, both, a mistyped primitive), any mesh key -- so a
+    typo (``flie``) is named before the file-or-primitive check."""
+    file_keys = COMMON_KEYS + ("file", "vertex_colors")
+    kind = data.get("primitive")
+    if "file" in data and "primitive" not in data:
+        return file_keys
+    if "file" not in data and isinstance(kind, str) and kind in PRIMITIVES:
+        return COMMON_KEYS + ("primitive",) + tuple(PRIMITIVES[kind][1])
+    params = {p: None for _, ps in PRIMITIVES.values() for p in ps}
+    return file_keys + ("primitive",) + tuple(params)
+
+
 def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
     """The Mesh of table ``t`` and the mesh file it read (None for a primitive)."""
+    t.only(mesh_keys(t.data))
     if t.has("file") == t.has("primitive"):
         raise fail(t.path, "needs exactly one of file (a mesh file: "
                            f"{', '.join('.' + f for f in MESH_FORMATS)}) or primitive "
                            f"({', '.join(PRIMITIVES)})")
-    if t.has("file"):
-        t.only(COMMON_KEYS + ("file", "vertex_colors"))
-    else:
+    if not t.has("file"):
         kind = t.choice("primitive", tuple(PRIMITIVES))
-        t.only(COMMON_KEYS + ("primitive",) + tuple(PRIMITIVES[kind][1]))
     material = material_from_table(t, base)
     model, model_key = _model_matrix(t)
     normals, crease = normals_choice(t)
@@ -130,7 +143,7 @@ def normals_choice(t: Table) -> tuple[str | None, float | None]:
     -> (choice, crease angle in degrees or None)."""
     if not isinstance(t.raw("normals"), dict):
         return t.choice("normals", NORMALS), None
-    n = t.table("normals", ("smooth", "crease_angle"))
+    n = t.table("normals", NORMALS_KEYS)
     if not n.boolean("smooth", True):
         if n.has("crease_angle"):
             raise fail(n.field("crease_angle"), "needs smooth = true (faceted normals have "

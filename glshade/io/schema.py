@@ -52,6 +52,19 @@ def prefixed(prefix: str):
         raise FieldError(f"{prefix}.{exc}") from None
 
 
+def unknown_keys(data: dict, path: str, allowed) -> list[str]:
+    """One ``"path.key: unknown key (did you mean 'x'?); allowed: ..."`` line per key of
+    ``data`` not in ``allowed``, in the file's order."""
+    out = []
+    for key in data:
+        if key not in allowed:
+            hint = v.did_you_mean(key, allowed)
+            field = f"{path}.{key}" if path else key
+            out.append(f"{field}: unknown key{hint and ' (' + hint[2:] + ')'}; allowed: "
+                       f"{', '.join(sorted(allowed))}")
+    return out
+
+
 class Table:
     """A parsed table (dict) at field path ``path``; with ``allowed``, any other key is an
     error (see :meth:`only`).
@@ -69,12 +82,9 @@ class Table:
 
     def only(self, allowed) -> "Table":
         """Raise for the first key not in ``allowed``, listing the allowed keys."""
-        unknown = [k for k in self.data if k not in allowed]
-        if unknown:
-            hint = v.did_you_mean(unknown[0], allowed)
-            raise fail(self.field(unknown[0]),
-                       f"unknown key{hint and ' (' + hint[2:] + ')'}; allowed: "
-                       f"{', '.join(sorted(allowed))}")
+        problems = unknown_keys(self.data, self.path, allowed)
+        if problems:
+            raise FieldError(problems[0])
         return self
 
     def field(self, key: str) -> str:

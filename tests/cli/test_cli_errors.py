@@ -17,6 +17,9 @@ COLOURS = "gold, brass, copper, bronze, silver, chrome, red, green, blue, cyan, 
           "grey, black"
 ICO_KEYS = "material, matrix, name, normals, primitive, radius, rotate, scale, subdivisions, " \
            "translate"
+ANY_MESH_KEYS = "divisions, file, major_radius, major_sections, material, matrix, minor_radius, " \
+    "minor_sections, name, normals, primitive, radius, rings, rotate, scale, segments, size, " \
+    "subdivisions, translate, vertex_colors"
 
 # (id, file name, file text, expected message after "glshade: error: {path}")
 SCENE_CASES = [
@@ -111,6 +114,14 @@ SCENE_CASES = [
     ("scene-extension", "s.yaml", 'meshes: []\n',
      ": unsupported file extension '.yaml'; use a scene file (.toml, .json) or a mesh file "
      "(.obj, .ply, .stl, .off, .glb)"),
+    ("mesh-key-typo", "s.toml", '[[meshes]]\nflie = "cube.obj"\n',
+     ": meshes[0].flie: unknown key (did you mean 'file'?); allowed: " + ANY_MESH_KEYS),
+    ("light-key-typo-before-kind", "s.toml", MESH_OK + '[[lights]]\nkidn = "point"\n',
+     ": lights[0].kidn: unknown key (did you mean 'kind'?); allowed: attenuation, cutoff, "
+     "direction, exponent, intensity, kind, position, range"),
+    ("fit-camera-key-typo", "s.toml", MESH_OK + '[camera]\nfit = true\nmargn = 0.1\n',
+     ": camera.margn: unknown key (did you mean 'margin'?); allowed: direction, fit, fov_y, "
+     "margin, projection, up"),
     ("not-utf8", "s.toml", b'ambient = 0.2\n# \xff\n',
      ": not UTF-8 text (byte 16)"),
 ]
