@@ -20,8 +20,8 @@ from glshade.model.camera import DEPTH_MODES, PROJECTIONS, Camera
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
-from glshade.io.schema import Table, fail, prefixed
-from glshade.io.scenemesh import build_mesh, mesh_keys
+from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
+from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
 from glshade.io.toml_hints import describe
 
 try:
@@ -137,6 +137,8 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
     build(table, folder) -> (Mesh, mesh file or None) makes each mesh (a cache may stand in
     for :func:`glshade.io.scenemesh.build_mesh`, as ``glshade batch`` does).  size: the
     (W, H) a fitted camera frames when the caller knows it (a --size), else the file's."""
+    if isinstance(data, dict):
+        _check_keys(data)
     root = Table(data, "", TOP_KEYS)
     items = root.tables("meshes")
     if not items:
@@ -153,6 +155,37 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
     inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
     return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size,
                      shading=root.choice("shading", SHADING_CHOICES))
+
+
+def _check_keys(data: dict) -> None:
+    """Every unknown key in the file at once: one FieldError line for one, else a header
+    line and one line per key (structure and values are checked after, one at a time)."""
+    problems = key_problems(data)
+    if len(problems) == 1:
+        raise FieldError(problems[0])
+    if problems:
+        raise FieldError(f"{len(problems)} unknown keys (fix them all):\n  "
+                         + "\n  ".join(problems))
+
+
+def key_problems(data: dict) -> list[str]:
+    """The unknown-key messages of the top level, camera, meshes (and their material and
+    normals tables) and lights of parsed scene ``data``, in file order per table."""
+    out = unknown_keys(data, "", TOP_KEYS)
+    camera = data.get("camera")
+    if isinstance(camera, dict):
+        out += unknown_keys(camera, "camera", camera_keys(camera))
+    for name, keys in (("meshes", mesh_keys), ("lights", light_keys)):
+        items = data.get(name)
+        for i, item in enumerate(items if isinstance(items, list) else []):
+            if not isinstance(item, dict):
+                continue
+            path = f"{name}[{i}]"
+            out += unknown_keys(item, path, keys(item))
+            for key, allowed in (("material", MATERIAL_KEYS), ("normals", NORMALS_KEYS)):
+                if name == "meshes" and isinstance(item.get(key), dict):
+                    out += unknown_keys(item[key], f"{path}.{key}", allowed)
+    return out
 
 
 def camera_keys(camera: dict) -> tuple[str, ...]:

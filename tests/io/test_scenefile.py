@@ -251,3 +251,21 @@ def test_camera_depth_mode(tmp_path):
     with pytest.raises(gs.SceneError, match=r"camera\.depth: 'reverse' is not one of standard, "
                                             r"reversed; did you mean 'reversed'\?"):
         load_scene(write(tmp_path, "d.toml", base + '[camera]\nfit = true\ndepth = "reverse"\n'))
+
+
+def test_every_unknown_key_is_reported_at_once(tmp_path):
+    """Three typos in three tables: one header line, then one line per key, in file order;
+    a value error elsewhere (subdivisions = 99) waits until the keys are right."""
+    path = tmp_path / "s.toml"
+    path.write_text('ambiant = 0.2\n[camera]\nfov = 30\n[[meshes]]\nprimitive = "icosphere"\n'
+                    'subdivison = 2\nsubdivisions = 99\nmaterial = { shinyness = 4 }\n')
+    with pytest.raises(gs.SceneError) as info:
+        load_scene(path)
+    lines = str(info.value).splitlines()
+    assert lines[0] == f"{path}: 4 unknown keys (fix them all):"
+    assert [ln.split(":")[0].strip() for ln in lines[1:]] == [
+        "ambiant", "camera.fov", "meshes[0].subdivison", "meshes[0].material.shinyness"]
+    assert "did you mean 'fov_y'?" in lines[2] and "did you mean 'subdivisions'?" in lines[3]
+    path.write_text('[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 99\n')
+    with pytest.raises(gs.SceneError, match=r"subdivisions: must be in 0\.\.7"):
+        load_scene(path)
