@@ -23,6 +23,7 @@ from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
 from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
 from glshade.io.toml_hints import describe
+from glshade.io.json_hints import describe_json
 
 try:
     import tomllib
@@ -96,7 +97,7 @@ def parse_text(text: str, path: Path) -> dict:
             return json.loads(text, object_pairs_hook=no_duplicate_keys)
         except json.JSONDecodeError as exc:
             raise SceneFileError(f"{path}:{exc.lineno}:{exc.colno}: JSON syntax error: "
-                                 f"{exc.msg}") from None
+                                 f"{describe_json(exc)}") from None
         except DuplicateKeyError as exc:
             raise SceneFileError(f"{path}: JSON: duplicate key {exc.args[0]!r}") from None
     try:

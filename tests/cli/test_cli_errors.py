@@ -45,7 +45,8 @@ SCENE_CASES = [
      "'subdivisions' is already set in this table: keep one (each [[meshes]] or [[lights]] "
      "header starts a new entry)"),
     ("json-syntax", "s.json", '{\n  "ambient": 0.2,\n}\n',
-     ":3:1: JSON syntax error: Expecting property name enclosed in double quotes"),
+     ":3:1: JSON syntax error: Expecting property name enclosed in double quotes in `}`; fix: "
+     "remove the comma before '}': JSON allows no trailing comma"),
     ("json-duplicate", "s.json", '{"ambient": 0.2, "ambient": 0.3, "meshes": []}',
      ": JSON: duplicate key 'ambient'"),
     ("no-meshes", "s.toml", 'ambient = 0.2\n',
