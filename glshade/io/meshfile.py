@@ -19,7 +19,7 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     to :meth:`Mesh.from_trimesh` (``vertex_colors``, ``model_matrix``, ``name``)."""
     path = Path(path)
     if not path.is_file():
-        raise SceneError(f"{path}: no such mesh file")
+        raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
     try:
         tm = read_trimesh(path)
     except SceneError as exc:
@@ -29,6 +29,25 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
         return Mesh.from_trimesh(tm, material=material, **kwargs)
     except SceneError as exc:  # NaN coordinates, faces past the vertices: say which file
         raise SceneError(f"{path}: {exc}") from None
+
+
+def similar_files(path: Path, limit: int = 3) -> str:
+    """``"; did you mean 'ball.stl'?"`` naming up to ``limit`` files in ``path``'s folder
+    whose names are closest to its name (difflib), or "" (none close, or no such folder)."""
+    import difflib
+    import itertools
+
+    folder = path.parent
+    try:   # a huge folder: look at its first 10,000 entries only
+        names = [p.name for p in itertools.islice(folder.iterdir(), 10000) if p.is_file()]
+    except OSError:
+        return ""
+    close = difflib.get_close_matches(path.name, names, n=limit, cutoff=0.75)
+    if not close:
+        return ""
+    quoted = [repr(n) for n in close]
+    listed = quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]
+    return f"; did you mean {listed}?"
 
 
 def read_trimesh(path: Path):

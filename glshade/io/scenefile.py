@@ -21,6 +21,7 @@ from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
+from glshade.io.meshfile import similar_files
 from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
 from glshade.io.toml_hints import describe
 from glshade.io.json_hints import describe_json
@@ -79,7 +80,7 @@ def read_text(path: Path) -> str:
         raise SceneFileError(f"{path}: unsupported scene file extension "
                              f"{path.suffix or '(none)'!r}; use .toml or .json")
     if not path.is_file():
-        raise SceneFileError(f"{path}: no such scene file")
+        raise SceneFileError(f"{path}: no such scene file{similar_files(path)}")
     if path.stat().st_size > MAX_SCENE_BYTES:
         raise SceneFileError(f"{path}: larger than {MAX_SCENE_BYTES >> 20} MiB; "
                              "put geometry in mesh files")

@@ -16,7 +16,7 @@ import numpy as np
 from glshade.model import presets, primitives
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
-from glshade.io.meshfile import read_trimesh
+from glshade.io.meshfile import read_trimesh, similar_files
 from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
 from glshade.model.material import FRESNELS, MASKINGS, Material
 from glshade.io.brdffile import load_brdf_table
@@ -115,7 +115,7 @@ def _mesh_path(t: Table, base: Path) -> Path:
         raise fail(field, f"unsupported mesh format {path.suffix or '(none)'!r}; use one of "
                           f"{', '.join('.' + f for f in MESH_FORMATS)}")
     if not path.is_file():
-        raise fail(field, f"no such file: {path}")
+        raise fail(field, f"no such file: {path}{similar_files(path)}")
     return path
 
 
@@ -244,7 +244,7 @@ def _brdf_file(m: Table, base: Path):
                                     f"{name!r}")
     path = Path(name) if Path(name).is_absolute() else base / name
     if not path.is_file():
-        raise fail(m.field("brdf"), f"no such file: {path}")
+        raise fail(m.field("brdf"), f"no such file: {path}{similar_files(path)}")
     try:
         return load_brdf_table(path)
     except SceneError as exc:

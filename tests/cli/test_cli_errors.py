@@ -69,6 +69,10 @@ SCENE_CASES = [
      ": meshes[0].file: unsupported mesh format '.fbx'; use one of .obj, .ply, .stl, .off, .glb"),
     ("mesh-missing", "s.toml", '[[meshes]]\nfile = "missing.obj"\n',
      ": meshes[0].file: no such file: {dir}/missing.obj"),
+    ("mesh-missing-near", "s.toml", '[[meshes]]\nfile = "tr.obj"\n',
+     ": meshes[0].file: no such file: {dir}/tr.obj; did you mean 'tri.obj'?"),
+    ("brdf-file-near", "s.toml", MESH_OK + 'material = { brdf = "velvt.npz" }\n',
+     ": meshes[0].material.brdf: no such file: {dir}/velvt.npz; did you mean 'velvet.npz'?"),
     ("mesh-no-triangles", "s.toml", '[[meshes]]\nfile = "points.obj"\n',
      ": meshes[0].file: points.obj contains no triangles"),
     ("normals-file-missing", "s.toml", '[[meshes]]\nfile = "tri.obj"\nnormals = "file"\n',
@@ -132,6 +136,7 @@ SCENE_CASES = [
 def scene_dir(tmp_path):
     (tmp_path / "tri.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     (tmp_path / "points.obj").write_text("v 0 0 0\nv 1 0 0\n")
+    (tmp_path / "velvet.npz").write_bytes(b"")   # only its name matters (brdf-file-near)
     return tmp_path
 
 

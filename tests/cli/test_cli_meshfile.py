@@ -76,3 +76,16 @@ def test_mesh_file_errors(student_files, tmp_path, capsys):
         err = capsys.readouterr().err.strip()
         assert err.startswith("glshade: error:") and message in err and "\n" not in err, err
     assert not (tmp_path / "e.png").exists()
+
+
+def test_a_missing_mesh_file_suggests_the_closest_names(tmp_path, capsys):
+    """``glshade render bal.stl`` next to ball.stl and balls.stl names both (difflib);
+    a name like nothing there gets no suggestion."""
+    for name in ("ball.stl", "balls.stl", "teapot.obj"):
+        (tmp_path / name).write_text("solid x\nendsolid x\n")
+    assert main(["render", str(tmp_path / "bal.stl"), "-o", str(tmp_path / "e.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"glshade: error: {tmp_path / 'bal.stl'}: no such mesh file; did you mean "
+                   "'ball.stl' or 'balls.stl'?"), err
+    assert main(["render", str(tmp_path / "zzzzzz.stl"), "-o", str(tmp_path / "e.png")]) == 2
+    assert capsys.readouterr().err.strip().endswith("zzzzzz.stl: no such mesh file")
