@@ -5,6 +5,7 @@ import io
 import warnings
 from pathlib import Path
 
+from glshade.io.meshcheck import check_stl
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, MeshWarning
@@ -22,8 +23,8 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
         raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
     try:
         tm = read_trimesh(path)
-    except SceneError as exc:
-        raise SceneError(f"{path}: {exc}") from None
+    except SceneError as exc:   # its message may start with the file's name: say it once
+        raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
     kwargs.setdefault("name", path.stem)
     try:
         return Mesh.from_trimesh(tm, material=material, **kwargs)
@@ -56,21 +57,31 @@ def read_trimesh(path: Path):
     import trimesh
 
     resolver = _RefuseAll()
+    data, ext = path.read_bytes(), path.suffix.lower()[1:]
+    problem = check_stl(data, path.name) if ext == "stl" else None
+    if problem:
+        raise SceneError(problem)
     try:
         # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
-        tm = trimesh.load(io.BytesIO(path.read_bytes()), file_type=path.suffix.lower()[1:],
-                          process=False, resolver=resolver)
+        tm = trimesh.load(io.BytesIO(data), file_type=ext, process=False, resolver=resolver)
         if isinstance(tm, trimesh.Scene):
             tm = tm.to_mesh() if tm.geometry else None
     except Exception as exc:  # trimesh raises many types; name the file and the cause
-        raise SceneError(f"trimesh could not read {path.name} ({type(exc).__name__}: "
-                         f"{exc})") from None
+        raise SceneError(_read_error(exc, data, path.name, ext)) from None
     if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
         raise SceneError(f"{path.name} contains no triangles")
     if resolver.asked:
         warnings.warn(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
                       "reads only the mesh file it is given)", MeshWarning, stacklevel=3)
     return tm
+
+
+def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:
+    """Why trimesh failed on file ``name``, in the file's terms where that can be found."""
+    if isinstance(exc, ImportError):   # trimesh's optional encoding detector: never the cause
+        return (f"{name} is not readable as .{ext} text (not UTF-8); check that the file "
+                f"is complete and really is a .{ext}")
+    return f"trimesh could not read {name} ({type(exc).__name__}: {exc})"
 
 
 class _RefuseAll:
