@@ -37,3 +37,37 @@ def check_stl(data: bytes, name: str) -> str | None:
     return (f"{name}: binary STL is {state}: its header says {count} triangles, which take "
             f"{STL_HEADER} + {STL_TRIANGLE}*{count} = {expected} bytes, but the file has "
             f"{len(data)} bytes; copy or export it again")
+
+
+def obj_face_problem(data: bytes, name: str) -> str | None:
+    """The first OBJ face (``f`` line) with a vertex index that names no vertex, as
+    ``"NAME: face N (line L) refers to vertex K but the file has V vertices"``, or None."""
+    lines = data.split(b"\n")
+    total = sum(1 for ln in lines if ln[:2] in (b"v ", b"v\t"))
+    seen = faces = 0
+    for number, line in enumerate(lines, 1):
+        head = line[:2]
+        if head in (b"v ", b"v\t"):
+            seen += 1
+        elif head in (b"f ", b"f\t"):
+            faces += 1
+            for token in line.split()[1:]:
+                bad = _bad_index(token.split(b"/")[0], seen, total)
+                if bad:
+                    return f"{name}: face {faces} (line {number}) {bad}"
+    return None
+
+
+def _bad_index(token: bytes, seen: int, total: int) -> str | None:
+    """What is wrong with one face index (``seen``: vertices before this face, ``total``: in
+    the file), or None if it names a vertex."""
+    try:
+        k = int(token)
+    except ValueError:
+        return None
+    if k > total:
+        return f"refers to vertex {k} but the file has {total} vertices"
+    if k < 0 and seen + k < 0:
+        return (f"refers to vertex {k} ({-k} back) but only {seen} vertices come before "
+                "it")
+    return None

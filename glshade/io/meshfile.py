@@ -5,7 +5,7 @@ import io
 import warnings
 from pathlib import Path
 
-from glshade.io.meshcheck import check_stl
+from glshade.io.meshcheck import check_stl, obj_face_problem
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, MeshWarning
@@ -78,6 +78,9 @@ def read_trimesh(path: Path):
 
 def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:
     """Why trimesh failed on file ``name``, in the file's terms where that can be found."""
+    problem = obj_face_problem(data, name) if ext == "obj" else None
+    if problem:
+        return problem
     if isinstance(exc, ImportError):   # trimesh's optional encoding detector: never the cause
         return (f"{name} is not readable as .{ext} text (not UTF-8); check that the file "
                 f"is complete and really is a .{ext}")

@@ -7,7 +7,36 @@ import pytest
 import trimesh
 
 import glshade as gs
+from glshade.io import meshfile
 from glshade.io.meshcheck import check_stl
+
+CUBE_V = "".join(f"v {i & 1} {i >> 1 & 1} {i >> 2 & 1}\n" for i in range(8))
+
+
+@pytest.mark.parametrize("faces, expected", [
+    ("f 1 2 3\nf 1 2 9\n", "face 2 (line 10) refers to vertex 9 but the file has 8 vertices"),
+    ("vt 0 0\nf 1/1 2/1 3/1\n# a comment\nf 4/1 12/1 3/1\n",
+     "face 2 (line 12) refers to vertex 12 but the file has 8 vertices"),
+    ("f -1 -2 -9\n", "face 1 (line 9) refers to vertex -9 (9 back) but only 8 vertices come "
+                     "before it"),
+])
+def test_a_bad_obj_face_index_names_face_line_and_vertex(faces, expected, tmp_path):
+    path = tmp_path / "box.obj"
+    path.write_text(CUBE_V + faces)
+    with pytest.raises(gs.SceneError) as info:
+        gs.load_mesh(path)
+    assert str(info.value) == f"{path}: {expected}"
+
+
+def test_a_good_obj_is_not_scanned(tmp_path, monkeypatch):
+    """The face scan runs only after trimesh failed: a good file costs nothing extra."""
+    def scan(*args):
+        raise AssertionError("scanned a good file")
+    monkeypatch.setattr(meshfile, "obj_face_problem", scan)
+    path = tmp_path / "box.obj"
+    path.write_text(CUBE_V + "f 1 2 3\nf -1 -2 -3\n")
+    assert len(gs.load_mesh(path).faces) == 2
+
 
 @pytest.fixture
 def ball(tmp_path):
