@@ -15,6 +15,7 @@ PROJECTIONS = ("perspective", "orthographic")
 DEPTH_MODES = ("standard", "reversed")
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class Camera:
     """Look-at camera, OpenGL conventions (right-handed, looks down -Z of eye space).

@@ -13,6 +13,11 @@ class SceneError(GlshadeError, ValueError):
     """Invalid scene data; the message starts with the field path, e.g. ``lights[2].attenuation``."""
 
 
+class UnknownArgumentError(SceneError, TypeError):
+    """A keyword argument that a glshade class does not take (``Material(shinines=3)``); a
+    TypeError as Python's own, and a SceneError so the CLI and scene files report it."""
+
+
 class EGLError(GlshadeError, RuntimeError):
     """A headless GL context could not be created; the message names the failed step and a fix."""
 

@@ -29,6 +29,7 @@ def _attenuation(value) -> Vec3:
     return att
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class PointLight:
     """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units.
@@ -54,6 +55,7 @@ class PointLight:
                 f"attenuation {vec(self.attenuation)})")
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class DirectionalLight:
     """Light from infinity; ``direction`` is the way the light travels (L = -direction)."""
@@ -71,6 +73,7 @@ class DirectionalLight:
                 f"{vec(self.intensity)})")
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class SpotLight:
     """Point light limited to a cone (OpenGL 1.x): ``spot = max(-L.D, 0)^exponent`` inside

@@ -24,6 +24,7 @@ ROUGHNESS_MIN = 1e-3
 Vec3 = tuple[float, float, float]
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class Material:
     """Phong material: ``I = ke + ka*c*Ia + sum att*spot*Il*(kd*c*max(N.L,0) + ks*S)``.

@@ -25,6 +25,7 @@ class MeshWarning(UserWarning):
     """Suspicious but renderable geometry (zero normals, zero-area faces)."""
 
 
+@v.known_arguments
 @dataclass(frozen=True, eq=False, repr=False)
 class Mesh:
     """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).

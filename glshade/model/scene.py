@@ -34,6 +34,7 @@ def _as_tuple(value, single, name: str) -> tuple:
         raise SceneError(f"{name}: expected a list, got {type(value).__name__}") from None
 
 
+@v.known_arguments
 @dataclass(frozen=True, repr=False)
 class Scene:
     """Meshes, lights and a camera.

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from glshade.model.errors import SceneError
+from glshade.model.errors import SceneError, UnknownArgumentError
 
 
 def _fail(field: str, message: str) -> SceneError:
@@ -154,3 +154,27 @@ def check_frame_dtype(dtype, srgb) -> bool:
         raise SceneError("srgb: only with dtype='uint8' (a float frame stays linear; encode "
                          "it with frame.to_uint8(srgb=True))")
     return dtype == "uint8"
+
+
+def known_arguments(cls):
+    """Class decorator (put above ``@dataclass``): an unknown keyword argument raises
+    :class:`UnknownArgumentError` ``"Material: unknown argument 'shinines' (did you mean
+    'shininess'?); allowed: ..."`` instead of Python's bare TypeError."""
+    import functools
+    import inspect
+
+    init = cls.__init__
+    names = tuple(p for p in inspect.signature(init).parameters if p != "self")
+
+    @functools.wraps(init)
+    def __init__(self, *args, **kwargs):
+        for key in kwargs:
+            if key not in names:
+                hint = did_you_mean(key, names)
+                raise UnknownArgumentError(
+                    f"{cls.__name__}: unknown argument {key!r}"
+                    f"{hint and ' (' + hint[2:] + ')'}; allowed: {', '.join(names)}")
+        init(self, *args, **kwargs)
+
+    cls.__init__ = __init__
+    return cls
