@@ -35,6 +35,18 @@ from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, Lim
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
 
 
+def check_samples(samples, max_samples: int) -> int:
+    """``samples`` if it is a sample count every GL device allocates -- a power of two up
+    to ``max_samples`` (GL_MAX_SAMPLES) -- else SceneError listing the counts that work."""
+    counts = [1 << k for k in range(max(int(max_samples), 1).bit_length())]
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples not in counts:
+        listed = ", ".join(map(str, counts[:-1])) + (" or " if len(counts) > 1 else "") + \
+            str(counts[-1])
+        raise SceneError(f"samples: use {listed} (MSAA takes powers of two up to this device's "
+                         f"GL_MAX_SAMPLES, {max_samples}), got {samples!r}")
+    return samples
+
+
 class Renderer:
     """Headless GL renderer.
 
@@ -64,11 +76,11 @@ class Renderer:
         ctx = self._gl.ctx
         self.max_size = min(ctx.info["GL_MAX_TEXTURE_SIZE"], *ctx.info["GL_MAX_VIEWPORT_DIMS"])
         self.size = check_size(size, self.max_size)
-        max_samples = ctx.info.get("GL_MAX_SAMPLES", 1)
-        if not isinstance(samples, int) or not 1 <= samples <= max_samples:
+        try:
+            self.samples = check_samples(samples, ctx.info.get("GL_MAX_SAMPLES", 1))
+        except SceneError:
             self.close()
-            raise SceneError(f"samples: must be an int in 1..{max_samples}, got {samples!r}")
-        self.samples = samples
+            raise
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._brdf_textures = BrdfTextures(ctx)

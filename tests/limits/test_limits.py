@@ -106,7 +106,7 @@ def test_the_device_refusing_a_target_is_a_limit_error_not_an_internal_one(make_
         with pytest.raises(LimitError, match=r"^size: the GL device \(.*\) cannot allocate a "
                                              r"16384x8192 RGBA32F target with 1 sample"):
             r.render(scene)
-    with pytest.raises(gs.SceneError, match=r"^samples: must be an int in 1\.\."):
+    with pytest.raises(gs.SceneError, match=r"^samples: use 1, 2 .*, got 4096$"):
         gs.Renderer(size=(16, 16), samples=4096)
 
 
@@ -195,3 +195,25 @@ def test_batch_memory_check_counts_the_workers(tmp_path, monkeypatch, no_gl):
     assert not (tmp_path / "out").exists()
     monkeypatch.setattr(lim, "MEMINFO", fake_meminfo(tmp_path, 1_000_000_000))
     check_batch_memory(m, load_manifest(m), 2)  # 1.2 GB of 1 TB: fine
+
+
+def test_samples_must_be_a_power_of_two_the_device_takes(tmp_path, capsys):
+    """--samples 3 (within 1..GL_MAX_SAMPLES, but no device allocates it) is refused before
+    any allocation with the counts that work, not reported as a size too large."""
+    from glshade.cli.main import main
+    from glshade.gl.renderer import check_samples
+
+    assert [check_samples(n, 8) for n in (1, 2, 4, 8)] == [1, 2, 4, 8]
+    for bad, top in ((3, 8), (16, 8), (0, 4), (True, 4), (2.0, 4)):
+        with pytest.raises(gs.SceneError) as info:
+            check_samples(bad, top)
+        listed = "1, 2, 4 or 8" if top == 8 else "1, 2 or 4"
+        assert str(info.value) == (f"samples: use {listed} (MSAA takes powers of two up to "
+                                   f"this device's GL_MAX_SAMPLES, {top}), got {bad!r}")
+    scene = tmp_path / "s.toml"
+    scene.write_text('[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 1\n')
+    assert main(["render", str(scene), "--samples", "3", "--size", "16x16",
+                 "-o", str(tmp_path / "o.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("glshade: error: samples: use 1, 2") and err.endswith("got 3\n"), err
+    assert not (tmp_path / "o.png").exists()
