@@ -101,8 +101,25 @@ def same_encoding(a, b) -> None:
                          "exact values) or both with --srgb")
 
 
+def split_masks(args) -> None:
+    """Give A and B back their files when ``--mask`` (one or more values) came first and
+    took them: the last values of ``--mask`` fill the missing A, B, in order."""
+    masks = list(args.mask or [])
+    missing = [name for name in ("a", "b") if getattr(args, name) is None]
+    take = min(len(missing), len(masks))
+    if take:
+        taken, masks = masks[len(masks) - take:], masks[:len(masks) - take]
+        for name, value in zip(missing[len(missing) - take:], taken):
+            setattr(args, name, value)
+        args.mask = masks
+    if args.a is None or args.b is None or args.mask == []:
+        raise UsageError("diff: needs two images A and B (and, with --mask, one or two mask "
+                         "files): glshade diff A B [--mask MASK [MASK_B]]")
+
+
 def run(args) -> int:
     """The ``diff`` command (see ``glshade diff --help``)."""
+    split_masks(args)
     tol = tolerance(args)
     same_encoding(args.a, args.b)
     a, b = image(args.a, "A"), image(args.b, "B")

@@ -164,10 +164,14 @@ def _add_compare(sub) -> None:
 def _add_diff(sub) -> None:
     from glshade.cli import diff as cli_diff  # the tolerance options live with the command
 
-    d = sub.add_parser("diff", help="compare two images or .npy frames; exit 1 over tolerance")
-    d.add_argument("a", metavar="A", help="image under test (.png 8/16-bit, RGB or RGBA, "
-                                          "or .npy)")
-    d.add_argument("b", metavar="B", help="reference image (.png or .npy); alpha = coverage")
+    d = sub.add_parser("diff", help="compare two images or .npy frames; exit 1 over tolerance",
+                       usage="glshade diff [options] A B [--mask MASK [MASK_B]] (in any order)")
+    # A and B optional to argparse: a --mask before them takes them too, and the command takes
+    # them back (glshade.cli.diff.split_masks), so the order does not matter
+    d.add_argument("a", nargs="?", metavar="A", help="image under test (.png 8/16-bit, RGB or "
+                                                     "RGBA, or .npy)")
+    d.add_argument("b", nargs="?", metavar="B", help="reference image (.png or .npy); alpha = "
+                                                     "coverage")
     d.add_argument("--heatmap", type=Path, metavar="OUT.png", help="write an error heat-map")
     cli_diff.add_options(d)
     d.add_argument("--mask", nargs="+", metavar="MASK",

@@ -284,3 +284,27 @@ def test_render_alpha_writes_coverage_and_diff_reads_it(tmp_path, capsys):
     from glshade.diff import interior_pixels
 
     assert f"interior:   {interior_pixels(frame.mask).sum()} px: max 0" in out
+
+
+def test_diff_mask_may_come_anywhere(tmp_path, capsys):
+    """``--mask`` takes one or two files; before A and B (or between them) it no longer
+    swallows the images: every order gives the same verdict."""
+    a = np.zeros((6, 6, 3), np.uint8)
+    b = a.copy()
+    b[0, 0] = 200                                    # outside the mask: ignored
+    Image.fromarray(a).save(tmp_path / "a.png")
+    Image.fromarray(b).save(tmp_path / "b.png")
+    mask = np.ones((6, 6), np.uint8)
+    mask[0, 0] = 0
+    np.save(tmp_path / "m.npy", mask)
+    A, B, M = (str(tmp_path / n) for n in ("a.png", "b.png", "m.npy"))
+    for argv in ([A, B, "--mask", M], ["--mask", M, A, B], [A, "--mask", M, B],
+                 ["--mask", M, M, A, B], [A, B, "--mask", M, M]):
+        assert main(["diff", *argv]) == 0, argv
+        assert "PASS" in capsys.readouterr().out, argv
+    assert main(["diff", "--mask", M, A, B, "--max-levels", "0"]) == 0   # options after, too
+    capsys.readouterr()
+    assert main(["diff", "--mask", M, A]) == 2
+    assert capsys.readouterr().err == ("glshade: error: diff: needs two images A and B (and, "
+                                       "with --mask, one or two mask files): glshade diff A B "
+                                       "[--mask MASK [MASK_B]]\n")
