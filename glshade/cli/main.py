@@ -126,7 +126,8 @@ def _add_render(sub) -> None:
                         "the cheapest shading within 1 level of Phong; adaptive: per "
                         "triangle, vertex-lit where provably within 1 level of Phong")
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
-    r.add_argument("--bits", type=int, choices=(8, 16), default=8, help="PNG bits per channel")
+    r.add_argument("--bits", type=int, choices=(8, 16), default=None,
+                   help="PNG bits per channel (default 8; a .npy is always float32)")
     r.add_argument("--alpha", action="store_true",
                    help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
                         "that glshade diff and assert_close compare on its own coverage")

@@ -66,6 +66,16 @@ def eight_bit_only(outs, bits: int) -> bool:
     return bits == 8 and all(Path(o).suffix.lower() in (".png", ".gif") for o in outs)
 
 
+def png_bits(bits: int | None, outs) -> int:
+    """The PNG bit depth (None: 8); UsageError if ``--bits`` was given but no output is a
+    PNG (a .npy frame is always float32 linear, a GIF 8-bit)."""
+    if bits is not None and not any(Path(o).suffix.lower() == ".png" for o in outs):
+        names = ", ".join(str(o) for o in outs[:2]) + (", ..." if len(outs) > 2 else "")
+        raise UsageError(f"--bits: applies to PNG outputs only, and {names} is .npy (always "
+                         "float32 linear); drop --bits, or add -o NAME.png")
+    return 8 if bits is None else bits
+
+
 def run(args) -> int:
     """The ``render`` command (see ``glshade render --help``)."""
     sf = load_input(args.scene, args.size, args.preset, args.shininess,
@@ -77,6 +87,7 @@ def run(args) -> int:
         return _turntable(args, sf, size)
     outs = args.output or [Path(Path(args.scene).stem + ".png")]
     outs = distinct([check_output(o, sf.inputs, (".png", ".npy"), "-o") for o in outs], "-o")
+    args.bits = png_bits(args.bits, outs)
     with frame_source(args.backend, size, args.samples, args.device,
                       eight_bit_only(outs, args.bits), args.srgb,
                       limits_from(args)) as src:
@@ -114,6 +125,7 @@ def _turntable(args, sf, size) -> int:
     if not 0 < args.fps <= 100:
         raise UsageError(f"--fps: expected 0 < fps <= 100, got {args.fps:g}")
     paths, gif = _turntable_paths(args, sf, n)
+    args.bits = png_bits(args.bits, paths)
     times, pictures = [], []
     with frame_source(args.backend, size, args.samples, args.device,
                       eight_bit_only(paths, args.bits), args.srgb,

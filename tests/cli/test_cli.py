@@ -308,3 +308,15 @@ def test_diff_mask_may_come_anywhere(tmp_path, capsys):
     assert capsys.readouterr().err == ("glshade: error: diff: needs two images A and B (and, "
                                        "with --mask, one or two mask files): glshade diff A B "
                                        "[--mask MASK [MASK_B]]\n")
+
+
+def test_bits_applies_to_the_png_of_png_and_npy_outputs(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text('[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 1\n[[lights]]\n'
+                     'kind = "point"\n')
+    png, npy = tmp_path / "x.png", tmp_path / "x.npy"
+    assert main(["render", str(scene), "--bits", "16", "-o", str(png), "-o", str(npy),
+                 "--size", "16x16"]) == 0
+    from glshade.io.images import read_image
+
+    assert read_image(png).dtype == np.uint16 and np.load(npy).dtype == np.float32

@@ -173,6 +173,9 @@ OPTION_CASES = [
      "-o: {t}/out.txt: unsupported extension '.txt'; use .png or .npy"),
     ("output-folder", lambda t: ["render", t / "s.toml", "-o", t / "s.toml" / "x.png"],
      "-o: {t}/s.toml/x.png: cannot create folder {t}/s.toml (File exists)"),
+    ("bits-npy", lambda t: ["render", t / "s.toml", "--bits", "16", "-o", t / "x.npy"],
+     "--bits: applies to PNG outputs only, and {t}/x.npy is .npy (always float32 linear); "
+     "drop --bits, or add -o NAME.png"),
     ("output-twice", lambda t: ["render", t / "s.toml", "-o", t / "x.png", "-o", t / "x.png"],
      "-o: {t}/x.png: given twice"),
     ("size-too-big", lambda t: ["render", t / "s.toml", "--size", "20000x20", "-o", t / "x.png"],
