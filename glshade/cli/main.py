@@ -44,21 +44,30 @@ class Parser(argparse.ArgumentParser):
         m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if m:
             message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
+        helper = self.prog
         m = re.match(r"unrecognized arguments: (\S+)", message)
         if m:
             message += did_you_mean(m.group(1).split("=")[0], self.options())
+            sub = self.subcommand()   # argparse reports a subcommand's extras at the top
+            helper = sub.prog if sub is not None else helper
         # one line, as for every other bad input (exit 2); --help has the usage
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"{self.prog}: error: {message} (see {helper} --help)\n")
+
+    def subcommand(self) -> argparse.ArgumentParser | None:
+        """The parser of the subcommand named in ``self.argv`` (its first command word)."""
+        argv = getattr(self, "argv", [])
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                words = [w for w in argv if not w.startswith("-")]
+                return action.choices.get(words[0]) if words else None
+        return None
 
     def options(self) -> list[str]:
         """Option strings of this parser and of the subcommand named in ``self.argv``."""
         out = [o for a in self._actions for o in a.option_strings]
-        argv = getattr(self, "argv", [])
-        for action in self._actions:
-            if isinstance(action, argparse._SubParsersAction) and argv[:1]:
-                sub = action.choices.get(argv[0])
-                if sub is not None:
-                    out += [o for a in sub._actions for o in a.option_strings]
+        sub = self.subcommand()
+        if sub is not None:
+            out += [o for a in sub._actions for o in a.option_strings]
         return out
 
 

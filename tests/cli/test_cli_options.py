@@ -90,3 +90,16 @@ def test_did_you_mean_for_scene_keys_and_values(tmp_path, capsys):
     scene.write_text('[[meshes]]\nprimitive = "cube"\nqqq = 1\n')       # nothing close
     assert main(["render", str(scene)]) == 2
     assert "meshes[0].qqq: unknown key; allowed:" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, helper", [
+    (["render", TORUS, "--sizee", "10x10"], "glshade render --help"),
+    (["--debug", "diff", "a.png", "b.png", "--frob"], "glshade diff --help"),
+    (["presets", "--all"], "glshade presets --help"),
+    (["--frob"], "glshade --help"),
+])
+def test_an_unknown_option_points_to_its_subcommands_help(argv, helper, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and err.rstrip().endswith(f"(see {helper})"), err
