@@ -30,6 +30,8 @@ COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "m
 MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular", "shininess",
                  "roughness", "ior", "fresnel",   # the last three: Cook-Torrance
                  "masking", "brdf")               # Cook-Torrance's G; a BRDF file
+# the Material fields a brdf replaces (emissive and ambient still apply)
+REPLACED_BY_BRDF = ("diffuse", "specular", "shininess", "roughness", "ior", "fresnel", "masking")
 # primitive -> (function, {parameter: (kind, default, low, high)}); kind "int" or "positive"
 PRIMITIVES = {
     "icosphere": (primitives.icosphere, {"subdivisions": ("int", 3, 0, 7),
@@ -209,6 +211,8 @@ def material_from_table(t: Table, base: Path = Path(".")) -> Material:
     if isinstance(value, str):
         return presets.preset(checked(v.choice, value, field, tuple(presets.PRESETS)))
     m = Table(value, field, MATERIAL_KEYS)
+    if m.has("brdf"):
+        _no_replaced_keys(m)
     name = m.choice("preset", tuple(presets.PRESETS))
     colour = m.raw("color")
     if colour is not None and name is None:
@@ -234,6 +238,20 @@ def material_from_table(t: Table, base: Path = Path(".")) -> Material:
         overrides["brdf"] = _brdf_file(m, base)
     with prefixed(field):
         return presets.preset(name, colour, **overrides) if name else Material(**overrides)
+
+
+def _no_replaced_keys(m: Table) -> None:
+    """A material with ``brdf`` takes no key whose terms the BRDF replaces (Material's rule:
+    only emissive and ambient still apply); name the first, with brdf."""
+    for key in ("preset",) + REPLACED_BY_BRDF:
+        if not m.has(key):
+            continue
+        if key == "preset":
+            raise fail(m.path, "preset and brdf cannot be combined: brdf replaces the diffuse "
+                               "and specular terms the preset sets, leaving only its ambient; "
+                               "drop preset (set ambient or emissive if needed) or drop brdf")
+        raise fail(m.field(key), f"has no effect with brdf (the BRDF replaces "
+                                 f"{', '.join(REPLACED_BY_BRDF)}); drop {key} or drop brdf")
 
 
 def _brdf_file(m: Table, base: Path):

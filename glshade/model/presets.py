@@ -15,6 +15,7 @@ plastic; ``metal``, ``plastic`` and ``planet`` alone use the kind's default colo
 from __future__ import annotations
 
 from glshade.model.material import Material
+from glshade.model.errors import SceneError
 
 #: Named linear RGB colours (metals first).
 COLOURS: dict[str, tuple[float, float, float]] = {
@@ -71,6 +72,10 @@ def preset(name: str, colour=None, **overrides) -> Material:
     """The :class:`Material` of preset ``name`` (see :data:`PRESETS`), optionally recoloured
     (``colour``: a name from :data:`COLOURS` or (3,) linear RGB) and with fields overridden."""
     kind, default = PRESETS[name]
+    if overrides.get("brdf") is not None:   # the scene file's rule too (io.scenemesh)
+        raise SceneError(f"brdf: cannot be combined with preset {name!r}: a brdf replaces the "
+                         "diffuse and specular terms the preset sets, leaving only its "
+                         "ambient; use Material(ambient=..., brdf=...)")
     if colour is None:
         colour = default
     if isinstance(colour, str):

@@ -92,6 +92,13 @@ SCENE_CASES = [
      ": meshes[0].material.shinyness: unknown key (did you mean 'shininess'?); allowed: "
      "ambient, brdf, color, diffuse, emissive, fresnel, ior, masking, preset, roughness, "
      "shininess, specular"),
+    ("preset-and-brdf", "s.toml", MESH_OK + 'material = { preset = "gold", brdf = "velvet.npz" }\n',
+     ": meshes[0].material: preset and brdf cannot be combined: brdf replaces the diffuse and "
+     "specular terms the preset sets, leaving only its ambient; drop preset (set ambient or "
+     "emissive if needed) or drop brdf"),
+    ("shininess-with-brdf", "s.toml", MESH_OK + 'material = { brdf = "velvet.npz", shininess = 8 }\n',
+     ": meshes[0].material.shininess: has no effect with brdf (the BRDF replaces diffuse, "
+     "specular, shininess, roughness, ior, fresnel, masking); drop shininess or drop brdf"),
     ("matrix-and-translate", "s.toml", MESH_OK + 'translate = [1, 0, 0]\nmatrix = [[1, 0, 0, 0],'
      ' [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n', ": meshes[0].matrix: cannot be combined "
      "with translate; use a matrix or translate / rotate / scale"),
