@@ -132,8 +132,8 @@ SCENE_CASES = [
      ": lights[0].kidn: unknown key (did you mean 'kind'?); allowed: attenuation, cutoff, "
      "direction, exponent, intensity, kind, position, range"),
     ("fit-camera-key-typo", "s.toml", MESH_OK + '[camera]\nfit = true\nmargn = 0.1\n',
-     ": camera.margn: unknown key (did you mean 'margin'?); allowed: direction, fit, fov_y, "
-     "margin, projection, up"),
+     ": camera.margn: unknown key (did you mean 'margin'?); allowed: depth, direction, fit, "
+     "fov_y, margin, projection, up"),
     ("not-utf8", "s.toml", b'ambient = 0.2\n# \xff\n',
      ": not UTF-8 text (byte 16)"),
 ]
