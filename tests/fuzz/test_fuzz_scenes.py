@@ -1,7 +1,8 @@
 """Fuzzing scene files (issue 19): generated TOML and JSON documents -- valid ones, ones with
 wrong types, out-of-range values, unknown keys, NaN / Inf, and text mutations (cuts, inserted
 bytes) -- go through ``glshade render`` (in-process, the real CLI).  Each either renders
-(exit 0, the PNG written) or exits 2 with one line ``glshade: error: ...``; never exit 3, a
+(exit 0, the PNG written) or exits 2 with one line ``glshade: error: ...`` (several unknown
+keys: that header line and one indented line each); never exit 3, a
 traceback or a hang (time-bounded), and no file is written but the output.  Shrunk failures
 go to tests/regressions/fuzz/ and are replayed."""
 import json
@@ -145,7 +146,10 @@ def check(suffix: str, text: str, capsys) -> str:
         assert "encountered in" not in err, err  # no overflow / NaN on the way to the image
         return "rendered"
     assert rc == 2, (rc, err)
-    assert err.startswith("glshade: error: ") and "\n" not in err, err
+    first, *more = err.split("\n")    # several unknown keys: a header line, one line each
+    assert first.startswith("glshade: error: "), err
+    assert not more or (first.endswith("unknown keys (fix them all):")
+                        and all(x.startswith("  ") and ": unknown key" in x for x in more)), err
     assert written == [], written
     return "refused"
 
