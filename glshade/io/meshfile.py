@@ -34,7 +34,8 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
 
 def similar_files(path: Path, limit: int = 3) -> str:
     """``"; did you mean 'ball.stl'?"`` naming up to ``limit`` files in ``path``'s folder
-    whose names are closest to its name (difflib), or "" (none close, or no such folder)."""
+    whose stems are closest to its stem (difflib; ``ball.obj`` finds ``ball.stl``), or ""
+    (none close, or no such folder)."""
     import difflib
     import itertools
 
@@ -43,7 +44,9 @@ def similar_files(path: Path, limit: int = 3) -> str:
         names = [p.name for p in itertools.islice(folder.iterdir(), 10000) if p.is_file()]
     except OSError:
         return ""
-    close = difflib.get_close_matches(path.name, names, n=limit, cutoff=0.75)
+    stems = sorted({Path(n).stem for n in names})   # names by stem: a shared suffix is no
+    near = difflib.get_close_matches(path.stem, stems, n=limit, cutoff=0.75)   # likeness
+    close = [n for stem in near for n in sorted(names) if Path(n).stem == stem][:limit]
     if not close:
         return ""
     quoted = [repr(n) for n in close]

@@ -87,5 +87,7 @@ def test_a_missing_mesh_file_suggests_the_closest_names(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err == (f"glshade: error: {tmp_path / 'bal.stl'}: no such mesh file; did you mean "
                    "'ball.stl' or 'balls.stl'?"), err
+    assert main(["render", str(tmp_path / "ball.obj"), "-o", str(tmp_path / "e.png")]) == 2
+    assert capsys.readouterr().err.strip().endswith("did you mean 'ball.stl' or 'balls.stl'?")
     assert main(["render", str(tmp_path / "zzzzzz.stl"), "-o", str(tmp_path / "e.png")]) == 2
     assert capsys.readouterr().err.strip().endswith("zzzzzz.stl: no such mesh file")
