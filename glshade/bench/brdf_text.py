@@ -87,7 +87,10 @@ Max-norm error of the band-L projection of the lobe max(cos, 0)^s, relative to i
 
 The rule L ~ 3 sqrt(s) for 1 % holds for the sharp lobes; the clamped cosine's kink converges
 slowly in max norm. Ringing at grazing angles is bounded: the renderers use
-f = max(K_L, 0) / (max(cos_i, 0.05) max(cos_o, 0.05)) (finite, >= 0, tested).
+f = max(K_L, 0) / (max(cos_i, 0.05) max(cos_o, 0.05)) (finite, >= 0, tested), with K_L's band
+l damped by the Lanczos factor sinc(l / (L + 1)) in both directions and f divided by
+max(1, rho(wi), rho(wo)) where its directional albedo rho exceeds 1 (the bakes of
+`glshade.brdf.sheval`; `window="none"` is the raw series, which the checks above compare).
 
 ## Simulator speed
 
@@ -126,11 +129,12 @@ turns it (`tests/reference/test_aniso.py`). The anisotropic table is f over both
 equal-area disk coordinates about N in the tangent frame, 32 nodes per axis (32^4 RGB32F
 texels, 12 MiB, one 3-D texture of 32 x 32 x 1024), interpolated 4-linearly with texelFetch in
 both twins (`glshade.lighting.aniso_lookup` and its GLSL twin); the coordinates are dot
-products, a square root and a division, with no atan and no singular point. What the
-brushed-metal cells show is the L = 12 SH matrix as it is: the grooves are perfect mirrors
-along their length, a lobe no band limit holds, so the stripes stacked along the brushing
-direction are the truncation's rings; and Gouraud (top) samples the streak at the
-icosphere's vertices. The MERL-format table was written by `write_merl`, read by
+products, a square root and a division, with no atan and no singular point. The grooves
+are perfect mirrors along their length, a lobe no band limit holds: the raw L = 12 series
+rings (down to -21 % of its peak), which drew black and white stripes stacked along the
+brushing direction; the bake damps band l by the Lanczos factor sinc(l / (L + 1)) and bounds
+the albedo by 1 (`glshade.brdf.sheval`, `window=`; tests/brdf/test_sh_window.py), so the
+cells show one streak. Gouraud (top) samples the streak at the icosphere's vertices. The MERL-format table was written by `write_merl`, read by
 `read_merl` and rendered as `Material(brdf=read_merl(path))`.
 
 ## MERL round trip (tests/brdf/test_merl_render.py)

@@ -43,15 +43,17 @@ from glshade.brdf import sh
 from glshade.brdf.exact import (lambert_matrix, lambert_predicted_se, project_isotropic,
                                 white_furnace)
 from glshade.brdf.sampling import sample_cosine
-from glshade.brdf.sheval import (ANISO_NODES, GONIO_TABLE_SHAPE, anisotropic_table,
-                                 azimuthal_average, bake, direction, evaluate_matrix,
-                                 gonio_table, kernel_from_matrix)
+from glshade.brdf.sheval import (ANISO_NODES, BAKE_WINDOW, GONIO_TABLE_SHAPE, SH_WINDOWS,
+                                 albedo_at, anisotropic_table, azimuthal_average, bake,
+                                 baked_function, band_window, direction, energy_bound,
+                                 evaluate_matrix, gonio_table, kernel_from_matrix, windowed)
 from glshade.frame import atomic_write
 
 FORMAT = "glshade-gonio-1"
-__all__ = ["ANISO_NODES", "FORMAT", "GONIO_TABLE_SHAPE", "GonioResult",
-           "anisotropic_table", "azimuthal_average", "bake",
-           "direction", "evaluate_matrix", "gonio_table", "kernel_from_matrix",
+__all__ = ["ANISO_NODES", "BAKE_WINDOW", "FORMAT", "GONIO_TABLE_SHAPE", "GonioResult",
+           "SH_WINDOWS", "albedo_at", "anisotropic_table", "azimuthal_average", "bake",
+           "baked_function", "band_window", "direction", "energy_bound", "evaluate_matrix",
+           "gonio_table", "kernel_from_matrix", "windowed",
            "lambert_matrix", "lambert_predicted_se", "project_isotropic", "simulate",
            "white_furnace"]
 
@@ -106,22 +108,27 @@ class GonioResult:
         """Tabulate f: see :func:`bake`."""
         return bake(self, **kwargs)
 
-    def to_brdf_table(self):
+    def to_brdf_table(self, window=BAKE_WINDOW):
         """f as the renderers' :class:`glshade.BrdfTable` (``Material(brdf=...)`` calls it),
-        baked once and cached: :func:`glshade.brdf.tables.gonio_table`."""
-        if "_table" not in self.__dict__:
-            self.__dict__["_table"] = gonio_table(self)
-        return self.__dict__["_table"]
+        baked once per ``window`` (:func:`band_window`) and cached:
+        :func:`glshade.brdf.sheval.gonio_table`."""
+        band_window(0, window)                      # a bad name fails before the cache
+        cache = self.__dict__.setdefault("_table", {})
+        if window not in cache:
+            cache[window] = gonio_table(self, window=window)
+        return cache[window]
 
-    def anisotropic_table(self, n=ANISO_NODES):
+    def anisotropic_table(self, n=ANISO_NODES, window=BAKE_WINDOW):
         """f as an :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` measured against
-        the tangent (the geometry's x axis), n nodes per disk axis, baked once per n and
-        cached: ``Material(brdf=result.anisotropic_table())`` on a mesh with tangents renders
-        the surface's anisotropy (:func:`glshade.brdf.sheval.anisotropic_table`)."""
+        the tangent (the geometry's x axis), n nodes per disk axis, baked once per (n,
+        ``window``) and cached: ``Material(brdf=result.anisotropic_table())`` on a mesh with
+        tangents renders the surface's anisotropy
+        (:func:`glshade.brdf.sheval.anisotropic_table`)."""
+        band_window(0, window)
         cache = self.__dict__.setdefault("_aniso", {})
-        if int(n) not in cache:
-            cache[int(n)] = anisotropic_table(self, int(n))
-        return cache[int(n)]
+        if (int(n), window) not in cache:
+            cache[int(n), window] = anisotropic_table(self, int(n), window=window)
+        return cache[int(n), window]
 
     def directional_albedo(self, cos_theta_i, cos_min=1e-3):
         """int K_L(wi, wo) dwo / cos(theta_i) for wi at cos_theta_i (phi = 0), (...,): uses

@@ -160,15 +160,16 @@ def table_albedo(table, theta_i, n=48):
 
 def test_white_furnace_of_tables():
     """Tabulated BRDFs as the renderers read them keep albedo <= 1: a Cook-Torrance table
-    (F = 1, the tightest case) and Lambert (exactly kd); a table of a simulated lossless
-    surface stays within its SH truncation wiggle (<= 1.03, measured 1.02)."""
+    (F = 1, the tightest case) and Lambert (exactly kd); the bake of a simulated lossless
+    surface is energy bounded (<= 1 + interpolation; measured 0.91 .. 0.998; the raw series,
+    unbounded, reaches 1.29 at 85 deg)."""
     from glshade.brdf import gonio, micro
     ct = table_from_function(lambda wi, wo: models.cook_torrance(wi, wo, m=0.4, fresnel="none"),
                              (45, 45, 90))
     lam = table_from_function(lambda wi, wo: models.lambert(wi, wo, kd=0.8), (8, 8, 16))
     sim = gonio.simulate(micro.VGrooves(0.5, "multi"), L=6, rays=40_000, seed=2).to_brdf_table()
-    for theta in np.radians([0, 30, 60, 80]):
+    for theta in np.radians([0, 30, 60, 80, 85]):
         assert table_albedo(ct, theta).max() <= 1.0 + 5e-3
         np.testing.assert_allclose(table_albedo(lam, theta), 0.8, rtol=2e-3)
-        assert table_albedo(sim, theta).max() <= 1.03
+        assert 0.9 < table_albedo(sim, theta).max() <= 1.0 + 5e-3
     assert table_albedo(ct, 0.3).min() > 0.8          # not trivially small
