@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
-import re
 import sys
 import traceback
 import warnings
@@ -20,7 +19,7 @@ from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.io.outputs import UsageError, check_output, size_type
 from glshade.cli.limits import add_limit_options
-from glshade.model.validate import did_you_mean
+from glshade.io.argparser import Parser
 from glshade.cli.batch import encoding
 from glshade.model.scene import SHADING_CHOICES
 
@@ -35,31 +34,6 @@ TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on bo
 
 
 _size = size_type
-
-
-class Parser(argparse.ArgumentParser):
-    """argparse, plus a "did you mean" for a mistyped command, choice or option (difflib)."""
-
-    def error(self, message: str):
-        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
-        if m:
-            message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
-        m = re.match(r"unrecognized arguments: (\S+)", message)
-        if m:
-            message += did_you_mean(m.group(1).split("=")[0], self.options())
-        # one line, as for every other bad input (exit 2); --help has the usage
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
-    def options(self) -> list[str]:
-        """Option strings of this parser and of the subcommand named in ``self.argv``."""
-        out = [o for a in self._actions for o in a.option_strings]
-        argv = getattr(self, "argv", [])
-        for action in self._actions:
-            if isinstance(action, argparse._SubParsersAction) and argv[:1]:
-                sub = action.choices.get(argv[0])
-                if sub is not None:
-                    out += [o for a in sub._actions for o in a.option_strings]
-        return out
 
 
 def _studio(p: argparse.ArgumentParser) -> None:

@@ -1,0 +1,34 @@
+"""The argument parser of ``glshade`` and its tools (``glshade brdf``): argparse, plus a
+"did you mean" for a mistyped command, choice or option, and a one-line error (exit 2)."""
+from __future__ import annotations
+
+import argparse
+import re
+
+from glshade.model.validate import did_you_mean
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, plus a "did you mean" for a mistyped command, choice or option (difflib).
+    Set ``parser.argv`` to the command line for options of the named subcommand."""
+
+    def error(self, message: str):
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
+        m = re.match(r"unrecognized arguments: (\S+)", message)
+        if m:
+            message += did_you_mean(m.group(1).split("=")[0], self.options())
+        # one line, as for every other bad input (exit 2); --help has the usage
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+    def options(self) -> list[str]:
+        """Option strings of this parser and of the subcommand named in ``self.argv``."""
+        out = [o for a in self._actions for o in a.option_strings]
+        argv = getattr(self, "argv", [])
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction) and argv[:1]:
+                sub = action.choices.get(argv[0])
+                if sub is not None:
+                    out += [o for a in sub._actions for o in a.option_strings]
+        return out
