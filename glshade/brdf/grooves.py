@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.brdf.sampling import check_mode, sample_beckmann_normals
+from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode,
+                                   sample_beckmann_normals)
 
 
 class GrooveTracer:
@@ -73,6 +74,10 @@ class VGrooves(GrooveTracer):
 
     name = "v-grooves"
     isotropic = True
+    param_help = {"m": "rms slope of the groove facets (Beckmann), > 0",
+                  "bounces": BOUNCES_HELP,
+                  "reflectance": "mirror reflectance per bounce, in [0, 1]",
+                  "max_bounces": MAX_BOUNCES_HELP}
 
     def __init__(self, m=0.5, bounces="multi", reflectance=1.0, max_bounces=64):
         if not m > 0.0:
@@ -128,6 +133,12 @@ class BrushedMetal(GrooveTracer):
 
     name = "brushed-metal"
     isotropic = False
+    param_help = {"depth": "groove depth (sagitta) over its half-width, in (0, 1]",
+                  "reflectance": "mirror reflectance per bounce, in [0, 1]",
+                  "jitter": "each groove's depth is drawn from depth*(1 - jitter .. 1), "
+                            "in [0, 1)",
+                  "bounces": BOUNCES_HELP,
+                  "max_bounces": MAX_BOUNCES_HELP}
 
     def __init__(self, depth=0.3, reflectance=0.95, jitter=0.5, bounces="multi", max_bounces=64):
         if not 0.0 < depth <= 1.0:

@@ -21,9 +21,10 @@ from glshade.brdf.microfacet import BeckmannMicrosurface, LambertPlane
 from glshade.brdf.sampling import (check_mode, reflect, sample_beckmann_normals,
                                    sample_beckmann_vndf, sample_cosine)
 from glshade.brdf.velvet import Velvet
+from glshade.model.validate import did_you_mean
 
 __all__ = ["BeckmannMicrosurface", "BrushedMetal", "GEOMETRIES", "GrooveTracer", "LambertPlane",
-           "VGrooves", "Velvet", "check_mode", "make_geometry", "reflect",
+           "VGrooves", "Velvet", "check_mode", "make_geometry", "parameter_help", "reflect",
            "sample_beckmann_normals", "sample_beckmann_vndf", "sample_cosine"]
 
 GEOMETRIES = {g.name: g for g in (LambertPlane, BeckmannMicrosurface, VGrooves, BrushedMetal,
@@ -33,11 +34,21 @@ GEOMETRIES = {g.name: g for g in (LambertPlane, BeckmannMicrosurface, VGrooves, 
 def make_geometry(name, **params):
     """Geometry instance from its name (``GEOMETRIES``) and keyword parameters."""
     if name not in GEOMETRIES:
-        raise ValueError(f"geometry: {name!r} is not one of {', '.join(GEOMETRIES)}")
+        raise ValueError(f"geometry: {name!r} is not one of {', '.join(GEOMETRIES)}"
+                         f"{did_you_mean(name, GEOMETRIES)}")
     cls = GEOMETRIES[name]
     known = tuple(cls().params())
     unknown = [k for k in params if k not in known]
     if unknown:
         raise ValueError(f"{name}: unknown parameter {unknown[0]!r}; it takes "
-                         f"{', '.join(known)}")
+                         f"{', '.join(known)} (glshade brdf simulate --help says what each "
+                         f"means){did_you_mean(unknown[0], known)}")
     return cls(**params)
+
+
+def parameter_help(name) -> list[str]:
+    """Lines ``"  NAME  meaning (default D)"``: each parameter of geometry ``name`` once."""
+    cls = GEOMETRIES[name]
+    defaults = cls().params()
+    width = max(map(len, defaults))
+    return [f"  {k:<{width}}  {cls.param_help[k]} (default {v})" for k, v in defaults.items()]

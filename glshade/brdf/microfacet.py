@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.analytic import beckmann_lambda
-from glshade.brdf.sampling import check_mode, reflect, sample_beckmann_vndf, sample_cosine
+from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode, reflect,
+                                   sample_beckmann_vndf, sample_cosine)
 
 
 class LambertPlane:
@@ -15,6 +16,7 @@ class LambertPlane:
 
     name = "lambert-plane"
     isotropic = True
+    param_help = {"rho": "albedo, in [0, 1]"}
 
     def __init__(self, rho=0.5):
         if not 0.0 <= rho <= 1.0:
@@ -46,6 +48,10 @@ class BeckmannMicrosurface:
 
     name = "beckmann-microsurface"
     isotropic = True
+    param_help = {"m": "rms slope (Beckmann roughness), > 0",
+                  "bounces": BOUNCES_HELP,
+                  "masking": "uncorrelated (Smith, separable) or height-correlated",
+                  "max_bounces": MAX_BOUNCES_HELP}
 
     def __init__(self, m=0.5, bounces="multi", masking="uncorrelated", max_bounces=64):
         if not m > 0.0:

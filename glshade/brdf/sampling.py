@@ -86,6 +86,10 @@ def reflect(d, n):
     return d - 2.0 * np.sum(d * n, axis=-1, keepdims=True) * n
 
 
+BOUNCES_HELP = "single (one reflection counts) or multi (traced until the ray escapes)"
+MAX_BOUNCES_HELP = "with bounces=multi: reflections traced before a ray counts as lost"
+
+
 def check_mode(bounces):
     """``bounces`` if it is "single" or "multi", else ValueError naming the field."""
     if bounces not in ("single", "multi"):

@@ -67,6 +67,12 @@ class Velvet:
 
     name = "velvet"
     isotropic = True
+    param_help = {"radius": "fibre radius in cell units (one fibre per cell), in (0, 0.5)",
+                  "height": "fibre height in cell units, > 0",
+                  "fibre_albedo": "Lambertian albedo of the fibres, in [0, 1]",
+                  "base_albedo": "Lambertian albedo of the base, in [0, 1]",
+                  "max_bounces": "reflections traced before a ray counts as lost",
+                  "max_events": "ray events (fibre, wall, base) before a ray counts as lost"}
 
     def __init__(self, radius=0.15, height=4.0, fibre_albedo=0.8, base_albedo=0.1,
                  max_bounces=64, max_events=4096):
