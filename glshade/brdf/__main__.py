@@ -3,4 +3,4 @@ import sys
 
 from glshade.brdf.command import main
 
-sys.exit(main())
+sys.exit(main(prog="python -m glshade.brdf"))

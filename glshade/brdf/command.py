@@ -1,5 +1,9 @@
 """``glshade brdf`` / ``python -m glshade.brdf``: reciprocity and albedo tables, lobe plots of
-the models and of BRDF files, and the virtual gonioreflectometer (``simulate``)."""
+the models and of BRDF files, and the virtual gonioreflectometer (``simulate``).
+
+``plot`` writes brdf-NAME.png in the current folder by default (NAME: the model's registry
+name, or the BRDF file's stem).  Models are named as in :data:`MODELS` or as scene files name
+them (:data:`~glshade.brdf.models.MODEL_ALIASES`); a mistyped name gets a "did you mean"."""
 from __future__ import annotations
 
 import argparse
@@ -9,8 +13,14 @@ from pathlib import Path
 import numpy as np
 
 from glshade.brdf.gonio import simulate
-from glshade.brdf.micro import GEOMETRIES, make_geometry
-from glshade.brdf.models import MODELS, evaluate
+from glshade.brdf.micro import GEOMETRIES, make_geometry, parameter_help
+from glshade.brdf.models import MODEL_ALIASES, MODELS, alias_text, evaluate, model_name
+from glshade.io.argparser import Parser
+from glshade.io.outputs import check_output, size_type
+from glshade.model.errors import GlshadeError
+from glshade.model.validate import did_you_mean
+
+PROG = "glshade brdf"     # python -m glshade.brdf passes its own
 
 
 def parse_params(items):
@@ -27,9 +37,16 @@ def parse_params(items):
     return out
 
 
-def _parser():
-    p = argparse.ArgumentParser(prog="python -m glshade.brdf",
-                                description="BRDF view of glshade's illumination models.")
+def _simulate_epilog() -> str:
+    lines = ["parameters of each SURFACE (--param NAME=VALUE); bounces and max_bounces are",
+             "two parameters: the mode, and the cap on reflections in multi mode:"]
+    for name in GEOMETRIES:
+        lines += [f"{name}:"] + parameter_help(name)
+    return "\n".join(lines)
+
+
+def _parser(prog=PROG):
+    p = Parser(prog=prog, description="BRDF view of glshade's illumination models.")
     sub = p.add_subparsers(dest="command", required=True)
     t = sub.add_parser("table", help="print the reciprocity and albedo tables (Markdown)")
     t.add_argument("--order", type=int, default=128,
@@ -38,17 +55,25 @@ def _parser():
     q = sub.add_parser("plot", help="a model: polar lobe, 3-D lobe (rendered by glshade), "
                                     "albedo; a BRDF file (.npz, .binary): lobes vs closed form")
     q.add_argument("model", metavar="MODEL|FILE",
-                   help=f"one of {', '.join(MODELS)}, or a file from `simulate` / a MERL file")
+                   help=f"one of {', '.join(MODELS)} (scene files' names too: "
+                        f"{alias_text()}), or a file from `simulate` / a MERL file")
     q.add_argument("--param", action="append", default=[], metavar="K=V",
                    help="model parameter, e.g. --param ns=10 (repeatable)")
     q.add_argument("--theta", type=float, default=45.0, help="incoming angle in degrees")
-    q.add_argument("-o", "--out", default=None,
-                   help="output PNG (default brdf-MODEL.png, or the file's name with .png)")
-    q.add_argument("--size", type=int, default=320, help="3-D render size in pixels")
-    s = sub.add_parser("simulate", help="virtual gonioreflectometer: SH matrix of a surface")
-    s.add_argument("surface", choices=list(GEOMETRIES))
+    q.add_argument("-o", "--out", default=None, metavar="OUT.png",
+                   help="output PNG (default: brdf-NAME.png in the current folder, NAME the "
+                        "model's name or the file's stem: brdf-cook-torrance.png, "
+                        "brdf-velvet.png for velvet.npz)")
+    q.add_argument("--size", type=size_type, default=(320, 320), metavar="N|WxH",
+                   help="3-D render size in pixels: N (square) or WxH (default 320)")
+    s = sub.add_parser("simulate", help="virtual gonioreflectometer: SH matrix of a surface",
+                       epilog=_simulate_epilog(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("surface", choices=list(GEOMETRIES), metavar="SURFACE",
+                   help=f"one of {', '.join(GEOMETRIES)}")
     s.add_argument("--param", action="append", default=[], metavar="K=V",
-                   help="geometry parameter, e.g. --param m=0.3 --param bounces=single")
+                   help="surface parameter, e.g. --param m=0.3 --param bounces=single "
+                        "(listed below)")
     s.add_argument("--order", type=int, default=8, help="SH band limit L (default 8)")
     s.add_argument("--rays", type=int, default=200_000, help="rays traced (default 200000)")
     s.add_argument("--seed", type=int, default=0, help="random seed (reproducible)")
@@ -74,30 +99,42 @@ def simulate_command(args) -> str:
             f"({result.rays / max(result.seconds, 1e-9):,.0f} rays/s)")
 
 
-def main(argv=None) -> int:
-    """Entry point: ``table`` or ``plot``; returns the process exit status."""
-    args = _parser().parse_args(argv)
+def plot_command(args) -> Path:
+    """Run ``plot`` (a model or a BRDF file); returns the PNG written."""
+    if Path(args.model).is_file() and args.model not in MODELS:
+        out = check_output(args.out or f"brdf-{Path(args.model).stem}.png", [args.model],
+                           (".png",), "-o")
+        from glshade.brdf.fileplot import plot_file
+        return plot_file(args.model, out)
+    if MODEL_ALIASES.get(args.model, args.model) not in MODELS:
+        known = list(MODELS) + list(MODEL_ALIASES)
+        raise ValueError(f"plot: {args.model!r} is neither a model ({', '.join(MODELS)}; "
+                         f"scene-file names {alias_text()}) nor a file"
+                         f"{did_you_mean(args.model, known)}")
+    model = model_name(args.model)
+    from glshade.brdf.plots import plot_model
+    params = parse_params(args.param)
+    evaluate(model, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), **params)
+    out = check_output(args.out or f"brdf-{model}.png", [], (".png",), "-o")
+    return plot_model(model, params, theta_deg=args.theta, out=out, size=args.size)
+
+
+def main(argv=None, prog=PROG) -> int:
+    """Entry point: ``table``, ``plot`` or ``simulate``; returns the process exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = _parser(prog)
+    parser.argv = argv
+    args = parser.parse_args(argv)
     try:
         if args.command == "table":
             from glshade.brdf.checks import markdown_tables
             print(markdown_tables(order=args.order, pairs=args.pairs))
         elif args.command == "simulate":
             print(simulate_command(args))
-        elif args.model not in MODELS:
-            if not Path(args.model).is_file():
-                raise ValueError(f"plot: {args.model!r} is neither a model ({', '.join(MODELS)})"
-                                 " nor a file")
-            from glshade.brdf.fileplot import plot_file
-            print(plot_file(args.model, args.out))
         else:
-            from glshade.brdf.plots import plot_model
-            params = parse_params(args.param)
-            evaluate(args.model, np.array([0, 0, 1.0]), np.array([0, 0, 1.0]), **params)
-            out = plot_model(args.model, params, theta_deg=args.theta,
-                             out=args.out or f"brdf-{args.model}.png", size=args.size)
-            print(out)
-    except (ValueError, ImportError, OSError) as exc:
-        print(f"glshade brdf: {exc}", file=sys.stderr)
+            print(plot_command(args))
+    except (ValueError, ImportError, OSError, GlshadeError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
         return 2
     return 0
 

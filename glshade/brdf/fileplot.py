@@ -18,6 +18,7 @@ from glshade.brdf.checks import incoming
 from glshade.brdf.gonio import GonioResult, evaluate_matrix, project_isotropic
 from glshade.brdf.plots import pyplot
 from glshade.brdf.sh import iso_to_full
+from glshade.frame import atomic_write
 
 THETAS = (30.0, 60.0)
 
@@ -68,7 +69,8 @@ def curves(path):
 
 
 def plot_file(path, out=None, theta=THETAS):
-    """Write the figure of the BRDF file ``path`` to ``out`` (default: beside it, .png)."""
+    """Write the figure of the BRDF file ``path`` to ``out`` (default brdf-STEM.png in the
+    current folder, as ``glshade brdf plot``), atomically; returns it."""
     plt = pyplot()
     title, lines, albedo = curves(path)
     fig = plt.figure(figsize=(11.0, 3.6), dpi=90)
@@ -97,8 +99,8 @@ def plot_file(path, out=None, theta=THETAS):
     ax.set_title("(c) directional albedo of the file's BRDF", fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    out = Path(out) if out else Path(path).with_suffix(".png")
+    out = Path(out or f"brdf-{Path(path).stem}.png")
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
+    atomic_write(out, lambda fh: fig.savefig(fh, format="png"))
     plt.close(fig)
     return out

@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.analytic import smith_G1
+from glshade.model.validate import did_you_mean
 
 INV_PI = 1.0 / np.pi
 
@@ -207,10 +208,30 @@ MODELS = {
 }
 
 
+# the scene files' names (Scene.specular_model) of the registry's models
+MODEL_ALIASES = {"blinn": "blinn-phong"}
+
+
+def model_name(name) -> str:
+    """The registry's name of ``name`` (a MODELS key or a MODEL_ALIASES key); ValueError
+    naming the models and the closest one otherwise."""
+    name = MODEL_ALIASES.get(name, name)
+    if name not in MODELS:
+        known = list(MODELS) + list(MODEL_ALIASES)
+        raise ValueError(f"model: {name!r} is not one of {', '.join(MODELS)} (scene-file "
+                         f"names: {alias_text()}){did_you_mean(name, known)}")
+    return name
+
+
+def alias_text() -> str:
+    """``"blinn = blinn-phong"``: the aliases, for messages and --help."""
+    return ", ".join(f"{a} = {m}" for a, m in MODEL_ALIASES.items())
+
+
 def evaluate(model, wi, wo, normal=None, **params):
-    """f(wi, wo) of the registered ``model`` name with its defaults overridden by ``params``."""
-    if model not in MODELS:
-        raise ValueError(f"model: {model!r} is not one of {', '.join(MODELS)}")
+    """f(wi, wo) of the registered ``model`` name (or its scene-file alias) with its defaults
+    overridden by ``params``."""
+    model = model_name(model)
     func, defaults = MODELS[model]
     unknown = set(params) - set(defaults) - ({"f0"} if model == "cook-torrance" else set())
     if unknown:

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.brdf.models import evaluate
-from glshade.frame import pil_png
+from glshade.frame import atomic_write, pil_png
 from glshade.brdf.checks import albedo, incoming
 
 LOBE_FLOOR = 1e-3   # minimum radius, relative to the lobe's maximum (keeps faces non-degenerate)
@@ -94,9 +94,11 @@ def lobe_scene(model, params, theta_deg=45.0, grid=96):
 
 
 def render_lobe(model, params, theta_deg=45.0, size=320, grid=96):
-    """(size, size, 3) uint8 sRGB image of the 3-D lobe, Phong shading, glshade's GL backend."""
+    """(H, W, 3) uint8 sRGB image of the 3-D lobe, Phong shading, glshade's GL backend;
+    size: N (square) or (W, H) pixels."""
     from glshade.gl.renderer import Renderer
-    with Renderer(size=(size, size)) as r:
+    size = (int(size), int(size)) if np.ndim(size) == 0 else tuple(int(v) for v in size)
+    with Renderer(size=size) as r:
         return r.render(lobe_scene(model, params, theta_deg, grid), "phong",
                         depth=False).to_uint8(srgb=True)
 
@@ -137,8 +139,9 @@ def albedo_curve(ax, model, params, order=96):
     ax.set_title("(c) directional albedo", fontsize=9)
 
 
-def plot_model(model, params, theta_deg=45.0, out="brdf.png", size=320):
-    """Write the (a) | (b) | (c) figure for ``model`` with ``params`` to ``out``; returns it."""
+def plot_model(model, params, theta_deg=45.0, out=None, size=320):
+    """Write the (a) | (b) | (c) figure for ``model`` with ``params`` to ``out`` (default
+    brdf-MODEL.png), atomically; returns it.  size: the 3-D render's N or (W, H)."""
     plt = pyplot()
     image = render_lobe(model, params, theta_deg, size)
     fig = plt.figure(figsize=(11.0, 3.4), dpi=90)
@@ -152,8 +155,9 @@ def plot_model(model, params, theta_deg=45.0, out="brdf.png", size=320):
                      for k, v in params.items())
     fig.suptitle(f"{model}  {text}", fontsize=10)
     fig.tight_layout()
-    out = Path(out)
+    out = Path(out or f"brdf-{model}.png")
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, pil_kwargs={"pnginfo": pil_png(True)["pnginfo"]})
+    atomic_write(out, lambda fh: fig.savefig(fh, format="png",
+                                             pil_kwargs={"pnginfo": pil_png(True)["pnginfo"]}))
     plt.close(fig)
     return out

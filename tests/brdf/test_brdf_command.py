@@ -46,12 +46,16 @@ def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys, monkeypatch, args,
 def test_plot_of_files(tmp_path):
     sim = gonio.simulate(gs_geometry(), L=4, rays=20000, seed=1)
     sim.save(tmp_path / "lambert.npz")
+    (tmp_path / "run").mkdir()
     write_merl(tmp_path / "ct.binary", tabulate(lambda wi, wo: models.cook_torrance(wi, wo,
                                                                                     m=0.4)))
     out = subprocess.run([sys.executable, "-m", "glshade", "brdf", "plot",
-                          str(tmp_path / "lambert.npz")], capture_output=True, text=True)
+                          str(tmp_path / "lambert.npz")], capture_output=True, text=True,
+                         cwd=tmp_path / "run")
     assert out.returncode == 0, out.stderr
-    assert (tmp_path / "lambert.png").stat().st_size > 10_000
+    # the default name is brdf-STEM.png in the current folder, as for a model
+    assert (tmp_path / "run" / "brdf-lambert.png").stat().st_size > 10_000
+    assert not (tmp_path / "lambert.png").exists()
     assert main(["plot", str(tmp_path / "ct.binary"), "-o", str(tmp_path / "m.png")]) == 0
     assert (tmp_path / "m.png").stat().st_size > 10_000
 
