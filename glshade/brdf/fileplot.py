@@ -16,7 +16,7 @@ from glshade.brdf import analytic as A
 from glshade.brdf import merl as M
 from glshade.brdf.checks import incoming
 from glshade.brdf.gonio import GonioResult, evaluate_matrix, project_isotropic
-from glshade.brdf.plots import pyplot
+from glshade.brdf.plots import pyplot, radial_ticks
 from glshade.brdf.sh import iso_to_full
 from glshade.frame import atomic_write
 
@@ -72,6 +72,17 @@ def plot_file(path, out=None, theta=THETAS):
     """Write the figure of the BRDF file ``path`` to ``out`` (default brdf-STEM.png in the
     current folder, as ``glshade brdf plot``), atomically; returns it."""
     plt = pyplot()
+    fig = figure(path, theta)
+    out = Path(out or f"brdf-{Path(path).stem}.png")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(out, lambda fh: fig.savefig(fh, format="png"))
+    plt.close(fig)
+    return out
+
+
+def figure(path, theta=THETAS):
+    """The matplotlib figure of :func:`plot_file` (the caller closes it)."""
+    plt = pyplot()
     title, lines, albedo = curves(path)
     fig = plt.figure(figsize=(11.0, 3.6), dpi=90)
     t = np.radians(np.linspace(-89.5, 89.5, 359))
@@ -85,7 +96,8 @@ def plot_file(path, out=None, theta=THETAS):
         for label, f, style in lines:
             ax.plot(t, f(incoming(th)[None, :], wo), ls=style, lw=1.5, label=label)
         ax.plot([np.radians(th)] * 2, [0, ax.get_ylim()[1]], color="goldenrod", lw=1, ls="--")
-        ax.tick_params(labelsize=7)
+        ax.set_rlabel_position(-22.5)
+        radial_ticks(ax)
         ax.set_title(f"({'ab'[i]}) f [1/sr], θi = {th:g}°", fontsize=9)
         if i == 0:
             ax.legend(loc="lower left", fontsize=7, frameon=False, bbox_to_anchor=(-0.1, -0.2))
@@ -99,8 +111,4 @@ def plot_file(path, out=None, theta=THETAS):
     ax.set_title("(c) directional albedo of the file's BRDF", fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
-    out = Path(out or f"brdf-{Path(path).stem}.png")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(out, lambda fh: fig.savefig(fh, format="png"))
-    plt.close(fig)
-    return out
+    return fig

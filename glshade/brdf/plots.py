@@ -103,9 +103,17 @@ def render_lobe(model, params, theta_deg=45.0, size=320, grid=96):
                         depth=False).to_uint8(srgb=True)
 
 
+def radial_ticks(ax, n=3):
+    """At most ``n`` + 1 radial ticks of a polar axis at round values, labelled with up to 3
+    significant digits (0.1, 0.2 rather than 0.175, 0.15, 0.125, ...), small font."""
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+    ax.yaxis.set_major_locator(MaxNLocator(n, min_n_ticks=2))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:.3g}"))
+    ax.tick_params(labelsize=7)
+
+
 def polar_lobe(ax, model, params, theta_deg):
     """(a) f(wi, wo) [1/sr] for wo in the plane of incidence, theta_o in [-90, 90] deg."""
-    from matplotlib.ticker import MaxNLocator
     t = np.radians(np.linspace(-90.0, 90.0, 721))
     wo = np.stack([np.sin(t), np.zeros_like(t), np.cos(t)], axis=1)
     f = evaluate(model, incoming(theta_deg)[None, :], wo, **params)
@@ -120,8 +128,7 @@ def polar_lobe(ax, model, params, theta_deg):
     ax.plot([-np.radians(theta_deg)] * 2, [0, top], color="grey", lw=0.8, ls=":",
             label="mirror")
     ax.set_rlabel_position(-22.5)
-    ax.yaxis.set_major_locator(MaxNLocator(3))
-    ax.tick_params(labelsize=7)
+    radial_ticks(ax)
     ax.set_title(f"(a) f in the plane of incidence, θi = {theta_deg:g}° [1/sr]", fontsize=9)
     ax.legend(loc="lower right", fontsize=7, frameon=False)
 

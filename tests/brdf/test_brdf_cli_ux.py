@@ -111,3 +111,34 @@ def test_simulate_help_lists_each_parameter_once_with_its_meaning(capsys):
     vg = text.split("\nv-grooves:\n", 1)[1].split("brushed-metal:")[0]
     assert "bounces      single (one reflection counts) or multi" in vg
     assert "max_bounces  with bounces=multi" in vg
+
+
+def radial_labels(ax):
+    """(texts, pixel boxes) of a polar axis' visible radial tick labels, after a draw."""
+    ax.figure.canvas.draw()
+    labels = [t for t in ax.yaxis.get_ticklabels() if t.get_visible() and t.get_text()]
+    return [t.get_text() for t in labels], [t.get_window_extent() for t in labels]
+
+
+def test_velvet_lobe_plot_radial_ticks_do_not_overlap(tmp_path):
+    """Panel (a) of a velvet file's plot: few round radial ticks whose labels do not overlap
+    (they read "0.20.1750.150.125..." before); the models' polar lobe uses the same ticks."""
+    import matplotlib.pyplot as plt
+    from glshade.brdf import gonio
+    from glshade.brdf.fileplot import figure
+    from glshade.brdf.plots import polar_lobe
+    gonio.simulate(micro.Velvet(), L=8, rays=20_000, seed=5).save(tmp_path / "velvet.npz")
+    fig = figure(tmp_path / "velvet.npz")
+    lobe_fig = plt.figure(figsize=(4, 3))
+    polar_lobe(lobe_fig.add_subplot(1, 1, 1, projection="polar"), "phong", {"ns": 5.0}, 45.0)
+    try:
+        for ax in (fig.axes[0], fig.axes[1], lobe_fig.axes[0]):
+            texts, boxes = radial_labels(ax)
+            assert 2 <= len(texts) <= 5, texts
+            assert all(len(t) <= 5 for t in texts), texts
+            for i, a in enumerate(boxes):
+                for b in boxes[i + 1:]:
+                    assert not a.overlaps(b), texts
+    finally:
+        plt.close(fig)
+        plt.close(lobe_fig)
