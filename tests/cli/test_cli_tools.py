@@ -6,7 +6,7 @@ from glshade.cli import main as cli
 
 @pytest.mark.parametrize("name,usage", [("stress", "usage: glshade stress"),
                                         ("advise", "usage: glshade advise"),
-                                        ("brdf", "usage: python -m glshade.brdf")])
+                                        ("brdf", "usage: glshade brdf")])
 def test_help_reaches_the_tool(capsys, name, usage):
     with pytest.raises(SystemExit) as info:
         cli.main([name, "--help"])
