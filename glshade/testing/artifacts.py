@@ -84,7 +84,7 @@ def write_failure(folder: Path, expected, actual, report: DiffReport | None,
         heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
                         report.mask_b & ~report.mask_a)
         cells.append((f"heat-map: error 0..{int(report.error.max())} levels\n"
-                      "cyan: only actual covers, magenta: only expected", heat))
+                      "cyan: only actual covers\nmagenta: only expected", heat))
     files["panel"] = write_panel(folder / "panel.png", cells, head)
     text = "\n".join(head) + ("\n\n" + str(report) if report is not None else "") + "\n"
     files["report"] = atomic_write(folder / "report.txt", lambda f: f.write(text.encode()))

@@ -109,7 +109,7 @@ class GlshadeSnapshot:
     def _fail(self, image, path: Path, report, problem: str, tol: Tolerance) -> str:
         folder = self.session.artifacts / slug(self.nodeid) / path.stem
         head = [f"{self.nodeid}: {path.name} differs from its baseline", f"FAIL: {problem}",
-                f"tolerance: {tol}"]
+                f"tolerance: {tol}", f"a: this run's image; b: the baseline {path.name}"]
         if report is not None:
             head.append(f"interior max {report.interior.max} levels, "
                         f"{report.interior.above_0} of {report.interior.pixels} px above 0; "
@@ -118,7 +118,8 @@ class GlshadeSnapshot:
         files = write_failure(folder, path, image, report, head)
         summary = "\n".join(head[1:]) + ("\n" + str(report) if report is not None else "")
         self.session.failures.append(Failure(self.nodeid, path.stem, folder, files, summary))
-        lines = [f"{path} differs: {problem}", *(f"  {k}: {v}" for k, v in files.items()),
+        lines = [f"{path} differs: {problem}", f"  (a: this run's image; b: the baseline)",
+                 *(f"  {k}: {v}" for k, v in files.items()),
                  f"  accept the new image: {self.session.rerun(self.nodeid)}"]
         if report is not None:
             lines.append(str(report))

@@ -82,6 +82,9 @@ def test_changed_scene_fails_with_artifacts_and_summary(consumer):
             assert im.format == "PNG"
     assert "differs: interior max" in out and "coverage: a: its Frame's coverage; b: its " \
         "alpha channel" in out                                # the DiffReport summary
+    assert "(a: this run's image; b: the baseline)" in out    # which side is which
+    assert "a: this run's image; b: the baseline test_sphere.png" in \
+        (folder / "report.txt").read_text()
     assert "accept the new image: pytest --glshade-update --glshade-backend reference " \
         "test_consumer.py::test_sphere" in out
     # __tracebackhide__: the user's line is the one shown, glshade's frames are not
