@@ -13,8 +13,8 @@ for s in materials.toml spotlight.json torus.toml knot.toml; do
 done
 $G render assets/torus.toml --turntable 16 --fps 8 --size 160x120 --srgb -o "$T/turn.gif"
 cp "$T/turn.gif" $D/torus_turntable.gif
-$G render assets/highlight_miss.toml --shading gouraud -o "$T/g.png"
-$G render assets/highlight_miss.toml --shading phong -o "$T/p.png"
+$G render assets/highlight_miss.toml --shading gouraud --alpha --linear -o "$T/g.png"
+$G render assets/highlight_miss.toml --shading phong --alpha --linear -o "$T/p.png"
 $G diff "$T/g.png" "$T/p.png" --heatmap $D/diff_heatmap.png > "$T/diff.txt" || test $? = 1
 # "Use glshade in your tests": a consumer suite, its baseline, then the scene turned by 3 degrees
 mkdir "$T/suite"
