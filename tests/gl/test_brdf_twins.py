@@ -4,58 +4,16 @@ cook_torrance with MASKING_SMITH) on the GPU against glshade.lighting, on the sa
 inputs passed through buffers (never literals)."""
 import numpy as np
 
-from helpers import run_compute
+import table_twins
+from table_twins import f32, pack, unit
 import glshade as gs
 from glshade import lighting
-from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
-from glshade.gl.glsl import assemble
 
-COMPUTE = """#version 430
-#include "lighting.glsl"
-layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Inputs { vec4 data_in[]; };
-layout(std430, binding = 1) writeonly buffer Outputs { vec4 data_out[]; };
-uniform int u_count;
-void main() {
-    int i = int(gl_GlobalInvocationID.x);
-    if (i >= u_count) return;
-    vec4 a = data_in[3 * i], b = data_in[3 * i + 1], c = data_in[3 * i + 2];
-    BODY;
-}
-"""
 KEY = gs.VariantKey(shading="phong", brdf_table=True, specular=False)
 
 
 def run(renderer, body, inputs, table=None, key=KEY):
-    """``body`` for each row of ``inputs`` (n, 3, 4), with ``table`` bound as u_brdf_table."""
-    with renderer.ctx as ctx:
-        prog = ctx.compute_shader(assemble(COMPUTE.replace("BODY", body), key.prelude()))
-        textures = BrdfTextures(ctx)
-        if table is not None:
-            textures.get(table).use(BRDF_TEXTURE_UNIT)
-            prog["u_brdf_table"].value = BRDF_TEXTURE_UNIT
-        out = run_compute(ctx, prog, inputs)
-        for obj in (prog, textures):
-            obj.release()
-        return out
-
-
-def f32(x):
-    return np.asarray(x, np.float32).astype(np.float64)
-
-
-def unit(rng, n):
-    v = rng.normal(size=(n, 3))
-    return f32(v / np.linalg.norm(v, axis=1, keepdims=True))
-
-
-def pack(*cols):
-    n = len(cols[0])
-    out = np.zeros((n, 3, 4), np.float32)
-    for slot, col in enumerate(cols):
-        col = np.asarray(col, np.float32).reshape(n, -1)
-        out[:, slot, :col.shape[1]] = col
-    return out
+    return table_twins.run(renderer, body, inputs, key, table)
 
 
 def smooth_table(shape=(24, 20, 36)):
