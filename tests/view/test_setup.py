@@ -13,14 +13,8 @@ from glshade.view import page as view_page
 SETUP = Path(__file__).resolve().parents[2] / "scripts" / "setup-system.sh"
 
 
-def test_setup_is_quiet_when_everything_is_there():
-    out = subprocess.run(["sh", str(SETUP), "python3"], capture_output=True, text=True,
-                         timeout=300)
-    assert out.returncode == 0 and out.stdout == "" and out.stderr == "", out
-
-
-def test_setup_prints_the_apt_command_when_chromium_is_missing_and_not_root(tmp_path):
-    """A fake dpkg-query that knows no chromium, and a fake id that is not root."""
+def _no_chromium_not_root(tmp_path) -> dict:
+    """An environment whose fake dpkg-query knows no chromium and whose fake id is not root."""
     bin_ = tmp_path / "bin"
     bin_.mkdir()
     (bin_ / "id").write_text("#!/bin/sh\necho 1000\n")
@@ -29,7 +23,17 @@ def test_setup_prints_the_apt_command_when_chromium_is_missing_and_not_root(tmp_
         'printf "install ok installed"\n')
     for f in bin_.iterdir():
         f.chmod(0o755)
-    env = {**os.environ, "PATH": f"{bin_}:{os.environ['PATH']}"}
+    return {**os.environ, "PATH": f"{bin_}:{os.environ['PATH']}"}
+
+
+def test_setup_is_quiet_when_everything_is_there():
+    out = subprocess.run(["sh", str(SETUP), "python3"], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0 and out.stdout == "" and out.stderr == "", out
+
+
+def test_setup_prints_the_apt_command_when_chromium_is_missing_and_not_root(tmp_path):
+    env = _no_chromium_not_root(tmp_path)
     out = subprocess.run(["sh", str(SETUP), "python3"], capture_output=True, text=True,
                          env=env, timeout=300)
     assert out.returncode == 1, out
@@ -39,15 +43,7 @@ def test_setup_prints_the_apt_command_when_chromium_is_missing_and_not_root(tmp_
 
 def test_core_mode_needs_no_chromium(tmp_path):
     """`make demo` checks only what rendering needs (scripts/setup-system.sh PYTHON core)."""
-    bin_ = tmp_path / "bin"
-    bin_.mkdir()
-    (bin_ / "id").write_text("#!/bin/sh\necho 1000\n")
-    (bin_ / "dpkg-query").write_text(
-        '#!/bin/sh\nfor a; do p=$a; done\ncase $p in chromium) exit 1;; esac\n'
-        'printf "install ok installed"\n')
-    for f in bin_.iterdir():
-        f.chmod(0o755)
-    env = {**os.environ, "PATH": f"{bin_}:{os.environ['PATH']}"}
+    env = _no_chromium_not_root(tmp_path)
     out = subprocess.run(["sh", str(SETUP), "python3", "core"], capture_output=True,
                          text=True, env=env, timeout=300)
     assert (out.returncode, out.stdout, out.stderr) == (0, "", ""), out
