@@ -1,2 +1,2 @@
 """The package version (one place; pyproject.toml reads the same number)."""
-__version__ = "0.1.0"
+__version__ = "0.2.0"
