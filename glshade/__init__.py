@@ -31,6 +31,7 @@ _LAZY = {
     "uv_sphere": "glshade.model.primitives",
     "load_mesh": "glshade.io.meshfile", "load_scene": "glshade.io.scenefile",
     "VariantKey": "glshade.plan.variant", "variant_key": "glshade.plan.variant",
+    "RenderOptions": "glshade.plan.options",
     "Renderer": "glshade.gl.renderer",
     "render_reference": "glshade.reference.renderer",
     "Frame": "glshade.frame", "quantize": "glshade.frame",
@@ -89,6 +90,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
     from glshade.model.scene import Scene
     from glshade.plan.variant import VariantKey, variant_key
+    from glshade.plan.options import RenderOptions
     from glshade.reference.renderer import render_reference
     from glshade.tolerance import Tolerance
     from glshade.view import view

@@ -2,28 +2,47 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-from glshade.model.validate import check_frame_dtype, choice
+from glshade.model.validate import choice
+from glshade.plan.options import RenderOptions
 
 if TYPE_CHECKING:
     from glshade.frame import Frame
     from glshade.model.scene import Scene
+    from glshade.typing import SizeLike
 
 BACKENDS = ("gl", "reference")
 
 
-def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend: str = "gl",
-           *, device: int | None = None, samples: int = 1, **options) -> Frame:
-    """Render ``scene`` once: a :class:`Scene`, or a scene file path (``.toml`` / ``.json``,
-    read with :func:`glshade.load_scene`).  size: (width, height); None means the scene file's
-    ``size`` if it has one, else 512x512.  ``options`` (depth, cull, specialize,
-    light_threshold, max_error, light_lists, dtype, srgb) as for :meth:`Renderer.render`
-    (the reference backend renders float and, with dtype="uint8", quantises with
-    :meth:`Frame.to_uint8`).  For many frames
-    keep a :class:`Renderer`: this call creates and closes an EGL context each time it uses
-    GL."""
+def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | None = None,
+           backend: str = "gl", *, device: int | None = None, samples: int = 1,
+           **options: Any) -> Frame:
+    """Render ``scene`` once and return its :class:`Frame`.
+
+    Parameters
+    ----------
+    scene : Scene or path
+        A :class:`Scene`, or a scene file (``.toml`` / ``.json``, read with
+        :func:`glshade.load_scene`).
+    shading : str
+        ``"phong"``, ``"gouraud"``, ``"flat"``, ``"auto"`` or ``"adaptive"``.
+    size : (width, height) or None
+        In pixels; None means the scene file's ``size`` if it has one, else 512x512.
+    backend : {"gl", "reference"}
+        GL on EGL, or the float64 NumPy reference (no MSAA: ``samples`` must be 1).
+    device, samples :
+        As for :class:`Renderer` (GL only).
+    **options :
+        The other fields of :class:`glshade.RenderOptions` (depth, cull, specialize,
+        light_threshold, max_error, light_lists, dtype, srgb), or ``options=RenderOptions(...)``.
+
+    For many frames keep a :class:`Renderer`: this call creates and closes an EGL context
+    each time it uses GL.
+    """
     choice(backend, "backend", BACKENDS)
+    given = options.pop("options", None)
+    opts = RenderOptions.of(given, **({"shading": shading} if given is None else {}), **options)
     if isinstance(scene, (str, Path)):
         from glshade.io.scenefile import load_scene
 
@@ -35,13 +54,8 @@ def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend
 
         if samples != 1:
             choice(str(samples), "samples (the reference backend has no MSAA)", ("1",))
-        dtype, srgb = options.pop("dtype", "float32"), options.pop("srgb", False)
-        eight_bit = check_frame_dtype(dtype, srgb)
-        frame = render_reference(scene, shading, size, **options)
-        if eight_bit:
-            frame.color, frame.srgb = frame.to_uint8(srgb), srgb
-        return frame
+        return render_reference(scene, size=size, options=opts)
     from glshade.gl.renderer import Renderer  # loads moderngl: only the GL backend needs it
 
     with Renderer(size=size, device=device, samples=samples) as renderer:
-        return renderer.render(scene, shading, **options)
+        return renderer.render(scene, options=opts)

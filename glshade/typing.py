@@ -29,6 +29,8 @@ Vec3Like: TypeAlias = Union[float, Sequence[float], npt.NDArray[Any]]
 """What a caller may pass for a 3-vector: three numbers (a list, tuple or array), or for a
 colour one number meaning grey (``intensity=0.5`` is ``(0.5, 0.5, 0.5)``)."""
 ColorLike: TypeAlias = Vec3Like
+SizeLike: TypeAlias = Union[int, Sequence[int]]
+"""An image size: (width, height) in pixels, or one number N meaning N x N."""
 
 # --- option strings ---
 Shading: TypeAlias = Literal["flat", "gouraud", "phong"]
@@ -45,6 +47,6 @@ DepthMode: TypeAlias = Literal["standard", "reversed"]
 
 __all__ = [
     "Backend", "BoolArray", "ColorLike", "CullMode", "DepthMode", "Float32Array", "Float64Array",
-    "FloatArray", "IntArray", "Projection", "Shading", "ShadingChoice", "SpecularModel",
-    "UInt8Array", "Vec3", "Vec3Like",
+    "FloatArray", "IntArray", "Projection", "Shading", "ShadingChoice", "SizeLike",
+    "SpecularModel", "UInt8Array", "Vec3", "Vec3Like",
 ]

@@ -25,6 +25,7 @@ from glshade.gl.renderer import Renderer
 from glshade.model.lights import PointLight
 from glshade.plan.adaptive import error_bound
 from glshade.plan.draws import plan_draws
+from glshade.plan.options import RenderOptions
 
 SHADINGS = ("gouraud", "phong", "adaptive")
 
@@ -38,7 +39,7 @@ def point_lights(n: int) -> list:
 
 def classification_ms(scene, size) -> float:
     """Milliseconds to bound every triangle of every mesh once (no cache)."""
-    draws = plan_draws(scene, "gouraud", size).draws
+    draws = plan_draws(scene, size, RenderOptions(shading="gouraud")).draws
     t = time.perf_counter()
     for draw in draws:
         error_bound(draw)

@@ -73,9 +73,11 @@ def time_frames(renderers: dict, scene, shading: str, frames: int,
 def list_stats(renderer, scene, shading: str) -> tuple[float, int, float]:
     """(mean list length over the tiles the floor covers, max, ms to plan and bin once)."""
     from glshade.plan.draws import plan_draws
+    from glshade.plan.options import RenderOptions
 
     t0 = time.perf_counter()
-    plan = plan_draws(scene, shading, renderer.size, light_lists="tiled")
+    plan = plan_draws(scene, renderer.size,
+                      RenderOptions(shading=shading, light_lists="tiled"))
     ms = 1e3 * (time.perf_counter() - t0)
     floor = [s for s in plan.light_lists if s.draw == 0]
     return (floor[0].mean, floor[0].max, ms) if floor else (0.0, 0, ms)

@@ -10,6 +10,7 @@ import time
 import weakref
 from functools import partial
 from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -23,16 +24,38 @@ from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
+from glshade.plan.options import RenderOptions
 from glshade.gl.programs import (LightBuffer, ProgramCache, tile_uniforms, uniform_values,
                                  write_uniforms)
 from glshade.model.camera import DEPTH_MODES
-from glshade.model.scene import SHADING_CHOICES, Scene
+from glshade.model.scene import Scene
 from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
 from glshade.gl.upload import MeshBuffers, face_orders
 from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, LimitError, Limits,
                                   check_memory, frame_bytes, gb)
 from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
+from glshade.typing import CullMode, ShadingChoice
+
+
+class PreparedDraw(NamedTuple):
+    """One draw as a repeated frame of the same scene replays it."""
+
+    program: Any                   # moderngl.Program of the draw's variant key
+    uniforms: dict[str, Any]       # uniform name -> value, written before the draw
+    light_bytes: bytes             # the packed light block (std140)
+    cull: str                      # "none" | "back" | "front"
+    vertex_array: Any              # moderngl.VertexArray over the mesh's cached buffers
+    brdf_texture: Any | None       # the tabulated BRDF's texture, or None
+
+
+class _CachedFrame(NamedTuple):
+    """The previous frame's scene, plan key, plan and prepared draws (reused while equal)."""
+
+    scene: Scene
+    plan_key: tuple[Any, ...]
+    plan: DrawPlan
+    prepared: tuple[PreparedDraw, ...]
 
 
 def check_samples(samples, max_samples: int) -> int:
@@ -85,7 +108,7 @@ class Renderer:
         self._light_buffer = LightBuffer(ctx)
         self._brdf_textures = BrdfTextures(ctx)
         self.light_lists = LightListTexture(ctx)
-        self._last = None   # (render arguments, plan, prepared draws) of the previous frame
+        self._last: _CachedFrame | None = None   # the previous frame's plan and draws
         self._targets: dict[tuple, RenderTarget] = {}  # per (colour format, depth mode)
         with ctx:  # creating left the context current in this thread; entering and leaving it
             # once releases it, so any thread can make it current for its own calls (moderngl 5
@@ -111,36 +134,31 @@ class Renderer:
         use in ``with renderer.ctx:`` when more than one renderer exists."""
         return self._gl.ctx
 
-    def render(self, scene: Scene | str | Path, shading: str = "phong", *, depth: bool = False,
-               cull: str = "auto", specialize: bool = True,
+    def render(self, scene: Scene | str | Path, shading: ShadingChoice = "phong", *,
+               depth: bool = False, cull: CullMode = "auto", specialize: bool = True,
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
-               dtype: str = "float32", srgb: bool = False, light_lists: str = "auto") -> Frame:
+               dtype: str = "float32", srgb: bool = False, light_lists: str = "auto",
+               options: RenderOptions | None = None) -> Frame:
         """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
         :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
 
-        depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
-        The scene's ``camera.depth`` picks the buffer: 24-bit (standard) or reversed-Z
-        (float32, clip control ZERO_TO_ONE; :class:`ClipControlError` where GL lacks it).
-        dtype: "float32" (default: linear, unclamped colour, the oracle) or "uint8": GL clamps
-        and quantises into an RGBA8 target and ``frame.color`` is (H, W, 3) uint8 levels, equal
-        to ``to_uint8()`` of the float frame.  srgb (uint8 only): GL sRGB-encodes on write.
-        cull: "auto" (back faces of closed meshes the camera is outside of), "none", "back",
-        "front".  specialize=False draws with the general program (every feature compiled in).
-        light_threshold: drop a light for a mesh if it cannot add this many 8-bit levels.
-        shading="auto" picks flat / gouraud / phong per mesh to stay within ``max_error``
-        levels of per-fragment lighting (``frame.choices`` says what and why);
-        shading="adaptive" picks per triangle from a conservative bound of |Gouraud - Phong|
-        (``frame.split``: vertex-lit and fragment-lit triangles per mesh).
-        light_lists: "auto" (default; tiled where it pays), "tiled" or "all": whether each
-        fragment-lit draw sums only the point / spot lights whose range reaches its screen
-        tile (glshade.plan.tiles; ``frame.light_lists`` says what the lists held).
+        The keywords are the fields of :class:`glshade.RenderOptions` (documented there);
+        ``options``, a RenderOptions, gives them all at once (then the other keywords are
+        ignored).  In short: depth also reads the depth buffer (24-bit, or float32 for a
+        camera with ``depth="reversed"``; :class:`ClipControlError` where GL lacks clip
+        control); dtype "uint8" renders into an RGBA8 target (sRGB-encoded on write with
+        srgb=True), equal to ``to_uint8()`` of the float frame; cull, specialize,
+        light_threshold, max_error and light_lists change what is drawn.
         """
+        if options is None:
+            options = RenderOptions(shading=shading, depth=depth, cull=cull,
+                                    specialize=specialize, light_threshold=light_threshold,
+                                    max_error=max_error, dtype=dtype, srgb=srgb,
+                                    light_lists=light_lists)
         with self.lock:  # the cached plan and the context are this renderer's alone
-            return self._render_locked(scene, shading, depth, cull, specialize,
-                                       light_threshold, max_error, dtype, srgb, light_lists)
+            return self._render_locked(scene, options)
 
-    def _render_locked(self, scene, shading, depth, cull, specialize, light_threshold,
-                       max_error, dtype, srgb, light_lists) -> Frame:
+    def _render_locked(self, scene: Scene | str | Path, options: RenderOptions) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
             from glshade.io.scenefile import load_scene  # trimesh loads only for files
@@ -148,30 +166,27 @@ class Renderer:
             scene = load_scene(scene, self.size).scene   # a fitted camera frames this size
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
-        choice(shading, "shading", SHADING_CHOICES)
-        fmt = target_format(dtype, srgb)
+        fmt = target_format(options.dtype, options.srgb)
         if scene.camera.depth == "reversed":
             clip_control.require_clip_control(ctx)   # before any GL work for this frame
         self.limits.check_triangles(sum(m.triangle_count for m in scene.meshes))
-        args = (scene, shading, cull, light_threshold, specialize, max_error, light_lists)
         with ctx:  # make this renderer's context current (several may exist), then restore
-            if self._last is None or self._last[0] != args:
+            last = self._last
+            if last is None or last.scene != scene or last.plan_key != options.plan_key:
                 self._last = None            # let the previous scene's meshes go first
-                plan = plan_draws(scene, shading, self.size, cull=cull,
-                                  light_threshold=light_threshold, specialize=specialize,
-                                  max_error=max_error, light_lists=light_lists)
-                self._last = (args, plan, self._prepare(scene, plan))
-            return self._render(ctx, scene, *self._last[1:], shading, depth,
+                plan = plan_draws(scene, self.size, options)
+                last = self._last = _CachedFrame(scene, options.plan_key, plan,
+                                                 self._prepare(scene, plan))
+            return self._render(ctx, scene, last, options,
                                 self._target(fmt, scene.camera.depth))
 
-    def _prepare(self, scene: Scene, plan: DrawPlan) -> list[tuple]:
-        """Per draw: (program, uniform values, light block bytes, cull, vertex array, BRDF
-        texture or None) -- what a repeated frame of the same scene needs, computed once
-        (tiled draws' light lists are uploaded here, once per plan)."""
+    def _prepare(self, scene: Scene, plan: DrawPlan) -> tuple[PreparedDraw, ...]:
+        """What a repeated frame of the same scene needs per draw, computed once (tiled
+        draws' light lists are uploaded here, once per plan)."""
         prepared = []
         tiled = [d.tiles for d in plan.draws if d.tiles is not None]
         bases = iter(self.light_lists.upload(tiled))
-        for draw, order in zip(plan.draws, face_orders(plan.draws)):
+        for draw, order in zip(plan.draws, face_orders(plan.draws), strict=True):
             program = self.programs.get(draw.key)
             values = uniform_values(draw.transform,
                                     material_terms(draw.mesh.material, scene.ambient))
@@ -181,9 +196,9 @@ class Renderer:
                                                         order)
             texture = self._brdf_textures.get(draw.mesh.material.brdf) \
                 if draw.key.brdf_table else None
-            prepared.append((program, values, light_block(draw.lights).tobytes(), draw.cull, vao,
-                             texture))
-        return prepared
+            prepared.append(PreparedDraw(program, values, light_block(draw.lights).tobytes(),
+                                         draw.cull, vao, texture))
+        return tuple(prepared)
 
     def _target(self, fmt: str, depth: str = "standard") -> RenderTarget:
         """The target of colour format ``fmt`` and camera depth mode ``depth``, allocated on
@@ -217,13 +232,14 @@ class Renderer:
                     else "NEGATIVE_ONE_TO_ONE", "depth_func": func,
                     "formats": target.depth_formats()}
 
-    def _render(self, ctx, scene: Scene, plan: DrawPlan, prepared, shading: str,
-                depth: bool, target: RenderTarget) -> Frame:
+    def _render(self, ctx: Any, scene: Scene, cached: _CachedFrame, options: RenderOptions,
+                target: RenderTarget) -> Frame:
+        plan = cached.plan
         t0 = time.perf_counter()
         target.begin(scene.background)
         ctx.front_face = "cw"  # counter-clockwise in the image: the framebuffer is flipped
         with clip_control.depth_test(ctx, target.depth == "reversed"), self._samples_passed:
-            self._draw_meshes(prepared)
+            self._draw_meshes(cached.prepared)
         keys = tuple(draw.key for draw in plan.draws)
         target.finish()
         ctx.finish()
@@ -236,31 +252,31 @@ class Renderer:
         # float path's k/n > 0.5 is alpha > 128 (k/n = 1/2 gives 127.5, stored as 127 or 128)
         half = 0.5 if rgba.dtype == np.float32 else 128
         frame = Frame(color=rgba[..., :3], mask=CoverageFromAlpha(rgba[..., 3], half),
-                      shading=shading, backend="gl", keys=keys, culling=plan.culling,
+                      shading=options.shading, backend="gl", keys=keys, culling=plan.culling,
                       choices=plan.choices, split=plan.split, srgb=target.fmt == "srgb8",
                       light_lists=plan.light_lists)
         t2 = time.perf_counter()
-        if depth:  # read now (the next frame overwrites it), convert on first use
+        if options.depth:  # read now (the next frame overwrites it), convert on first use
             frame.depth = DepthFromWindow(target.read_depth(),
                                           partial(view_depth_from_window, camera=scene.camera))
         frame.timings = {"draw_ms": 1e3 * (t1 - t0), "readback_ms": 1e3 * (t2 - t1),
                          "depth_ms": 1e3 * (time.perf_counter() - t2)}
         return frame
 
-    def _draw_meshes(self, prepared) -> None:
+    def _draw_meshes(self, prepared: tuple[PreparedDraw, ...]) -> None:
         ctx = self._gl.ctx
         self.light_lists.use()
-        for program, values, light_bytes, cull, vao, texture in prepared:
-            write_uniforms(program, values)
-            if texture is not None:
-                texture.use(BRDF_TEXTURE_UNIT)
-            self._light_buffer.bind_bytes(light_bytes)
-            if cull == "none":
+        for draw in prepared:
+            write_uniforms(draw.program, draw.uniforms)
+            if draw.brdf_texture is not None:
+                draw.brdf_texture.use(BRDF_TEXTURE_UNIT)
+            self._light_buffer.bind_bytes(draw.light_bytes)
+            if draw.cull == "none":
                 ctx.disable(ctx.CULL_FACE)
             else:
                 ctx.enable(ctx.CULL_FACE)
-                ctx.cull_face = cull
-            vao.render()
+                ctx.cull_face = draw.cull
+            draw.vertex_array.render()
 
     def _buffers(self, mesh) -> MeshBuffers:
         """Cached GPU buffers of ``mesh``; buffers of meshes that no longer exist are freed."""

@@ -12,16 +12,16 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from glshade.plan.culling import (CULL_MODES, LIGHT_THRESHOLD_LEVELS, face_culling, lights_for,
-                                  outside_frustum)
+from glshade.plan.culling import face_culling, lights_for, outside_frustum
 from glshade.plan.diagnose import warn_lighting
 from glshade.plan.lightset import LightSet, pack_lights
 from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
-from glshade.model.scene import SHADING_CHOICES, Scene
-from glshade.plan.tiles import LIGHT_LISTS, TileLists, tile_draw
+from glshade.model.mesh import Mesh
+from glshade.model.scene import Scene
+from glshade.plan.options import RenderOptions
+from glshade.plan.tiles import TileLists, tile_draw
 from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform
-from glshade.model.validate import choice
 from glshade.plan.variant import VariantKey, variant_key
 
 GENERAL_LIGHT_COUNT = 8   # lights per type compiled into the unspecialised program
@@ -37,7 +37,7 @@ class MeshDraw:
     """One mesh's draw: matrices, lights (eye-relative), variant key, face culling."""
 
     index: int
-    mesh: object
+    mesh: Mesh
     transform: MeshTransform
     key: VariantKey
     lights: LightSet
@@ -58,18 +58,18 @@ class DrawPlan:
     light_lists: tuple = ()   # per tiled draw, its glshade.plan.tiles.TileStats
 
 
-def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str = "auto",
-               light_threshold: float = LIGHT_THRESHOLD_LEVELS, specialize: bool = True,
-               max_error: float = 1.0, light_lists: str = "auto") -> DrawPlan:
-    """Plan a frame.  ``specialize=False`` compiles every feature in and pads each light type to
-    GENERAL_LIGHT_COUNT with zero-intensity lights (the 'general program', for comparison).
-    ``shading="auto"`` picks per mesh (see :func:`auto_shading`) within ``max_error`` levels;
-    ``shading="adaptive"`` splits each mesh into a vertex-lit and a fragment-lit draw per
-    triangle (see :func:`adaptive_draws`).  ``light_lists`` ("auto" | "tiled" | "all"): whether
-    fragment-lit draws sum only their screen tile's lights (see glshade.plan.tiles.tile_draw)."""
-    choice(shading, "shading", SHADING_CHOICES)
-    choice(cull, "cull", CULL_MODES)
-    choice(light_lists, "light_lists", LIGHT_LISTS)
+def plan_draws(scene: Scene, size: tuple[int, int],
+               options: RenderOptions | None = None) -> DrawPlan:
+    """Plan a frame of ``size`` (width, height) pixels as ``options`` say (default: the
+    defaults of :class:`RenderOptions`).  ``specialize=False`` compiles every feature in and
+    pads each light type to GENERAL_LIGHT_COUNT with zero-intensity lights (the 'general
+    program', for comparison).  ``shading="auto"`` picks per mesh (see :func:`auto_shading`)
+    within ``max_error`` levels; ``shading="adaptive"`` splits each mesh into a vertex-lit and a
+    fragment-lit draw per triangle (see :func:`adaptive_draws`).  ``light_lists`` ("auto" |
+    "tiled" | "all"): whether fragment-lit draws sum only their screen tile's lights (see
+    glshade.plan.tiles.tile_draw)."""
+    options = options or RenderOptions()
+    shading, max_error, specialize = options.shading, options.max_error, options.specialize
     aspect = size[0] / size[1]
     draws, culling, choices, lit, split = [], [], [], [], []
     for index, mesh in enumerate(scene.meshes):
@@ -77,7 +77,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         if outside_frustum(tr.mvp, mesh):
             culling.append("outside frustum")
             continue
-        reaching = lights_for(scene, mesh, light_threshold)
+        reaching = lights_for(scene, mesh, options.light_threshold)
         lit.append(reaching)
         lights = reaching if specialize else scene.lights
         mesh_shading = "gouraud" if shading == "adaptive" else shading
@@ -90,7 +90,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
             key = replace(variant_key(scene, mesh, mesh_shading, lights), attenuated=True,
                           ranged=True, specular=True, emissive=True, vertex_colors=True)
         _warn_depth(scene, mesh)
-        faces, why = face_culling(scene, mesh, cull)
+        faces, why = face_culling(scene, mesh, options.cull)
         culling.append(f"{faces} ({why})" if why else faces)
         draw = MeshDraw(index, mesh, tr, key, pack_lights(scene, lights), faces)
         if shading == "adaptive":
@@ -101,7 +101,7 @@ def plan_draws(scene: Scene, shading: str, size: tuple[int, int], *, cull: str =
         else:
             draws.append(draw)
     warn_lighting(scene, lit)
-    tiled = [tile_draw(d, scene.camera, size, light_lists) for d in draws]
+    tiled = [tile_draw(d, scene.camera, size, options.light_lists) for d in draws]
     return DrawPlan(tuple(d for d, _ in tiled), tuple(culling), tuple(choices), tuple(split),
                     tuple(stats for _, stats in tiled if stats is not None))
 

@@ -18,11 +18,12 @@ from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.draws import plan_draws
+from glshade.plan.options import RenderOptions
 from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
+from glshade.model.scene import Scene
 from glshade.model.validate import check_size
-from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
-from glshade.model.validate import choice
+from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
 def clip_coordinates(mesh, transform) -> np.ndarray:
@@ -35,18 +36,32 @@ def clip_coordinates(mesh, transform) -> np.ndarray:
     return (homogeneous @ mvp.T).astype(np.float32).astype(np.float64)
 
 
-def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
-                     depth: bool = False, cull: str = "auto", specialize: bool = True,
-                     light_threshold: float = LIGHT_THRESHOLD_LEVELS,
-                     max_error: float = 1.0, light_lists: str = "auto") -> Frame:
-    """Render ``scene`` in NumPy; same arguments, conventions and outputs as
-    :meth:`glshade.Renderer.render` (the same draw plan: lights, culling, variant keys)."""
-    choice(shading, "shading", SHADING_CHOICES)
-    width, height = check_size(size)
+def render_reference(scene: Scene, shading: ShadingChoice = "phong",
+                     size: SizeLike = (512, 512), *, depth: bool = False,
+                     cull: CullMode = "auto", specialize: bool = True,
+                     light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
+                     dtype: str = "float32", srgb: bool = False, light_lists: str = "auto",
+                     options: RenderOptions | None = None) -> Frame:
+    """Render ``scene`` in NumPy at ``size`` (width, height); the keywords (the fields of
+    :class:`glshade.RenderOptions`, or ``options`` giving them all), conventions and outputs
+    are those of :meth:`glshade.Renderer.render`, with the same draw plan (lights, culling,
+    variant keys).  A uint8 frame is the float frame quantised by :meth:`Frame.to_uint8`."""
+    if options is None:
+        options = RenderOptions(shading=shading, depth=depth, cull=cull, specialize=specialize,
+                                light_threshold=light_threshold, max_error=max_error,
+                                dtype=dtype, srgb=srgb, light_lists=light_lists)
+    frame = _render_float(scene, check_size(size), options)
+    if options.eight_bit:
+        frame.color, frame.srgb = frame.to_uint8(options.srgb), options.srgb
+    return frame
+
+
+def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -> Frame:
+    """The float32 frame of ``scene`` (steps: plan, rasterize every draw, resolve depth
+    across draws, shade each draw's winning fragments, mark the ambiguous pixels)."""
+    width, height = size
     t0 = time.perf_counter()
-    plan = plan_draws(scene, shading, (width, height), cull=cull,
-                      light_threshold=light_threshold, specialize=specialize,
-                      max_error=max_error, light_lists=light_lists)
+    plan = plan_draws(scene, (width, height), options)
     mode = scene.camera.depth
     frags = [rasterize(clip_coordinates(d.mesh, d.transform), _faces(d), (width, height),
                        d.cull, mode) for d in plan.draws]
@@ -70,13 +85,14 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
             near_edge[px] = f.near_edge[mine] | risky
         near_edge |= _near_misses_in_front(frags, zbuf, mode)
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
-                  mask=mask.reshape(height, width), shading=shading, backend="reference",
+                  mask=mask.reshape(height, width), shading=options.shading,
+                  backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
                   choices=plan.choices, split=plan.split, light_lists=plan.light_lists,
                   ambiguous=near_edge.reshape(height, width))
     if not mask.any():
         warn_empty(scene, plan, (width, height))
-    if depth:
+    if options.depth:
         eye = view_depth_from_window(zbuf, scene.camera)
         frame.depth = np.where(mask, eye, np.inf).reshape(height, width).astype(np.float32)
     frame.timings = {"total_ms": 1e3 * (time.perf_counter() - t0)}

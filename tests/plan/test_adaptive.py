@@ -11,10 +11,11 @@ from adaptive_check import sampled_error
 from glshade.accuracy.sweep import SURFACES, material, sweep_scene
 from glshade.plan.adaptive import LEVEL, error_bound, needs_fragments
 from glshade.plan.draws import plan_draws
+from glshade.plan.options import RenderOptions
 
 
 def gouraud_draws(scene):
-    return plan_draws(scene, "gouraud", (256, 256)).draws
+    return plan_draws(scene, (256, 256), RenderOptions(shading="gouraud")).draws
 
 
 def bound_and_error(scene):
@@ -84,7 +85,7 @@ def test_a_smaller_bound_fails_the_check():
 
 def test_split_covers_every_triangle_once():
     scene = helpers.scene("ico5", "mixed16")
-    plan = plan_draws(scene, "adaptive", (256, 256))
+    plan = plan_draws(scene, (256, 256), RenderOptions(shading="adaptive"))
     parts = {d.key.shading: d.faces for d in plan.draws}
     assert set(parts) == {"gouraud", "phong"}
     both = np.sort(np.concatenate(list(parts.values())))

@@ -69,7 +69,7 @@ def test_z_fighting_warning_follows_the_depth_mode():
                          lights=[gs.DirectionalLight()])
         with warnings.catch_warnings(record=True) as got:
             warnings.simplefilter("always")
-            plan_draws(scene, "phong", (64, 64))
+            plan_draws(scene, (64, 64))
         assert any(issubclass(w.category, DepthWarning) for w in got) == warns
 
 

@@ -126,7 +126,7 @@ def test_256_mixed_lights(renderer):
             lights.append(gs.SpotLight(position=pos, direction=tuple(-np.array(pos)), intensity=inten,
                                        attenuation=(1, 0, 0.01), cutoff=30.0, exponent=4.0))
     scene = helpers.scene("ico3", "point").replace(lights=lights)
-    plan = plan_draws(scene, "phong", renderer.size)
+    plan = plan_draws(scene, renderer.size)
     key = plan.draws[0].key
     assert key.n_point + key.n_directional + key.n_spot == 256
     for shading in ("gouraud", "phong"):

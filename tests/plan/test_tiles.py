@@ -145,21 +145,22 @@ def test_draw_lists_and_stats_of_a_scene():
 def test_only_fragment_lit_draws_with_enough_ranged_lights_are_tiled_on_auto():
     from glshade.bench.many_lights import many_light_scene
     from glshade.plan.draws import plan_draws
+    from glshade.plan.options import RenderOptions
 
     scene = many_light_scene(64)
     for shading, mode, want in [("phong", "auto", True), ("phong", "all", False),
                                 ("gouraud", "tiled", False), ("phong", "tiled", True)]:
-        plan = plan_draws(scene, shading, (160, 120), light_lists=mode)
+        plan = plan_draws(scene, (160, 120), RenderOptions(shading=shading, light_lists=mode))
         floor = plan.draws[0]
         assert floor.key.tiled is want and (floor.tiles is not None) is want, (shading, mode)
         assert bool(plan.light_lists) is want
     few = many_light_scene(4)
-    assert not plan_draws(few, "phong", (160, 120)).draws[0].key.tiled   # < 8 lights
-    assert plan_draws(few, "phong", (160, 120), light_lists="tiled").draws[0].key.tiled
+    assert not plan_draws(few, (160, 120)).draws[0].key.tiled   # < 8 lights
+    assert plan_draws(few, (160, 120), RenderOptions(light_lists="tiled")).draws[0].key.tiled
     with pytest.raises(gs.SceneError, match="light_lists"):
-        plan_draws(few, "phong", (160, 120), light_lists="tiles")
-    draw, stats = tile_draw(plan_draws(few, "gouraud", (160, 120)).draws[0], few.camera,
-                            (160, 120), "tiled")
+        plan_draws(few, (160, 120), RenderOptions(light_lists="tiles"))
+    gouraud = plan_draws(few, (160, 120), RenderOptions(shading="gouraud")).draws[0]
+    draw, stats = tile_draw(gouraud, few.camera, (160, 120), "tiled")
     assert stats is None and not draw.key.tiled
 
 
@@ -183,6 +184,7 @@ def test_every_light_reaching_a_visible_surface_point_is_in_its_tile(mesh_index)
     the tile the point projects to (perspective, and an orthographic view)."""
     from glshade.bench.many_lights import many_light_scene
     from glshade.plan.draws import plan_draws
+    from glshade.plan.options import RenderOptions
 
     rng = np.random.default_rng(mesh_index)
     base = many_light_scene(256, seed=mesh_index)
@@ -190,7 +192,7 @@ def test_every_light_reaching_a_visible_surface_point_is_in_its_tile(mesh_index)
     checked = 0
     for scene in (base, base.replace(camera=ortho)):
         size = (240, 180)
-        plan = plan_draws(scene, "phong", size, light_lists="tiled")
+        plan = plan_draws(scene, size, RenderOptions(light_lists="tiled"))
         draw = [d for d in plan.draws if d.index == mesh_index][0]
         from glshade.plan.tiles import draw_geometry
 
@@ -225,10 +227,11 @@ def test_the_end_to_end_check_catches_a_list_missing_one_light():
     """Negative control for the check above: one reached light dropped from one tile."""
     from glshade.bench.many_lights import many_light_scene
     from glshade.plan.draws import plan_draws
+    from glshade.plan.options import RenderOptions
     from glshade.plan.tiles import draw_geometry, pack_lists
 
     scene, size = many_light_scene(256), (240, 180)
-    draw = plan_draws(scene, "phong", size, light_lists="tiled").draws[0]
+    draw = plan_draws(scene, size, RenderOptions(light_lists="tiled")).draws[0]
     lists = draw.tiles
     verts, faces = draw_geometry(draw)
     rng = np.random.default_rng(0)
