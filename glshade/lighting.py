@@ -11,6 +11,8 @@ Compile-time choices (the specular ``model``, ``fresnel``) are keyword arguments
 """
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
 SAFE_NORMALIZE_EPS = 1e-20   # |v|_inf below this normalises to the zero vector
@@ -169,47 +171,58 @@ def specular(N, L, V, ns, model="phong", roughness=0.3, ior=1.5, fresnel="exact"
     return np.where(nl > 0.0, s, 0.0)
 
 
-def shade(P, N, V, c, material, lights, key, T=None):
-    """Outgoing intensity I (..., 3) at points P with unit normals N, view directions V.
+class Surface(NamedTuple):
+    """The surface points being lit (the GLSL twin: ``struct Surface``, the same fields).
 
-    P, N, V: (..., 3); c: (..., 3) per-point colour multiplying ka and kd; T: (..., 3)
-    tangents (any length, not orthogonalised), used only by an anisotropic table
-    (key.brdf_aniso).
-    material: :class:`glshade.plan.lightset.MaterialTerms`; lights: :class:`glshade.plan.lightset.LightSet`
-    (eye-relative positions); key: :class:`glshade.plan.variant.VariantKey` -- terms the key
-    leaves out are skipped here exactly as the GLSL ``#if`` blocks skip them.  With key.tiled
-    the GLSL twin sums its tile's list; the reference passes that subset as ``lights`` (with
-    the key's counts set to it), so both sum the same lights.
+    Each field is (..., 3) float64, the leading shapes broadcasting together."""
+
+    position: Any        # P: eye-relative world positions
+    normal: Any          # N: unit normals (facing the eye for back faces of two-sided draws)
+    view: Any            # V: unit directions toward the eye
+    color: Any           # c: per-point colours multiplying ka and kd
+    tangent: Any = None  # T: tangents (any length, not orthogonalised), read only by an
+    #                      anisotropic table (key.brdf_aniso)
+
+
+def shade(surface, material, lights, key):
+    """Outgoing intensity I (..., 3) at ``surface`` (a :class:`Surface`).
+
+    material: :class:`glshade.plan.lightset.MaterialTerms`; lights:
+    :class:`glshade.plan.lightset.LightSet` (eye-relative positions); key:
+    :class:`glshade.plan.variant.VariantKey` -- terms the key leaves out are skipped here
+    exactly as the GLSL ``#if`` blocks skip them.  With key.tiled the GLSL twin sums its
+    tile's list; the reference passes that subset as ``lights`` (with the key's counts set to
+    it), so both sum the same lights.
     """
-    P, N, V, c = (np.asarray(a, dtype=np.float64) for a in (P, N, V, c))
+    P, N, V, c = (np.asarray(a, dtype=np.float64) for a in surface[:4])
+    s = Surface(P, N, V, c, surface.tangent)
     out = material.ka * c * material.Ia
     if key.emissive:
         out = out + material.ke
     for i in range(key.n_directional):
-        out = out + light_term(N, lights.dir_L[i], V, c, 1.0, lights.dir_I[i], material, key,
-                               T)
+        out = out + light_term(s, lights.dir_L[i], 1.0, lights.dir_I[i], material, key)
     for i in range(key.n_point):
-        out = out + point_light(i, P, N, V, c, material, lights, key, T)
+        out = out + point_light(i, s, material, lights, key)
     for i in range(key.n_spot):
-        out = out + spot_light(i, P, N, V, c, material, lights, key, T)
+        out = out + spot_light(i, s, material, lights, key)
     return out
 
 
-def point_light(i, P, N, V, c, material, lights, key, T=None):
-    """The term (..., 3) of point light i of ``lights`` at P (T: as for :func:`shade`)."""
-    Lv = lights.point_pos[i] - P
+def point_light(i, surface, material, lights, key):
+    """The term (..., 3) of point light i of ``lights`` at ``surface``."""
+    Lv = lights.point_pos[i] - surface.position
     L = safe_normalize(Lv)
     att = falloff(lights.point_att[i], lights.point_range[i], Lv, key.attenuated, key.ranged)
-    return light_term(N, L, V, c, att, lights.point_I[i], material, key, T)
+    return light_term(surface, L, att, lights.point_I[i], material, key)
 
 
-def spot_light(i, P, N, V, c, material, lights, key, T=None):
-    """The term (..., 3) of spot light i of ``lights`` at P (T: as for :func:`shade`)."""
-    Lv = lights.spot_pos[i] - P
+def spot_light(i, surface, material, lights, key):
+    """The term (..., 3) of spot light i of ``lights`` at ``surface``."""
+    Lv = lights.spot_pos[i] - surface.position
     L = safe_normalize(Lv)
     att = falloff(lights.spot_att[i], lights.spot_range[i], Lv, key.attenuated, key.ranged)
     att = att * spot_factor(L, lights.spot_dir[i], lights.spot_cos[i], lights.spot_exp[i])
-    return light_term(N, L, V, c, att, lights.spot_I[i], material, key, T)
+    return light_term(surface, L, att, lights.spot_I[i], material, key)
 
 
 def falloff(coeffs, r, Lv, attenuated=True, ranged=True):
@@ -223,12 +236,13 @@ def falloff(coeffs, r, Lv, attenuated=True, ranged=True):
     return att * range_window(d, r) if ranged else att
 
 
-def light_term(N, L, V, c, att, intensity, material, key, T=None):
-    """att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c *
+def light_term(surface, L, att, intensity, material, key):
+    """att * Il * (kd*c*diffuse + ks*specular) for one light at ``surface``, or att * Il * c *
     tabulated_brdf for a tabulated material (key.brdf_table), tabulated_brdf_aniso with the
-    tangents T for an anisotropic one (key.brdf_aniso); att scalar or (...,)."""
+    surface's tangents for an anisotropic one (key.brdf_aniso); att scalar or (...,)."""
+    N, V, c = surface.normal, surface.view, surface.color
     if key.brdf_aniso:
-        term = c * tabulated_brdf_aniso(N, T, L, V, material.brdf)
+        term = c * tabulated_brdf_aniso(N, surface.tangent, L, V, material.brdf)
         return np.asarray(att)[..., None] * intensity * term
     if key.brdf_table:
         term = c * tabulated_brdf(N, L, V, material.brdf)

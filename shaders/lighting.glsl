@@ -1,6 +1,6 @@
 // The Phong illumination model in GLSL: the twin of glshade/lighting.py.
-// Same function names, argument order and meaning; the variant prelude (glshade/variant.py)
-// defines NUM_*_LIGHTS, ATTENUATED, RANGED, USE_SPECULAR, USE_EMISSIVE, SPECULAR_BLINN,
+// Same function names, argument order and meaning; the variant prelude
+// (glshade/plan/variant.py, VariantKey.prelude) defines NUM_*_LIGHTS, ATTENUATED, RANGED, USE_SPECULAR, USE_EMISSIVE, SPECULAR_BLINN,
 // SPECULAR_COOK_TORRANCE, FRESNEL_SCHLICK, SHININESS_ZERO.
 // Directions point away from the surface (L toward the light, V toward the eye); positions
 // are eye-relative world coordinates, so the eye is at the origin.
@@ -204,24 +204,33 @@ float specular(vec3 N, vec3 L, vec3 V, float ns, float roughness, float ior) {
 #endif
 }
 
+// The surface point being lit (the NumPy twin: glshade.lighting.Surface, the same fields).
+struct Surface {
+    vec3 position;   // P: eye-relative world position
+    vec3 normal;     // N: unit normal (facing the eye for a back face of a two-sided draw)
+    vec3 view;       // V: unit direction toward the eye
+    vec3 color;      // c: per-point colour multiplying ka and kd
+    vec3 tangent;    // T: tangent (any length), read only by an anisotropic table
+};
+
 #if BRDF_ANISO
 vec3 tabulated_brdf_aniso(vec3 N, vec3 T, vec3 L, vec3 V);   // defined at the end of this file
 #elif BRDF_TABLE
 vec3 tabulated_brdf(vec3 N, vec3 L, vec3 V);   // defined at the end of this file
 #endif
 
-// att * Il * (kd*c*diffuse + ks*specular) for one light, or att * Il * c * tabulated_brdf
-// for a tabulated material (BRDF_TABLE), tabulated_brdf_aniso with the tangent T for an
-// anisotropic one (BRDF_ANISO; T is unused otherwise).
-vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 T) {
+// att * Il * (kd*c*diffuse + ks*specular) for one light at surface s, or att * Il * c *
+// tabulated_brdf for a tabulated material (BRDF_TABLE), tabulated_brdf_aniso with the tangent
+// for an anisotropic one (BRDF_ANISO; the tangent is unused otherwise).
+vec3 light_term(Surface s, vec3 L, float att, vec3 intensity) {
 #if BRDF_ANISO
-    return att * intensity * c * tabulated_brdf_aniso(N, T, L, V);
+    return att * intensity * s.color * tabulated_brdf_aniso(s.normal, s.tangent, L, s.view);
 #elif BRDF_TABLE
-    return att * intensity * c * tabulated_brdf(N, L, V);
+    return att * intensity * s.color * tabulated_brdf(s.normal, L, s.view);
 #endif
-    vec3 term = u_kd * c * diffuse(N, L);
+    vec3 term = u_kd * s.color * diffuse(s.normal, L);
 #if USE_SPECULAR
-    term += u_ks * specular(N, L, V, u_ns, u_roughness, u_ior);
+    term += u_ks * specular(s.normal, L, s.view, u_ns, u_roughness, u_ior);
 #endif
     return att * intensity * term;
 }
@@ -236,56 +245,55 @@ vec3 light_term(vec3 N, vec3 L, vec3 V, vec3 c, float att, vec3 intensity, vec3 
 #endif
 
 #if NUM_POINT_LIGHTS > 0
-// The term of point light i of the block at P.
-vec3 point_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
-    vec3 Lv = u_point_pos[i].xyz - P;
+// The term of point light i of the block at surface s.
+vec3 point_light(int i, Surface s) {
+    vec3 Lv = u_point_pos[i].xyz - s.position;
     if (BEYOND_RANGE(Lv, u_point_att[i].w)) return vec3(0.0);
     vec3 L = safe_normalize(Lv);
     float att = falloff(u_point_att[i].xyz, u_point_att[i].w, Lv);
-    return light_term(N, L, V, c, att, u_point_I[i].xyz, T);
+    return light_term(s, L, att, u_point_I[i].xyz);
 }
 #endif
 
 #if NUM_SPOT_LIGHTS > 0
-// The term of spot light i of the block at P.
-vec3 spot_light(int i, vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
-    vec3 Lv = u_spot_pos[i].xyz - P;
+// The term of spot light i of the block at surface s.
+vec3 spot_light(int i, Surface s) {
+    vec3 Lv = u_spot_pos[i].xyz - s.position;
     if (BEYOND_RANGE(Lv, u_spot_att[i].w)) return vec3(0.0);
     vec3 L = safe_normalize(Lv);
     float att = falloff(u_spot_att[i].xyz, u_spot_att[i].w, Lv);
     att *= spot_factor(L, u_spot_dir[i].xyz, u_spot_cone[i].x, u_spot_cone[i].y);
-    return light_term(N, L, V, c, att, u_spot_I[i].xyz, T);
+    return light_term(s, L, att, u_spot_I[i].xyz);
 }
 #endif
 
-// Outgoing intensity at eye-relative point P, unit normal N, unit view direction V, colour c;
-// T: the tangent (any length), read only by an anisotropic table (BRDF_ANISO).  TILED: summing
-// the point and spot lights of the tile select_tile chose.
-vec3 shade(vec3 P, vec3 N, vec3 V, vec3 c, vec3 T) {
-    vec3 I = u_ka * c * u_Ia;
+// Outgoing intensity at surface s.  TILED: summing the point and spot lights of the tile
+// select_tile chose.
+vec3 shade(Surface s) {
+    vec3 I = u_ka * s.color * u_Ia;
 #if USE_EMISSIVE
     I += u_ke;
 #endif
 #if NUM_DIRECTIONAL_LIGHTS > 0
     for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; ++i)
-        I += light_term(N, u_dir_L[i].xyz, V, c, 1.0, u_dir_I[i].xyz, T);
+        I += light_term(s, u_dir_L[i].xyz, 1.0, u_dir_I[i].xyz);
 #endif
 #if NUM_POINT_LIGHTS > 0
 #if TILED   // the tile's list: a run-time bound, index k in texel k / 4, component k % 4
     for (int k = 0; k < tile_header.y; ++k)
-        I += point_light(light_list_texel(tile_header.x + (k >> 2))[k & 3], P, N, V, c, T);
+        I += point_light(light_list_texel(tile_header.x + (k >> 2))[k & 3], s);
 #else
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i)
-        I += point_light(i, P, N, V, c, T);
+        I += point_light(i, s);
 #endif
 #endif
 #if NUM_SPOT_LIGHTS > 0
 #if TILED
     for (int k = 0; k < tile_header.w; ++k)
-        I += spot_light(light_list_texel(tile_header.z + (k >> 2))[k & 3], P, N, V, c, T);
+        I += spot_light(light_list_texel(tile_header.z + (k >> 2))[k & 3], s);
 #else
     for (int i = 0; i < NUM_SPOT_LIGHTS; ++i)
-        I += spot_light(i, P, N, V, c, T);
+        I += spot_light(i, s);
 #endif
 #endif
     return I;

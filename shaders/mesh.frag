@@ -41,7 +41,7 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     select_tile((pixel.y / u_tile_grid.x) * u_tile_grid.y + pixel.x / u_tile_grid.x);
 #endif
-    f_color = vec4(shade(v_position, N, V, v_color, v_tangent), 1.0);
+    f_color = vec4(shade(Surface(v_position, N, V, v_color, v_tangent)), 1.0);
 #else
     f_color = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
 #endif

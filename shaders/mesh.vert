@@ -66,9 +66,9 @@ void main() {
     vec3 P = (u_model_rel * vec4(in_position, 1.0)).xyz;
 #endif
     vec3 V = safe_normalize(-P);
-    v_front = shade(P, N, V, c, T);
+    v_front = shade(Surface(P, N, V, c, T));
 #if TWO_SIDED
-    v_back = shade(P, -N, V, c, T);
+    v_back = shade(Surface(P, -N, V, c, T));
 #else
     v_back = v_front;
 #endif

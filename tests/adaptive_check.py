@@ -2,7 +2,7 @@
 the NumPy twins), to hold against the plan's per-triangle bound."""
 import numpy as np
 
-from glshade.lighting import safe_normalize, shade
+from glshade.lighting import Surface, safe_normalize, shade
 from glshade.plan.lightset import material_terms
 
 
@@ -26,12 +26,13 @@ def sampled_error(scene, draw, bary=None) -> np.ndarray:
     f = mesh.faces
     worst = np.zeros(len(f))
     for sign in ((1.0, -1.0) if key.two_sided else (1.0,)):
-        vert = shade(P_v, sign * N_v, safe_normalize(-P_v), c_v, material, lights, key)
+        vert = shade(Surface(P_v, sign * N_v, safe_normalize(-P_v), c_v), material, lights,
+                     key)
         for b in bary:
             P = np.einsum("k,fkj->fj", b, P_v[f])
             N = sign * safe_normalize(np.einsum("k,fkj->fj", b, N_v[f]))
             c = np.einsum("k,fkj->fj", b, c_v[f])
-            phong = shade(P, N, safe_normalize(-P), c, material, lights, key)
+            phong = shade(Surface(P, N, safe_normalize(-P), c), material, lights, key)
             gouraud = np.einsum("k,fkj->fj", b, vert[f])
             worst = np.maximum(worst, np.abs(phong - gouraud).max(axis=1))
     return worst

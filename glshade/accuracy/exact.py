@@ -16,7 +16,7 @@ import numpy as np
 
 from glshade.model import primitives
 from glshade.frame import Frame
-from glshade.lighting import safe_normalize, shade
+from glshade.lighting import Surface, safe_normalize, shade
 from glshade.plan.lightset import material_terms, pack_lights
 from glshade.model.validate import check_size
 from glshade.model.material import Material
@@ -213,7 +213,7 @@ def shade_hits(scene: Scene, hits: Hits) -> Frame:
     for i, (mesh, key) in enumerate(zip(scene.meshes, keys)):
         sel = np.flatnonzero(hits.index == i)
         P, N = hits.P[sel], hits.N[sel]
-        color[sel] = shade(P, N, safe_normalize(-P), np.ones_like(P),
+        color[sel] = shade(Surface(P, N, safe_normalize(-P), np.ones_like(P)),
                            material_terms(mesh.material, scene.ambient), lights, key)
     frame = Frame(color=color.reshape(height, width, 3), mask=hits.mask.reshape(height, width),
                   shading="exact", backend="raycast", keys=keys)

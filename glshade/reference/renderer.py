@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from glshade.frame import Frame
-from glshade.lighting import safe_normalize, shade
+from glshade.lighting import Surface, safe_normalize, shade
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import light_subset, material_terms
@@ -189,7 +189,7 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     if draw.tiles is not None:
         color, risky = shade_tiled(P, N, V, c, material, draw, frags.pixel[sel], T)
     else:
-        color = shade(P, N, V, c, material, lights, key, T)
+        color = shade(Surface(P, N, V, c, T), material, lights, key)
         risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS)
     # an interpolated normal near zero (opposite vertex normals) has no stable direction
     return color, risky | (np.linalg.norm(n_lerp, axis=1) < 0.1)
@@ -211,8 +211,8 @@ def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, 
         idx = order[bounds[g]:bounds[g + 1]]
         subset = light_subset(draw.lights, point, spot)
         sub_key = replace(key, n_point=len(point), n_spot=len(spot))
-        color[idx] = shade(P[idx], N[idx], V[idx], c[idx], material, subset, sub_key,
-                           None if T is None else T[idx])
+        at = Surface(P[idx], N[idx], V[idx], c[idx], None if T is None else T[idx])
+        color[idx] = shade(at, material, subset, sub_key)
         risky[idx] = unstable(P[idx], N[idx], V[idx], subset, sub_key, material.ns,
                               FRAGMENT_EPS)
     return color, risky
@@ -236,8 +236,8 @@ def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None, T=N
     fragment by facing; ``bary`` (K, 3, 1) interpolates per-vertex colours (Gouraud); T:
     the tangents at P (anisotropic tables)."""
     V = safe_normalize(-P)
-    front_c = shade(P, N, V, c, material, lights, key, T)
-    back_c = shade(P, -N, V, c, material, lights, key, T) if key.two_sided else front_c
+    front_c = shade(Surface(P, N, V, c, T), material, lights, key)
+    back_c = shade(Surface(P, -N, V, c, T), material, lights, key) if key.two_sided else front_c
 
     def at(values):
         return values[index] if bary is None else np.sum(values[index] * bary, axis=1)

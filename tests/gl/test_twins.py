@@ -156,9 +156,11 @@ def test_shade_with_all_light_types(renderer, model):
                             material_terms(mesh.material, scene.ambient))
     lights = pack_lights(scene)
     gpu = run_twin(renderer,
-                   "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0)), 0.0)",
+                   "data_out[i] = vec4(shade(Surface(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0))),"
+                   " 0.0)",
                    pack(P, Nn, V, c), key=key, uniforms=values, lights=lights)[:, :3]
-    cpu = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights, key)
+    terms = material_terms(mesh.material, scene.ambient)
+    cpu = lighting.shade(lighting.Surface(P, Nn, V, c), terms, lights, key)
     assert np.isfinite(gpu).all()
     np.testing.assert_allclose(gpu, cpu, atol=2e-5 + 1e-7 * mesh.material.shininess, rtol=0)
 
@@ -349,10 +351,12 @@ def test_shade_with_ranged_lights(renderer, model):
                             material_terms(mesh.material, scene.ambient))
     lights = pack_lights(scene)
     gpu = run_twin(renderer,
-                   "data_out[i] = vec4(shade(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0)), 0.0)",
+                   "data_out[i] = vec4(shade(Surface(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0))),"
+                   " 0.0)",
                    pack(P, Nn, V, c), key=key, uniforms=values, lights=lights)[:, :3]
-    cpu = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights, key)
-    unranged = lighting.shade(P, Nn, V, c, material_terms(mesh.material, scene.ambient), lights,
+    terms = material_terms(mesh.material, scene.ambient)
+    cpu = lighting.shade(lighting.Surface(P, Nn, V, c), terms, lights, key)
+    unranged = lighting.shade(lighting.Surface(P, Nn, V, c), terms, lights,
                               gs.VariantKey(**{**key.__dict__, "ranged": False}))
     assert np.abs(cpu - unranged).max() > 0.01, "the ranges must change the result"
     np.testing.assert_allclose(gpu, cpu, atol=2e-5 + 1e-7 * mesh.material.shininess, rtol=0)

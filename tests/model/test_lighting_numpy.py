@@ -127,14 +127,14 @@ def test_point_light_inverse_square_over_a_plane():
     P = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
     N = np.tile([0.0, 0.0, 1.0], (len(P), 1))
     V = unit(eye - P)
-    out = lt.shade(P - eye, N, V, np.ones_like(P), terms, lights, key)
+    out = lt.shade(lt.Surface(P - eye, N, V, np.ones_like(P)), terms, lights, key)
     d = np.linalg.norm(light_pos - P, axis=1)
     expected = kd * Il * h / d ** 3
     np.testing.assert_allclose(out, np.repeat(expected[:, None], 3, axis=1), rtol=1e-12)
     # falloff: doubling the distance straight below the light quarters the irradiance
     below = np.array([[0.7, -0.4, 0.0], [0.7, -0.4, -h]])
-    out2 = lt.shade(below - eye, np.tile([0.0, 0, 1], (2, 1)), np.tile([0.0, 0, 1], (2, 1)),
-                    np.ones((2, 3)), terms, lights, key)
+    up = np.tile([0.0, 0, 1], (2, 1))
+    out2 = lt.shade(lt.Surface(below - eye, up, up, np.ones((2, 3))), terms, lights, key)
     assert out2[0, 0] / out2[1, 0] == pytest.approx(4.0, rel=1e-13)
 
 
@@ -348,7 +348,7 @@ def test_shade_equals_hand_written_formula(model, ns):
     Pw, N, c = random_points(400, seed=int(ns * 10) + len(model))
     V = unit(eye_a - Pw)
     with np.errstate(all="raise"):
-        out = lt.shade(Pw - eye_a, N, V, c, terms, lights, key)
+        out = lt.shade(lt.Surface(Pw - eye_a, N, V, c), terms, lights, key)
     assert out.shape == (400, 3)
     no_nan_or_inf(out)
     expected = np.array([reference_shade(Pw[i], N[i], V[i], c[i], mat, (0.3, 0.25, 0.2),
@@ -370,7 +370,8 @@ def test_shade_directional_only_simple_case():
                                                               intensity=(2.0, 1.0, 0.5))],
                                     ambient=(0.5, 0.5, 0.5))
     c = np.array([[1.0, 0.5, 0.25]])
-    out = lt.shade(np.array([[0.0, 0.0, -3.0]]), N_UP[None], N_UP[None], c, terms, lights, key)
+    at = lt.Surface(np.array([[0.0, 0.0, -3.0]]), N_UP[None], N_UP[None], c)
+    out = lt.shade(at, terms, lights, key)
     ke, ka, kd, ks = (np.array(x) for x in (mat.emissive, mat.ambient, mat.diffuse,
                                              mat.specular))
     expected = ke + ka * c[0] * 0.5 + np.array([2.0, 1.0, 0.5]) * (kd * c[0] + ks)
@@ -384,7 +385,7 @@ def test_shade_no_nan_for_degenerate_inputs():
     N = np.array([[0.0, 0, 0], [0.0, 0, 1], [0.0, 0, 0], [0.0, 0, 1]])
     V = np.array([[0.0, 0, 1], [0.0, 0, 0], [0.0, 0, 0], [0.0, 0, 1]])
     with np.errstate(divide="ignore"):   # inverse-square at d = 0 is clamped, not inf
-        out = lt.shade(P, N, V, np.ones((4, 3)), terms, lights, key)
+        out = lt.shade(lt.Surface(P, N, V, np.ones((4, 3))), terms, lights, key)
     no_nan_or_inf(out)
 
 
@@ -413,50 +414,55 @@ def _inputs(seed=3):
 
 def test_key_specular_false_drops_the_ks_term():
     terms, lights, key, P, N, V, c = _inputs()
-    full = lt.shade(P, N, V, c, terms, lights, key)
-    no_spec = lt.shade(P, N, V, c, terms, lights, dataclasses.replace(key, specular=False))
-    no_ks = lt.shade(P, N, V, c, dataclasses.replace(terms, ks=np.zeros(3)), lights, key)
+    surf = lt.Surface(P, N, V, c)
+    full = lt.shade(surf, terms, lights, key)
+    no_spec = lt.shade(surf, terms, lights, dataclasses.replace(key, specular=False))
+    no_ks = lt.shade(surf, dataclasses.replace(terms, ks=np.zeros(3)), lights, key)
     np.testing.assert_allclose(no_spec, no_ks, rtol=1e-14, atol=1e-16)
     assert np.abs(full - no_spec).max() > 1e-3   # the term mattered
 
 
 def test_key_attenuated_false_ignores_attenuation():
     terms, lights, key, P, N, V, c = _inputs()
+    surf = lt.Surface(P, N, V, c)
     assert key.attenuated
-    full = lt.shade(P, N, V, c, terms, lights, key)
-    skipped = lt.shade(P, N, V, c, terms, lights, dataclasses.replace(key, attenuated=False))
+    full = lt.shade(surf, terms, lights, key)
+    skipped = lt.shade(surf, terms, lights, dataclasses.replace(key, attenuated=False))
     ones = dataclasses.replace(lights, point_att=np.tile([1.0, 0, 0], (len(lights.point_att), 1)),
                                spot_att=np.tile([1.0, 0, 0], (len(lights.spot_att), 1)))
-    unattenuated = lt.shade(P, N, V, c, terms, ones, key)
+    unattenuated = lt.shade(surf, terms, ones, key)
     np.testing.assert_allclose(skipped, unattenuated, rtol=1e-14, atol=1e-16)
     assert np.abs(full - skipped).max() > 1e-3
 
 
 def test_key_emissive_false_drops_ke():
     terms, lights, key, P, N, V, c = _inputs()
-    full = lt.shade(P, N, V, c, terms, lights, key)
-    skipped = lt.shade(P, N, V, c, terms, lights, dataclasses.replace(key, emissive=False))
+    surf = lt.Surface(P, N, V, c)
+    full = lt.shade(surf, terms, lights, key)
+    skipped = lt.shade(surf, terms, lights, dataclasses.replace(key, emissive=False))
     np.testing.assert_allclose(full - skipped, np.broadcast_to(terms.ke, full.shape),
                                rtol=1e-12, atol=1e-15)
 
 
 def test_key_light_counts_bound_the_loops():
     terms, lights, key, P, N, V, c = _inputs()
-    none = lt.shade(P, N, V, c, terms, lights,
+    surf = lt.Surface(P, N, V, c)
+    none = lt.shade(surf, terms, lights,
                     dataclasses.replace(key, n_directional=0, n_point=0, n_spot=0))
     np.testing.assert_allclose(none, terms.ke + terms.ka * c * terms.Ia, rtol=1e-15)
     # dropping the spot light equals a scene without it
     no_spot = dataclasses.replace(key, n_spot=0)
     scene_lights = [x for x in MIXED_LIGHTS if not isinstance(x, gs.SpotLight)]
     t2, l2, k2, _ = setup(MIXED_MATERIAL, scene_lights, ambient=0.2, eye=(0.0, 0.0, 6.0))
-    np.testing.assert_allclose(lt.shade(P, N, V, c, terms, lights, no_spot),
-                               lt.shade(P, N, V, c, t2, l2, k2), rtol=1e-14)
+    np.testing.assert_allclose(lt.shade(surf, terms, lights, no_spot),
+                               lt.shade(surf, t2, l2, k2), rtol=1e-14)
 
 
 def test_specular_model_from_key_is_used():
     terms, lights, key, P, N, V, c = _inputs()
-    phong = lt.shade(P, N, V, c, terms, lights, key)
-    blinn = lt.shade(P, N, V, c, terms, lights, dataclasses.replace(key, specular_model="blinn"))
+    surf = lt.Surface(P, N, V, c)
+    phong = lt.shade(surf, terms, lights, key)
+    blinn = lt.shade(surf, terms, lights, dataclasses.replace(key, specular_model="blinn"))
     assert np.abs(phong - blinn).max() > 1e-3
 
 
@@ -468,3 +474,20 @@ def test_pack_lights_is_eye_relative():
     np.testing.assert_allclose(lights.dir_L[0], -unit([-0.3, -0.5, -1.0]), rtol=1e-15)
     assert lights.spot_cos[0] == pytest.approx(math.cos(math.radians(25.0)), abs=1e-15)
     assert lights.spot_exp.tolist() == [3.0]
+
+
+def test_the_surface_record_has_the_same_fields_in_both_twins():
+    import re
+
+    from glshade.gl.glsl import load_glsl
+
+    body = re.search(r"struct Surface \{(.*?)\};", load_glsl("lighting.glsl"), re.S)
+    assert body, "shaders/lighting.glsl has no struct Surface"
+    glsl_fields = re.findall(r"vec3 (\w+);", body.group(1))
+    assert tuple(glsl_fields) == lt.Surface._fields
+    # the functions that take a surface take it first in both twins
+    source = load_glsl("lighting.glsl")
+    for name in ("shade", "light_term"):
+        assert re.search(rf"vec3 {name}\(Surface s\b", source), name
+    for name in ("point_light", "spot_light"):
+        assert re.search(rf"vec3 {name}\(int i, Surface s\)", source), name
