@@ -7,10 +7,12 @@ along the viewing axis in world units (-z_eye), +inf where nothing was drawn.
 from __future__ import annotations
 
 import os
-import tempfile
+import secrets
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import Any, BinaryIO, Generic, TypeVar
 
 import numpy as np
 
@@ -113,6 +115,67 @@ def _srgb8_table() -> np.ndarray:
     return (first << 17) | hi
 
 
+class CoverageFromAlpha:
+    """A coverage mask not computed yet: alpha (H, W) > ``half`` (0.5 for float alpha, 128
+    for uint8 levels), evaluated on first use (saves a full-frame pass per frame for callers
+    that never look at the mask)."""
+
+    def __init__(self, alpha: np.ndarray, half: float = 0.5):
+        self.alpha, self.half = alpha, half
+
+
+class DepthFromWindow:
+    """Depth not converted yet: GL window depth (H, W) float32 and ``to_eye`` (window depth ->
+    eye distance, float64), applied on first access of ``frame.depth`` (uncovered: +inf).
+    A frame asked for depth pays only the readback until someone reads it."""
+
+    def __init__(self, window: np.ndarray, to_eye: Callable[[np.ndarray], np.ndarray]):
+        self.window, self.to_eye = window, to_eye
+
+
+Given = TypeVar("Given")
+Stored = TypeVar("Stored")
+
+
+class _ResolvedOnRead(Generic[Given, Stored]):
+    """A :class:`Frame` field that may be given in a deferred form (``Given``) and becomes its
+    value (``Stored``) the first time it is read, through ``resolve(frame, given)``; the result
+    replaces what was given.  A field without a default is required by the dataclass."""
+
+    def __init__(self, resolve: Callable[[Any, Given], Stored], *, optional: bool = False):
+        self.resolve, self.optional = resolve, optional
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name, self.slot = name, "_" + name
+
+    def __get__(self, frame: Any, owner: Any = None) -> Stored:
+        if frame is None:
+            if self.optional:
+                return None  # type: ignore[return-value]  # the dataclass default: None
+            raise AttributeError(self.name)   # no default: the dataclass requires it
+        given = frame.__dict__.get(self.slot)
+        value = self.resolve(frame, given)
+        if value is not given:
+            frame.__dict__[self.slot] = value
+        return value
+
+    def __set__(self, frame: Any, value: Given) -> None:
+        frame.__dict__[self.slot] = value
+
+
+def _coverage(frame: Any, given: Any) -> np.ndarray:
+    if isinstance(given, CoverageFromAlpha):
+        return given.alpha > given.half
+    return given
+
+
+def _eye_depth(frame: Any, given: Any) -> np.ndarray | None:
+    if isinstance(given, DepthFromWindow):
+        eye = given.to_eye(given.window)
+        return np.where(frame.mask, eye, np.inf).astype(np.float32)
+    return given
+
+
 @dataclass(repr=False)
 class Frame:
     """One rendered image.
@@ -135,8 +198,10 @@ class Frame:
     """
 
     color: np.ndarray
-    mask: np.ndarray
-    depth: np.ndarray | None = None
+    mask: _ResolvedOnRead[np.ndarray | CoverageFromAlpha, np.ndarray] = \
+        _ResolvedOnRead(_coverage)
+    depth: _ResolvedOnRead[np.ndarray | DepthFromWindow | None, np.ndarray | None] = \
+        _ResolvedOnRead(_eye_depth, optional=True)
     shading: str = ""
     backend: str = ""
     keys: tuple = ()
@@ -271,67 +336,14 @@ def _write_png(fileobj, pixels: np.ndarray, chunks=()) -> None:
                   + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
 
 
-def _file_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
-class CoverageFromAlpha:
-    """A coverage mask not computed yet: alpha (H, W) > ``half`` (0.5 for float alpha, 128
-    for uint8 levels), evaluated on first use (saves a full-frame pass per frame for callers
-    that never look at the mask)."""
-
-    def __init__(self, alpha: np.ndarray, half: float = 0.5):
-        self.alpha, self.half = alpha, half
-
-
-def _get_mask(frame) -> np.ndarray:
-    mask = frame.__dict__["_mask"]
-    if isinstance(mask, CoverageFromAlpha):
-        mask = mask.alpha > mask.half
-        frame.__dict__["_mask"] = mask
-    return mask
-
-
-def _set_mask(frame, value) -> None:
-    frame.__dict__["_mask"] = value
-
-
-Frame.mask = property(_get_mask, _set_mask, doc="(H, W) bool coverage.")
-
-
-class DepthFromWindow:
-    """Depth not converted yet: GL window depth (H, W) float32 and ``to_eye`` (window depth ->
-    eye distance, float64), applied on first access of ``frame.depth`` (uncovered: +inf).
-    A frame asked for depth pays only the readback until someone reads it."""
-
-    def __init__(self, window: np.ndarray, to_eye):
-        self.window, self.to_eye = window, to_eye
-
-
-def _get_depth(frame):
-    depth = frame.__dict__.get("_depth")
-    if isinstance(depth, DepthFromWindow):
-        eye = depth.to_eye(depth.window)
-        depth = np.where(frame.mask, eye, np.inf).astype(np.float32)
-        frame.__dict__["_depth"] = depth
-    return depth
-
-
-def _set_depth(frame, value) -> None:
-    frame.__dict__["_depth"] = value
-
-
-Frame.depth = property(_get_depth, _set_depth, doc="(H, W) float32 eye-space depth or None.")
-
-
-def atomic_write(path: Path, write) -> Path:
-    """Write a file through ``write(fileobj)`` into a temporary sibling, then rename it (the
-    file gets the usual umask-based permissions, not mkstemp's 0600)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+def atomic_write(path: Path, write: Callable[[BinaryIO], object]) -> Path:
+    """Write a file through ``write(fileobj)`` into a temporary sibling, then rename it: the
+    file appears complete or not at all.  The sibling is created with mode 0o666 and the
+    kernel applies the process's umask, as for any new file (mkstemp would give 0600; reading
+    the umask would mean setting it, which races with other threads)."""
+    tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp"
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666)
     try:
-        os.chmod(tmp, _file_mode())
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()

@@ -234,7 +234,6 @@ def no_writes(monkeypatch):
     def boom(*args, **kwargs):
         raise AssertionError("save() started writing before validating its arguments")
     monkeypatch.setattr(frame_mod, "atomic_write", boom)
-    monkeypatch.setattr(frame_mod.tempfile, "mkstemp", boom)
 
 
 @pytest.mark.parametrize("name", ["a.jpg", "a.tiff", "a", "a.png.bak", "a.exr"])
@@ -403,3 +402,21 @@ def test_quantize_of_huge_and_nan_values_is_silent(bits):
         q = gs.quantize(c, bits=bits)
     top = (1 << bits) - 1
     assert q.tolist() == [[[top, 0, 0], [top, round(0.5 * top), 0]]]
+
+
+def test_saved_files_get_the_umask_mode_without_anyone_setting_the_umask(tmp_path, monkeypatch):
+    """The umask is process-wide: reading it means setting it, which races with threads."""
+    import os
+    import stat
+
+    old = os.umask(0o027)
+    try:
+        def no_umask(*args):
+            raise AssertionError("os.umask called while saving")
+        monkeypatch.setattr(os, "umask", no_umask)
+        path = make_frame().save(tmp_path / "a.png")
+        monkeypatch.undo()
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o640
+    assert [p.name for p in tmp_path.iterdir()] == ["a.png"]   # no temporary left behind
