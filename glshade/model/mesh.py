@@ -7,10 +7,13 @@ tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, fields
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from glshade.lighting import SAFE_NORMALIZE_EPS
 from glshade.model import validate as v
@@ -25,115 +28,157 @@ class MeshWarning(UserWarning):
     """Suspicious but renderable geometry (zero normals, zero-area faces)."""
 
 
+class MeshArrays(NamedTuple):
+    """What a :class:`Mesh` stores, as :func:`validate_mesh` returns it: read-only float64 /
+    int64 arrays (shapes in the module docstring) and the notes on what validation did."""
+
+    positions: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray
+    colors: np.ndarray | None
+    model_matrix: np.ndarray
+    crease_angle: float | None
+    notes: tuple[str, ...]
+    tangents: np.ndarray | None
+    normals_source: str
+
+
+def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | None = None,
+                  colors: ArrayLike | None = None, model_matrix: ArrayLike | None = None,
+                  crease_angle: float | None = None, notes: Sequence[str] = (),
+                  tangents: ArrayLike | None = None) -> MeshArrays:
+    """Check a mesh's inputs and return the arrays it stores (a pure function: the inputs are
+    not modified).  SceneError names the field and what is allowed.
+
+    Steps: positions (N, 3) finite; faces (F, 3) indices into them; the model matrix affine and
+    invertible; colours (N, 3) >= 0; then the normals -- given ones normalised, else
+    area-weighted, or with ``crease_angle`` split at creases (re-indexing positions, faces,
+    colours and tangents and noting the split) -- and last the tangents against the normals.
+    """
+    pos = v.float_array(positions, "positions", (-1, 3))
+    if len(pos) == 0:
+        raise SceneError("positions: the mesh has no vertices")
+    idx = v.index_array(faces, "faces", len(pos))
+    if len(idx) == 0:
+        raise SceneError("faces: the mesh has no faces")
+    matrix = _model_matrix(model_matrix)
+    col = None if colors is None else \
+        v.float_array(colors, "colors", (len(pos), 3), nonnegative=True)
+    tan = None if tangents is None else v.float_array(tangents, "tangents", (len(pos), 3))
+    notes = tuple(str(n) for n in notes)
+    if crease_angle is not None:
+        angle = v.finite_float(crease_angle, "crease_angle", minimum=0.0, maximum=180.0)
+        if normals is not None:
+            raise SceneError("crease_angle: computes the normals, but normals were given; "
+                             "pass normals=None or leave crease_angle out")
+        index, idx, nrm = creased_normals(pos, idx, angle, face_cross(pos, idx))
+        if len(index) > len(pos):
+            notes += (f"split {len(pos)} vertices into {len(index)} at edges sharper than "
+                      f"{angle:g}°",)
+        pos, col, tan = pos[index], None if col is None else col[index], \
+            None if tan is None else tan[index]
+        crease_angle, source = angle, f"area-weighted, crease {angle:g}°"
+    elif normals is None:
+        nrm, source = _accumulate_normals(face_cross(pos, idx), idx, len(pos)), "area-weighted"
+    else:
+        # unit length in float64 now: a 1e39 normal would be Inf in float32, a 1e-40 one a
+        # denormal GL flushes to 0; the shaders renormalise anyway
+        nrm = safe_normalize_rows(v.float_array(normals, "normals", (len(pos), 3)))
+        source = "given"
+    if tan is not None:
+        tan = checked_tangents(tan, nrm, used_vertices(idx, len(pos)))
+    for arr in (pos, idx, nrm, col, tan):
+        if arr is not None:
+            arr.setflags(write=False)
+    return MeshArrays(pos, idx, nrm, col, matrix, crease_angle, notes, tan, source)
+
+
 @v.known_arguments
-@dataclass(frozen=True, eq=False, repr=False)
+@dataclass(frozen=True, eq=False, repr=False, init=False)
 class Mesh:
     """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).
 
-    normals=None computes area-weighted vertex normals; ``normals_source`` says which was used.
-    crease_angle (degrees, with normals=None): edges whose faces meet at a sharper angle keep
-    split normals (their vertices are duplicated, so ``positions`` may grow).
-    Given normals are stored normalised (float64); zero-length ones stay zero (and warn).
-    ``notes`` says what loading did to the geometry (merged or split vertices).
-    tangents: optional (N, 3) per-vertex tangents (any length; stored unit), needed by
-    anisotropic BRDFs (``Material(brdf=AnisotropicBrdfTable)``); :meth:`with_tangents` derives
-    them from a fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong
-    shape are SceneErrors naming ``tangents``.
+    Parameters
+    ----------
+    positions : (N, 3) array_like
+        Vertex positions, object space.
+    faces : (F, 3) array_like of int
+        Vertex indices per triangle, counter-clockwise = front.
+    normals : (N, 3) array_like or None
+        Vertex normals (stored unit; zero-length ones stay zero and warn); None computes
+        area-weighted ones.  ``normals_source`` says which was used.
+    colors : (N, 3) array_like or None
+        Linear RGB per vertex, multiplying ka and kd.
+    material : Material or None
+        None: ``Material()``.
+    model_matrix : (4, 4) array_like or None
+        Object to world, affine; None: identity.
+    name : str
+        Names the mesh in warnings and reports.
+    crease_angle : float or None
+        Degrees, with normals=None: edges whose faces meet at a sharper angle keep split
+        normals (their vertices are duplicated, so ``positions`` may grow).
+    notes : sequence of str
+        What loading did to the geometry (merged or split vertices); validation may add some.
+    tangents : (N, 3) array_like or None
+        Per-vertex tangents (any length; stored unit), needed by anisotropic BRDFs
+        (``Material(brdf=AnisotropicBrdfTable)``); :meth:`with_tangents` derives them from a
+        fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong shape
+        are SceneErrors naming ``tangents``.
+
     Meshes compare by identity, so renderers can cache their GPU buffers.
     """
 
     positions: np.ndarray
     faces: np.ndarray
-    normals: np.ndarray | None = None
+    normals: np.ndarray
     colors: np.ndarray | None = None
     material: Material = field(default_factory=Material)
-    model_matrix: np.ndarray | None = None
+    model_matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     name: str = "mesh"
     crease_angle: float | None = None
     notes: tuple[str, ...] = ()
     tangents: np.ndarray | None = None
+    normals_source: str = field(default="given", init=False)
 
-    def __post_init__(self):
-        pos = v.float_array(self.positions, "positions", (-1, 3))
-        if len(pos) == 0:
-            raise SceneError("positions: the mesh has no vertices")
-        faces = v.index_array(self.faces, "faces", len(pos))
-        if len(faces) == 0:
-            raise SceneError("faces: the mesh has no faces")
-        object.__setattr__(self, "positions", pos)
-        object.__setattr__(self, "faces", faces)
-        if not isinstance(self.material, Material):
+    def __init__(self, positions: ArrayLike, faces: ArrayLike,
+                 normals: ArrayLike | None = None, colors: ArrayLike | None = None,
+                 material: Material | None = None, model_matrix: ArrayLike | None = None,
+                 name: str = "mesh", crease_angle: float | None = None,
+                 notes: Sequence[str] = (), tangents: ArrayLike | None = None):
+        material = Material() if material is None else material
+        if not isinstance(material, Material):
             raise SceneError(f"material: expected a glshade.Material, got "
-                             f"{type(self.material).__name__}")
-        object.__setattr__(self, "model_matrix", _model_matrix(self.model_matrix))
-        if self.colors is not None:
-            colors = v.float_array(self.colors, "colors", (len(pos), 3), nonnegative=True)
-            object.__setattr__(self, "colors", colors)
-        object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
-        if self.tangents is not None:
-            object.__setattr__(self, "tangents", v.float_array(self.tangents, "tangents",
-                                                               (len(pos), 3)))
-        source = "given"
-        if self.crease_angle is not None:
-            normals, source = self._creased(), f"area-weighted, crease {self.crease_angle:g}°"
-        elif self.normals is None:
-            normals, source = _accumulate_normals(self._face_cross, faces, len(pos)), \
-                "area-weighted"
-            normals.setflags(write=False)
-        else:
-            # unit length in float64 now: a 1e39 normal would be Inf in float32, a 1e-40 one
-            # a denormal GL flushes to 0; the shaders renormalise anyway
-            normals = safe_normalize_rows(v.float_array(self.normals, "normals", (len(pos), 3)))
-            normals.setflags(write=False)
-        object.__setattr__(self, "normals", normals)
-        object.__setattr__(self, "normals_source", source)
-        if self.tangents is not None:
-            object.__setattr__(self, "tangents", checked_tangents(
-                self.tangents, normals, self._used_vertices))
+                             f"{type(material).__name__}")
+        arrays = validate_mesh(positions, faces, normals, colors, model_matrix, crease_angle,
+                               notes, tangents)
+        self._store(arrays, material, name)
         _warn_degenerate(self)
 
-    def with_tangents(self, axis=(1.0, 0.0, 0.0)) -> "Mesh":
+    def _store(self, arrays: MeshArrays, material: Material, name: str) -> None:
+        """Set every field once, as a frozen dataclass's own ``__init__`` does."""
+        values = {**arrays._asdict(), "material": material, "name": name}
+        for f in fields(self):
+            object.__setattr__(self, f.name, values[f.name])
+
+    @property
+    def arrays(self) -> MeshArrays:
+        """The validated arrays this mesh stores."""
+        return MeshArrays(*(getattr(self, name) for name in MeshArrays._fields))
+
+    def with_tangents(self, axis: ArrayLike = (1.0, 0.0, 0.0)) -> Mesh:
         """This mesh with tangents derived from the fixed object-space ``axis`` projected onto
         each vertex's tangent plane (a brushing direction); SceneError naming ``axis`` where it
-        is parallel to a normal."""
-        import copy
-
+        is parallel to a normal.  The geometry is the same, bit for bit; the identity is new."""
         t = tangents_from_axis(self.normals, axis, self._used_vertices)
         t.setflags(write=False)
-        out = copy.copy(self)       # the same validated geometry, bit for bit; a new identity
-        object.__setattr__(out, "tangents", t)
+        out = object.__new__(type(self))
+        out._store(self.arrays._replace(tangents=t), self.material, self.name)
         return out
 
     @property
     def _used_vertices(self) -> np.ndarray:
-        used = np.zeros(len(self.positions), bool)
-        used[self.faces.reshape(-1)] = True
-        return used
-
-    def _creased(self) -> np.ndarray:
-        """Split vertices at creases (re-indexing positions, faces, colours); the normals."""
-        angle = v.finite_float(self.crease_angle, "crease_angle", minimum=0.0, maximum=180.0)
-        if self.normals is not None:
-            raise SceneError("crease_angle: computes the normals, but normals were given; "
-                             "pass normals=None or leave crease_angle out")
-        n_before = len(self.positions)
-        index, faces, normals = creased_normals(self.positions, self.faces, angle,
-                                                face_cross(self.positions, self.faces))
-        object.__setattr__(self, "crease_angle", angle)
-        object.__setattr__(self, "positions", self.positions[index])
-        object.__setattr__(self, "faces", faces)
-        if self.colors is not None:
-            object.__setattr__(self, "colors", self.colors[index])
-        if self.tangents is not None:
-            object.__setattr__(self, "tangents", self.tangents[index])
-        if len(index) > n_before:
-            object.__setattr__(self, "notes", self.notes + (
-                f"split {n_before} vertices into {len(index)} at edges sharper than "
-                f"{angle:g}°",))
-        for arr in (self.positions, self.faces, self.colors, normals):
-            if arr is not None:
-                arr.setflags(write=False)
-        return normals
+        return used_vertices(self.faces, len(self.positions))
 
     @classmethod
     def from_trimesh(cls, tm, material: Material | None = None, *, vertex_colors: bool = True,
@@ -258,6 +303,13 @@ class Mesh:
         return len(self.faces)
 
 
+def used_vertices(faces: np.ndarray, n: int) -> np.ndarray:
+    """(n,) bool: the vertices some face uses."""
+    used = np.zeros(n, bool)
+    used[faces.reshape(-1)] = True
+    return used
+
+
 def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(F, 3) float64 (v1 - v0) x (v2 - v0), written out per coordinate on contiguous
     columns (np.cross, or the same on (F, 3) rows, is several times slower)."""
@@ -343,9 +395,7 @@ def _warn_degenerate(mesh: Mesh) -> None:
     n = mesh.normals
     zero_n = np.nonzero((n[:, 0] == 0) & (n[:, 1] == 0) & (n[:, 2] == 0))[0]
     if len(zero_n):
-        used = np.zeros(len(mesh.positions), bool)
-        used[mesh.faces.reshape(-1)] = True
-        zero_n = zero_n[used[zero_n]]
+        zero_n = zero_n[mesh._used_vertices[zero_n]]
     if len(zero_n):
         warnings.warn(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
                       f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
