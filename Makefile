@@ -50,8 +50,8 @@ FUZZ_EXAMPLES ?= 2000
 fuzz: system $(STAMP)
 	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz
 
-# speed bench, the accuracy sweep (issue 4; its plot and FLIP packages come with the
-# test extra), both into docs/bench/; then the BRDF report (issue 17) into docs/brdf/arbitrary.md.
+# speed bench, the accuracy sweep (its plot and FLIP packages come with the
+# test extra), both into docs/bench/; then the BRDF report into docs/brdf/arbitrary.md.
 # The bench extra adds meshoptimizer (vertex-cache rows; compiled, so it may fail: then they
 # are skipped and the report says so); the plugin's per-test cost goes to docs/bench/plugin.md
 bench: system $(STAMP)

@@ -156,7 +156,7 @@ class DiffReport:
             f, **pil_png(srgb=True)))            # heat colours are display (sRGB) colours
 
     def __repr__(self) -> str:
-        verdict = "; ".join(self.failures()) or "within the DESIGN targets"
+        verdict = "; ".join(self.failures()) or "within the accuracy targets"
         return (f"DiffReport({self.size[0]}x{self.size[1]}: interior max {self.interior.max} "
                 f"({self.interior.at_1:,} px at 1, {self.interior.at_2_or_more:,} at >=2 of "
                 f"{self.interior.pixels:,}), silhouette max {self.silhouette.max}, coverage "

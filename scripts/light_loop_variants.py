@@ -1,4 +1,4 @@
-"""How the fragment stage's light loop costs on llvmpipe (issue 16, item 3): one full-screen
+"""How the fragment stage's light loop costs on llvmpipe: one full-screen
 quad at 512^2, N directional diffuse + Blinn lights per pixel, the light data read five ways:
 
   ubo-const   a std140 uniform block array, loop bound a compile-time constant (glshade today)

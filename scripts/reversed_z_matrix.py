@@ -1,7 +1,7 @@
-"""Reversed-Z on the whole GL-vs-reference matrix (issue 13): the 288 scenes of
+"""Reversed-Z on the whole GL-vs-reference matrix: the 288 scenes of
 tests/reference/test_gl_vs_reference.py (3 shadings x 2 specular models x 4 light sets x 6 meshes
 x 2 projections) with ``Camera(depth="reversed")``.  For each scene: GL against the reference
-to the DESIGN targets (the matrix's float bound 3e-5 + 1e-7 ns), coverage identical, and the GL
+to the accuracy targets (the matrix's float bound 3e-5 + 1e-7 ns), coverage identical, and the GL
 image bit for bit equal to the same scene's with standard depth.  The test suite runs 18 of
 these (tests/gl/test_reversed_z.py); this runs all of them in a few minutes.
 

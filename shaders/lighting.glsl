@@ -27,7 +27,7 @@ uniform float u_roughness;  // Beckmann rms slope m (cook-torrance)
 uniform float u_ior;    // index of refraction > 1 (cook-torrance Fresnel)
 uniform vec3 u_Ia;      // scene ambient intensity
 
-// Lights live in one std140 uniform block (glshade/lightset.py light_block packs it); every
+// Lights live in one std140 uniform block (glshade/plan/lightset.py light_block packs it); every
 // entry is a vec4 whose xyz (or x, y) is used. Light counts are compile-time loop bounds.
 #define NUM_LIGHTS (NUM_DIRECTIONAL_LIGHTS + NUM_POINT_LIGHTS + NUM_SPOT_LIGHTS)
 #if NUM_LIGHTS > 0

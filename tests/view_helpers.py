@@ -22,7 +22,7 @@ CHROMIUM = os.environ.get("GLSHADE_CHROMIUM", "/usr/bin/chromium")
 FLAGS = ["--use-angle=gl-egl", "--ignore-gpu-blocklist"]
 RENDERER_MUST_CONTAIN = "llvmpipe"
 SIZE = (256, 160)
-# glshade's accuracy target (DESIGN.md), the default Tolerance: interior <= 1 level, <= 0.05 %
+# glshade's accuracy target (docs/design.md), the default Tolerance: interior <= 1 level, <= 0.05 %
 # of interior pixels above 0, silhouette <= 1, coverage identical
 TOLERANCE = gs.Tolerance()
 FIX = ("`make system` as root installs them (scripts/setup-system.sh), or: "

@@ -1,4 +1,4 @@
-"""The measured numbers of docs/brdf/ (issue 17): gonioreflectometer checks with their errors,
+"""The measured numbers of docs/brdf/: gonioreflectometer checks with their errors,
 SH truncation against the band limit L, rays per second, and the frame-time cost of a
 tabulated BRDF against Cook-Torrance at 512^2.  Each function returns plain rows (dicts)."""
 from __future__ import annotations

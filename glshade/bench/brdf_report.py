@@ -1,4 +1,4 @@
-"""``python -m glshade.bench.brdf_report --out docs/brdf``: docs/brdf/arbitrary.md (issue 17):
+"""``python -m glshade.bench.brdf_report --out docs/brdf``: docs/brdf/arbitrary.md:
 checks, SH truncation, rays/s, frame-time cost (glshade/bench/brdf_numbers.py), lobe plots of
 simulated BRDFs beside their closed forms (glshade/brdf/fileplot.py), and a rendered
 comparison panel (Phong, Cook-Torrance, simulated velvet, simulated brushed metal with

@@ -1,4 +1,4 @@
-"""The Markdown text of docs/brdf/README.md from the numbers of brdf_report.main."""
+"""The Markdown text of docs/brdf/arbitrary.md from the numbers of brdf_report.main."""
 from __future__ import annotations
 
 import platform

@@ -1,4 +1,4 @@
-"""Many ranged lights, naive against tiled light lists (issue 16, item 3).
+"""Many ranged lights, naive against tiled light lists.
 
 ``glshade bench many-lights`` (``python -m glshade.bench.many_lights``): a 40 x 40 floor and
 36 spheres under 1 ... 1024 ranged point lights; per size and shading, the frame time with

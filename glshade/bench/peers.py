@@ -1,4 +1,4 @@
-"""``glshade bench speed`` peer table (issue 13): glshade against raw moderngl, VTK (PyVista)
+"""``glshade bench speed`` peer table: glshade against raw moderngl, VTK (PyVista)
 and pyrender on the same icosphere, every configuration in its own process.
 
 Scene: icosphere of 1,280 / 20,480 / 327,680 triangles (radius 1, analytic normals), one point

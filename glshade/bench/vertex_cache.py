@@ -1,5 +1,5 @@
 """``python -m glshade.bench.vertex_cache``: does vertex-cache ordering of the triangles pay on
-this GL device (issue 13)?  The 327,680-triangle icosphere drawn in its own order, in the order
+this GL device?  The 327,680-triangle icosphere drawn in its own order, in the order
 meshoptimizer's ``optimize_vertex_cache`` gives (if the package is installed), each also with
 its vertices renumbered in first-use order ("+ fetch": sequential vertex reads), and shuffled
 (the control: how much the device cares about order at all), and the shuffled order

@@ -17,7 +17,7 @@ from glshade.model.scene import Scene
 CULL_MODES = ("auto", "none", "back", "front")
 # A light is dropped for a mesh only when it cannot add this many 8-bit levels anywhere on the
 # mesh's bounding sphere: then at most ~this fraction of pixels can round differently, inside
-# the DESIGN section 6 budget of 0.05 % of interior pixels at 1 level.
+# the accuracy targets' budget (docs/design.md) of 0.05 % of interior pixels at 1 level.
 LIGHT_THRESHOLD_LEVELS = 5e-4
 
 

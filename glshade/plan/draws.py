@@ -131,7 +131,7 @@ def _parts(parts) -> tuple:
 
 def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str]:
     """(shading, reason) for ``shading="auto"``: flat where lighting is constant over each
-    face, Gouraud where the edge-angle rule (glshade.plan.gouraud_rule, research/accuracy.md G8/G9)
+    face, Gouraud where the edge-angle rule (glshade.plan.gouraud_rule; docs/design.md)
     predicts it within ``max_error`` levels of per-fragment lighting, Phong otherwise."""
     from glshade.plan.gouraud_rule import lighting_terms, required_edge_angle
 

@@ -1,7 +1,7 @@
 """Scene lights and materials packed into arrays, as both backends consume them.
 
 Positions are *eye-relative* (world position minus camera eye, subtracted in float64), so a
-scene far from the origin shades exactly as one at the origin (DESIGN section 3).
+scene far from the origin shades exactly as one at the origin (docs/design.md, Conventions).
 """
 from __future__ import annotations
 

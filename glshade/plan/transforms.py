@@ -1,6 +1,6 @@
 """Camera and model matrices, built in float64 with pyrr (column-vector convention: M @ v).
 
-Camera-relative precision (DESIGN section 3): the eye position is subtracted in float64 before
+Camera-relative precision (docs/design.md, Conventions): the eye position is subtracted in float64 before
 anything becomes float32.  Every matrix here maps *mesh-local* coordinates (positions minus the
 mesh origin) so the values reaching the GPU are small wherever the scene sits.
 """

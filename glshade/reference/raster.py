@@ -1,4 +1,4 @@
-"""A vectorised NumPy triangle rasterizer that follows llvmpipe's rules (DESIGN section 5).
+"""A vectorised NumPy triangle rasterizer that follows llvmpipe's rules (docs/design.md).
 
 * window coordinates in float32 as GL computes them: ndc = clip.xyz / clip.w, then
   x_win = ndc.x * W/2 + W/2 (and likewise y, z_win = ndc.z * 0.5 + 0.5; with reversed-Z's

@@ -3,7 +3,7 @@ both backends.  Every edge value reaches the shaders through buffers and uniform
 literals, which Mesa folds with host math).  For each case and shading the report gives the
 largest error against the float64 reference in 8-bit levels, the relative float error on
 covered pixels, the count of non-finite values in either image and pass / fail against the
-DESIGN section 6 targets; cases with a reference image of their own (the same scene at the
+accuracy targets (docs/design.md); cases with a reference image of their own (the same scene at the
 origin, at unit scale) are compared with that too.
 """
 from __future__ import annotations
@@ -134,7 +134,7 @@ def cases() -> list[Case]:
             SpotLight(position=(2, 0, 2), direction=(-1, 0, -1), cutoff=90.0, exponent=0.0),
             SpotLight(position=(0, 2, 2), direction=(0, -1, -1), cutoff=30.0, exponent=1e4)]),
              float_tolerance=2e-5 + 2.5e-7 * 1e4,
-             note="pow(x, 1e4) in float32: relative error ~1.1e-7 * exponent (accuracy.md 1.1)"),
+             note="pow(x, 1e4) in float32: relative error ~1.1e-7 * exponent (docs/design.md)"),
         Case("lights: grazing (N.L ~ 0 across the view)", _base(lights=[
             DirectionalLight(direction=(0.3, 0.4, 3.6))])),
         Case("lights: back-lit terminator", _base(lights=[
@@ -233,7 +233,7 @@ def run(renderer: Renderer, selected=None) -> list[dict]:
 
 def check_case(renderer, case: Case, shading: str) -> dict:
     """One row of the report: ``case`` rendered with ``shading`` on GL and the reference (and
-    its baseline on GL), judged against the DESIGN section 6 targets."""
+    its baseline on GL), judged against the accuracy targets (docs/design.md)."""
     gl = renderer.render(case.scene, shading, **case.options)
     ref = render_reference(case.scene, shading, renderer.size, **case.options)
     nonfinite = int((~np.isfinite(gl.color)).sum() + (~np.isfinite(ref.color)).sum())

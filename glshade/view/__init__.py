@@ -7,7 +7,7 @@ glshade's own GLSL turned into GLSL ES 3.00.
 * :mod:`glshade.view.server`: the 127.0.0.1 server that serves only that page.
 * :mod:`glshade.view.notebook`: ``gs.view(scene)``, an IFrame of the page.
 
-``assets/page.html`` and the scripts ``assets/core.js``, ``draw.js``, ``view.js`` are package
+``glshade/view/assets/page.html`` and the scripts ``core.js``, ``draw.js``, ``view.js`` are package
 data (plain JavaScript, no build step, no library).
 """
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The `glshade view` page: one self-contained HTML file (no network fetch of any kind).
 
-The template ``assets/page.html`` and the scripts ``assets/core.js``, ``draw.js`` and
+The template ``glshade/view/assets/page.html`` and the scripts ``core.js``, ``draw.js`` and
 ``view.js`` (joined in that order into the page's one script) ship in the wheel; the scene's
 data (:func:`glshade.view.data.page_data`) is embedded as JSON.  Also the inputs the command
 accepts: a scene file, a mesh file (framed by :func:`mesh_scene`), or nothing (the built-in

@@ -1,4 +1,4 @@
-"""Run time against error (issue 4): the quick accuracy sweep, its invariants, the ray-cast
+"""Run time against error: the quick accuracy sweep, its invariants, the ray-cast
 ground truth, the Gouraud-enough rule and the advisor.  GL tests never skip.
 
 Stated ranges (measured on llvmpipe, 256², icosphere levels 1-5, ns 32, R.V):

@@ -1,4 +1,4 @@
-"""A real distributed run (issue 19): the tests start ``dask scheduler`` and ``dask worker``
+"""A real distributed run: the tests start ``dask scheduler`` and ``dask worker``
 processes with Dask's own command-line tools (127.0.0.1 only, ports chosen by the scheduler
 and read from its scheduler file, every process stopped at the end, every wait bounded) and
 run ``glshade batch --engine dask --scheduler tcp://127.0.0.1:PORT`` on them:

@@ -1,4 +1,4 @@
-"""A job that crashes its worker is quarantined, not contagious (issue 19): among 200 jobs,
+"""A job that crashes its worker is quarantined, not contagious: among 200 jobs,
 one uses a mesh file that makes the worker process abort (SIGABRT, through the documented
 debugging variable GLSHADE_DEBUG_CRASH_ON_MESH, scoped to that file name); the jobs in flight
 on the dying worker run again alone, the culprit crashes alone twice and is recorded as failed

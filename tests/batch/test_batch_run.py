@@ -43,7 +43,7 @@ def test_images_match_direct_renders_and_meshes_load_once_per_worker(tmp_path, m
     assert all(w["mesh_loads"] == 1 for w in workers.values())  # 2 materials, 1 geometry
     jobs = load_manifest(m)
     for i in (0, 1, 3):
-        # sRGB by default, drawn into GL's 8-bit sRGB target as batch does (issues 13, 15)
+        # sRGB by default, drawn into GL's 8-bit sRGB target as batch does
         want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer,
                       dtype="uint8", srgb=True)
         got = np.asarray(Image.open(jobs[i].output))

@@ -1,4 +1,4 @@
-"""Smoke version of the peer table of ``glshade bench speed`` (issue 13): a few configurations,
+"""Smoke version of the peer table of ``glshade bench speed``: a few configurations,
 each in its own process, at a small size; the full run is ``make bench``."""
 import numpy as np
 

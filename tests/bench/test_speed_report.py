@@ -1,4 +1,4 @@
-"""The speed report's format (issue 15): min/median/max and frame counts per row, a machine /
+"""The speed report's format: min/median/max and frame counts per row, a machine /
 GL / version / date header, and the same numbers as JSON and CSV beside the Markdown."""
 import csv
 import json

@@ -1,4 +1,4 @@
-"""Quick versions of two `make bench` sections (issue 13): vertex-cache ordering (its cache
+"""Quick versions of two `make bench` sections: vertex-cache ordering (its cache
 models, and that no order changes a pixel) and the plugin's float vs 8-bit per-test cost."""
 import numpy as np
 

@@ -41,7 +41,7 @@ def test_render_png_and_npy_in_a_subprocess(tmp_path):
     color = np.load(npy)
     assert color.shape == (48, 64, 3) and color.dtype == np.float32
     assert png_depth(png) == 8
-    # the default PNG is sRGB-encoded and says so (issue 15); the .npy stays linear
+    # the default PNG is sRGB-encoded and says so; the .npy stays linear
     np.testing.assert_array_equal(np.asarray(Image.open(png)), gs.quantize(color, srgb=True))
     assert Image.open(png).info.get("srgb") == 0
     assert sorted(x.name for x in tmp_path.iterdir()) == ["t.npy", "t.png"]  # no temp files

@@ -1,4 +1,4 @@
-"""Every PNG says how it is encoded; --srgb (default) / --linear on every command (issue 15)."""
+"""Every PNG says how it is encoded; --srgb (default) / --linear on every command."""
 import json
 from pathlib import Path
 

@@ -1,4 +1,4 @@
-"""``glshade render MESHFILE`` and ``glshade compare MESHFILE``: the default studio (issue 15)."""
+"""``glshade render MESHFILE`` and ``glshade compare MESHFILE``: the default studio."""
 from pathlib import Path
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""One option language across commands (issue 15): WxH sizes, --shading auto, output folders
+"""One option language across commands: WxH sizes, --shading auto, output folders
 created, turntable frames beside -o, compare --samples, "did you mean"."""
 from pathlib import Path
 

@@ -339,7 +339,7 @@ def test_save_never_exposes_a_partial_file(tmp_path, monkeypatch):
     assert not [p for p in tmp_path.iterdir() if p.name != "new.png"]
 
 
-# ---- the fast path (issue 13) against the definition, bit for bit ---------------------------
+# ---- the fast path against the definition, bit for bit ---------------------------
 
 def definition(c, srgb=False, bits=8):
     """The formula quantize() had before its fast path: float64 sRGB, then

@@ -1,4 +1,4 @@
-"""Fuzzing job manifests (issue 19): generated JSON Lines -- valid jobs, jobs with wrong types,
+"""Fuzzing job manifests: generated JSON Lines -- valid jobs, jobs with wrong types,
 unknown keys, bad sizes, outputs that clash or point at inputs, cut or garbled lines, blank
 lines -- are validated by ``load_manifest``: it returns every job, or raises ManifestError
 whose every message starts ``MANIFEST:LINE:`` with the number of a line that exists; never

@@ -1,4 +1,4 @@
-"""Fuzzing mesh files (issue 19): OBJ, PLY (binary and ASCII), STL (binary and ASCII), OFF and
+"""Fuzzing mesh files: OBJ, PLY (binary and ASCII), STL (binary and ASCII), OFF and
 GLB, each truncated, overwritten with garbage, given a huge element count in its header, or
 given NaN / Inf coordinates.  ``load_mesh`` either returns a Mesh whose every value is finite
 or raises SceneError naming the file -- never another exception, never a hang (each example

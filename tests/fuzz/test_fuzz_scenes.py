@@ -1,4 +1,4 @@
-"""Fuzzing scene files (issue 19): generated TOML and JSON documents -- valid ones, ones with
+"""Fuzzing scene files: generated TOML and JSON documents -- valid ones, ones with
 wrong types, out-of-range values, unknown keys, NaN / Inf, and text mutations (cuts, inserted
 bytes) -- go through ``glshade render`` (in-process, the real CLI).  Each either renders
 (exit 0, the PNG written) or exits 2 with one line ``glshade: error: ...`` (several unknown

@@ -31,7 +31,7 @@ def test_gaps_of_four_depth_steps_are_resolved(renderer, z, near, far):
 
 def test_depth_step_matches_the_formula():
     cam = gs.Camera(near=0.1, far=1000.0)
-    # accuracy.md 3.2: about 6e-5 world units at z = 10 for near 0.1, far 1000, 24 bits
+    # docs/design.md: about 6e-5 world units at z = 10 for near 0.1, far 1000, 24 bits
     assert depth_step(cam, 10.0) == pytest.approx(6.0e-5, rel=0.02)
     ortho = gs.Camera(projection="orthographic", near=0.1, far=1000.0)
     assert depth_step(ortho, 10.0) == pytest.approx(999.9 / (2**24 - 1))

@@ -1,4 +1,4 @@
-"""Reversed-Z (issue 13): ``Camera(depth="reversed")`` draws into a float32 depth attachment with
+"""Reversed-Z: ``Camera(depth="reversed")`` draws into a float32 depth attachment with
 glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE) and a ``greater`` test, and the NumPy reference
 follows the same rules, so near/far = 1e6 resolves 0.01 % gaps at every distance on both."""
 import math
@@ -126,7 +126,7 @@ def test_depth_step_matches_the_measured_step(small, depth, z):
                                          ("ico3", "point")])
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
 def test_gl_matches_reference_with_reversed_z(renderer, shading, mesh, lights, projection):
-    """An ordinary scene with reversed-Z: GL vs reference to the DESIGN targets with identical
+    """An ordinary scene with reversed-Z: GL vs reference to the accuracy targets with identical
     coverage, the same image as with standard depth, and the same eye depth."""
     scene = helpers.scene(mesh, lights, projection)
     rev = scene.replace(camera=replace(scene.camera, depth="reversed"))

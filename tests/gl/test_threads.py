@@ -1,4 +1,4 @@
-"""Threads (issue 19): an EGL context is current in one thread at a time.  A Renderer makes
+"""Threads: an EGL context is current in one thread at a time.  A Renderer makes
 its context current in the calling thread only for the duration of each call, under its
 lock, so one Renderer shared by two threads gives every frame exactly as a single thread
 does, and two renderers in two threads render side by side.  The GIL's switch interval is

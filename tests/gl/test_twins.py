@@ -132,7 +132,7 @@ def test_specular(renderer, model, ns):
     cpu = lighting.specular(Nn, L, V, ns, model)
     grazing = np.abs(np.sum(Nn * L, 1)) < 1e-6   # N.L sign may differ in float32
     assert (cpu[~grazing] > 0.5).sum() > 50, "highlights must be sampled"
-    # pow(x, ns) on llvmpipe has relative error ~1.1e-7 * ns (research/accuracy.md 1.1), and the
+    # pow(x, ns) on llvmpipe has relative error ~1.1e-7 * ns (docs/design.md, Measured on llvmpipe), and the
     # float32 rounding of x = R.V (about 1 ulp) adds as much again: measured 2.25e-7 * ns at
     # ns = 1024 on random inputs, so the per-term bound is 2e-5 + 2.5e-7 * ns.
     np.testing.assert_allclose(gpu[~grazing], cpu[~grazing], atol=2e-5 + 2.5e-7 * ns, rtol=0)

@@ -1,4 +1,4 @@
-"""Mesh files keep shared vertices (STL merged), and crease angles split sharp edges (issue 15)."""
+"""Mesh files keep shared vertices (STL merged), and crease angles split sharp edges."""
 import numpy as np
 import pytest
 import trimesh

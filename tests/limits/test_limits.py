@@ -1,4 +1,4 @@
-"""Resource limits (issue 19): a pixel budget per image, a triangle budget per scene and the
+"""Resource limits: a pixel budget per image, a triangle budget per scene and the
 memory a run needs against MemAvailable, each refused with an error that names the field and
 the option raising the limit, before any GL allocation -- on the Python API, ``glshade
 render`` (``--size 16384x16384`` and a scene file asking for it) and manifests (line numbers,

@@ -1,4 +1,4 @@
-"""Camera.fit frames meshes of any size anywhere, perspective and orthographic (issue 15)."""
+"""Camera.fit frames meshes of any size anywhere, perspective and orthographic."""
 import numpy as np
 import pytest
 import trimesh

@@ -1,4 +1,4 @@
-"""The closedness test behind cull="auto" (issue 13): exact, vectorised on sorted edge keys,
+"""The closedness test behind cull="auto": exact, vectorised on sorted edge keys,
 against trimesh's graph-based answer on closed, faceted, open, flipped and mirrored meshes;
 and the bincount normals against np.add.at, bit for bit."""
 import warnings

@@ -279,7 +279,7 @@ def test_diffuse_is_clamped_lambert():
 
 def reference_shade(Pw, N, V, c, mat, Ia, lights, model):
     """I = ke + ka*c*Ia + sum att*spot*Il*(kd*c*max(N.L,0) + ks*S), one point, world space,
-    written out directly from DESIGN section 1."""
+    written out directly from the equation in docs/design.md."""
     ke, ka, kd, ks = (np.array(x) for x in (mat.emissive, mat.ambient, mat.diffuse,
                                              mat.specular))
     I = ke + ka * c * np.array(Ia)

@@ -1,4 +1,4 @@
-"""Compact reprs: one to three lines, shapes and key numbers, never whole arrays (issue 15)."""
+"""Compact reprs: one to three lines, shapes and key numbers, never whole arrays."""
 import numpy as np
 import pytest
 
@@ -47,10 +47,10 @@ def test_frame_and_diff_reprs(renderer, scene):
     compact(frame, "256x256 phong from gl", f"{covered:,} px covered", "256x256x3 float32")
     ref = gs.render_reference(scene, size=(256, 256))
     compact(gs.diff(frame, ref), "DiffReport(256x256: interior max", "coverage mismatches 0",
-            "within the DESIGN targets")
+            "within the accuracy targets")
     flipped = gs.diff(frame.color[::-1].copy(), ref)
     compact(flipped, "interior max")
-    assert "within the DESIGN targets" not in repr(flipped)
+    assert "within the accuracy targets" not in repr(flipped)
 
 
 def test_advice_repr(scene):

@@ -1,4 +1,4 @@
-"""Warnings, never silence: empty frames say why, unlit scenes say so (issue 15)."""
+"""Warnings, never silence: empty frames say why, unlit scenes say so."""
 import warnings
 
 import pytest

@@ -1,5 +1,5 @@
 """Each skip is taken when it should be (read from the key / plan actually used), and images
-with and without it agree within the DESIGN section 6 targets."""
+with and without it agree within the accuracy targets (docs/design.md)."""
 import numpy as np
 import pytest
 

@@ -1,7 +1,7 @@
 """shading="adaptive" on the GL backend: within max_error of pure Phong on the accuracy
 sweep's scenes (tessellations, ns 1 .. 1000, several lights) -- interior and at the seams
 between vertex-lit and fragment-lit triangles -- and GL against the reference within the
-DESIGN section 6 targets, with the same per-triangle split."""
+accuracy targets (docs/design.md), with the same per-triangle split."""
 import numpy as np
 import pytest
 

@@ -1,5 +1,5 @@
 """Anisotropic BRDFs (Material(brdf=AnisotropicBrdfTable)) measured against per-vertex tangents
-(Mesh.tangents, Mesh.with_tangents): GL against the float64 reference to the DESIGN targets
+(Mesh.tangents, Mesh.with_tangents): GL against the float64 reference to the accuracy targets
 under flat, Gouraud and Phong; turning the tangents turns the highlight (exactly, on a
 rotation-symmetric set-up); an isotropic BRDF through the anisotropic path equals the
 isotropic path; bad tangents are SceneErrors naming the field."""
@@ -52,7 +52,7 @@ def test_gl_matches_reference(renderer, brushed, mesh, lights, tangents, shading
     gl = renderer.render(scene, shading)
     ref = gs.render_reference(scene, shading, renderer.size)
     assert gl.keys == ref.keys and gl.keys[0].brdf_aniso and gl.keys[0].brdf_table
-    report = gs.assert_close(gl, ref)           # DESIGN section 6 defaults
+    report = gs.assert_close(gl, ref)           # the accuracy targets (docs/design.md)
     assert report.interior.pixels > 1000 and report.coverage_mismatches == 0
     assert float_error_ratio(gl, ref) <= 1.0
     assert ref.color[ref.mask].max() > 0.2       # the BRDF term is really there

@@ -1,5 +1,5 @@
 """Materials with a tabulated BRDF (Material(brdf=...)): GL against the float64 reference to
-the DESIGN section 6 targets under flat, Gouraud and Phong shading, for a table sampled from
+the accuracy targets (docs/design.md) under flat, Gouraud and Phong shading, for a table sampled from
 Cook-Torrance, one read back from a MERL file glshade wrote, and one baked from a simulated
 SH matrix; the variant key, light culling and the GL texture cache; negative controls."""
 import dataclasses
@@ -45,7 +45,7 @@ def test_gl_matches_reference(renderer, tables, source, mesh, lights, shading):
     gl = renderer.render(scene, shading)
     ref = gs.render_reference(scene, shading, renderer.size)
     assert gl.keys == ref.keys and gl.keys[0].brdf_table and not gl.keys[0].specular
-    report = gs.assert_close(gl, ref)           # DESIGN section 6 defaults
+    report = gs.assert_close(gl, ref)           # the accuracy targets (docs/design.md)
     assert report.interior.pixels > 1000 and gl.mask.sum() > 2000
     assert float_error_ratio(gl, ref) <= 1.0
     lit = ref.color[ref.mask] - np.asarray(scene.ambient) * np.asarray(

@@ -1,6 +1,6 @@
 """specular_model="cook-torrance": the renderer's term against glshade.brdf, the culling bound,
-the variant key and its skips, and GL against the float64 reference to the DESIGN section 6
-targets (3 shadings x 4 light sets x roughness 0.1 / 0.3 / 0.6 on the core meshes).
+the variant key and its skips, and GL against the float64 reference to the accuracy targets
+(3 shadings x 4 light sets x roughness 0.1 / 0.3 / 0.6 on the core meshes).
 
 Float tolerance on interior pixels: |I_gl - I_ref| <= 3e-5 + 1e-4 * |I_ref|.  The 3e-5 is the
 core suite's (llvmpipe's varying interpolation, up to 2.7e-5 of the attribute range); the
@@ -41,7 +41,7 @@ def check_gl_vs_reference(renderer, scene, shading):
     gl = renderer.render(scene, shading)
     ref = gs.render_reference(scene, shading, renderer.size)
     assert gl.mask.sum() > 2000
-    report = gs.assert_close(gl, ref)          # DESIGN section 6 defaults
+    report = gs.assert_close(gl, ref)          # the accuracy targets (docs/design.md)
     assert report.interior.pixels > 1000
     assert gl.keys == ref.keys and gl.keys[0].specular_model == "cook-torrance"
     assert float_error_ratio(gl, ref) <= 1.0

@@ -1,11 +1,11 @@
-"""GL vs float64 NumPy reference over the core matrix, to the DESIGN section 6 targets.
+"""GL vs float64 NumPy reference over the core matrix, to the accuracy targets (docs/design.md).
 
 3 shadings x 2 specular models x 4 light sets x 6 meshes x 2 projections.  Each case
 asserts: interior max 1 level with <= 0.05 % of interior pixels at 1 level, silhouette max 1,
 coverage identical (all these meshes lie inside the viewport), float error on interior pixels
-<= 3e-5 + 1e-7 * ns.  (DESIGN's float target is 2e-5 + 1e-7 * ns; on the knot mesh a few single
+<= 3e-5 + 1e-7 * ns.  (The design's float target, docs/design.md, is 2e-5 + 1e-7 * ns; on the knot mesh a few single
 pixels reach 2.8e-5 at ns = 32: llvmpipe's varying interpolation error, measured up to 2.7e-5
-of the attribute range in research/accuracy.md 1.6, amplified by the highlight's slope.  The
+of the attribute range in docs/design.md (Measured on llvmpipe), amplified by the highlight's slope.  The
 accuracy report gives the measured maximum per shading.)
 """
 import pytest
@@ -63,7 +63,7 @@ def test_per_vertex_colors_emissive_and_two_sided(renderer, shading):
         assert all(k.two_sided == two_sided and k.emissive for k in gl.keys[:1])
 
 
-# ---- 8-bit frames from GL (issue 13): the RGBA8 target against the float frame ---------------
+# ---- 8-bit frames from GL: the RGBA8 target against the float frame ---------------
 
 
 

@@ -1,4 +1,4 @@
-"""Property-based: random meshes, materials, lights and cameras render on GL within the DESIGN
+"""Property-based: random meshes, materials, lights and cameras render on GL within the accuracy
 section 6 targets of the reference, with no non-finite value anywhere.
 
 A scene is drawn as a JSON-able dict (``params``) and built by :func:`build`.  When a case
@@ -89,7 +89,7 @@ def check(renderer, p):
     ref = gs.render_reference(scene, p["shading"], SIZE)
     assert np.isfinite(gl.color).all() and np.isfinite(ref.color).all()
     # the float bound of the GL-vs-reference matrix (tests/reference/test_gl_vs_reference.py:
-    # measured max 2.76e-5 at ns 0.5 on llvmpipe; DESIGN's 2e-5 is not met there); with it, a
+    # measured max 2.76e-5 at ns 0.5 on llvmpipe; the design's 2e-5 is not met there); with it, a
     # pixel 1 level off whose float colours agree is a rounding tie, not an error (a 160x160
     # interior of ~1000 px could not afford one otherwise)
     gs.assert_close(gl, ref, max_float_error=3e-5 + 1e-7 * p["shininess"])

@@ -1,4 +1,4 @@
-"""The plugin renders 8-bit frames for PNG baselines (issue 13): its baselines, verdicts and
+"""The plugin renders 8-bit frames for PNG baselines: its baselines, verdicts and
 failure pictures are byte for byte those of the float path, on several scenes and both
 backends, and a perturbed scene shows the comparison is not blind."""
 import re

@@ -172,7 +172,7 @@ def test_export_writes_one_file_atomically(tmp_path, capsys):
 
 
 def test_export_of_a_mesh_file_and_the_default(tmp_path):
-    k = tmp_path / "new" / "k.html"                       # its folder is created (issue 15)
+    k = tmp_path / "new" / "k.html"                       # its folder is created
     assert main(["view", str(ASSETS / "knot.obj"), "--export", str(k)]) == 0
     assert main(["view", "--export", str(tmp_path / "d.html")]) == 0
     assert "knot" in k.read_text(encoding="utf-8")[:2000]
