@@ -82,15 +82,22 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.io.scenefile import load_scene
     from glshade.model.brdf_aniso import AnisotropicBrdfTable
     from glshade.model.camera import Camera
-    from glshade.model.errors import (ClipControlError, ClosedError, EGLError, GlshadeError,
-                                      RenderWarning, SceneError, ShaderError)
+    from glshade.model.errors import (
+        ClipControlError,
+        ClosedError,
+        EGLError,
+        GlshadeError,
+        RenderWarning,
+        SceneError,
+        ShaderError,
+    )
     from glshade.model.lights import DirectionalLight, PointLight, SpotLight
     from glshade.model.material import Material
     from glshade.model.mesh import Mesh, MeshWarning
     from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
     from glshade.model.scene import Scene
-    from glshade.plan.variant import VariantKey, variant_key
     from glshade.plan.options import RenderOptions
+    from glshade.plan.variant import VariantKey, variant_key
     from glshade.reference.renderer import render_reference
     from glshade.tolerance import Tolerance
     from glshade.view import view

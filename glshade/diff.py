@@ -40,7 +40,7 @@ class Stats:
     at_2_or_more: int
 
     @classmethod
-    def of(cls, err: np.ndarray) -> "Stats":
+    def of(cls, err: np.ndarray) -> Stats:
         if err.size == 0:
             return cls(0, 0, 0.0, 0.0, 0, 0, 0)
         return cls(int(err.size), int(err.max()), float(err.mean()),
@@ -170,7 +170,8 @@ class DiffReport:
                  f"  coverage mismatches: {self.coverage_mismatches} "
                  f"(only in a: {self.only_in_a}, only in b: {self.only_in_b})",
                  f"  worst pixel: {self.worst or None}",
-                 f"  ambiguous pixels (within 1/256 px of an edge, or of a jump of the model; excluded): "
+                 f"  ambiguous pixels (within 1/256 px of an edge, or of a jump of the model; "
+                 "excluded): "
                  f"{self.ambiguous}, of which coverage mismatches {self.ambiguous_mismatches}, "
                  f"max error {self.ambiguous_max}"]
         if self.float_max_interior is not None:

@@ -10,7 +10,7 @@ import os
 import secrets
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from typing import Any, BinaryIO, Generic, TypeVar
 
@@ -94,7 +94,7 @@ def _srgb8_chunk(x, out, t, bits: int) -> None:
     np.copyto(out, entry, casting="unsafe")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _srgb8_table() -> np.ndarray:
     """(0x3F81,) uint32 over the high halves of floats in [0, 1]; every bucket of 65536 floats
     spans less than one sRGB level (checked), so one threshold per bucket is exact."""

@@ -357,7 +357,7 @@ def aniso_lookup(coords, table):
     out = 0.0
     for bits in np.ndindex(2, 2, 2, 2):
         idx, w = [], 1.0
-        for (i0, i1, t), bit in zip(axes, bits):
+        for (i0, i1, t), bit in zip(axes, bits, strict=True):
             idx.append(i1 if bit else i0)
             w = w * (t if bit else 1.0 - t)
         out = out + w[..., None] * table[tuple(idx)].astype(np.float64)

@@ -65,7 +65,7 @@ class Tolerance:
                                  f"expected a finite number >= 0 or None, got {e!r}")
 
     @classmethod
-    def of(cls, tolerance: "Tolerance | None" = None, **overrides) -> "Tolerance":
+    def of(cls, tolerance: Tolerance | None = None, **overrides) -> Tolerance:
         """``tolerance`` (default: the targets) with the fields in ``overrides`` replaced;
         an unknown keyword is a ToleranceError naming it and the fields there are."""
         base = cls() if tolerance is None else tolerance

@@ -8,7 +8,7 @@ two cannot drift.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Literal, TypeAlias, Union
+from typing import Any, Literal, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -25,11 +25,11 @@ BoolArray: TypeAlias = npt.NDArray[np.bool_]
 # --- vectors ---
 Vec3: TypeAlias = tuple[float, float, float]
 """A stored 3-vector: a position, direction or linear RGB colour."""
-Vec3Like: TypeAlias = Union[float, Sequence[float], npt.NDArray[Any]]
+Vec3Like: TypeAlias = float | Sequence[float] | npt.NDArray[Any]
 """What a caller may pass for a 3-vector: three numbers (a list, tuple or array), or for a
 colour one number meaning grey (``intensity=0.5`` is ``(0.5, 0.5, 0.5)``)."""
 ColorLike: TypeAlias = Vec3Like
-SizeLike: TypeAlias = Union[int, Sequence[int]]
+SizeLike: TypeAlias = int | Sequence[int]
 """An image size: (width, height) in pixels, or one number N meaning N x N."""
 
 # --- option strings ---

@@ -1,4 +1,5 @@
-"""Aggregate GL-vs-reference accuracy over the test matrix (tests/reference/test_gl_vs_reference.py).
+"""Aggregate GL-vs-reference accuracy over the test matrix
+(tests/reference/test_gl_vs_reference.py).
 
 Usage: .venv/bin/python scripts/accuracy_report.py > docs/accuracy.md
 Prints a Markdown table per shading: renders, interior / silhouette pixels, pixels at 1 and
@@ -11,8 +12,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-import glshade as gs  # noqa: E402
-import helpers  # noqa: E402
+import helpers
+
+import glshade as gs
 
 SHADINGS = ("flat", "gouraud", "phong")
 MODELS = ("phong", "blinn")

@@ -88,13 +88,13 @@ def main():
         rng = np.random.default_rng(0)
         L = rng.normal(size=(128, 4)).astype("f4")
         L[:, :3] /= np.linalg.norm(L[:, :3], axis=1, keepdims=True)
-        I = np.full((128, 4), 1.0 / 128, "f4")
+        intensity = np.full((128, 4), 1.0 / 128, "f4")
         ubo = ctx.buffer(reserve=2 * 128 * 16)
-        tex = ctx.texture((128, 2), 4, np.concatenate([L, I]).tobytes(), dtype="f4")
+        tex = ctx.texture((128, 2), 4, np.concatenate([L, intensity]).tobytes(), dtype="f4")
         tex.filter = (ctx.NEAREST, ctx.NEAREST)
         rows = {}
         for n in counts:
-            ubo.write(np.concatenate([L[:n], I[:n]]).tobytes())
+            ubo.write(np.concatenate([L[:n], intensity[:n]]).tobytes())
             lst = ctx.texture((n + 1, 1), 1, np.array([n] + list(range(n)), "i4").tobytes(),
                               dtype="i4")
             for kind in BODIES:

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-import helpers  # noqa: E402  (the matrix's own scene builders)
+import helpers
 
-import glshade as gs  # noqa: E402
+import glshade as gs
 
 NS = 32.0
 AXES = (("flat", "gouraud", "phong"), ("phong", "blinn"),

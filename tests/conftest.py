@@ -7,8 +7,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))  # for `import helpers` (not the repo root)
 
-import glshade as gs  # noqa: E402
-from hypothesis import settings  # noqa: E402
+from hypothesis import settings
+
+import glshade as gs
 
 # Property tests explore new random examples on every local run; under CI (CI=true) they run a
 # fixed, derandomised set, so a red CI always means the change, never the dice.  A local failure

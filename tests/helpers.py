@@ -21,7 +21,8 @@ def rotation(axis, angle):
 
 def material(ns=32.0, seed=0):
     rng = np.random.default_rng(seed)
-    return gs.Material(emissive=tuple(rng.uniform(0, 0.05, 3)), ambient=tuple(rng.uniform(0.1, 0.4, 3)),
+    return gs.Material(emissive=tuple(rng.uniform(0, 0.05, 3)),
+                       ambient=tuple(rng.uniform(0.1, 0.4, 3)),
                        diffuse=tuple(rng.uniform(0.3, 0.7, 3)), specular=(0.4, 0.35, 0.3),
                        shininess=ns)
 
@@ -95,7 +96,8 @@ def moved(scene_, offset):
     lights = []
     for light in scene_.lights:
         if hasattr(light, "position"):
-            light = type(light)(**{**light.__dict__, "position": tuple(np.add(light.position, off))})
+            light = type(light)(**{**light.__dict__,
+                                   "position": tuple(np.add(light.position, off))})
         lights.append(light)
     cam = scene_.camera
     cam = gs.Camera(**{**cam.__dict__, "eye": tuple(np.add(cam.eye, off)),

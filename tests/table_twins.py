@@ -2,7 +2,6 @@
 a compute shader that runs one GLSL expression of lighting.glsl per row of three vec4 inputs
 with a BRDF table bound, and the float32 input helpers both use."""
 import numpy as np
-
 from helpers import run_compute
 
 COMPUTE = """#version 430

@@ -143,7 +143,7 @@ class Page:
 def scene_from_state(scene, st):
     """The glshade Scene the page's current state shows: geometry, materials, camera, lights."""
     meshes = []
-    for mesh, gid, m in zip(scene.meshes, st["geometries"], st["materials"]):
+    for mesh, gid, m in zip(scene.meshes, st["geometries"], st["materials"], strict=True):
         mat = gs.Material(emissive=m["ke"], ambient=m["ka"], diffuse=m["kd"], specular=m["ks"],
                           shininess=m["ns"], roughness=m["roughness"], ior=m["ior"],
                           fresnel=m["fresnel"])

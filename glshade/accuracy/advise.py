@@ -16,13 +16,13 @@ import warnings
 from dataclasses import dataclass, field
 
 from glshade.accuracy import metrics as bm
-from glshade.plan import gouraud_rule as rule
-from glshade.accuracy.sweep import GLTimer, time_frames
-from glshade.accuracy.ladder import ladder
 from glshade.accuracy.exact import render_exact
-from glshade.model.mesh import MeshWarning
+from glshade.accuracy.ladder import ladder
+from glshade.accuracy.sweep import GLTimer, time_frames
 from glshade.gl.renderer import Renderer
 from glshade.io.outputs import size_type
+from glshade.model.mesh import MeshWarning
+from glshade.plan import gouraud_rule as rule
 
 SHADINGS = ("phong", "gouraud", "flat")
 
@@ -81,7 +81,7 @@ class Advice:
         why = ", ".join(f"{c.frame_ms / b.frame_ms:.1f}x faster than {c.shading}"
                         for c in others)
         meshes = "; ".join(f"{m.name}: {r.label} ({r.triangles:,} triangles)"
-                           for m, r in zip(self.scene.meshes, b.rungs))
+                           for m, r in zip(self.scene.meshes, b.rungs, strict=True))
         return "\n".join(lines + [f"-> {b.shading} with {meshes}: {b.error:.2f} levels at "
                                   f"{b.frame_ms:.2f} ms/frame" + (f", {why}" if why else "")])
 
@@ -186,7 +186,7 @@ def main(argv=None) -> int:
     ap.add_argument("--max-triangles", type=int, default=400_000,
                     help="finest tessellation tried, per mesh")
     args = ap.parse_args(argv)
-    from glshade.io.scenefile import load_scene   # the CLI's scene files; imported only when used
+    from glshade.io.scenefile import load_scene  # the CLI's scene files; imported only when used
 
     loaded = load_scene(args.scene)
     scene = getattr(loaded, "scene", loaded)

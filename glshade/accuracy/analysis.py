@@ -6,6 +6,7 @@ times in milliseconds, edge lengths in world units, edge angles in degrees.
 """
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -62,7 +63,7 @@ def local_slopes(rows, metric: str = "rmse_f") -> list[float | None]:
     """Slopes between consecutive tessellations (sorted by edge length, coarse first)."""
     rows = sorted(rows, key=lambda r: -r["edge_len"])
     out = []
-    for a, b in zip(rows, rows[1:]):
+    for a, b in itertools.pairwise(rows):
         ok = a.get(metric) and b.get(metric) and a[metric] > 0 and b[metric] > 0
         out.append(math.log(a[metric] / b[metric]) / math.log(a["edge_len"] / b["edge_len"])
                    if ok else None)
@@ -116,8 +117,9 @@ def rule_table(rows, max_error: float = 1.0) -> list[dict]:
         term = rule.terminator_edge_angle(0.55, max_error)
         for region, limit in (("highlight", spec), ("terminator", term)):
             key = "gp_smooth_max_f" if region == "highlight" else "gp_terminator_max_f"
-            measured = _coarsest(g, lambda r: r.get(key) is not None and r[key] < max_error)
-            predicted = _coarsest(g, lambda r: r["edge_angle_max"] <= limit)
+            measured = _coarsest(g, lambda r, key=key: r.get(key) is not None
+                                 and r[key] < max_error)
+            predicted = _coarsest(g, lambda r, limit=limit: r["edge_angle_max"] <= limit)
             out.append({"surface": surface, "family": family, "model": model, "ns": ns,
                         "size": size, "region": region, "rule_deg": limit,
                         "predicted": predicted, "measured": measured,

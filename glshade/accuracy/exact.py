@@ -3,7 +3,8 @@
 A sphere (an ellipsoid is a sphere with a scaling ``model_matrix``) and a torus are
 intersected exactly, one ray per pixel centre, and shaded with the *exact* surface normal by the
 same illumination code as the reference backend (:func:`glshade.lighting.shade`, lights and
-material packed by :mod:`glshade.plan.lightset`, terms selected by :func:`glshade.plan.variant.variant_key`).
+material packed by :mod:`glshade.plan.lightset`, terms selected by
+:func:`glshade.plan.variant.variant_key`).
 Conventions follow the renderers: pixel (row r, col c) samples GL window point
 (c + 0.5, H - r - 0.5); positions are eye-relative world coordinates (float64).
 """
@@ -14,13 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from glshade.model import primitives
 from glshade.frame import Frame
 from glshade.lighting import Surface, safe_normalize, shade
-from glshade.plan.lightset import material_terms, pack_lights
-from glshade.model.validate import check_size
+from glshade.model import primitives
 from glshade.model.material import Material
 from glshade.model.scene import Scene
+from glshade.model.validate import check_size
+from glshade.plan.lightset import material_terms, pack_lights
 from glshade.plan.transforms import ndc_near_far, projection_matrix, translation, view_rotation
 from glshade.plan.variant import variant_key
 
@@ -210,7 +211,7 @@ def shade_hits(scene: Scene, hits: Hits) -> Frame:
     color = np.broadcast_to(np.asarray(scene.background, float), (width * height, 3)).copy()
     lights = pack_lights(scene)
     keys = tuple(variant_key(scene, m, "phong") for m in scene.meshes)
-    for i, (mesh, key) in enumerate(zip(scene.meshes, keys)):
+    for i, (mesh, key) in enumerate(zip(scene.meshes, keys, strict=True)):
         sel = np.flatnonzero(hits.index == i)
         P, N = hits.P[sel], hits.N[sel]
         color[sel] = shade(Surface(P, N, safe_normalize(-P), np.ones_like(P)),

@@ -33,7 +33,7 @@ def pareto_panel(ax, rows, metric: str, title: str) -> None:
     front = an.pareto_front([(r["frame_ms"], r[metric]) for r in rows])
     pts = [(rows[i]["frame_ms"], rows[i][metric]) for i in front]
     if pts:
-        ax.step(*zip(*pts), where="post", color="k", lw=1.2, label="Pareto front")
+        ax.step(*zip(*pts, strict=True), where="post", color="k", lw=1.2, label="Pareto front")
     for t in an.TARGETS:
         ax.axhline(t, color="k", lw=0.5, ls=":")
     ax.set_xscale("log")
@@ -96,7 +96,7 @@ def plot_convergence(rows, out: Path) -> Path:
               ("ellipsoid", "icosphere")]
     series = [s for s in series if an.select(rows, surface=s[0], family=s[1])]
     fig, axes = plt.subplots(1, len(series), figsize=(4.6 * len(series), 4.0), squeeze=False)
-    for ax, (surface, family) in zip(axes[0], series):
+    for ax, (surface, family) in zip(axes[0], series, strict=False):
         convergence_panel(ax, an.select(rows, surface=surface, family=family),
                           f"{surface} ({family}), ns 32, R·V")
     return _save(fig, out / "convergence.png")
@@ -113,7 +113,7 @@ def plot_heatmaps(heatmaps: dict, out: Path) -> Path | None:
     cols = 2
     rows = (len(keys) + 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.9 * rows), squeeze=False)
-    for ax, key in zip(axes.ravel(), keys):
+    for ax, key in zip(axes.ravel(), keys, strict=False):
         err = np.where(np.isnan(heatmaps[key]), np.nan, np.maximum(heatmaps[key], 0.01))
         im = ax.imshow(err, norm=LogNorm(0.01, 100), cmap="magma")
         ax.set_title(f"{key[0]}, {key[1]} {key[2]}, {key[3]}", fontsize=9)

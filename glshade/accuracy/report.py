@@ -15,6 +15,7 @@ from glshade.accuracy import analysis as an
 from glshade.accuracy import tables as tb
 from glshade.frame import atomic_write
 
+
 def machine_info() -> dict:
     """Host, CPU count, GL renderer string and package versions."""
     from glshade.gl.renderer import Renderer
@@ -165,7 +166,8 @@ CONVERGENCE_TEXT = (
     "1 rad / √ns)) with error above 0.001 levels.")
 
 RULE_TEXT = (
-    "The edge-angle rule (docs/design.md): Gouraud stays within 1 level of Phong if the largest angle between "
+    "The edge-angle rule (docs/design.md): Gouraud stays within 1 level of Phong if the "
+    "largest angle between "
     "adjacent vertex normals is ≤ 7.0°·√(0.4/ks)/√ns (R·V) or 13.9°·√(0.4/ks)/√ns (N·H), and "
     "≤ 1.5°·(0.55/kd) on triangles crossing a visible terminator (`glshade.plan.gouraud_rule`). "
     "*Measured*: the coarsest tessellation from which on the largest |Gouraud − Phong| (float,"

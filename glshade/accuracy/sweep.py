@@ -17,14 +17,14 @@ import numpy as np
 
 from glshade.accuracy import metrics as bm
 from glshade.accuracy.exact import ExactSurface, cast, shade_hits
-from glshade.plan.gouraud_rule import edge_angles
-from glshade.model.mesh import MeshWarning
-from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight
 from glshade.model.material import Material
+from glshade.model.mesh import MeshWarning
 from glshade.model.scene import Scene
+from glshade.plan.gouraud_rule import edge_angles
+from glshade.reference.renderer import render_reference
 
 HEADLINE = {"model": "phong", "ns": 32.0}
 LIGHT_DIRECTION = (-1.0, -1.0, -1.2)     # the way the light travels: from upper right front
@@ -157,7 +157,7 @@ def run_grid(grid: Grid, opts: Options, progress=None, heatmaps=None) -> list[di
             by_surface: dict = {}
             for spec in grid.meshes:
                 by_surface.setdefault(spec[0], []).append(spec)
-            for surface_name, specs in by_surface.items():
+            for specs in by_surface.values():
                 hits = None
                 for spec in specs:
                     hits = _run_mesh(renderer, timer, grid, opts, spec, size, hits, rows,
@@ -243,14 +243,14 @@ def retime_interleaved(rows, rounds: int = 12) -> None:
                 r["family"], r["level"], material(r["ns"])), r["model"]) for r in chosen]
         times = [[] for _ in chosen]
         with Renderer(size=(size, size)) as renderer:
-            for scene, r in zip(scenes, chosen):
+            for scene, r in zip(scenes, chosen, strict=True):
                 renderer.render(scene, r["shading"], depth=False)      # compile + upload
             for _ in range(rounds):
-                for i, (scene, r) in enumerate(zip(scenes, chosen)):
+                for i, (scene, r) in enumerate(zip(scenes, chosen, strict=True)):
                     t = time.perf_counter()
                     renderer.render(scene, r["shading"], depth=False)
                     times[i].append(1e3 * (time.perf_counter() - t))
-        for r, t in zip(chosen, times):
+        for r, t in zip(chosen, times, strict=True):
             r["frame_ms_sweep"] = r["frame_ms"]
             r["frame_ms"] = statistics.median(t)
             r["retimed"] = "interleaved"

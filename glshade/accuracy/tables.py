@@ -111,7 +111,7 @@ def series_lines(rows, surface="sphere", family="icosphere", model="phong", ns=3
         g = sorted(an.select(rows, surface=surface, family=family, model=model, ns=ns,
                              size=size, shading=shading), key=lambda r: -r["edge_len"])
         slopes = [None] + an.local_slopes(g)
-        for r, s in zip(g, slopes):
+        for r, s in zip(g, slopes, strict=True):
             out.append(f"| {shading} | {r['level']} | {r['triangles']:,} | "
                        f"{r['edge_len']:.4f} | {r['edge_angle_mean']:.2f} | "
                        f"{num_cell(r['rmse_f'], 3)} | {num_cell(r['max_f'], 3)} | "

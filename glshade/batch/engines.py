@@ -22,17 +22,17 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
-from pathlib import Path
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from itertools import islice
+from pathlib import Path
 
 from glshade.batch import store as batch_store
 from glshade.batch.isolate import quarantine
 from glshade.batch.worker import JobResult, init_local_worker, run_job
+from glshade.io.outputs import UsageError
 from glshade.model.errors import GlshadeError
 from glshade.model.limits import MEMORY_FRACTION, frame_bytes
-from glshade.io.outputs import UsageError
 
 MAX_RESTARTS = 3
 PER_WORKER = 4  # jobs in flight per worker
@@ -255,7 +255,8 @@ def check_cluster(client, scheduler: str, jobs) -> None:
                            f"{WORKER_WAIT_S:.0f} s; start some with `dask worker {scheduler} "
                            "--nthreads 1`") from None
     files = sorted({(str(Path(j.base) / m["file"]), digest) for j in jobs
-                    for m, digest in zip(j.scene.get("meshes", []), j.mesh_files) if digest})
+                    for m, digest in zip(j.scene.get("meshes", []), j.mesh_files, strict=True)
+                    if digest})
     probe.by_value()
     answers = client.run(probe.check_worker, __version__, files, on_error="return")
     memory = client.run(probe.available_memory, on_error="return")

@@ -47,7 +47,7 @@ def run_alone(job, config: WorkerConfig) -> tuple[JobResult | None, str]:
     if p.returncode == 0:
         try:
             return pickle.loads(p.stdout), ""
-        except Exception as exc:  # noqa: BLE001 -- a garbled result is a crash too
+        except Exception as exc:
             return None, f"an unreadable result ({type(exc).__name__})"
     tail = p.stderr.decode(errors="replace").strip().splitlines()[-1:]
     return None, death(p.returncode) + (f"; last words: {tail[0][:200]}" if tail else "")

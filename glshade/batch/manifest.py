@@ -23,14 +23,19 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from glshade.model.errors import GlshadeError, SceneError
 from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
-from glshade.model.limits import Limits
-from glshade.model.validate import check_size
-from glshade.model.scene import SHADING_CHOICES
-from glshade.io.scenefile import (DuplicateKeyError, build_scene, no_duplicate_keys, parse_text,
-                                  read_text)
+from glshade.io.scenefile import (
+    DuplicateKeyError,
+    build_scene,
+    no_duplicate_keys,
+    parse_text,
+    read_text,
+)
 from glshade.io.schema import Table, fail
+from glshade.model.errors import GlshadeError, SceneError
+from glshade.model.limits import DEFAULT_LIMITS, Limits
+from glshade.model.scene import SHADING_CHOICES
+from glshade.model.validate import check_size
 
 OVERRIDES = ("camera", "lights", "material", "ambient", "background")
 LINE_KEYS = ("scene", "output", "shading", "size", "srgb", "bits") + OVERRIDES
@@ -83,7 +88,7 @@ def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bit
     return hashlib.sha256(canonical(payload).encode()).hexdigest()
 
 
-def load_manifest(path, limits: Limits = Limits(), srgb: bool = True) -> list[Job]:
+def load_manifest(path, limits: Limits = DEFAULT_LIMITS, srgb: bool = True) -> list[Job]:
     """Every job of the manifest at ``path``; ManifestError listing each bad line, a size
     over ``limits.max_pixels`` and a scene over ``limits.max_triangles`` included. ``srgb``:
     the PNG encoding of lines that do not set ``srgb`` (sRGB unless the command says
@@ -129,7 +134,7 @@ def _located(path: Path, n: int, message: str) -> str:
 class _Resolver:
     """Turns manifest lines into Jobs; scene files are parsed once, meshes built once."""
 
-    def __init__(self, manifest: Path, limits: Limits = Limits(), srgb: bool = True):
+    def __init__(self, manifest: Path, limits: Limits = DEFAULT_LIMITS, srgb: bool = True):
         self.manifest, self.limits, self.srgb = manifest, limits, srgb
         self.folder = manifest.parent.resolve()
         self.meshes = MeshCache()

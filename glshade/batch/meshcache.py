@@ -17,9 +17,9 @@ import os
 from collections import OrderedDict
 from pathlib import Path
 
-from glshade.model.mesh import Mesh
+from glshade.io.scenemesh import build_mesh, material_from_table
 from glshade.io.schema import Table
-from glshade.io.scenemesh import material_from_table, build_mesh
+from glshade.model.mesh import Mesh
 
 _DIGESTS: dict[tuple, str] = {}
 

@@ -18,9 +18,9 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 from glshade.batch import store as batch_store
-from glshade.batch.worker import JobResult, WorkerConfig
 from glshade.batch.manifest import load_manifest
-from glshade.model.limits import Limits, check_memory
+from glshade.batch.worker import JobResult, WorkerConfig
+from glshade.model.limits import DEFAULT_LIMITS, Limits, check_memory
 
 ENGINES = ("local", "dask", "ray")
 
@@ -126,11 +126,11 @@ def plan(jobs, summary: Summary, collect=None) -> list:
     summary.cleaned += batch_store.clean_temporaries(j.output for j in jobs)
     with ThreadPoolExecutor(min(8, os.cpu_count() or 1)) as pool:  # decoding frees the GIL
         finished = list(pool.map(batch_store.verify, jobs))
-    todo = [j for j, ok in zip(jobs, finished) if not ok]
+    todo = [j for j, ok in zip(jobs, finished, strict=True) if not ok]
     if collect is None:
         summary.skipped += len(jobs) - len(todo)
     else:
-        for job in (j for j, ok in zip(jobs, finished) if ok):
+        for job in (j for j, ok in zip(jobs, finished, strict=True) if ok):
             collect(_recovered(job))
     return todo
 
@@ -145,7 +145,7 @@ def _recovered(job) -> JobResult:
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
               progress: bool = True, scheduler: str | None = None,
-              limits: Limits = Limits(), srgb: bool = True) -> Summary:
+              limits: Limits = DEFAULT_LIMITS, srgb: bool = True) -> Summary:
     """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
 
     workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device

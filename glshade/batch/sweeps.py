@@ -14,11 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.model.camera import orbit
 from glshade.frame import atomic_write
 from glshade.io.outputs import UsageError
+from glshade.model.camera import Camera, orbit
 from glshade.model.presets import PRESETS
-from glshade.model.camera import Camera
 
 
 def turntable(camera: Camera, views: int) -> list[dict]:

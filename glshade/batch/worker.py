@@ -187,8 +187,8 @@ def _frame_dtype(job) -> dict:
 def _build(job, state: _State):
     """The job's Scene, meshes from the worker's cache; refuses mesh files that changed
     since the manifest was read (their hash is part of the job hash)."""
-    from glshade.model.errors import SceneError
     from glshade.io.scenefile import build_scene
+    from glshade.model.errors import SceneError
 
     _debug_crash(job)
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):

@@ -79,8 +79,8 @@ def run(levels=(5, 6), light_counts=(1, 4, 8, 16), size: int = 512, frames: int 
 
 
 def markdown(rows, size: int, load: tuple) -> str:
-    lines = [f"{size}×{size} pixels; 1-minute load average {load[0]:.1f} at the start, {load[1]:.1f} "
-             "at the end (2 cores, shared).", "",
+    lines = [f"{size}×{size} pixels; 1-minute load average {load[0]:.1f} at the start, "
+             f"{load[1]:.1f} at the end (2 cores, shared).", "",
              "| triangles | lights | vertex-lit / fragment-lit | Gouraud ms | Phong ms | "
              "adaptive ms | adaptive / Gouraud | Phong / adaptive | classification ms (once) "
              "| max \\|adaptive − Phong\\| (levels) | max \\|Gouraud − Phong\\| |",

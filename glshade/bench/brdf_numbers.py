@@ -47,12 +47,12 @@ def checks(L=6, rays=200_000):
         res = G.simulate(micro.BeckmannMicrosurface(m, "single"), L=L, rays=rays, seed=21)
         rows.append(_z_row(f"Beckmann single m={m:g} vs glshade CT + Smith G",
                            res, G.project_isotropic(glshade_smith_f(m), L, 48, 96)))
-        rows.append(_z_row(f"  same vs glshade CT + V-cavity G (must fail)", res,
-                           G.project_isotropic(lambda a, b: A.microfacet(a, b, m, "v-cavity"),
+        rows.append(_z_row("  same vs glshade CT + V-cavity G (must fail)", res,
+                           G.project_isotropic(lambda a, b, m=m: A.microfacet(a, b, m, "v-cavity"),
                                                L, 48, 96)))
         res = G.simulate(micro.VGrooves(m, "single"), L=L, rays=rays, seed=22)
         rows.append(_z_row(f"V-grooves single m={m:g} vs V-cavity G", res,
-                           G.project_isotropic(lambda a, b: A.microfacet(a, b, m, "v-cavity"),
+                           G.project_isotropic(lambda a, b, m=m: A.microfacet(a, b, m, "v-cavity"),
                                                L, 48, 96)))
     return rows
 
@@ -143,7 +143,7 @@ def frame_cost(size=512, frames=30, subdivisions=5):
     with Renderer(size=(size, size)) as r:
         for shading in ("phong", "gouraud"):
             times = {k: [] for k in cases}
-            for k, s in cases.items():
+            for s in cases.values():
                 r.render(s, shading)              # compile, upload
             for _ in range(frames):
                 for k, s in cases.items():

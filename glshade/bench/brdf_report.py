@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from glshade.bench import brdf_numbers as B
+from glshade.bench.brdf_text import markdown
 from glshade.brdf import gonio, micro, models, read_merl, write_merl
 from glshade.brdf.fileplot import plot_file
 from glshade.brdf.merl import tabulate
 from glshade.compare.panel import Cell, write_panel_png
-from glshade.bench.brdf_text import markdown
 from glshade.diff import diff
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera

@@ -44,7 +44,7 @@ def many_light_scene(n_lights: int, seed: int = 0, light_range: float = LIGHT_RA
     z = rng.uniform(0.5, 2.0, n_lights)
     colour = rng.uniform(0.3, 1.0, (n_lights, 3))
     lights = [PointLight(position=(float(x), float(y), float(h)), intensity=tuple(map(float, c)),
-                         range=light_range) for (x, y), h, c in zip(xy, z, colour)]
+                         range=light_range) for (x, y), h, c in zip(xy, z, colour, strict=True)]
     camera = Camera(eye=(0.0, -30.0, 24.0), target=(0.0, -2.0, 0.0), up=(0.0, 0.0, 1.0),
                     fov_y=50.0, near=1.0, far=120.0)
     return Scene(meshes=[floor] + balls, lights=lights, camera=camera, ambient=(1.0,) * 3)

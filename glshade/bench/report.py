@@ -29,8 +29,9 @@ def _plot(scaling: dict, output: str):
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
     for ax, (name, label) in zip(axes, (("triangles", "triangles (512², 1 light)"),
                                         ("pixels", "pixels (20,480 triangles)"),
-                                        ("lights", "point lights (512², 20,480 tri)"))):
-        x, y = zip(*scaling[name])
+                                        ("lights", "point lights (512², 20,480 tri)")),
+                                 strict=False):
+        x, y = zip(*scaling[name], strict=True)
         ax.loglog(x, y, "o-")
         ax.set_xlabel(label)
         ax.set_ylabel("ms per frame")

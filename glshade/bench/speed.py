@@ -17,13 +17,13 @@ import numpy as np
 from glshade.bench.raw import RawPhong
 from glshade.bench.writer import Timing
 from glshade.diff import diff
-from glshade.model.primitives import icosphere
-from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, PointLight
 from glshade.model.material import Material
+from glshade.model.primitives import icosphere
 from glshade.model.scene import Scene
+from glshade.reference.renderer import render_reference
 
 LEVEL_TRIANGLES = {3: 1280, 5: 20480, 6: 81920, 7: 327680, 8: 1310720}
 
@@ -81,11 +81,11 @@ def versus_raw(levels, sizes, frames: int) -> list[dict]:
                 r.render(scene)
                 check = diff(r.render(scene).color, raw_img).interior.max
 
-                def raw_frame():
+                def raw_frame(raw=raw):
                     with r.ctx:
                         raw.frame()
 
-                ours, floor = _ab(lambda: r.render(scene), raw_frame, frames)
+                ours, floor = _ab(lambda scene=scene: r.render(scene), raw_frame, frames)
                 with r.ctx:
                     raw.release()
                 rows.append({"size": size, "triangles": LEVEL_TRIANGLES[level], "glshade_ms": ours,
@@ -106,8 +106,8 @@ def specialised_vs_general(levels, sizes, frames: int) -> list[dict]:
                 for name, kw in cases.items():
                     scene = sphere_scene(level, **kw)
                     r.render(scene), r.render(scene, specialize=False)
-                    s, g = _ab(lambda: r.render(scene), lambda: r.render(scene, specialize=False),
-                               frames)
+                    s, g = _ab(lambda scene=scene: r.render(scene),
+                               lambda scene=scene: r.render(scene, specialize=False), frames)
                     rows.append({"case": name, "size": size, "triangles": LEVEL_TRIANGLES[level],
                                  "specialised_ms": s, "general_ms": g, "speedup": g / s})
     return rows
@@ -119,20 +119,21 @@ def scaling(levels, sizes, light_counts, frames: int) -> dict:
         for level in levels:
             scene = sphere_scene(level)
             r.render(scene)
-            out["triangles"].append((LEVEL_TRIANGLES[level], _median_ms(lambda: r.render(scene),
-                                                                        frames)))
+            out["triangles"].append((LEVEL_TRIANGLES[level], _median_ms(
+                lambda scene=scene: r.render(scene), frames)))
         for n in light_counts:
             rng = np.random.default_rng(n)
             lights = [PointLight(position=tuple(rng.uniform(-3, 3, 2)) + (3.0,),
                                  intensity=1.0 / n, attenuation=(1, 0.05, 0.01)) for _ in range(n)]
             scene = sphere_scene(5, lights=lights)
             r.render(scene)
-            out["lights"].append((n, _median_ms(lambda: r.render(scene), frames)))
+            out["lights"].append((n, _median_ms(lambda scene=scene: r.render(scene), frames)))
     for size in sizes:
         with Renderer(size=(size, size)) as r:
             scene = sphere_scene(5)
             r.render(scene)
-            out["pixels"].append((size * size, _median_ms(lambda: r.render(scene), frames)))
+            out["pixels"].append((size * size, _median_ms(lambda scene=scene: r.render(scene),
+                                                          frames)))
     return out
 
 
@@ -149,9 +150,9 @@ def reversed_z_cost(levels, sizes, frames: int) -> list[dict]:
                 std = sphere_scene(level)
                 rev = std.replace(camera=replace(std.camera, depth="reversed"))
                 same = diff(r.render(std), r.render(rev)).interior.max
-                a, b = _ab(lambda: r.render(std), lambda: r.render(rev), frames)
-                da, db = _ab(lambda: r.render(std, depth=True).depth,
-                             lambda: r.render(rev, depth=True).depth, frames)
+                a, b = _ab(lambda std=std: r.render(std), lambda rev=rev: r.render(rev), frames)
+                da, db = _ab(lambda std=std: r.render(std, depth=True).depth,
+                             lambda rev=rev: r.render(rev, depth=True).depth, frames)
                 rows.append({"size": size, "triangles": LEVEL_TRIANGLES[level],
                              "standard_ms": a, "reversed_ms": b, "ratio": b / a,
                              "standard_depth_ms": da, "reversed_depth_ms": db,
@@ -165,7 +166,7 @@ def reference_cost(levels, size: int) -> list[dict]:
         for level in levels:
             scene = sphere_scene(level)
             r.render(scene)
-            gl = _median_ms(lambda: r.render(scene), 10)
+            gl = _median_ms(lambda scene=scene: r.render(scene), 10)
             t = time.perf_counter()
             render_reference(scene, "phong", (size, size))
             ref = 1e3 * (time.perf_counter() - t)

@@ -143,7 +143,7 @@ def measure(level: int, size: int, rounds: int, frames: int) -> list[dict]:
         img = images[name]
         differ = np.any(img.color != ref.color, axis=-1) | (img.mask != ref.mask)
         rounds = [Timing(t) for t in times[name]]
-        ratios = [r / Timing(o) for r, o in zip(rounds, times["original"])]
+        ratios = [r / Timing(o) for r, o in zip(rounds, times["original"], strict=True)]
         faces = scene.meshes[0].faces
         rows.append({"order": name, "size": size, "triangles": len(faces), "rounds": rounds,
                      "ms": Timing(sum(times[name], [])), "ratio": float(np.median(ratios)),

@@ -10,7 +10,8 @@ BRDF is F D G / (4 (N.wi)(N.wo)).
 Masking-shadowing G (``g=``):
   "smith"             Smith, uncorrelated (separable) G1(wi) G1(wo), G1 = 1/(1 + Lambda)
   "smith-correlated"  Smith, height-correlated 1/(1 + Lambda(wi) + Lambda(wo))
-  "v-cavity"          Torrance-Sparrow / Cook-Torrance min(1, 2(N.H)(N.wo)/(wo.H), 2(N.H)(N.wi)/(wi.H))
+  "v-cavity"          Torrance-Sparrow / Cook-Torrance
+                      min(1, 2(N.H)(N.wo)/(wo.H), 2(N.H)(N.wi)/(wi.H))
 with the Beckmann Lambda(theta) = (erf(a) - 1)/2 + exp(-a^2)/(2 a sqrt(pi)), a = cot(theta)/m.
 """
 from __future__ import annotations
@@ -70,7 +71,8 @@ def erf(x):
 
 
 def ndtr(t):
-    """Standard normal CDF Phi(t) = erfc(-t/sqrt 2)/2, accurate in relative terms in the lower tail."""
+    """Standard normal CDF Phi(t) = erfc(-t/sqrt 2)/2, accurate in relative terms in the lower
+    tail."""
     return 0.5 * erfc(-np.asarray(t, dtype=np.float64) / np.sqrt(2.0))
 
 
@@ -84,7 +86,8 @@ def npdf(t):
 
 
 def beckmann_D(cos_h, m):
-    """Normalised Beckmann distribution (glshade.brdf.beckmann), (...,) in 1/sr; 0 for cos_h <= 0."""
+    """Normalised Beckmann distribution (glshade.brdf.beckmann), (...,) in 1/sr; 0 for
+    cos_h <= 0."""
     c2 = np.square(np.asarray(cos_h, dtype=np.float64))
     ok = np.asarray(cos_h) > 0.0
     c2 = np.where(ok, c2, 1.0)

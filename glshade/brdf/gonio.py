@@ -34,19 +34,36 @@ import json
 import time
 import zipfile
 from dataclasses import dataclass, field
-
 from pathlib import Path
 
 import numpy as np
 
 from glshade.brdf import sh
-from glshade.brdf.exact import (lambert_matrix, lambert_predicted_se, project_isotropic,
-                                white_furnace)
+from glshade.brdf.exact import (
+    lambert_matrix,
+    lambert_predicted_se,
+    project_isotropic,
+    white_furnace,
+)
 from glshade.brdf.sampling import sample_cosine
-from glshade.brdf.sheval import (ANISO_NODES, BAKE_WINDOW, GONIO_TABLE_SHAPE, SH_WINDOWS,
-                                 albedo_at, anisotropic_table, azimuthal_average, bake,
-                                 baked_function, band_window, direction, energy_bound,
-                                 evaluate_matrix, gonio_table, kernel_from_matrix, windowed)
+from glshade.brdf.sheval import (
+    ANISO_NODES,
+    BAKE_WINDOW,
+    GONIO_TABLE_SHAPE,
+    SH_WINDOWS,
+    albedo_at,
+    anisotropic_table,
+    azimuthal_average,
+    bake,
+    baked_function,
+    band_window,
+    direction,
+    energy_bound,
+    evaluate_matrix,
+    gonio_table,
+    kernel_from_matrix,
+    windowed,
+)
 from glshade.frame import atomic_write
 
 FORMAT = "glshade-gonio-1"

@@ -5,8 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode,
-                                   sample_beckmann_normals)
+from glshade.brdf.sampling import (
+    BOUNCES_HELP,
+    MAX_BOUNCES_HELP,
+    check_mode,
+    sample_beckmann_normals,
+)
 
 
 class GrooveTracer:

@@ -26,8 +26,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.io.merlfile import (DIMS, FILE_BYTES, HEADER_BYTES, N_BINS, NO_DATA, SCALE,  # noqa
-                                 MerlBRDF, read_merl, write_merl)
+from glshade.io.merlfile import (  # noqa
+    DIMS,
+    FILE_BYTES,
+    HEADER_BYTES,
+    N_BINS,
+    NO_DATA,
+    SCALE,
+    MerlBRDF,
+    read_merl,
+    write_merl,
+)
 
 # --------------------------------------------------------------------------- coordinates
 

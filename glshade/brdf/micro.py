@@ -18,8 +18,13 @@ from __future__ import annotations
 
 from glshade.brdf.grooves import BrushedMetal, GrooveTracer, VGrooves
 from glshade.brdf.microfacet import BeckmannMicrosurface, LambertPlane
-from glshade.brdf.sampling import (check_mode, reflect, sample_beckmann_normals,
-                                   sample_beckmann_vndf, sample_cosine)
+from glshade.brdf.sampling import (
+    check_mode,
+    reflect,
+    sample_beckmann_normals,
+    sample_beckmann_vndf,
+    sample_cosine,
+)
 from glshade.brdf.velvet import Velvet
 from glshade.model.validate import did_you_mean
 

@@ -6,8 +6,14 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.analytic import beckmann_lambda
-from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode, reflect,
-                                   sample_beckmann_vndf, sample_cosine)
+from glshade.brdf.sampling import (
+    BOUNCES_HELP,
+    MAX_BOUNCES_HELP,
+    check_mode,
+    reflect,
+    sample_beckmann_vndf,
+    sample_cosine,
+)
 
 
 class LambertPlane:

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.brdf.checks import albedo, incoming
 from glshade.brdf.models import evaluate
 from glshade.frame import atomic_write, pil_png
-from glshade.brdf.checks import albedo, incoming
 
 LOBE_FLOOR = 1e-3   # minimum radius, relative to the lobe's maximum (keeps faces non-degenerate)
 
@@ -51,8 +51,8 @@ def hemisphere_directions(grid=96):
 def lobe_mesh(model, params, theta_deg=45.0, grid=96, material=None):
     """glshade.Mesh of the lobe r(wo) = f(wi, wo) / max f for wi at theta_deg in the xz-plane;
     radius 1 is the lobe's maximum, N = +z, the surface lies in z >= 0."""
-    from glshade.model.mesh import Mesh
     from glshade.model.material import Material
+    from glshade.model.mesh import Mesh
     dirs, faces = hemisphere_directions(grid)
     wi = incoming(min(theta_deg, 89.9))
     f = evaluate(model, wi[None, :], np.where(dirs[:, 2:] > 1e-9, dirs, dirs + [0, 0, 1e-9]),
@@ -67,8 +67,8 @@ def lobe_mesh(model, params, theta_deg=45.0, grid=96, material=None):
 def _ray(direction, length, radius, color):
     import trimesh
 
-    from glshade.model.mesh import Mesh
     from glshade.model.material import Material
+    from glshade.model.mesh import Mesh
     tm = trimesh.creation.cylinder(radius=radius, segment=[[0, 0, 0], np.asarray(direction) *
                                                             length], sections=16)
     return Mesh.from_trimesh(tm, material=Material(ambient=0.3, diffuse=color, specular=0.0))
@@ -76,10 +76,10 @@ def _ray(direction, length, radius, color):
 
 def lobe_scene(model, params, theta_deg=45.0, grid=96):
     """Scene: the lobe, a grey ground square, the incoming ray (yellow) and the normal (grey)."""
-    from glshade.model.primitives import plane
     from glshade.model.camera import Camera
     from glshade.model.lights import DirectionalLight
     from glshade.model.material import Material
+    from glshade.model.primitives import plane
     from glshade.model.scene import Scene
     ground = plane(2.0, material=Material(ambient=0.5, diffuse=0.5, specular=0.0),
                    model_matrix=[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -0.003], [0, 0, 0, 1]])

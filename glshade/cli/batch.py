@@ -3,7 +3,8 @@
 Exit codes of ``batch``: 0 every job done or skipped; 1 some job failed (the others are
 done; see the summary and the failed jobs' ``.job.json``); 2 an invalid manifest or option
 (nothing rendered), a request over a resource limit, or a --scheduler cluster that cannot run
-the batch (no scheduler, no worker, a worker without glshade or the files); 130 interrupted (Ctrl-C or SIGTERM: the jobs in flight finish first).
+the batch (no scheduler, no worker, a worker without glshade or the files); 130 interrupted
+(Ctrl-C or SIGTERM: the jobs in flight finish first).
 """
 from __future__ import annotations
 
@@ -11,8 +12,8 @@ import contextlib
 import signal
 from pathlib import Path
 
-from glshade.io.outputs import UsageError
 from glshade.cli.limits import add_limit_options, limits_from
+from glshade.io.outputs import UsageError
 from glshade.model.scene import SHADING_CHOICES
 
 SWEEPS = ("turntable", "sphere", "materials")

@@ -109,7 +109,7 @@ def split_masks(args) -> None:
     take = min(len(missing), len(masks))
     if take:
         taken, masks = masks[len(masks) - take:], masks[:len(masks) - take]
-        for name, value in zip(missing[len(missing) - take:], taken):
+        for name, value in zip(missing[len(missing) - take:], taken, strict=False):
             setattr(args, name, value)
         args.mask = masks
     if args.a is None or args.b is None or args.mask == []:

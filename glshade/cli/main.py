@@ -15,12 +15,12 @@ import traceback
 import warnings
 from pathlib import Path
 
-from glshade.model.errors import GlshadeError, RenderWarning
-from glshade.model.mesh import MeshWarning
-from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.cli.batch import encoding
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import Parser
-from glshade.cli.batch import encoding
+from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.model.errors import GlshadeError, RenderWarning
+from glshade.model.mesh import MeshWarning
 from glshade.model.scene import SHADING_CHOICES
 
 EXIT_OK, EXIT_OVER_TOLERANCE, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
@@ -229,7 +229,8 @@ def _presets(args) -> int:
 
 
 def _compare(args) -> int:
-    from glshade.compare import shading as compare, models as compare_models
+    from glshade.compare import models as compare_models
+    from glshade.compare import shading as compare
     from glshade.io.studio import load_input
 
     module = compare_models if args.models else compare

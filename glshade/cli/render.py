@@ -3,23 +3,19 @@ unclamped), once or as a turntable of N views with an animated GIF."""
 from __future__ import annotations
 
 import contextlib
-import math
 import statistics
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
-from glshade.frame import atomic_write
-from glshade.io.outputs import UsageError, check_output, distinct
-from glshade.reference.renderer import render_reference
-from glshade.gl.renderer import Renderer
-from glshade.model.camera import Camera, orbit
-from glshade.io.studio import load_input
 from glshade.cli.limits import limits_from
-from glshade.model.limits import Limits, check_memory
+from glshade.frame import atomic_write
+from glshade.gl.renderer import Renderer
+from glshade.io.outputs import UsageError, check_output, distinct
+from glshade.io.studio import load_input
+from glshade.model.camera import orbit
+from glshade.model.limits import DEFAULT_LIMITS, Limits, check_memory
+from glshade.reference.renderer import render_reference
 
 
 class FrameSource:
@@ -42,7 +38,7 @@ def check_limits(limits: Limits, sf, size, from_option: bool, samples: int = 1) 
 
 @contextlib.contextmanager
 def frame_source(backend: str, size, samples: int = 1, device: int | None = None,
-                 eight_bit: bool = False, srgb: bool = False, limits: Limits = Limits()):
+                 eight_bit: bool = False, srgb: bool = False, limits: Limits = DEFAULT_LIMITS):
     """A :class:`FrameSource` for ``backend`` "gl" (one EGL context) or "reference".
     eight_bit: the outputs are 8-bit, so GL renders into an RGBA8 (sRGB8 with ``srgb``)
     target; the reference stays float (its frames are quantised when saved).

@@ -15,11 +15,11 @@ import numpy as np
 
 from glshade.diff import diff
 from glshade.frame import Frame, atomic_write, pil_png, quantize
-from glshade.model.primitives import icosphere, torus
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, PointLight
 from glshade.model.material import Material
+from glshade.model.primitives import icosphere, torus
 from glshade.model.scene import Scene
 from glshade.plan.transforms import translation
 
@@ -71,8 +71,8 @@ def main(argv=None) -> int:
     srgb = not args.linear
     frames = {}
     with Renderer(size=(args.size, args.size)) as r:
-        print(f"glshade demo on {r.info['GL_RENDERER']}, {sum(m.triangle_count for m in scene.meshes)}"
-              " triangles")
+        print(f"glshade demo on {r.info['GL_RENDERER']}, "
+              f"{sum(m.triangle_count for m in scene.meshes)} triangles")
         for shading in ("flat", "gouraud", "phong"):
             r.render(scene, shading)  # warm-up: compile and upload
             t = time.perf_counter()
@@ -86,7 +86,8 @@ def main(argv=None) -> int:
 
     panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]],
                          np.asarray(Image.open(heat_path).convert("RGB")), srgb)
-    atomic_write(out / "side_by_side.png", lambda f: Image.fromarray(panel).save(f, **pil_png(srgb)))
+    atomic_write(out / "side_by_side.png",
+                 lambda f: Image.fromarray(panel).save(f, **pil_png(srgb)))
     w = report.worst
     print(f"  |Gouraud - Phong|: max {report.interior.max} levels at (row {w.get('row')}, "
           f"col {w.get('col')}); {np.mean(report.error > 1) * 100:.1f} % of pixels differ by "

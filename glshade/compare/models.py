@@ -15,14 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.compare.shading import timed_render, reference_line
+from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
+from glshade.compare.shading import reference_line, timed_render
 from glshade.diff import DiffReport, diff
 from glshade.frame import quantize
-from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
-from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import Scene
+from glshade.reference.renderer import render_reference
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "models.toml"
 MODELS = SPECULAR_MODELS            # ("phong", "blinn", "cook-torrance")

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from glshade.diff import heat_rgb  # noqa: F401  (re-exported: the panel draws its maps with it)
+from glshade.diff import heat_rgb
 from glshade.frame import atomic_write, pil_png
 
 FONT_SIZE = 13

@@ -15,13 +15,23 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.conformance.scenes import (
+    SIZE,
+    Case,
+    area_weighted_normals,
+    camera_for,
+    corner_edges,
+    ico_sphere,
+    parse_case,
+    render_case,
+    scene_for,
+    sphere_mesh,
+    window_vertices,
+)
 from glshade.diff import DiffReport, diff
 from glshade.frame import Frame
 from glshade.gl.renderer import Renderer
 from glshade.version import __version__
-from glshade.conformance.scenes import (SIZE, Case, area_weighted_normals, camera_for,
-                                        corner_edges, ico_sphere, parse_case, render_case,
-                                        scene_for, sphere_mesh, window_vertices)
 
 __all__ = ["NEAR_EDGE_PX", "SIZE", "Case", "Result", "area_weighted_normals", "camera_for",
            "compare", "corner_edges", "data_dir", "erode", "floor_levels", "ico_sphere",

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -113,7 +113,7 @@ def _subdivide(verts: np.ndarray, faces: np.ndarray):
     return verts / np.linalg.norm(verts, axis=1, keepdims=True), np.concatenate(children)
 
 
-@lru_cache(maxsize=None)
+@cache
 def sphere_mesh(level: int) -> Mesh:
     """The PyTorch3D ico-sphere as a glshade Mesh (cached, so renderers reuse its buffers)."""
     verts, faces = ico_sphere(level)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
-from functools import lru_cache
+from functools import cache
 
 from glshade.model.errors import ClipControlError
 
@@ -48,7 +48,7 @@ _SIGNATURES = {  # name: argument types (every one returns void)
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def gl_function(name: str):
     """The GL entry point ``name`` (one of _SIGNATURES) as a ctypes function, via EGL."""
     egl = ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")

@@ -123,7 +123,7 @@ class GLContext:
             self._ctx.release()
             self._ctx = None
 
-    def __enter__(self) -> "GLContext":
+    def __enter__(self) -> GLContext:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -6,7 +6,7 @@ lines and inserts a ``#define`` prelude right after the ``#version`` line.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 from pathlib import Path
 
@@ -24,7 +24,7 @@ def _shader_dir() -> Path:
                             "reinstall glshade (the wheel ships them as package data)")
 
 
-@lru_cache(maxsize=None)
+@cache
 def load_glsl(name: str) -> str:
     """Text of ``shaders/<name>``."""
     path = _shader_dir() / name

@@ -11,8 +11,8 @@ from importlib import metadata
 
 from glshade.gl.clip_control import clip_control_missing
 from glshade.gl.context import APT_FIX, GLContext
-from glshade.model.limits import DEFAULT_MAX_PIXELS
 from glshade.model.errors import EGLError
+from glshade.model.limits import DEFAULT_MAX_PIXELS
 
 EGL_EXTENSIONS = 0x3055
 EGL_DRM_DEVICE_FILE_EXT = 0x3233
@@ -56,8 +56,8 @@ def gl_info(device: int | None) -> dict:
     """GL vendor, renderer, version and limits of a context on EGL ``device``."""
     with GLContext(device) as gl:
         info = gl.ctx.info
-        return {"device": gl.info["device"], "vendor": info["GL_VENDOR"], "renderer": info["GL_RENDERER"],
-                "version": info["GL_VERSION"],
+        return {"device": gl.info["device"], "vendor": info["GL_VENDOR"],
+                "renderer": info["GL_RENDERER"], "version": info["GL_VERSION"],
                 "max_size": min(info["GL_MAX_TEXTURE_SIZE"], *info["GL_MAX_VIEWPORT_DIMS"]),
                 "max_samples": info.get("GL_MAX_SAMPLES", 1),
                 "clip_control_missing": clip_control_missing(gl.ctx)}

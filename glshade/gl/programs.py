@@ -4,13 +4,12 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT
-from glshade.model.errors import ShaderError
 from glshade.gl.glsl import program_sources
 from glshade.gl.light_lists import LIGHT_LISTS_UNIT
+from glshade.model.errors import ShaderError
 from glshade.plan.lightset import LightSet, MaterialTerms, light_block
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, MeshTransform
 from glshade.plan.variant import VariantKey
-
 
 LIGHTS_BINDING = 0   # uniform-block binding point of the ``Lights`` block
 

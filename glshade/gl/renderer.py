@@ -14,27 +14,39 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
 from glshade.gl import clip_control
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
 from glshade.gl.context import GLContext
 from glshade.gl.light_lists import LightListTexture
+from glshade.gl.programs import (
+    LightBuffer,
+    ProgramCache,
+    tile_uniforms,
+    uniform_values,
+    write_uniforms,
+)
+from glshade.gl.target import RenderTarget, target_format
+from glshade.gl.upload import MeshBuffers, face_orders
+from glshade.model.camera import DEPTH_MODES
 from glshade.model.errors import ClosedError, SceneError
-from glshade.frame import CoverageFromAlpha, DepthFromWindow, Frame
+from glshade.model.limits import (
+    DEFAULT_MAX_PIXELS,
+    DEFAULT_MAX_TRIANGLES,
+    LimitError,
+    Limits,
+    check_memory,
+    frame_bytes,
+    gb,
+)
+from glshade.model.scene import Scene
+from glshade.model.validate import check_size, choice
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
-from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.draws import DrawPlan, plan_draws
+from glshade.plan.lightset import light_block, material_terms
 from glshade.plan.options import RenderOptions
-from glshade.gl.programs import (LightBuffer, ProgramCache, tile_uniforms, uniform_values,
-                                 write_uniforms)
-from glshade.model.camera import DEPTH_MODES
-from glshade.model.scene import Scene
-from glshade.gl.target import RenderTarget, target_format
 from glshade.plan.transforms import view_depth_from_window
-from glshade.gl.upload import MeshBuffers, face_orders
-from glshade.model.limits import (DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES, LimitError, Limits,
-                                  check_memory, frame_bytes, gb)
-from glshade.model.validate import MAX_REFERENCE_SIZE, check_size, choice
 from glshade.typing import CullMode, ShadingChoice
 
 
@@ -328,7 +340,7 @@ class Renderer:
                 target.release()
         self._gl.close()
 
-    def __enter__(self) -> "Renderer":
+    def __enter__(self) -> Renderer:
         if self.closed:
             raise ClosedError("this Renderer is closed; create a new one")
         return self

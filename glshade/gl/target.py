@@ -16,8 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.gl.clip_control import (make_float_depth_renderbuffer, make_float_depth_texture,
-                                     renderbuffer_internal_format, texture_internal_format)
+from glshade.gl.clip_control import (
+    make_float_depth_renderbuffer,
+    make_float_depth_texture,
+    renderbuffer_internal_format,
+    texture_internal_format,
+)
 from glshade.model.validate import check_frame_dtype
 
 FORMATS = ("f4", "u1", "srgb8")

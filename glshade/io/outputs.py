@@ -40,7 +40,8 @@ def size_type(text: str) -> tuple[int, int]:
 
 def check_output(path, inputs, suffixes: tuple[str, ...], option: str) -> Path:
     """``path`` as a Path if it may be written: suffix in ``suffixes``, its folder exists (it is
-    created if missing), and it is none of ``inputs`` (compared resolved, and by inode where both exist)."""
+    created if missing), and it is none of ``inputs`` (compared resolved, and by inode where both
+    exist)."""
     path = Path(path)
     if path.suffix.lower() not in suffixes:
         raise UsageError(f"{option}: {path}: unsupported extension {path.suffix or '(none)'!r};"

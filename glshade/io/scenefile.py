@@ -14,17 +14,17 @@ import re
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from glshade.model.errors import SceneError
-from glshade.model.validate import check_size
+from glshade.io.json_hints import describe_json
+from glshade.io.meshfile import similar_files
+from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
+from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
+from glshade.io.toml_hints import describe
 from glshade.model.camera import DEPTH_MODES, PROJECTIONS, Camera
+from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, Scene
-from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
-from glshade.io.meshfile import similar_files
-from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
-from glshade.io.toml_hints import describe
-from glshade.io.json_hints import describe_json
+from glshade.model.validate import check_size
 
 try:
     import tomllib

@@ -13,14 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.io.brdffile import load_brdf_table
+from glshade.io.meshfile import read_trimesh, similar_files
+from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.model import presets, primitives
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
-from glshade.io.meshfile import read_trimesh, similar_files
-from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
 from glshade.model.material import FRESNELS, MASKINGS, Material
-from glshade.io.brdffile import load_brdf_table
-from glshade.io.schema import Table, checked, fail, prefixed
+from glshade.model.mesh import Mesh, MeshWarning
 from glshade.plan.transforms import translation
 
 MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")

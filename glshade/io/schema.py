@@ -80,7 +80,7 @@ class Table:
         if allowed is not None:
             self.only(allowed)
 
-    def only(self, allowed) -> "Table":
+    def only(self, allowed) -> Table:
         """Raise for the first key not in ``allowed``, listing the allowed keys."""
         problems = unknown_keys(self.data, self.path, allowed)
         if problems:
@@ -137,11 +137,11 @@ class Table:
             raise fail(self.field(key), f"expected 3 numbers, got {value!r}")
         return checked(v.vec3, value, self.field(key), **kwargs)
 
-    def table(self, key: str, allowed) -> "Table":
+    def table(self, key: str, allowed) -> Table:
         """A sub-table (empty when absent), restricted to ``allowed`` keys."""
         return Table(self.data.get(key, {}), self.field(key), allowed)
 
-    def tables(self, key: str) -> list["Table"]:
+    def tables(self, key: str) -> list[Table]:
         """An array of tables (empty when absent); call :meth:`only` on each."""
         items = self.data.get(key, [])
         if not isinstance(items, list):

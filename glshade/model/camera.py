@@ -42,7 +42,7 @@ class Camera:
     def __post_init__(self):
         for name in ("eye", "target", "up"):
             object.__setattr__(self, name, v.vec3(getattr(self, name), f"camera.{name}"))
-        fwd = [t - e for t, e in zip(self.target, self.eye)]
+        fwd = [t - e for t, e in zip(self.target, self.eye, strict=True)]
         if not any(fwd):
             raise SceneError("camera.target: equals camera.eye; the camera needs a direction")
         cross = (fwd[1] * self.up[2] - fwd[2] * self.up[1],
@@ -76,7 +76,7 @@ class Camera:
     @classmethod
     def fit(cls, meshes, direction=(0.0, 0.0, -1.0), fov_y: float = 45.0, margin: float = 0.1,
             *, projection: str = "perspective", up=(0.0, 1.0, 0.0),
-            aspect: float = 1.0, depth: str = "standard") -> "Camera":
+            aspect: float = 1.0, depth: str = "standard") -> Camera:
         """A camera looking along ``direction`` (world, eye -> target) that frames every mesh.
 
         The world bounding boxes of ``meshes`` (a Mesh or a sequence) fit inside the view with

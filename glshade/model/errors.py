@@ -10,7 +10,8 @@ class GlshadeError(Exception):
 
 
 class SceneError(GlshadeError, ValueError):
-    """Invalid scene data; the message starts with the field path, e.g. ``lights[2].attenuation``."""
+    """Invalid scene data; the message starts with the field path, e.g.
+    ``lights[2].attenuation``."""
 
 
 class UnknownArgumentError(SceneError, TypeError):

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional, Union
 
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
@@ -14,7 +13,7 @@ from glshade.model.material import Vec3
 from glshade.model.reprs import num, vec
 
 
-def _range(value) -> Optional[float]:
+def _range(value) -> float | None:
     """None (no range: today's unbounded falloff) or a finite distance > 0 in world units."""
     if value is None:
         return None
@@ -41,7 +40,7 @@ class PointLight:
     position: Vec3 = (0.0, 0.0, 5.0)
     intensity: Vec3 = (1.0, 1.0, 1.0)
     attenuation: Vec3 = (1.0, 0.0, 0.0)
-    range: Optional[float] = None
+    range: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "position", v.vec3(self.position, "position"))
@@ -86,7 +85,7 @@ class SpotLight:
     attenuation: Vec3 = (1.0, 0.0, 0.0)
     cutoff: float = 25.0
     exponent: float = 8.0
-    range: Optional[float] = None
+    range: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "position", v.vec3(self.position, "position"))
@@ -110,7 +109,7 @@ class SpotLight:
         return math.cos(math.radians(self.cutoff))
 
 
-Light = Union[PointLight, DirectionalLight, SpotLight]
+Light = PointLight | DirectionalLight | SpotLight
 
 
 def _unit_direction(value, name: str) -> Vec3:

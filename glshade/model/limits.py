@@ -66,6 +66,9 @@ class Limits:
         return count
 
 
+DEFAULT_LIMITS = Limits()   # the budgets a caller gets without asking (frozen: shareable)
+
+
 def _side(pixels: int) -> str:
     s = int(pixels ** 0.5)
     return f"{s}x{s}" if s * s == pixels else f"about {s}x{s}"

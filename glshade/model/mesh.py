@@ -183,7 +183,7 @@ class Mesh:
     @classmethod
     def from_trimesh(cls, tm, material: Material | None = None, *, vertex_colors: bool = True,
                      model_matrix=None, name: str | None = None,
-                     crease_angle: float | None = None) -> "Mesh":
+                     crease_angle: float | None = None) -> Mesh:
         """Wrap a ``trimesh.Trimesh``; its vertex normals are used when the file supplied them
         (unless ``crease_angle`` asks for computed, creased ones).
 
@@ -232,7 +232,8 @@ class Mesh:
 
     @cached_property
     def origin(self) -> np.ndarray:
-        """(3,) float64 object-space bounding-box centre; GPU positions are stored relative to it."""
+        """(3,) float64 object-space bounding-box centre; GPU positions are stored relative to
+        it."""
         return 0.5 * (self.positions.min(axis=0) + self.positions.max(axis=0))
 
     @cached_property
@@ -316,8 +317,8 @@ def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     cols = np.ascontiguousarray(positions.T)
     corners = [np.ascontiguousarray(faces[:, k]) for k in range(3)]
     p0 = [c[corners[0]] for c in cols]
-    a = [c[corners[1]] - o for c, o in zip(cols, p0)]
-    b = [c[corners[2]] - o for c, o in zip(cols, p0)]
+    a = [c[corners[1]] - o for c, o in zip(cols, p0, strict=True)]
+    b = [c[corners[2]] - o for c, o in zip(cols, p0, strict=True)]
     out = np.empty((len(faces), 3))
     for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
         np.subtract(a[j] * b[k], a[k] * b[j], out=out[:, i])

@@ -14,8 +14,8 @@ plastic; ``metal``, ``plastic`` and ``planet`` alone use the kind's default colo
 """
 from __future__ import annotations
 
-from glshade.model.material import Material
 from glshade.model.errors import SceneError
+from glshade.model.material import Material
 
 #: Named linear RGB colours (metals first).
 COLOURS: dict[str, tuple[float, float, float]] = {

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.model.mesh import Mesh
 from glshade.model.material import Material
+from glshade.model.mesh import Mesh
 
 
 def _creation():

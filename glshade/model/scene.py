@@ -5,12 +5,12 @@ Field paths in error messages are relative to the object (``attenuation: ...``);
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 from glshade.model import validate as v
-from glshade.model.camera import Camera
 from glshade.model.brdf_aniso import AnisotropicBrdfTable
+from glshade.model.camera import Camera
 from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS, Vec3
@@ -92,7 +92,7 @@ class Scene:
                 f"{self.specular_model}{', two-sided' if self.two_sided else ''}, ambient "
                 f"{vec(self.ambient)}\n      {self.camera!r})")
 
-    def replace(self, **changes) -> "Scene":
+    def replace(self, **changes) -> Scene:
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
 

@@ -97,7 +97,7 @@ def index_array(value, field: str, count: int) -> np.ndarray:
 
 
 def _check_shape(arr: np.ndarray, field: str, shape: tuple) -> None:
-    ok = arr.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, arr.shape))
+    ok = arr.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, arr.shape, strict=True))
     if not ok:
         want = "(" + ", ".join("N" if s == -1 else str(s) for s in shape) + ")"
         raise _fail(field, f"expected shape {want}, got {arr.shape}")

@@ -87,7 +87,7 @@ def _cache_key(draw, max_error: float) -> tuple:
 def _lights(lights):
     """Each light of a LightSet as (position or None, direction toward it or None, intensity,
     attenuation, range, spot (axis, cos cutoff, exponent) or None)."""
-    for L, inten in zip(lights.dir_L, lights.dir_I):
+    for L, inten in zip(lights.dir_L, lights.dir_I, strict=True):
         yield None, L, inten, None, np.inf, None
     for i in range(len(lights.point_pos)):
         yield (lights.point_pos[i], None, lights.point_I[i], lights.point_att[i],
@@ -156,7 +156,7 @@ def _term_bound(cones, to, weight, rough, sign, material, key) -> np.ndarray:
     diffuse = ab.product(colour, xd)
     diffuse = tuple(kd * x for x in diffuse)
     lobe, lobe_rough, s_hi = _lobe(cones, eye, to, n_axis, material, key)
-    T = tuple(d + ks * s for d, s in zip(diffuse, lobe))
+    T = tuple(d + ks * s for d, s in zip(diffuse, lobe, strict=True))
     g = ab.product(weight, T)
     crude = weight[0] * (kd * cones.c_hi * np.maximum(xd_hi, 0.0) + ks * s_hi)
     smooth = ~(rough | crosses | lobe_rough) & (xd_lo > 0)

@@ -53,7 +53,7 @@ def light_bound(light: Light, mesh, centre: np.ndarray, radius: float,
         reflect = math.pi * m.brdf.peak * c_max
     else:
         s_max = specular_peak(m, model) if any(m.specular) else 0.0
-        reflect = max(kd * c_max + ks * s_max for kd, ks in zip(m.diffuse, m.specular))
+        reflect = max(kd * c_max + ks * s_max for kd, ks in zip(m.diffuse, m.specular, strict=True))
     if isinstance(light, DirectionalLight):
         return peak_intensity * reflect
     to_centre = centre - np.asarray(light.position)

@@ -12,13 +12,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from glshade.plan.culling import face_culling, lights_for, outside_frustum
-from glshade.plan.diagnose import warn_lighting
-from glshade.plan.lightset import LightSet, pack_lights
 from glshade.model.errors import RenderWarning
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.mesh import Mesh
 from glshade.model.scene import Scene
+from glshade.plan.culling import face_culling, lights_for, outside_frustum
+from glshade.plan.diagnose import warn_lighting
+from glshade.plan.lightset import LightSet, pack_lights
 from glshade.plan.options import RenderOptions
 from glshade.plan.tiles import TileLists, tile_draw
 from glshade.plan.transforms import MeshTransform, depth_step, mesh_transform

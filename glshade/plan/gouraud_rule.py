@@ -118,10 +118,10 @@ def lighting_terms(scene, mesh) -> LightingTerms:
 def _light_directions(scene, P):
     """Per light: unit L toward it at each point (V, 3) and the weight max(Il) * att * spot."""
     lights = pack_lights(scene)
-    for L, inten in zip(lights.dir_L, lights.dir_I):
+    for L, inten in zip(lights.dir_L, lights.dir_I, strict=True):
         yield np.broadcast_to(L, P.shape), np.full(len(P), inten.max())
     for pos, inten, att, r in zip(lights.point_pos, lights.point_I, lights.point_att,
-                                  lights.point_range):
+                                  lights.point_range, strict=True):
         Lv = pos - P
         yield safe_normalize(Lv), inten.max() * falloff(att, r, Lv) * np.ones(len(P))
     for i, pos in enumerate(lights.spot_pos):

@@ -20,8 +20,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from glshade.model.camera import Camera
-from glshade.plan.tile_depth import (expand_rects, geometry_boxes, pixel_rects,
-                                     spheres_meet_boxes, view_points)
+from glshade.plan.tile_depth import (
+    expand_rects,
+    geometry_boxes,
+    pixel_rects,
+    spheres_meet_boxes,
+    view_points,
+)
 from glshade.plan.transforms import projection_matrix, view_rotation
 
 TILE_SIZE = 8            # pixels per tile side

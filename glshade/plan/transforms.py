@@ -1,8 +1,8 @@
 """Camera and model matrices, built in float64 with pyrr (column-vector convention: M @ v).
 
-Camera-relative precision (docs/design.md, Conventions): the eye position is subtracted in float64 before
-anything becomes float32.  Every matrix here maps *mesh-local* coordinates (positions minus the
-mesh origin) so the values reaching the GPU are small wherever the scene sits.
+Camera-relative precision (docs/design.md, Conventions): the eye position is subtracted in float64
+before anything becomes float32.  Every matrix here maps *mesh-local* coordinates (positions
+minus the mesh origin) so the values reaching the GPU are small wherever the scene sits.
 """
 from __future__ import annotations
 
@@ -12,7 +12,6 @@ import numpy as np
 import pyrr
 
 from glshade.model.camera import Camera
-
 
 # glshade draws upside down: clip y is negated (and front faces are clockwise in the
 # framebuffer), so GL's bottom-up rows read back as row 0 = top with no copy.  Both backends

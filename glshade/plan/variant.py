@@ -26,9 +26,10 @@ class VariantKey:
     differ only in an unused Fresnel choice share a program).
     n_directional, n_point, n_spot: light counts.  attenuated: some point/spot light has
     attenuation other than (1, 0, 0).  ranged: some point/spot light has a ``range`` (the
-    range window is compiled in; off, the program is exactly the unranged one).  specular: ks > 0 and some light present.  emissive:
-    ke > 0.  two_sided: back faces lit with a flipped normal.  shininess_zero: ns == 0 (no pow;
-    phong and blinn only, never set for cook-torrance, which does not use ns).
+    range window is compiled in; off, the program is exactly the unranged one).  specular: ks > 0
+    and some light present.  emissive: ke > 0.  two_sided: back faces lit with a flipped normal.
+    shininess_zero: ns == 0 (no pow; phong and blinn only, never set for cook-torrance, which does
+    not use ns).
     vertex_colors: the mesh has per-vertex colours other than all ones.
     brdf_table: the material has a tabulated BRDF (``Material.brdf``), which replaces the
     diffuse and specular terms (specular and shininess_zero are then False, fresnel "").

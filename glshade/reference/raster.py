@@ -67,7 +67,7 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
         empty = np.zeros(0, np.int64)
         return Fragments(empty, empty, np.zeros((0, 3)), np.zeros(0), np.zeros(0, bool),
                          np.zeros(0, bool), empty, np.zeros(0))
-    return Fragments(*(np.concatenate(arrays) for arrays in zip(*parts)))
+    return Fragments(*(np.concatenate(arrays) for arrays in zip(*parts, strict=True)))
 
 
 def window_coordinates(tri_clip: np.ndarray, width: int, height: int,
@@ -114,11 +114,7 @@ def _clip_plane(tri, weights, face, dist):
         w = np.take_along_axis(weights[sel], order[..., None], axis=1)
         d = np.take_along_axis(dist[sel], order, axis=1)
 
-        def cut(i, j):  # point where edge i -> j meets the plane
-            s = (d[:, i] / (d[:, i] - d[:, j]))[:, None]
-            return t[:, i] + s * (t[:, j] - t[:, i]), w[:, i] + s * (w[:, j] - w[:, i])
-
-        (p01, w01), (p20, w20) = cut(0, 1), cut(0, 2)
+        (p01, w01), (p20, w20) = _edge_cut(t, w, d, 0, 1), _edge_cut(t, w, d, 0, 2)
         if count == 1:   # a inside: (a, ab, ac)
             out_t.append(np.stack([t[:, 0], p01, p20], 1))
             out_w.append(np.stack([w[:, 0], w01, w20], 1))
@@ -128,6 +124,15 @@ def _clip_plane(tri, weights, face, dist):
             out_w += [np.stack([w01, w[:, 1], w[:, 2]], 1), np.stack([w01, w[:, 2], w20], 1)]
             out_f += [face[sel], face[sel]]
     return np.concatenate(out_t), np.concatenate(out_w), np.concatenate(out_f)
+
+
+def _edge_cut(t: np.ndarray, w: np.ndarray, d: np.ndarray, i: int,
+              j: int) -> tuple[np.ndarray, np.ndarray]:
+    """Where edge i -> j of each clipped triangle meets the plane: the point (K, 4) and its
+    barycentric weights (K, 3), from the corners ``t``, weights ``w`` and plane distances
+    ``d`` (K, 3)."""
+    s = (d[:, i] / (d[:, i] - d[:, j]))[:, None]
+    return t[:, i] + s * (t[:, j] - t[:, i]), w[:, i] + s * (w[:, j] - w[:, i])
 
 
 def _pixel_ranges(fixed_min, fixed_max, limit):
@@ -159,8 +164,10 @@ def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
     front = area < 0   # clockwise in the flipped framebuffer = counter-clockwise in the image
     # make every triangle counter-clockwise in window coordinates (swap vertices 1 and 2)
     order = np.where((area > 0)[:, None], [0, 1, 2], [0, 2, 1])
-    take = lambda a: np.take_along_axis(a, order.reshape(order.shape + (1,) * (a.ndim - 2)),
-                                        axis=1)  # noqa: E731
+
+    def take(a: np.ndarray) -> np.ndarray:
+        return np.take_along_axis(a, order.reshape(order.shape + (1,) * (a.ndim - 2)), axis=1)
+
     X, Y, win, clip_w, weights = take(X), take(Y), take(win), take(clip_w), take(weights)
     live = (area != 0) & {"none": True, "back": front, "front": ~front}[cull]
     x0, x1 = _pixel_ranges(X.min(1), X.max(1), width)

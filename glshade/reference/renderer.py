@@ -14,15 +14,15 @@ import numpy as np
 
 from glshade.frame import Frame
 from glshade.lighting import Surface, safe_normalize, shade
-from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
-from glshade.plan.diagnose import warn_empty
-from glshade.plan.lightset import light_subset, material_terms
-from glshade.plan.draws import plan_draws
-from glshade.plan.options import RenderOptions
-from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
 from glshade.model.scene import Scene
 from glshade.model.validate import check_size
+from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
+from glshade.plan.diagnose import warn_empty
+from glshade.plan.draws import plan_draws
+from glshade.plan.lightset import light_subset, material_terms
+from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
+from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
@@ -76,7 +76,7 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
         winners = resolve_depth(np.concatenate([f.z for f in frags]),
                                 np.concatenate([f.pixel for f in frags]), order, mode)
         starts = np.cumsum([0] + [len(f.pixel) for f in frags])
-        for i, (draw, f) in enumerate(zip(plan.draws, frags)):
+        for i, (draw, f) in enumerate(zip(plan.draws, frags, strict=True)):
             mine = winners[owner[winners] == i] - starts[i]
             px = f.pixel[mine]
             color[px], risky = shade_fragments(scene, draw, _mesh_faces(draw, f), mine)

@@ -16,15 +16,15 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from glshade.diff import diff
-from glshade.model.mesh import Mesh
-from glshade.model.primitives import icosphere, plane
-from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import Material
-from glshade.model.scene import Scene  # noqa: F401
+from glshade.model.mesh import Mesh
+from glshade.model.primitives import icosphere, plane
+from glshade.model.scene import Scene
 from glshade.plan.transforms import translation
+from glshade.reference.renderer import render_reference
 
 SIZE = (160, 160)   # big enough that 0.05 % of interior pixels is several pixels
 SHADINGS = ("flat", "gouraud", "phong", "adaptive")
@@ -46,7 +46,8 @@ MATERIAL = Material(ambient=0.15, diffuse=(0.6, 0.5, 0.4), specular=0.4, shinine
 
 def _base(mesh=None, lights=None, **kw) -> Scene:
     return Scene(meshes=[mesh or icosphere(3, material=MATERIAL)],
-                 lights=lights or [PointLight(position=(1.5, 2.0, 3.0), attenuation=(1, 0.05, 0.02))],
+                 lights=lights or [PointLight(position=(1.5, 2.0, 3.0),
+                                              attenuation=(1, 0.05, 0.02))],
                  camera=Camera(eye=(0.3, 0.4, 3.6), near=0.5, far=20.0), ambient=1.0, **kw)
 
 
@@ -65,7 +66,8 @@ def _scaled(scene: Scene, k: float) -> Scene:
         a, b, c = x.attenuation
         return replace(x, position=tuple(k * np.asarray(x.position)),
                        attenuation=(a, b / k, c / (k * k)))
-    meshes = [replace(m, model_matrix=np.diag([k, k, k, 1.0]) @ m.model_matrix) for m in scene.meshes]
+    meshes = [replace(m, model_matrix=np.diag([k, k, k, 1.0]) @ m.model_matrix)
+              for m in scene.meshes]
     cam = scene.camera
     cam = replace(cam, eye=tuple(k * np.asarray(cam.eye)), target=tuple(k * np.asarray(cam.target)),
                   near=cam.near * k, far=cam.far * k)
@@ -90,21 +92,25 @@ def cases() -> list[Case]:
     rng = np.random.default_rng(5)
     s = icosphere(3)
     n = s.normals.copy()
-    zero = n.copy(); zero[::7] = 0.0
-    denormal = n.copy(); denormal[::5] *= 1e-40
-    opposite = n.copy(); opposite[::2] *= -1.0
+    zero = n.copy()
+    zero[::7] = 0.0
+    denormal = n.copy()
+    denormal[::5] *= 1e-40
+    opposite = n.copy()
+    opposite[::2] *= -1.0
     base = _base()
     out = [
         Case("normals: zero length at 1/7 of the vertices", _base(_with_normals(zero))),
         Case("normals: denormal (1e-40) at 1/5", _base(_with_normals(denormal))),
         Case("normals: huge (1e30)", _base(_with_normals(n * 1e30)), baseline=base),
-        Case("normals: non-unit (0.1 .. 10)", _base(_with_normals(n * rng.uniform(0.1, 10, (len(n), 1)))),
-             baseline=base),
+        Case("normals: non-unit (0.1 .. 10)",
+             _base(_with_normals(n * rng.uniform(0.1, 10, (len(n), 1)))), baseline=base),
         Case("normals: opposite on alternate vertices", _base(_with_normals(opposite)),
              note="interpolated normals pass through 0: those pixels are marked ambiguous"),
         Case("geometry: zero-area and sliver faces", _base(_degenerate(s))),
         Case("geometry: duplicate vertices (every face its own three)",
-             _base(Mesh(s.positions[s.faces].reshape(-1, 3), np.arange(3 * len(s.faces)).reshape(-1, 3),
+             _base(Mesh(s.positions[s.faces].reshape(-1, 3),
+                        np.arange(3 * len(s.faces)).reshape(-1, 3),
                         normals=s.normals[s.faces].reshape(-1, 3), material=MATERIAL)),
              baseline=base),
         Case("geometry: near plane crossing, vertices behind the eye",

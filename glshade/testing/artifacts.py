@@ -108,7 +108,7 @@ def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]
     for i, text in enumerate(head):
         draw.text((MARGIN, MARGIN + i * LINE), text, fill=(20, 20, 20), font=font)
     x = MARGIN
-    for (caption, _), pic in zip(cells, pics):
+    for (caption, _), pic in zip(cells, pics, strict=True):
         canvas.paste(Image.fromarray(pic), (x, top))
         for i, text in enumerate(caption.split("\n")):
             draw.text((x, top - (captions - i) * LINE), _fit(text, pic.shape[1], font),

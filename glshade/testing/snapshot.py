@@ -118,7 +118,7 @@ class GlshadeSnapshot:
         files = write_failure(folder, path, image, report, head)
         summary = "\n".join(head[1:]) + ("\n" + str(report) if report is not None else "")
         self.session.failures.append(Failure(self.nodeid, path.stem, folder, files, summary))
-        lines = [f"{path} differs: {problem}", f"  (a: this run's image; b: the baseline)",
+        lines = [f"{path} differs: {problem}", "  (a: this run's image; b: the baseline)",
                  *(f"  {k}: {v}" for k, v in files.items()),
                  f"  accept the new image: {self.session.rerun(self.nodeid)}"]
         if report is not None:

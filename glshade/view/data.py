@@ -151,7 +151,7 @@ def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) ->
     if ico is not None:
         level, radius = ico
         ico_ids = [f"ico_{radius!r}_{lv}" for lv in ICO_LEVELS]
-        for lv, gid in zip(ICO_LEVELS, ico_ids):
+        for lv, gid in zip(ICO_LEVELS, ico_ids, strict=True):
             if gid not in geometries:
                 geometries[gid] = geometry(mesh if lv == level else icosphere(lv, radius=radius))
         if level in ICO_LEVELS:

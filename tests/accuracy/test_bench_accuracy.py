@@ -7,6 +7,7 @@ Stated ranges (measured on llvmpipe, 256², icosphere levels 1-5, ns 32, R.V):
   local slope between levels 4 and 5 in [1.6, 2.4];
 * flat shading is first order: local slopes between levels 3 and 5 in [0.8, 1.3].
 """
+import itertools
 import json
 import math
 
@@ -15,10 +16,10 @@ import pytest
 
 import glshade as gs
 from glshade.accuracy import analysis as an
+from glshade.accuracy.exact import ExactSurface, cast, render_exact
+from glshade.accuracy.sweep import SURFACES, material, sweep_scene
 from glshade.bench import accuracy as bench_accuracy
 from glshade.plan import gouraud_rule
-from glshade.accuracy.sweep import SURFACES, material, sweep_scene
-from glshade.accuracy.exact import ExactSurface, cast, render_exact
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def test_quick_sweep_writes_every_output(quick):
 def test_adaptive_is_within_a_level_of_phong_against_ground_truth(quick):
     """|adaptive - truth| <= |adaptive - phong| + |phong - truth| <= 1 + phong's error."""
     rows, _, _ = quick
-    for a, p in zip(_series(rows, "adaptive"), _series(rows, "phong")):
+    for a, p in zip(_series(rows, "adaptive"), _series(rows, "phong"), strict=True):
         assert a["level"] == p["level"] and a["max_f"] <= p["max_f"] + 1.0
 
 
@@ -66,12 +67,12 @@ def test_error_decreases_with_tessellation(quick):
         for metric in ("rmse_f", "max_f", "rmse"):
             values = [r[metric] for r in s if metric != "max_f" or shading != "flat"
                       or r["level"] >= 3]
-            assert all(a > b for a, b in zip(values, values[1:])), (shading, metric, values)
+            assert all(a > b for a, b in itertools.pairwise(values)), (shading, metric, values)
 
 
 def test_phong_beats_gouraud_at_equal_mesh(quick):
     rows, _, _ = quick
-    for p, g in zip(_series(rows, "phong"), _series(rows, "gouraud")):
+    for p, g in zip(_series(rows, "phong"), _series(rows, "gouraud"), strict=True):
         assert p["level"] == g["level"]
         assert p["rmse_f"] < g["rmse_f"] and p["max_f"] < g["max_f"], (p["level"],)
 

@@ -21,9 +21,8 @@ import time
 from pathlib import Path
 
 import pytest
+from batch_helpers import check_outputs, glshade_env, orbit_jobs, wait_for_sidecars, write_manifest
 
-from batch_helpers import check_outputs, glshade_env, orbit_jobs, wait_for_sidecars, \
-    write_manifest
 from glshade.batch import store as batch_store
 from glshade.batch.manifest import load_manifest
 
@@ -48,7 +47,8 @@ class Cluster:
                      "--scheduler-file", str(self.file)], "scheduler")
         end = time.monotonic() + START_TIMEOUT_S
         while not self.file.is_file() or not self.file.read_text().strip():
-            assert time.monotonic() < end, "the dask scheduler did not start: " + self.log("scheduler")
+            assert time.monotonic() < end, ("the dask scheduler did not start: "
+                                            + self.log("scheduler"))
             time.sleep(0.1)
         time.sleep(0.1)
         self.address = json.loads(self.file.read_text())["address"]

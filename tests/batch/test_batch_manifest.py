@@ -5,12 +5,12 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from batch_helpers import SCENE, orbit_jobs, write_manifest
-from glshade.batch import worker as batch_worker
+
 from glshade.batch import sweeps
-from glshade.cli.main import main
+from glshade.batch import worker as batch_worker
 from glshade.batch.manifest import ManifestError, load_manifest
+from glshade.cli.main import main
 from glshade.io.outputs import UsageError
 from glshade.model.camera import Camera
 
@@ -31,8 +31,8 @@ BAD_LINES = [
     ({"scene": "knot.toml", "output": "b.png", "camera": {"fov_y": 500}},
      "camera.fov_y: must be <= 179, got 500"),
     ({"scene": "knot.toml", "output": "c.png", "sise": [3, 4]},
-     "sise: unknown key (did you mean 'size'?); allowed: ambient, background, bits, camera, lights, material, "
-     "output, scene, shading, size, srgb"),
+     "sise: unknown key (did you mean 'size'?); allowed: ambient, background, bits, camera, "
+     "lights, material, output, scene, shading, size, srgb"),
     ({"scene": {"meshes": [{"primitive": "cub"}]}, "output": "e.png"},
      "scene.meshes[0].primitive: 'cub' is not one of icosphere, uv_sphere, torus, cube, plane; "
      "did you mean 'cube'?"),
@@ -161,7 +161,7 @@ def test_turntable_and_sphere_sweeps():
     a, b = sweeps.sphere(cam, 200, seed=7), sweeps.sphere(cam, 200, seed=7)
     assert a == b and a != sweeps.sphere(cam, 200, seed=8)
     for pose in a:
-        d = [e - t for e, t in zip(pose["eye"], cam.target)]
+        d = [e - t for e, t in zip(pose["eye"], cam.target, strict=True)]
         assert sum(x * x for x in d) == pytest.approx(16.0)
     many = sweeps.sphere(cam, 20000, seed=1, radius=2)
     near_pole = [p for p in many if "up" in p]  # views within 2.6 degrees of up get another

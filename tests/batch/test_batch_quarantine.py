@@ -8,6 +8,7 @@ import json
 import re
 
 from batch_helpers import check_outputs, glshade_env, orbit_jobs, write_manifest
+
 from glshade.batch import store as batch_store
 from glshade.batch.isolate import CRASH_ATTEMPTS, death
 from glshade.batch.manifest import load_manifest

@@ -8,8 +8,15 @@ import re
 import signal
 from pathlib import Path
 
-from batch_helpers import (check_outputs, orbit_jobs, start_batch, wait_for_sidecars,
-                           wait_session_gone, write_manifest)
+from batch_helpers import (
+    check_outputs,
+    orbit_jobs,
+    start_batch,
+    wait_for_sidecars,
+    wait_session_gone,
+    write_manifest,
+)
+
 from glshade.batch import runner as batch
 from glshade.batch import store as batch_store
 from glshade.batch.manifest import load_manifest
@@ -109,7 +116,7 @@ def test_a_replan_collects_the_outputs_this_run_finished_as_done(tmp_path):
     assert batch.plan(jobs, summary, found.append) == [] and summary.skipped == 0
     workers = [batch_store.read_sidecar(j.output)["worker"] for j in jobs]
     assert [(r.line, r.status, r.worker) for r in found] == \
-        [(j.line, "done", w) for j, w in zip(jobs, workers)]
+        [(j.line, "done", w) for j, w in zip(jobs, workers, strict=True)]
     assert batch.plan(jobs, summary) == [] and summary.skipped == 3
     (tmp_path / "out" / Path(jobs[1].output).name).write_bytes(b"damaged")
     assert batch.plan(jobs, summary, found.append) == [jobs[1]]  # not verified: render again

@@ -8,14 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from batch_helpers import SCENE, orbit_jobs, write_manifest
 from PIL import Image
 
-from batch_helpers import SCENE, orbit_jobs, write_manifest
 from glshade.batch import store as batch_store
+from glshade.batch.manifest import load_manifest
 from glshade.batch.runner import run_batch
 from glshade.batch.worker import WorkerConfig, run_job
 from glshade.cli.main import main
-from glshade.batch.manifest import load_manifest
 from glshade.io.scenefile import load_scene
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"

@@ -2,10 +2,9 @@
 each in its own process, at a small size; the full run is ``make bench``."""
 import numpy as np
 
+import glshade as gs
 from glshade.bench import peers
 from glshade.bench.raw import RawPhong
-
-import glshade as gs
 
 
 def test_peer_rows_come_from_separate_processes_and_make_a_report():

@@ -2,7 +2,8 @@
 models, and that no order changes a pixel) and the plugin's float vs 8-bit per-test cost."""
 import numpy as np
 
-from glshade.bench import plugin, vertex_cache as vc
+from glshade.bench import plugin
+from glshade.bench import vertex_cache as vc
 
 
 def test_cache_models_count_what_they_say():

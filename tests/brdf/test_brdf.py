@@ -10,8 +10,14 @@ import glshade as gs
 from glshade import lighting
 from glshade.brdf import command as brdf_command
 from glshade.brdf import models as brdf
-from glshade.brdf.checks import (albedo, albedo_with_error, first_violation, incoming, mirror,
-                                 reciprocity)
+from glshade.brdf.checks import (
+    albedo,
+    albedo_with_error,
+    first_violation,
+    incoming,
+    mirror,
+    reciprocity,
+)
 from glshade.brdf.plots import hemisphere_directions, lobe_mesh, lobe_scene
 
 PI = np.pi
@@ -246,6 +252,7 @@ def test_plot_needs_matplotlib_and_says_so(monkeypatch, tmp_path, capsys):
 
 def test_plot_writes_png(tmp_path):
     import matplotlib  # noqa: F401  (in the test extra: missing means a broken install, not a skip)
+
     from glshade.brdf.plots import plot_model
     out = plot_model("cook-torrance", {"m": 0.3}, 45.0, tmp_path / "ct.png", size=96)
     assert out.stat().st_size > 10_000

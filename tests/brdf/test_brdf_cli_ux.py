@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from glshade.brdf import micro, models
-from glshade.brdf.command import main, _parser
+from glshade.brdf.command import _parser, main
 from glshade.model.material import SPECULAR_MODELS
 
 
@@ -124,6 +124,7 @@ def test_velvet_lobe_plot_radial_ticks_do_not_overlap(tmp_path):
     """Panel (a) of a velvet file's plot: few round radial ticks whose labels do not overlap
     (they read "0.20.1750.150.125..." before); the models' polar lobe uses the same ticks."""
     import matplotlib.pyplot as plt
+
     from glshade.brdf import gonio
     from glshade.brdf.fileplot import figure
     from glshade.brdf.plots import polar_lobe

@@ -10,8 +10,7 @@ import pytest
 
 from glshade.brdf import analytic as A
 from glshade.brdf import gonio as G
-from glshade.brdf import micro
-from glshade.brdf import sh
+from glshade.brdf import micro, sh
 
 L = 6
 RAYS = 200_000
@@ -127,7 +126,8 @@ def test_reciprocity_exact(beckmann_runs):
     assert r.C.shape == (16, 16) and np.array_equal(r.C, r.C.T)
 
 
-@pytest.mark.parametrize("geo", [micro.BrushedMetal(depth=0.6), micro.VGrooves(0.8, bounces="multi")],
+@pytest.mark.parametrize("geo", [micro.BrushedMetal(depth=0.6),
+                                 micro.VGrooves(0.8, bounces="multi")],
                          ids=["brushed-metal", "v-grooves-multi"])
 def test_simulation_reciprocal_before_symmetrisation(geo):
     """Physics check: without the symmetrisation step, C - C^T is zero within MC error

@@ -95,7 +95,7 @@ def test_lookup_is_nearest_bin_centre(tables):
     # phi_d: angle of wi's component orthogonal to h, measured from the "toward +z-tilt" axis
     ex = np.stack([h[:, 0] * h[:, 2], h[:, 1] * h[:, 2], -(1 - h[:, 2] ** 2)], 1)
     ex /= np.linalg.norm(ex, axis=1, keepdims=True) + 1e-300
-    ex = -ex                                   # rotated x axis: (cos th cos ph, cos th sin ph, -sin th)
+    ex = -ex  # rotated x axis: (cos th cos ph, cos th sin ph, -sin th)
     ey = np.cross(h, ex)
     pd = np.arctan2(np.sum(wi * ey, 1), np.sum(wi * ex, 1)) % math.pi
     eh, ed, ep = M.bin_edges()

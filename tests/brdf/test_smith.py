@@ -84,6 +84,7 @@ def test_key_and_material():
 @pytest.mark.parametrize("shading", ["gouraud", "phong"])
 def test_gl_matches_reference_with_smith(renderer, shading):
     import dataclasses
+
     import helpers
 
     # light from the side, rough surface: where Smith and the V-cavity G differ most

@@ -29,14 +29,14 @@ SCENE_CASES = [
     ("light-kind-missing", "s.toml", MESH_OK + '[[lights]]\nposition = [0, 0, 1]\n',
      ": lights[0].kind: missing; one of point, directional, spot"),
     ("light-unknown-key", "s.toml", MESH_OK + '[[lights]]\nkind = "spot"\ncutof = 20\n',
-     ": lights[0].cutof: unknown key (did you mean 'cutoff'?); allowed: attenuation, cutoff, direction, exponent, "
-     "intensity, kind, position, range"),
+     ": lights[0].cutof: unknown key (did you mean 'cutoff'?); allowed: attenuation, cutoff, "
+     "direction, exponent, intensity, kind, position, range"),
     ("attenuation-zero", "s.toml", MESH_OK + '[[lights]]\nkind = "point"\n'
      'attenuation = [0, 0, 0]\n', ": lights[0].attenuation: all three terms are 0; use "
      "(1, 0, 0) for no falloff or (0, 0, 1) for inverse-square"),
     ("top-level-typo", "s.toml", 'ambiant = 0.2\n' + MESH_OK,
-     ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, lights, meshes, shading, size, "
-     "specular_model, two_sided"),
+     ": ambiant: unknown key (did you mean 'ambient'?); allowed: ambient, background, camera, "
+     "lights, meshes, shading, size, specular_model, two_sided"),
     ("toml-syntax", "s.toml", 'ambient = \n' + MESH_OK, ":1:11: TOML syntax error: Invalid value "
      "in `ambient =`; fix: put a value after '=': a number (0.15), a string in double quotes "
      '("plastic"), true or false, an array ([0, 0, 4]) or an inline table ({ preset = "gold" })'),
@@ -96,7 +96,8 @@ SCENE_CASES = [
      ": meshes[0].material: preset and brdf cannot be combined: brdf replaces the diffuse and "
      "specular terms the preset sets, leaving only its ambient; drop preset (set ambient or "
      "emissive if needed) or drop brdf"),
-    ("shininess-with-brdf", "s.toml", MESH_OK + 'material = { brdf = "velvet.npz", shininess = 8 }\n',
+    ("shininess-with-brdf", "s.toml", MESH_OK + 'material = { brdf = "velvet.npz", '
+     'shininess = 8 }\n',
      ": meshes[0].material.shininess: has no effect with brdf (the BRDF replaces diffuse, "
      "specular, shininess, roughness, ior, fresnel, masking); drop shininess or drop brdf"),
     ("matrix-and-translate", "s.toml", MESH_OK + 'translate = [1, 0, 0]\nmatrix = [[1, 0, 0, 0],'
@@ -114,7 +115,8 @@ SCENE_CASES = [
     ("camera-projection", "s.toml", MESH_OK + '[camera]\nprojection = "ortho"\n',
      ": camera.projection: 'ortho' is not one of perspective, orthographic"),
     ("camera-unknown-key", "s.toml", MESH_OK + '[camera]\nfov = 30\n',
-     ": camera.fov: unknown key (did you mean 'fov_y'?); allowed: depth, eye, far, fit, fov_y, height, near, projection, target, up"),
+     ": camera.fov: unknown key (did you mean 'fov_y'?); allowed: depth, eye, far, fit, fov_y, "
+     "height, near, projection, target, up"),
     ("camera-eye-string", "s.json", '{"camera": {"eye": "abc"}, "meshes": [{"primitive": '
      '"cube"}]}', ": camera.eye: expected 3 numbers, got 'abc'"),
     ("two-sided-string", "s.toml", 'two_sided = "yes"\n' + MESH_OK,

@@ -6,7 +6,6 @@ import pytest
 import trimesh
 from PIL import Image
 
-import glshade as gs
 from glshade.cli.main import main
 from glshade.io.studio import load_input
 

@@ -8,8 +8,8 @@ import pytest
 from PIL import Image
 
 import glshade as gs
-from glshade.compare import shading as compare
 from glshade.cli.main import main
+from glshade.compare import shading as compare
 from glshade.compare.panel import BAR_W, heat_rgb, levels_from_heat
 from glshade.io.scenefile import load_scene
 

@@ -6,8 +6,8 @@ import pytest
 from PIL import Image
 
 import glshade as gs
-from glshade.compare import models as compare_models
 from glshade.cli.main import main
+from glshade.compare import models as compare_models
 from glshade.compare.panel import levels_from_heat
 from glshade.io.scenefile import load_scene
 

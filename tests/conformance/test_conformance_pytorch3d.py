@@ -102,13 +102,14 @@ def test_mesh_is_the_described_ico_sphere():
 def test_edge_geometry_is_where_gl_draws_it(name):
     """The near-edge rule projects the mesh itself; it must match glshade's own transform
     (an elevated view catches a 180-degree turn that the symmetric sphere hides otherwise)."""
-    from glshade.reference.renderer import clip_coordinates
     from glshade.plan.transforms import mesh_transform
+    from glshade.reference.renderer import clip_coordinates
 
     case = _case(name)
     scene = C.scene_for(case)
     clip = clip_coordinates(scene.meshes[0], mesh_transform(scene.meshes[0], scene.camera, 1.0))
-    clip[:, 1] *= -1.0   # clip_coordinates carries the framebuffer flip (transforms.FRAMEBUFFER_FLIP)
+    # clip_coordinates carries the framebuffer flip (transforms.FRAMEBUFFER_FLIP)
+    clip[:, 1] *= -1.0
     window = (clip[:, :2] / clip[:, 3:] + 1.0) * 256.0
     assert np.abs(window - C.window_vertices(case)).max() < 1e-3
 

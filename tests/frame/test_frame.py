@@ -136,7 +136,8 @@ def decode_png(data: bytes):
     raw = zlib.decompress(idat)
     rows, prev = [], bytearray(stride)
     for r in range(h):
-        ftype, line = raw[r * (stride + 1)], bytearray(raw[r * (stride + 1) + 1:(r + 1) * (stride + 1)])
+        ftype, line = (raw[r * (stride + 1)],
+                       bytearray(raw[r * (stride + 1) + 1:(r + 1) * (stride + 1)]))
         for i in range(stride):
             a = line[i - bpp] if i >= bpp else 0
             b = prev[i]
@@ -359,7 +360,8 @@ def hard_float32_values():
     points = np.concatenate([k / 255, k / 65535 * 257, inv_srgb]).astype(np.float32)
     near = (points.view(np.int32)[:, None] + np.arange(-40, 41, dtype=np.int32)).view(np.float32)
     specials = np.array([0x7FC00000, 0x7FC000FF, 0x7F800001, 0xFFC00000, 0x7F800000, 0xFF800000,
-                         0x80000000, 0x00000001, 0x3F800001, 0xBF800000], np.uint32).view(np.float32)
+                         0x80000000, 0x00000001, 0x3F800001, 0xBF800000],
+                        np.uint32).view(np.float32)
     c = np.concatenate([spread, near.ravel(), specials, np.float32([-0.1, 1.7, 3e38])])
     return c[: len(c) // 3 * 3].reshape(-1, 1, 3)
 

@@ -4,10 +4,10 @@ import dataclasses
 
 import numpy as np
 import pytest
+from tolerance_cases import CASES, cli_options, write_pair
 
 import glshade as gs
 from glshade.cli.main import main
-from tolerance_cases import CASES, cli_options, write_pair
 
 
 def test_defaults_are_the_accuracy_targets():

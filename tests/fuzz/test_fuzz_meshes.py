@@ -12,11 +12,11 @@ import warnings
 import numpy as np
 import pytest
 import trimesh
+from fuzz_helpers import EXAMPLES, Tally, save_failure, saved, time_limit
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import glshade as gs
-from fuzz_helpers import EXAMPLES, Tally, save_failure, saved, time_limit
 
 FORMATS = {"obj": "obj", "ply": "ply", "ply-ascii": "ply", "stl": "stl", "stl-ascii": "stl",
            "off": "off", "glb": "glb"}

@@ -12,10 +12,10 @@ import tempfile
 from pathlib import Path
 
 import pytest
+from fuzz_helpers import EXAMPLES, Tally, save_failure, saved, time_limit
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzz_helpers import EXAMPLES, Tally, save_failure, saved, time_limit
 from glshade.cli.main import main
 
 TALLY = Tally()

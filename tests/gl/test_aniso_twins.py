@@ -3,9 +3,9 @@ aniso_coordinates, table_axis, aniso_lookup through the packed RGB32F 3-D textur
 tabulated_brdf_aniso) on the GPU against
 glshade.lighting, on the same float32 inputs passed through buffers (never literals)."""
 import numpy as np
-
 import table_twins
 from table_twins import f32, pack, unit
+
 import glshade as gs
 from glshade import lighting
 from glshade.gl.brdf_texture import texture_size

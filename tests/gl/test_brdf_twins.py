@@ -3,9 +3,9 @@ texelFetch'd RGB32F 3-D texture, tabulated_brdf) and the Smith masking twins (sm
 cook_torrance with MASKING_SMITH) on the GPU against glshade.lighting, on the same float32
 inputs passed through buffers (never literals)."""
 import numpy as np
-
 import table_twins
 from table_twins import f32, pack, unit
+
 import glshade as gs
 from glshade import lighting
 

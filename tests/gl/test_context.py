@@ -46,7 +46,8 @@ def test_bad_sizes_are_rejected(size):
 
 
 def test_bad_shading_and_backend(renderer):
-    with pytest.raises(gs.SceneError, match="shading: 'gouroud' is not one of flat, gouraud, phong"):
+    with pytest.raises(gs.SceneError,
+                       match="shading: 'gouroud' is not one of flat, gouraud, phong"):
         renderer.render(gs.Scene(), "gouroud")
     with pytest.raises(gs.SceneError, match="backend"):
         gs.render(gs.Scene(), "phong", (8, 8), backend="vulkan")

@@ -1,11 +1,11 @@
 """Image orientation, depth convention, camera-relative precision, MSAA, reference speed."""
 import time
 
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 from glshade.plan.transforms import translation
 
 
@@ -100,6 +100,7 @@ def test_near_plane_clipping_matches(renderer):
     ref = gs.render_reference(scene, "phong", renderer.size)
     report = gs.diff(gl, ref)
     # triangles crossing the viewport's sides are clipped by GL with its own arithmetic:
-    # coverage may differ by a few pixels there (docs/design.md, The reference rasterizer), shading must not.
+    # coverage may differ by a few pixels there (docs/design.md, The reference rasterizer),
+    # shading must not.
     assert report.coverage_mismatches <= 10
     assert report.interior.max <= 1 and report.interior.pixels > 5000

@@ -15,7 +15,8 @@ def two_planes(z, gap, near, far):
     back = gs.plane(0.3 * z, material=gs.Material(emissive=(1, 0, 0), ambient=0, diffuse=0,
                                               specular=0), model_matrix=translation((0, 0, -z)))
     front = gs.plane(0.3 * z, material=gs.Material(emissive=(0, 1, 0), ambient=0, diffuse=0,
-                                               specular=0), model_matrix=translation((0, 0, -z + gap)))
+                                               specular=0),
+                     model_matrix=translation((0, 0, -z + gap)))
     cam = gs.Camera(eye=(0, 0, 0), target=(0, 0, -1), fov_y=10.0, near=near, far=far)
     return gs.Scene(meshes=[back, front], camera=cam)
 

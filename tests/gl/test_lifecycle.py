@@ -1,12 +1,11 @@
 """Renderers are explicit resources: closing frees them, reuse allocates nothing new."""
 import gc
-import os
 
+import helpers
 import pytest
+from helpers import rss_mib
 
 import glshade as gs
-import helpers
-from helpers import rss_mib
 
 
 def test_create_and_close_50_times_keeps_memory_flat():
@@ -51,7 +50,7 @@ def test_meshes_upload_once_and_dead_meshes_are_freed(make_renderer):
     for _ in range(5):
         r.render(base, "gouraud")
     assert r.uploaded_meshes == 1
-    for i in range(3):
+    for _ in range(3):
         r.render(base.replace(meshes=[gs.icosphere(1)]), "phong")
     gc.collect()
     r.render(base, "phong")

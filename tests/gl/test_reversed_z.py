@@ -5,11 +5,11 @@ import math
 import warnings
 from dataclasses import replace
 
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 from glshade.gl import clip_control as cc
 from glshade.plan.draws import DepthWarning
 from glshade.plan.transforms import depth_step, translation
@@ -116,7 +116,7 @@ def test_depth_step_matches_the_measured_step(small, depth, z):
             for frame in (small.render(scene, "flat"), gs.render_reference(scene, "flat", SIZE)):
                 wins[frame.backend].append(front_wins(frame))
     for backend, fractions in wins.items():
-        unresolved = [k for k, f in zip(GRID, fractions) if f < 1.0]
+        unresolved = [k for k, f in zip(GRID, fractions, strict=True) if f < 1.0]
         measured = min((g for g in GRID if g > max(unresolved, default=0)), default=None)
         assert measured is not None and 1 / 4 < measured <= 4, (backend, fractions)
 

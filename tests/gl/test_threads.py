@@ -61,7 +61,7 @@ def test_one_renderer_shared_by_two_threads(interleaved):
                        for _ in range(ROUNDS))
 
         wrong = _run_threads(work)
-        assert wrong == {name: 0 for name in SCENES}, wrong
+        assert wrong == dict.fromkeys(SCENES, 0), wrong
         assert np.array_equal(r.render(SCENES["ball"]).color, ref["ball"])  # still fine here
 
 
@@ -73,7 +73,7 @@ def test_two_renderers_in_two_threads(interleaved):
             return sum(not np.array_equal(r.render(SCENES[name]).color, ref[name])
                        for _ in range(ROUNDS))
 
-    assert _run_threads(work) == {name: 0 for name in SCENES}
+    assert _run_threads(work) == dict.fromkeys(SCENES, 0)
 
 
 def test_a_renderer_made_in_one_thread_is_closed_from_another():

@@ -3,13 +3,13 @@ its NumPy twin on the same float32 inputs.  Inputs go through buffers, never lit
 Mesa constant-folds literals with host math that differs from what it runs."""
 import numpy as np
 import pytest
+from helpers import run_compute
 
 import glshade as gs
 from glshade import lighting
-from helpers import run_compute
 from glshade.gl.glsl import assemble
-from glshade.plan.lightset import material_terms, pack_lights
 from glshade.gl.programs import LightBuffer, uniform_values, write_uniforms
+from glshade.plan.lightset import material_terms, pack_lights
 from glshade.plan.transforms import mesh_transform
 
 COMPUTE = """#version 430
@@ -132,9 +132,9 @@ def test_specular(renderer, model, ns):
     cpu = lighting.specular(Nn, L, V, ns, model)
     grazing = np.abs(np.sum(Nn * L, 1)) < 1e-6   # N.L sign may differ in float32
     assert (cpu[~grazing] > 0.5).sum() > 50, "highlights must be sampled"
-    # pow(x, ns) on llvmpipe has relative error ~1.1e-7 * ns (docs/design.md, Measured on llvmpipe), and the
-    # float32 rounding of x = R.V (about 1 ulp) adds as much again: measured 2.25e-7 * ns at
-    # ns = 1024 on random inputs, so the per-term bound is 2e-5 + 2.5e-7 * ns.
+    # pow(x, ns) on llvmpipe has relative error ~1.1e-7 * ns (docs/design.md, Measured on
+    # llvmpipe), and the float32 rounding of x = R.V (about 1 ulp) adds as much again: measured
+    # 2.25e-7 * ns at ns = 1024 on random inputs, so the per-term bound is 2e-5 + 2.5e-7 * ns.
     np.testing.assert_allclose(gpu[~grazing], cpu[~grazing], atol=2e-5 + 2.5e-7 * ns, rtol=0)
 
 

@@ -1,12 +1,12 @@
 """8-bit frames: ``render(..., dtype="uint8")`` API, MSAA coverage, the CLI and
 batch using the 8-bit target for 8-bit outputs.  The bit-exact comparison over the whole
 GL-vs-reference matrix is in tests/reference/test_gl_vs_reference.py."""
+import helpers
 import numpy as np
 import pytest
 from PIL import Image
 
 import glshade as gs
-import helpers
 
 
 def scene():

@@ -136,6 +136,6 @@ def test_studio_keeps_a_box_a_box(tmp_path):
     assert not np.allclose(np.sort(np.abs(smooth.normals), axis=1), [0, 0, 1])
     given = tmp_path / "box.ply"
     tm = trimesh.creation.box()
-    tm.vertex_normals  # computed, so the PLY stores normals
+    _ = tm.vertex_normals  # computed on access, so the PLY stores normals
     tm.export(given, vertex_normal=True)
     assert studio_scene(given).scene.meshes[0].normals_source == "given"

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 import glshade as gs
-from glshade.model import presets
 from glshade.compare.shading import DEFAULT_SCENE
 from glshade.io.scenefile import load_scene
+from glshade.model import presets
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"
 EXAMPLES = ["highlight_miss.toml", "materials.toml", "spotlight.json", "torus.toml",

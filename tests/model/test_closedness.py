@@ -2,12 +2,11 @@
 against trimesh's graph-based answer on closed, faceted, open, flipped and mirrored meshes;
 and the bincount normals against np.add.at, bit for bit."""
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
-
-from pathlib import Path
 
 import glshade as gs
 from glshade.lighting import safe_normalize

@@ -282,7 +282,7 @@ def reference_shade(Pw, N, V, c, mat, Ia, lights, model):
     written out directly from the equation in docs/design.md."""
     ke, ka, kd, ks = (np.array(x) for x in (mat.emissive, mat.ambient, mat.diffuse,
                                              mat.specular))
-    I = ke + ka * c * np.array(Ia)
+    out = ke + ka * c * np.array(Ia)
     for light in lights:
         if isinstance(light, gs.DirectionalLight):
             L = -np.array(light.direction)
@@ -310,8 +310,8 @@ def reference_shade(Pw, N, V, c, mat, Ia, lights, model):
         else:
             H = (L + V) / math.sqrt((L + V) @ (L + V))
             S = max(N @ H, 0.0) ** mat.shininess
-        I = I + att * spot * np.array(light.intensity) * (kd * c * max(nl, 0.0) + ks * S)
-    return I
+        out = out + att * spot * np.array(light.intensity) * (kd * c * max(nl, 0.0) + ks * S)
+    return out
 
 
 MIXED_LIGHTS = [

@@ -2,11 +2,11 @@
 the variant key.  GL twins and GL-vs-reference images are in tests/gl and tests/reference."""
 import math
 
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 from glshade import lighting
 from glshade.io.scenefile import SceneFileError, load_scene
 from glshade.plan.culling import lights_for

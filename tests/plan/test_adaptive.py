@@ -2,12 +2,12 @@
 against |Gouraud - Phong| sampled inside every triangle with the NumPy twins, over the
 accuracy sweep's surfaces and shininess range and every light type; the split covers every
 triangle once; a bound scaled down fails the same check (negative control)."""
+import helpers
 import numpy as np
 import pytest
+from adaptive_check import sampled_error
 
 import glshade as gs
-import helpers
-from adaptive_check import sampled_error
 from glshade.accuracy.sweep import SURFACES, material, sweep_scene
 from glshade.plan.adaptive import LEVEL, error_bound, needs_fragments
 from glshade.plan.draws import plan_draws

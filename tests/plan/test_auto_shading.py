@@ -1,8 +1,9 @@
 """shading="auto": flat where lighting is constant per face, Gouraud where the edge-angle rule
 says it stays within budget, Phong otherwise -- and the image meets the budget."""
 
-import glshade as gs
 import helpers
+
+import glshade as gs
 
 
 def _scene(mesh, lights):
@@ -11,7 +12,8 @@ def _scene(mesh, lights):
 
 
 def test_faceted_mesh_under_directional_diffuse_light_is_flat(renderer):
-    cube = gs.cube(1.2, material=gs.Material(specular=0), model_matrix=helpers.rotation((1, 1, 0), 0.6))
+    cube = gs.cube(1.2, material=gs.Material(specular=0),
+                   model_matrix=helpers.rotation((1, 1, 0), 0.6))
     scene = _scene(cube, [gs.DirectionalLight(direction=(-1, -2, -3))])
     auto = renderer.render(scene, "auto")
     assert auto.keys[0].shading == "flat" and auto.choices[0].startswith("flat: ")

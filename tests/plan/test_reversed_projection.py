@@ -9,8 +9,13 @@ import pytest
 
 import glshade as gs
 from glshade.plan.draws import DepthWarning, plan_draws
-from glshade.plan.transforms import (depth_step, projection_matrix, translation,
-                                     view_depth_from_window, window_depth)
+from glshade.plan.transforms import (
+    depth_step,
+    projection_matrix,
+    translation,
+    view_depth_from_window,
+    window_depth,
+)
 
 NEAR, FAR = 0.01, 1e4
 PROJECTIONS = ("perspective", "orthographic")

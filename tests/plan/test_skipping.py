@@ -1,10 +1,10 @@
 """Each skip is taken when it should be (read from the key / plan actually used), and images
 with and without it agree within the accuracy targets (docs/design.md)."""
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 from glshade.plan.draws import plan_draws
 from glshade.plan.transforms import translation
 
@@ -25,7 +25,8 @@ def test_code_skips_follow_the_scene(renderer):
     k = keys_of(renderer, sun)[0]
     assert (k.n_directional, k.n_point, k.n_spot, k.attenuated) == (1, 0, 0, False)
     ones = gs.icosphere(2)
-    white = gs.Mesh(ones.positions, ones.faces, ones.normals, colors=np.ones((len(ones.positions), 3)))
+    white = gs.Mesh(ones.positions, ones.faces, ones.normals,
+                    colors=np.ones((len(ones.positions), 3)))
     assert not keys_of(renderer, base.replace(meshes=[white]))[0].vertex_colors
     flat_ns = base.replace(meshes=[gs.icosphere(3, material=gs.Material(shininess=0))])
     assert keys_of(renderer, flat_ns)[0].shininess_zero
@@ -123,8 +124,9 @@ def test_256_mixed_lights(renderer):
         elif i % 3 == 1:
             lights.append(gs.DirectionalLight(direction=tuple(rng.normal(size=3)), intensity=inten))
         else:
-            lights.append(gs.SpotLight(position=pos, direction=tuple(-np.array(pos)), intensity=inten,
-                                       attenuation=(1, 0, 0.01), cutoff=30.0, exponent=4.0))
+            lights.append(gs.SpotLight(position=pos, direction=tuple(-np.array(pos)),
+                                       intensity=inten, attenuation=(1, 0, 0.01), cutoff=30.0,
+                                       exponent=4.0))
     scene = helpers.scene("ico3", "point").replace(lights=lights)
     plan = plan_draws(scene, renderer.size)
     key = plan.draws[0].key

@@ -8,8 +8,14 @@ import pytest
 
 import glshade as gs
 from glshade.plan.lightset import pack_lights
-from glshade.plan.tiles import (TILE_SIZE, bin_lights, draw_lists, sphere_rects, tile_draw,
-                                tile_stats)
+from glshade.plan.tiles import (
+    TILE_SIZE,
+    bin_lights,
+    draw_lists,
+    sphere_rects,
+    tile_draw,
+    tile_stats,
+)
 from glshade.plan.transforms import projection_matrix, view_rotation
 
 SIZE = (200, 150)
@@ -50,7 +56,7 @@ def test_every_tile_a_sphere_touches_is_in_its_rect(camera):
     eye = np.asarray(camera.eye, float)
     rects = sphere_rects(centres - eye, radii, camera, SIZE)
     touched = 0
-    for centre, r, rect in zip(centres - eye, radii, rects):
+    for centre, r, rect in zip(centres - eye, radii, rects, strict=True):
         cols, rows = touched_tiles(camera, centre, r, rng)
         assert misses(rect, cols, rows) == 0, (centre, r, rect)
         touched += len(cols) > 0
@@ -82,7 +88,7 @@ def test_spheres_reaching_the_near_plane_get_every_tile(depth):
     rects = sphere_rects(centres, radii, camera, SIZE)
     assert rects.tolist() == [[0, COLS - 1, 0, ROWS - 1]] * 2
     rng = np.random.default_rng(1)
-    for centre, r, rect in zip(centres, radii, rects):
+    for centre, r, rect in zip(centres, radii, rects, strict=True):
         assert misses(rect, *touched_tiles(camera, centre, r, rng)) == 0
 
 
@@ -243,6 +249,6 @@ def test_the_end_to_end_check_catches_a_list_missing_one_light():
     light, k = np.argwhere((d < draw.lights.point_range[:, None]) & (tiles >= 0))[0]
     pairs = [(t, i) for t in range(lists.n_tiles) for i in lists.lights_of(t)[0]
              if (t, i) != (tiles[k], light)]
-    t_arr, l_arr = (np.array(x) for x in zip(*pairs))
+    t_arr, l_arr = (np.array(x) for x in zip(*pairs, strict=True))
     broken = dataclasses.replace(lists, data=pack_lists(t_arr, l_arr, 256, lists.n_tiles))
     assert reached_but_unlisted(broken, pts, tiles, draw.lights) > 0

@@ -2,11 +2,11 @@
 sweep's scenes (tessellations, ns 1 .. 1000, several lights) -- interior and at the seams
 between vertex-lit and fragment-lit triangles -- and GL against the reference within the
 accuracy targets (docs/design.md), with the same per-triangle split."""
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 from glshade.accuracy.sweep import SURFACES, material, sweep_scene
 
 

@@ -5,15 +5,15 @@ rotation-symmetric set-up); an isotropic BRDF through the anisotropic path equal
 isotropic path; bad tangents are SceneErrors naming the field."""
 import dataclasses
 
+import helpers
 import numpy as np
 import pytest
+from helpers import float_error_ratio
 
 import glshade as gs
-import helpers
 from glshade.brdf import gonio, micro, models
 from glshade.brdf.tables import aniso_table_from_function, table_from_function
 from glshade.model.brdf_aniso import AnisotropicBrdfTable
-from helpers import float_error_ratio
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +95,7 @@ def test_rotated_tangent_rotates_the_highlight(renderer, brushed, shading):
     scenes = [flat_scene(brushed, 0.0), flat_scene(brushed, 0.0, turn=np.pi / 2),
               flat_scene(brushed, np.pi / 2)]
     imgs = [renderer.render(s, shading) for s in scenes]
-    for scene, img in zip(scenes, imgs):
+    for scene, img in zip(scenes, imgs, strict=True):
         gs.assert_close(img, gs.render_reference(scene, shading, size))
     q = [img.to_uint8().astype(int) for img in imgs]
     turned = np.rot90(q[0], k=1, axes=(0, 1))

@@ -1,20 +1,20 @@
 """Materials with a tabulated BRDF (Material(brdf=...)): GL against the float64 reference to
-the accuracy targets (docs/design.md) under flat, Gouraud and Phong shading, for a table sampled from
-Cook-Torrance, one read back from a MERL file glshade wrote, and one baked from a simulated
+the accuracy targets (docs/design.md) under flat, Gouraud and Phong shading, for a table sampled
+from Cook-Torrance, one read back from a MERL file glshade wrote, and one baked from a simulated
 SH matrix; the variant key, light culling and the GL texture cache; negative controls."""
 import dataclasses
 
+import helpers
 import numpy as np
 import pytest
+from helpers import float_error_ratio
 
 import glshade as gs
-import helpers
 from glshade.brdf import gonio, micro, models, read_merl, write_merl
 from glshade.brdf.merl import tabulate
 from glshade.brdf.tables import table_from_function
 from glshade.gl.brdf_texture import BrdfTextures
 from glshade.plan.culling import lights_for
-from helpers import float_error_ratio
 
 
 def ct(wi, wo):

@@ -10,15 +10,15 @@ Measured: at most 0.73 of this bound (324 renders: 6 meshes, both projections).
 """
 import dataclasses
 
+import helpers
 import numpy as np
 import pytest
+from helpers import float_error_ratio
 
 import glshade as gs
-import helpers
 from glshade import lighting
 from glshade.brdf import models as brdf
 from glshade.plan.culling import beckmann_peak, lights_for, specular_peak
-from helpers import float_error_ratio
 
 SHADINGS = ("flat", "gouraud", "phong")
 LIGHTS = ("point", "directional", "spot", "mixed16")
@@ -184,7 +184,7 @@ def test_sphere_orthographic_matches_reference(renderer, shading, lights, roughn
 
 @pytest.mark.parametrize("mesh, lights, roughness",
                          [(mesh, lights, r) for mesh in ("torus", "file")
-                          for lights, r in zip(LIGHTS, ROUGHNESS + (0.1,))])
+                          for lights, r in zip(LIGHTS, ROUGHNESS + (0.1,), strict=False)])
 @pytest.mark.parametrize("shading", SHADINGS)
 def test_torus_and_knot_match_reference(renderer, shading, mesh, lights, roughness):
     check_gl_vs_reference(renderer, ct_scene(mesh, lights, roughness=roughness), shading)

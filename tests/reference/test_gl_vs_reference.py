@@ -3,15 +3,15 @@
 3 shadings x 2 specular models x 4 light sets x 6 meshes x 2 projections.  Each case
 asserts: interior max 1 level with <= 0.05 % of interior pixels at 1 level, silhouette max 1,
 coverage identical (all these meshes lie inside the viewport), float error on interior pixels
-<= 3e-5 + 1e-7 * ns.  (The design's float target, docs/design.md, is 2e-5 + 1e-7 * ns; on the knot mesh a few single
-pixels reach 2.8e-5 at ns = 32: llvmpipe's varying interpolation error, measured up to 2.7e-5
-of the attribute range in docs/design.md (Measured on llvmpipe), amplified by the highlight's slope.  The
-accuracy report gives the measured maximum per shading.)
+<= 3e-5 + 1e-7 * ns.  (The design's float target, docs/design.md, is 2e-5 + 1e-7 * ns; on the knot
+mesh a few single pixels reach 2.8e-5 at ns = 32: llvmpipe's varying interpolation error, measured
+up to 2.7e-5 of the attribute range in docs/design.md (Measured on llvmpipe), amplified by the
+highlight's slope.  The accuracy report gives the measured maximum per shading.)
 """
+import helpers
 import pytest
 
 import glshade as gs
-import helpers
 
 SHADINGS = ("flat", "gouraud", "phong")
 MODELS = ("phong", "blinn")
@@ -53,7 +53,8 @@ def test_per_vertex_colors_emissive_and_two_sided(renderer, shading):
                       model_matrix=helpers.rotation((1, 0, 0), 0.4))
     # an open quad seen from behind exercises two-sided lighting
     quad = gs.plane(1.5, 4, material=gs.Material(diffuse=(0.2, 0.8, 0.3)),
-                    model_matrix=helpers.translation((0, -0.9, 0.4)) @ helpers.rotation((1, 0, 0), -1.9))
+                    model_matrix=(helpers.translation((0, -0.9, 0.4))
+                                  @ helpers.rotation((1, 0, 0), -1.9)))
     for two_sided in (False, True):
         scene = gs.Scene(meshes=[colored, quad], lights=helpers.light_set("mixed16"),
                          camera=helpers.camera("perspective"), two_sided=two_sided)

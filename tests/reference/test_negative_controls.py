@@ -1,9 +1,9 @@
 """Deliberately wrong variants must fail the same comparison the real ones pass."""
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 
 
 def _fails(a, b):

@@ -11,11 +11,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import rotation
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import glshade as gs
-from helpers import rotation
 
 REGRESSIONS = Path(__file__).resolve().parents[1] / "regressions"
 SIZE = (160, 160)

@@ -1,11 +1,11 @@
 """Lights with a range, GL against the reference, and the default (no range) unchanged bit
 for bit: a range of 1e30 compiles the range window in (RANGED 1) and must give exactly the
 image of no range on both backends, because the window is then exactly 1 in float32 too."""
+import helpers
 import numpy as np
 import pytest
 
 import glshade as gs
-import helpers
 
 
 def ranged(scene, r):

@@ -117,8 +117,8 @@ def test_lists_upload_once_per_plan(make_renderer):
 @pytest.mark.parametrize("projection", ["perspective", "orthographic", "reversed-Z"])
 def test_lights_around_the_near_plane_and_orthographic_views(gl, scene, projection):
     """Ranged lights whose spheres hold the eye or cross the near plane (every tile, then the
-    geometry boxes), in a perspective (standard and reversed-Z depth) and an orthographic view: GL with lists against the
-    reference with the same lists, and against all lights."""
+    geometry boxes), in a perspective (standard and reversed-Z depth) and an orthographic view: GL
+    with lists against the reference with the same lists, and against all lights."""
     cam = scene.camera
     near = [gs.PointLight(position=tuple(np.add(cam.eye, offset)), intensity=(0.6, 0.5, 0.4),
                           range=r) for offset, r in (((0, 0, 0), 30.0), ((0, 2, -1.5), 4.0))]

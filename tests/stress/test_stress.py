@@ -4,11 +4,11 @@ import gc
 import warnings
 
 import pytest
+from helpers import rss_mib
 
 import glshade as gs
 from glshade.plan.draws import DepthWarning
 from glshade.stress import suite as stress
-from helpers import rss_mib
 
 
 @pytest.fixture(scope="module")
@@ -17,7 +17,8 @@ def stress_rows(make_renderer):
 
 
 def test_every_stress_case_passes(stress_rows):
-    failed = [f"{r['case']} / {r['shading']}: {r['problems']}" for r in stress_rows if not r["passed"]]
+    failed = [f"{r['case']} / {r['shading']}: {r['problems']}" for r in stress_rows
+              if not r["passed"]]
     assert not failed, "\n".join(failed)
     assert len(stress_rows) == len(stress.SHADINGS) * len(stress.cases()) >= 100
     assert {r["shading"] for r in stress_rows} == {"flat", "gouraud", "phong", "adaptive"}

@@ -9,7 +9,6 @@ import shlex
 import numpy as np
 import pytest
 from PIL import Image
-
 from tolerance_cases import CASES, write_pair
 
 SCENE = """size = [64, 48]

@@ -6,7 +6,6 @@ import shutil
 
 import numpy as np
 import pytest
-
 from helpers import ASSETS
 
 SCENES = ["torus.toml", "spotlight.json", "materials.toml", "highlight_miss.toml"]

@@ -2,9 +2,9 @@
 import time
 
 import pytest
+import view_helpers as vh
 
 import glshade as gs
-import view_helpers as vh
 from glshade.view import page as view_page
 
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import view_helpers as vh
 
 import glshade as gs
-import view_helpers as vh
 from glshade.view import page as view_page
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"

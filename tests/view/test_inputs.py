@@ -1,5 +1,4 @@
 """What `glshade view` shows: the built-in pair, a scene file, or a mesh file framed whole."""
-import numpy as np
 import pytest
 import trimesh
 

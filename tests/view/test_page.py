@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import view_helpers as vh
 from PIL import Image
 
 import glshade as gs
-import view_helpers as vh
 from glshade.diff import heat_rgb
 from glshade.gl.glsl import load_glsl, program_sources
 from glshade.view.shaders import desktop_body
@@ -170,11 +170,18 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     box = page.page.locator("#c-phong").bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
     m = page.page.mouse
-    m.move(x, y); m.down(); m.move(x + 30, y + 10, steps=3); m.up()
+    m.move(x, y)
+    m.down()
+    m.move(x + 30, y + 10, steps=3)
+    m.up()
     page.page.keyboard.down("Shift")
-    m.move(x, y); m.down(); m.move(x - 20, y + 15, steps=3); m.up()
+    m.move(x, y)
+    m.down()
+    m.move(x - 20, y + 15, steps=3)
+    m.up()
     page.page.keyboard.up("Shift")
-    m.move(x, y); m.wheel(0, -120)
+    m.move(x, y)
+    m.wheel(0, -120)
     vh.wait_until(page.page, "glshadeView.state().zoom < 1")
     page.js("glshadeView.render()")
     st = page.js("glshadeView.state()")
@@ -186,7 +193,9 @@ def test_mouse_orbit_light_drag_zoom_and_divider(page, view_renderer, default_sc
     page.control("split", True)
     box = page.page.locator("#c-split").bounding_box()
     d = page.page.locator("#divider").bounding_box()
-    m.move(d["x"] + d["width"] / 2, box["y"] + 20); m.down()
-    m.move(box["x"] + 0.25 * box["width"], box["y"] + 20, steps=4); m.up()
+    m.move(d["x"] + d["width"] / 2, box["y"] + 20)
+    m.down()
+    m.move(box["x"] + 0.25 * box["width"], box["y"] + 20, steps=4)
+    m.up()
     vh.wait_until(page.page, "Math.abs(glshadeView.state().divider - 0.25) < 0.03")
     page.reset()

@@ -11,9 +11,9 @@ import time
 from pathlib import Path
 
 import pytest
+import view_helpers as vh
 
 import glshade as gs
-import view_helpers as vh
 from glshade.cli.main import main
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"

@@ -5,9 +5,9 @@ import subprocess
 from pathlib import Path
 
 import pytest
+import view_helpers as vh
 
 import glshade as gs
-import view_helpers as vh
 from glshade.view import page as view_page
 
 SETUP = Path(__file__).resolve().parents[2] / "scripts" / "setup-system.sh"

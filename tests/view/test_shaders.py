@@ -10,9 +10,16 @@ from glshade.model.scene import SHADINGS
 from glshade.plan.variant import variant_key
 from glshade.view import data as view_data
 from glshade.view import page as view_page
-from glshade.view.shaders import (ES_HEADER, ESConversionError, check_es, desktop_body,
-                                  es_program_sources, strip_comments, to_es,
-                                  untested_defines)
+from glshade.view.shaders import (
+    ES_HEADER,
+    ESConversionError,
+    check_es,
+    desktop_body,
+    es_program_sources,
+    strip_comments,
+    to_es,
+    untested_defines,
+)
 
 
 def small_scene():
