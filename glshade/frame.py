@@ -54,12 +54,12 @@ def _chunked(c: np.ndarray, bits: int, srgb: bool) -> np.ndarray:
     """The fast path over a float32 array: the RGB view of a C-contiguous RGBA array (as GL
     frames hold) is computed on the whole RGBA block and returned as a view of it."""
     base = c.base if isinstance(c.base, np.ndarray) else None
-    rgba_view = (c.ndim == 3 and c.shape[2] == 3 and base is not None and base.dtype == c.dtype
+    rgba_view = (base is not None and c.ndim == 3 and c.shape[2] == 3 and base.dtype == c.dtype
                  and base.shape == c.shape[:2] + (4,) and base.flags.c_contiguous
                  and c.strides == base.strides and c.ctypes.data == base.ctypes.data)
-    src = base if rgba_view else np.ascontiguousarray(c)
+    src = base if base is not None and rgba_view else np.ascontiguousarray(c)
     flat = src.reshape(-1)
-    out = np.empty(flat.shape, np.uint8 if bits == 8 else np.uint16)
+    out: np.ndarray = np.empty(flat.shape, np.uint8 if bits == 8 else np.uint16)
     tmp = np.empty(min(_CHUNK, flat.size), np.float32)
     kernel = _srgb8_chunk if srgb else _linear_chunk
     with np.errstate(invalid="ignore", over="ignore"):  # NaN -> 0; x * 255 -> inf -> 255

@@ -354,9 +354,10 @@ def aniso_lookup(coords, table):
     coords = np.asarray(coords, dtype=np.float64)
     n = table.shape[0]
     axes = [table_axis(0.5 * (n - 1) * (coords[..., k] + 1.0), n, False) for k in range(4)]
-    out = 0.0
+    out: Any = 0.0
     for bits in np.ndindex(2, 2, 2, 2):
-        idx, w = [], 1.0
+        idx: list[np.ndarray] = []
+        w: Any = 1.0
         for (i0, i1, t), bit in zip(axes, bits, strict=True):
             idx.append(i1 if bit else i0)
             w = w * (t if bit else 1.0 - t)

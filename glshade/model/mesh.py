@@ -204,7 +204,7 @@ class Mesh:
             normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # the file had them
         colors = None
         visual = getattr(tm, "visual", None)
-        if vertex_colors and getattr(visual, "kind", None) == "vertex":
+        if vertex_colors and visual is not None and getattr(visual, "kind", None) == "vertex":
             colors = srgb_to_linear(np.asarray(visual.vertex_colors)[:, :3] / 255.0)
         positions = np.asarray(tm.vertices, dtype=np.float64)
         faces = np.asarray(tm.faces, dtype=np.int64)

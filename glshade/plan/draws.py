@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from glshade.model.errors import RenderWarning
-from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
 from glshade.model.mesh import Mesh
 from glshade.model.scene import Scene
 from glshade.plan.culling import face_culling, lights_for, outside_frustum
@@ -71,7 +71,11 @@ def plan_draws(scene: Scene, size: tuple[int, int],
     options = options or RenderOptions()
     shading, max_error, specialize = options.shading, options.max_error, options.specialize
     aspect = size[0] / size[1]
-    draws, culling, choices, lit, split = [], [], [], [], []
+    draws: list[MeshDraw] = []
+    culling: list[str] = []
+    choices: list[str] = []
+    lit: list[tuple[Light, ...]] = []
+    split: list[tuple[int, int]] = []
     for index, mesh in enumerate(scene.meshes):
         tr = mesh_transform(mesh, scene.camera, aspect)
         if outside_frustum(tr.mvp, mesh):
@@ -79,8 +83,8 @@ def plan_draws(scene: Scene, size: tuple[int, int],
             continue
         reaching = lights_for(scene, mesh, options.light_threshold)
         lit.append(reaching)
-        lights = reaching if specialize else scene.lights
-        mesh_shading = "gouraud" if shading == "adaptive" else shading
+        lights = tuple(reaching if specialize else scene.lights)
+        mesh_shading: str = "gouraud" if shading == "adaptive" else shading
         if shading == "auto":
             mesh_shading, why = auto_shading(scene, mesh, lights, max_error)
             choices.append(f"{mesh_shading}: {why}")
@@ -97,7 +101,8 @@ def plan_draws(scene: Scene, size: tuple[int, int],
             parts, why = adaptive_draws(scene, draw, max_error)
             draws += parts
             choices.append(why)
-            split.append(tuple(0 if p is None else len(p) for p in _parts(parts)))
+            vertex_lit, fragment_lit = (0 if p is None else len(p) for p in _parts(parts))
+            split.append((vertex_lit, fragment_lit))
         else:
             draws.append(draw)
     warn_lighting(scene, lit)

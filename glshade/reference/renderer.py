@@ -211,8 +211,8 @@ def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, 
         idx = order[bounds[g]:bounds[g + 1]]
         subset = light_subset(draw.lights, point, spot)
         sub_key = replace(key, n_point=len(point), n_spot=len(spot))
-        at = Surface(P[idx], N[idx], V[idx], c[idx], None if T is None else T[idx])
-        color[idx] = shade(at, material, subset, sub_key)
+        surface = Surface(P[idx], N[idx], V[idx], c[idx], None if T is None else T[idx])
+        color[idx] = shade(surface, material, subset, sub_key)
         risky[idx] = unstable(P[idx], N[idx], V[idx], subset, sub_key, material.ns,
                               FRAGMENT_EPS)
     return color, risky
@@ -220,7 +220,9 @@ def shade_tiled(P, N, V, c, material, draw, pixel, T=None) -> tuple[np.ndarray, 
 
 def _same_lists(lists, tiles) -> tuple[list, np.ndarray]:
     """Distinct (point indices, spot indices) lists among ``tiles`` and each tile's group."""
-    seen, groups, group_of_tile = {}, [], np.empty(len(tiles), dtype=np.int64)
+    seen: dict[tuple[bytes, bytes], int] = {}
+    groups: list[tuple[np.ndarray, np.ndarray]] = []
+    group_of_tile = np.empty(len(tiles), dtype=np.int64)
     for i, t in enumerate(tiles):
         point, spot = lists.lights_of(int(t))
         tag = (point.tobytes(), spot.tobytes())
