@@ -25,7 +25,7 @@ _LAZY = {
     "Material": "glshade.model.material", "BrdfTable": "glshade.model.brdf_table",
     "AnisotropicBrdfTable": "glshade.model.brdf_aniso",
     "Mesh": "glshade.model.mesh", "MeshWarning": "glshade.model.mesh",
-    "Scene": "glshade.model.scene",
+    "Scene": "glshade.model.scene", "preset": "glshade.model.presets",
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
     "plane": "glshade.model.primitives", "torus": "glshade.model.primitives",
     "uv_sphere": "glshade.model.primitives",
@@ -86,6 +86,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.model.lights import DirectionalLight, PointLight, SpotLight
     from glshade.model.material import Material
     from glshade.model.mesh import Mesh, MeshWarning
+    from glshade.model.presets import preset
     from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
     from glshade.model.scene import Scene
     from glshade.plan.variant import VariantKey, variant_key

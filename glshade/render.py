@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from glshade.model.validate import check_frame_dtype, choice
+from glshade.model.validate import check_frame_dtype, check_size, choice
 
 if TYPE_CHECKING:
     from glshade.frame import Frame
@@ -15,19 +15,22 @@ BACKENDS = ("gl", "reference")
 
 def render(scene: Scene | str | Path, shading: str = "phong", size=None, backend: str = "gl",
            *, device: int | None = None, samples: int = 1, **options) -> Frame:
-    """Render ``scene`` once: a :class:`Scene`, or a scene file path (``.toml`` / ``.json``,
-    read with :func:`glshade.load_scene`).  size: (width, height); None means the scene file's
-    ``size`` if it has one, else 512x512.  ``options`` (depth, cull, specialize,
+    """Render ``scene`` once: a :class:`Scene`, a scene file path (``.toml`` / ``.json``,
+    read with :func:`glshade.load_scene`) or a mesh file path (.obj, .stl, ...), shown in the
+    same default studio as ``glshade render part.stl`` (glshade.io.studio: fitted camera, key
+    and fill light, the "plastic" preset).  size: (width, height), or N for N x N; None means
+    the scene file's ``size`` if it has one, else 512x512.  ``options`` (depth, cull, specialize,
     light_threshold, max_error, light_lists, dtype, srgb) as for :meth:`Renderer.render`
     (the reference backend renders float and, with dtype="uint8", quantises with
     :meth:`Frame.to_uint8`).  For many frames
     keep a :class:`Renderer`: this call creates and closes an EGL context each time it uses
     GL."""
     choice(backend, "backend", BACKENDS)
+    size = None if size is None else check_size(size)
     if isinstance(scene, (str, Path)):
-        from glshade.io.scenefile import load_scene
+        from glshade.io.studio import load_input
 
-        loaded = load_scene(scene, size)      # a fitted camera frames this size
+        loaded = load_input(scene, size)      # a fitted camera frames this size
         scene, size = loaded.scene, size or loaded.size
     size = size or (512, 512)
     if backend == "reference":

@@ -69,7 +69,7 @@ class Renderer:
         self.lock = threading.RLock()
         self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
         self.limits = Limits(max_pixels=max_pixels, max_triangles=max_triangles)
-        check_size(size)  # before any GL call; the device's own limit is checked below
+        size = check_size(size)  # before any GL call; the device's own limit is checked below
         self.limits.check_size(size)
         check_memory(size, 1, samples if isinstance(samples, int) else 1)
         self._gl = GLContext(device)
@@ -115,8 +115,9 @@ class Renderer:
                cull: str = "auto", specialize: bool = True,
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
                dtype: str = "float32", srgb: bool = False, light_lists: str = "auto") -> Frame:
-        """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
-        :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
+        """Draw ``scene`` (a :class:`Scene`, a scene file path read with
+        :func:`glshade.load_scene`, or a mesh file path in the default studio of
+        glshade.io.studio) at this renderer's size and return a :class:`Frame`.
 
         depth: also read the depth buffer (costs a readback; ``frame.depth`` is None otherwise).
         The scene's ``camera.depth`` picks the buffer: 24-bit (standard) or reversed-Z
@@ -143,11 +144,12 @@ class Renderer:
                        max_error, dtype, srgb, light_lists) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
-            from glshade.io.scenefile import load_scene  # trimesh loads only for files
+            from glshade.io.studio import load_input  # trimesh loads only for files
 
-            scene = load_scene(scene, self.size).scene   # a fitted camera frames this size
+            scene = load_input(scene, self.size).scene   # a fitted camera frames this size
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
+        scene = scene.framed(self.size)   # a Scene without a camera: fitted to this aspect
         choice(shading, "shading", SHADING_CHOICES)
         fmt = target_format(dtype, srgb)
         if scene.camera.depth == "reversed":

@@ -208,9 +208,12 @@ def _size(root: Table) -> tuple[int, int] | None:
     value = root.raw("size")
     if value is None:
         return None
+    if isinstance(value, int) and not isinstance(value, bool):
+        value = [value, value]      # one number N: N x N, as --size N
     if not isinstance(value, list) or len(value) != 2 or \
             not all(isinstance(x, int) and not isinstance(x, bool) for x in value):
-        raise fail("size", f"expected [width, height] in pixels, got {value!r}")
+        raise fail("size", f"expected [width, height] in pixels or one number N for N x N, "
+                           f"got {value!r}")
     return check_size(value)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from glshade.model.material import Material
 from glshade.model.errors import SceneError
+from glshade.model.validate import choice
 
 #: Named linear RGB colours (metals first).
 COLOURS: dict[str, tuple[float, float, float]] = {
@@ -69,9 +70,11 @@ def kind_terms(kind: str, colour) -> dict:
 
 
 def preset(name: str, colour=None, **overrides) -> Material:
-    """The :class:`Material` of preset ``name`` (see :data:`PRESETS`), optionally recoloured
-    (``colour``: a name from :data:`COLOURS` or (3,) linear RGB) and with fields overridden."""
-    kind, default = PRESETS[name]
+    """The :class:`Material` of preset ``name`` (see :data:`PRESETS`; ``glshade presets``
+    lists them), optionally recoloured (``colour``: a name from :data:`COLOURS` or (3,) linear
+    RGB) and with fields overridden: ``gs.preset("gold", shininess=80)``.  An unknown name
+    raises :class:`SceneError` listing the choices, with the closest one."""
+    kind, default = PRESETS[choice(name, "preset", tuple(PRESETS))]
     if overrides.get("brdf") is not None:   # the scene file's rule too (io.scenemesh)
         raise SceneError(f"brdf: cannot be combined with preset {name!r}: a brdf replaces the "
                          "diffuse and specular terms the preset sets, leaving only its "
@@ -79,7 +82,7 @@ def preset(name: str, colour=None, **overrides) -> Material:
     if colour is None:
         colour = default
     if isinstance(colour, str):
-        colour = COLOURS[colour]
+        colour = COLOURS[choice(colour, "colour", tuple(COLOURS))]
     return Material(**{**kind_terms(kind, colour), **overrides})
 
 

@@ -43,15 +43,19 @@ class Scene:
     specular_model: "phong" (R.V), "blinn" (N.H) or "cook-torrance" (Beckmann, Fresnel, G;
     the materials' roughness, ior and fresnel).
     two_sided: light back faces with the normal flipped toward the viewer.
+    camera: None (the default) frames the meshes exactly as a scene file without a camera
+    does: ``Camera.fit(meshes, aspect=width / height)`` at the size it is rendered at
+    (:meth:`framed`); ``camera_fitted`` then says so.  Without meshes: ``Camera()``.
     """
 
     meshes: Sequence = ()
     lights: Sequence[Light] = ()
-    camera: Camera = field(default_factory=Camera)
+    camera: Camera = None  # type: ignore[assignment]  # None: fitted in __post_init__
     ambient: Vec3 = (0.2, 0.2, 0.2)
     background: Vec3 = (0.0, 0.0, 0.0)
     specular_model: str = "phong"
     two_sided: bool = False
+    camera_fitted: bool = field(default=False, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         meshes = _as_tuple(self.meshes, Mesh, "meshes")
@@ -69,6 +73,9 @@ class Scene:
                 raise SceneError(f"lights[{i}]: expected PointLight, DirectionalLight or "
                                  f"SpotLight, got {type(light).__name__}")
         object.__setattr__(self, "lights", lights)
+        if self.camera is None:
+            object.__setattr__(self, "camera", Camera.fit(meshes) if meshes else Camera())
+            object.__setattr__(self, "camera_fitted", bool(meshes))
         if not isinstance(self.camera, Camera):
             raise SceneError(f"camera: expected a glshade.Camera, got "
                              f"{type(self.camera).__name__}")
@@ -93,8 +100,24 @@ class Scene:
                 f"{vec(self.ambient)}\n      {self.camera!r})")
 
     def replace(self, **changes) -> "Scene":
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again); a fitted camera is fitted again
+        to the new meshes unless ``camera`` is among the changes."""
+        if self.camera_fitted and "camera" not in changes:
+            changes["camera"] = None
         return replace(self, **changes)
+
+    def framed(self, size) -> Scene:
+        """This scene as a render of ``size`` (width, height) sees it: with a fitted camera
+        (``camera_fitted``), the camera that frames the meshes at that aspect ratio, as a scene
+        file's fitted camera does; otherwise the scene itself."""
+        if not self.camera_fitted:
+            return self
+        width, height = v.check_size(size)
+        if width == height:
+            return self
+        fitted = replace(self, camera=Camera.fit(self.meshes, aspect=width / height))
+        object.__setattr__(fitted, "camera_fitted", True)
+        return fitted
 
     def lights_of(self, kind: type) -> tuple:
         """The lights of one type, in scene order."""

@@ -129,13 +129,24 @@ def did_you_mean(word, options) -> str:
 MAX_REFERENCE_SIZE = 16384
 
 
+def size_pair(size):
+    """``size`` as (width, height): one whole number N means N x N (as ``--size N`` does);
+    anything else is returned as it is, for :func:`check_size` to judge."""
+    if isinstance(size, (int, np.integer)) and not isinstance(size, bool):
+        return (int(size), int(size))
+    return size
+
+
 def check_size(size, limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
-    """(width, height) as ints in 1..limit, or SceneError naming ``size``."""
+    """(width, height) as ints in 1..limit, or SceneError naming ``size``; one whole number N
+    means N x N."""
+    size = size_pair(size)
     try:
         w, h = (int(x) for x in size)
         ok = all(float(x) == int(x) for x in size)
     except (TypeError, ValueError):
-        raise SceneError(f"size: expected (width, height) in pixels, got {size!r}") from None
+        raise SceneError(f"size: expected (width, height) in pixels or one number N for "
+                         f"N x N, got {size!r}") from None
     if not ok or not (1 <= w <= limit and 1 <= h <= limit):
         raise SceneError(f"size: width and height must be whole numbers in 1..{limit}, "
                          f"got {size!r}")

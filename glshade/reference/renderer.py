@@ -43,6 +43,7 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
     :meth:`glshade.Renderer.render` (the same draw plan: lights, culling, variant keys)."""
     choice(shading, "shading", SHADING_CHOICES)
     width, height = check_size(size)
+    scene = scene.framed((width, height))   # a Scene without a camera: fitted to this aspect
     t0 = time.perf_counter()
     plan = plan_draws(scene, shading, (width, height), cull=cull,
                       light_threshold=light_threshold, specialize=specialize,
