@@ -17,6 +17,7 @@ import numpy as np
 from glshade.model import primitives
 from glshade.frame import Frame
 from glshade.lighting import safe_normalize, shade
+from glshade.model.reprs import compact_repr
 from glshade.plan.lightset import material_terms, pack_lights
 from glshade.model.validate import check_size
 from glshade.model.material import Material
@@ -34,6 +35,8 @@ class ExactSurface:
     kind "sphere": centre 0, radius ``radius``.  kind "torus": around the object z axis,
     ring radius ``major``, tube radius ``minor``.  Lengths in world units (before the matrix).
     """
+
+    __repr__ = compact_repr   # shapes, not values
 
     kind: str
     radius: float = 1.0
@@ -169,6 +172,8 @@ class Hits:
     """Ray-cast geometry at one size: P, N (H*W, 3) eye-relative world position and unit
     normal of the nearest hit, index (H*W,) which surface (-1: none), t (H*W,) ray parameter
     (0 near plane, 1 far plane), size (W, H), ms: casting time."""
+
+    __repr__ = compact_repr   # shapes, not values
 
     P: np.ndarray
     N: np.ndarray

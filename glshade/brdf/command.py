@@ -15,7 +15,7 @@ import numpy as np
 from glshade.brdf.gonio import simulate
 from glshade.brdf.micro import GEOMETRIES, make_geometry, parameter_help
 from glshade.brdf.models import MODEL_ALIASES, MODELS, alias_text, evaluate, model_name
-from glshade.io.argparser import Parser
+from glshade.io.argparser import ERROR_PREFIX, Parser
 from glshade.io.outputs import check_output, size_type
 from glshade.model.errors import GlshadeError
 from glshade.model.validate import did_you_mean
@@ -134,7 +134,7 @@ def main(argv=None, prog=PROG) -> int:
         else:
             print(plot_command(args))
     except (ValueError, ImportError, OSError, GlshadeError) as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
+        print(f"{ERROR_PREFIX} {exc}", file=sys.stderr)
         return 2
     return 0
 

@@ -48,6 +48,7 @@ from glshade.brdf.sheval import (ANISO_NODES, BAKE_WINDOW, GONIO_TABLE_SHAPE, SH
                                  baked_function, band_window, direction, energy_bound,
                                  evaluate_matrix, gonio_table, kernel_from_matrix, windowed)
 from glshade.frame import atomic_write
+from glshade.model.reprs import compact_repr
 
 FORMAT = "glshade-gonio-1"
 __all__ = ["ANISO_NODES", "BAKE_WINDOW", "FORMAT", "GONIO_TABLE_SHAPE", "GonioResult",
@@ -70,6 +71,8 @@ class GonioResult:
     standard error, same shape.  albedo / albedo_se: mean throughput over cos-weighted
     incidence (the hemispherical-hemispherical albedo) and its standard error; lost: rays
     still inside after max_bounces (counted with w = 0)."""
+
+    __repr__ = compact_repr   # shapes, not values
 
     C: np.ndarray
     se: np.ndarray

@@ -7,6 +7,7 @@ import numpy as np
 
 from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode,
                                    sample_beckmann_normals)
+from glshade.model.material import check_brdf_parameter
 
 
 class GrooveTracer:
@@ -74,15 +75,13 @@ class VGrooves(GrooveTracer):
 
     name = "v-grooves"
     isotropic = True
-    param_help = {"m": "rms slope of the groove facets (Beckmann), > 0",
+    param_help = {"m": "rms slope of the groove facets (Beckmann), >= 1e-3",
                   "bounces": BOUNCES_HELP,
                   "reflectance": "mirror reflectance per bounce, in [0, 1]",
                   "max_bounces": MAX_BOUNCES_HELP}
 
     def __init__(self, m=0.5, bounces="multi", reflectance=1.0, max_bounces=64):
-        if not m > 0.0:
-            raise ValueError(f"m: rms slope must be > 0, got {m}")
-        self.m = float(m)
+        self.m = check_brdf_parameter("m", m)   # the rule Material's roughness follows
         self.bounces = check_mode(bounces)
         self.reflectance = float(reflectance)
         self.max_bounces = int(max_bounces)

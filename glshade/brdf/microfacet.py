@@ -8,6 +8,7 @@ import numpy as np
 from glshade.brdf.analytic import beckmann_lambda
 from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode, reflect,
                                    sample_beckmann_vndf, sample_cosine)
+from glshade.model.material import check_brdf_parameter
 
 
 class LambertPlane:
@@ -48,17 +49,15 @@ class BeckmannMicrosurface:
 
     name = "beckmann-microsurface"
     isotropic = True
-    param_help = {"m": "rms slope (Beckmann roughness), > 0",
+    param_help = {"m": "rms slope (Beckmann roughness), >= 1e-3",
                   "bounces": BOUNCES_HELP,
                   "masking": "uncorrelated (Smith, separable) or height-correlated",
                   "max_bounces": MAX_BOUNCES_HELP}
 
     def __init__(self, m=0.5, bounces="multi", masking="uncorrelated", max_bounces=64):
-        if not m > 0.0:
-            raise ValueError(f"m: rms slope must be > 0, got {m}")
         if masking not in ("uncorrelated", "height-correlated"):
             raise ValueError(f"masking: {masking!r} is not one of uncorrelated, height-correlated")
-        self.m = float(m)
+        self.m = check_brdf_parameter("m", m)   # the rule Material's roughness follows
         self.bounces = check_mode(bounces)
         self.masking = masking
         self.max_bounces = int(max_bounces)

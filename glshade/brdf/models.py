@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.analytic import smith_G1
+from glshade.model.material import check_brdf_parameter
 from glshade.model.validate import did_you_mean
 
 INV_PI = 1.0 / np.pi
@@ -237,6 +238,7 @@ def evaluate(model, wi, wo, normal=None, **params):
     if unknown:
         raise ValueError(f"{model}: unknown parameter(s) {', '.join(sorted(unknown))}; "
                          f"known: {', '.join(defaults)}")
+    params = {k: check_brdf_parameter(k, x) for k, x in params.items()}  # as Material does
     return func(wi, wo, normal=normal, **{**defaults, **params})
 
 

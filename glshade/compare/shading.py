@@ -19,6 +19,7 @@ import numpy as np
 from glshade.diff import DiffReport, diff
 from glshade.frame import Frame, quantize
 from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
+from glshade.model.reprs import compact_repr
 from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.scene import Scene
@@ -37,6 +38,8 @@ class Comparison:
     gouraud_vs_phong: gs.diff(gouraud, phong).  vs_reference: shading -> gs.diff(GL, ref).
     owner: (H, W) index of the mesh seen at each pixel, -1 for background.
     """
+
+    __repr__ = compact_repr   # shapes, not values
 
     scene: Scene
     size: tuple[int, int]

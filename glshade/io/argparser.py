@@ -7,6 +7,10 @@ import re
 
 from glshade.model.validate import did_you_mean
 
+#: how every glshade error line starts, whichever command or subcommand printed it (and
+#: ``python -m glshade.brdf`` too); warnings start "glshade: warning:"
+ERROR_PREFIX = "glshade: error:"
+
 
 class Parser(argparse.ArgumentParser):
     """argparse, plus a "did you mean" for a mistyped command, choice or option (difflib).
@@ -22,8 +26,9 @@ class Parser(argparse.ArgumentParser):
             message += did_you_mean(m.group(1).split("=")[0], self.options())
             sub = self.subcommand()   # argparse reports a subcommand's extras at the top
             helper = sub.prog if sub is not None else helper
-        # one line, as for every other bad input (exit 2); --help has the usage
-        self.exit(2, f"{self.prog}: error: {message} (see {helper} --help)\n")
+        # one line with the one prefix, as for every other bad input (exit 2); --help has
+        # the usage
+        self.exit(2, f"{ERROR_PREFIX} {message} (see {helper} --help)\n")
 
     def subcommand(self) -> argparse.ArgumentParser | None:
         """The parser of the subcommand named in ``self.argv`` (its first command word)."""

@@ -18,6 +18,7 @@ import numpy as np
 
 from glshade.frame import atomic_write
 from glshade.model.brdf_table import BrdfTable, fill_missing
+from glshade.model.reprs import compact_repr
 
 DIMS = (90, 90, 180)
 N_BINS = DIMS[0] * DIMS[1] * DIMS[2]            # 1 458 000
@@ -31,6 +32,8 @@ NO_DATA = -1.0                                   # raw value written for bins wi
 class MerlBRDF:
     """A MERL table.  raw: (3, 90, 90, 180) float64 as stored in the file, indexed
     [channel, i_theta_h, i_theta_d, i_phi_d]; path: the file it came from (or None)."""
+
+    __repr__ = compact_repr   # shapes, not values
 
     raw: np.ndarray
     path: str | None = None

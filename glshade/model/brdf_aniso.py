@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from glshade.model.errors import SceneError
+from glshade.model.reprs import compact_repr
 
 MAX_ANISO_NODES = 45     # n * n <= 2048: the texture's depth (GL_MAX_3D_TEXTURE_SIZE, llvmpipe)
 
@@ -37,6 +38,8 @@ class AnisotropicBrdfTable:
     """values: (n, n, n, n, 3) float32 f >= 0 in 1/sr at the nodes above (a (n, n, n, n) array
     is grey); 2 <= n <= 45.  name: for titles and logs.  Compared by identity (the renderers
     cache one texture per table)."""
+
+    __repr__ = compact_repr   # shapes, not values
 
     values: np.ndarray
     name: str = "anisotropic table"

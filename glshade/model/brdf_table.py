@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from glshade.model.errors import SceneError
+from glshade.model.reprs import compact_repr
 
 MAX_TABLE_SIZE = 2048   # bins per axis: GL_MAX_3D_TEXTURE_SIZE is at least 256, llvmpipe 2048
 
@@ -29,6 +30,8 @@ class BrdfTable:
     """values: (n_h, n_d, n_p, 3) float32 f >= 0 in 1/sr at the bin centres above (a
     (n_h, n_d, n_p) array is grey); every axis has 2..2048 bins.  name: for titles and logs.
     Compared by identity (the renderers cache one texture per table)."""
+
+    __repr__ = compact_repr   # shapes, not values
 
     values: np.ndarray
     name: str = "table"

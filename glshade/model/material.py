@@ -23,6 +23,33 @@ MASKINGS = ("v-cavity", "smith")
 ROUGHNESS_MIN = 1e-3
 Vec3 = tuple[float, float, float]
 
+#: The rule of each numeric BRDF parameter, wherever it is given -- :class:`Material`,
+#: ``glshade brdf plot --param``, ``glshade brdf simulate --param``: name -> (minimum, whether
+#: the minimum itself is refused, what the parameter is).  ``m`` is Material's ``roughness``,
+#: ``ns`` its ``shininess``.
+BRDF_PARAMETERS = {
+    "roughness": (ROUGHNESS_MIN, False, "Beckmann rms slope"),
+    "m": (ROUGHNESS_MIN, False, "Beckmann rms slope; Material's roughness"),
+    "ior": (1.0, True, "index of refraction"),
+    "shininess": (0.0, False, "Phong exponent"),
+    "ns": (0.0, False, "Phong exponent; Material's shininess"),
+    "kd": (0.0, False, "diffuse coefficient"),
+    "ks": (0.0, False, "specular coefficient"),
+}
+
+
+def check_brdf_parameter(name: str, value, field: str | None = None):
+    """``value`` of BRDF parameter ``name`` as a float if :data:`BRDF_PARAMETERS` has a rule
+    for it (SceneError naming ``field``, default ``name``, otherwise), else unchanged."""
+    rule = BRDF_PARAMETERS.get(name)
+    if rule is None:
+        return value
+    minimum, strict, what = rule
+    try:
+        return v.finite_float(value, field or name, minimum=minimum, strict_min=strict)
+    except SceneError as exc:
+        raise SceneError(f"{exc} (the {what})") from None
+
 
 @v.known_arguments
 @dataclass(frozen=True, repr=False)
@@ -62,22 +89,21 @@ class Material:
         for name in ("emissive", "ambient", "diffuse", "specular"):
             object.__setattr__(self, name, v.vec3(getattr(self, name), name,
                                                   nonnegative=True, broadcast=True))
-        object.__setattr__(self, "shininess", v.finite_float(self.shininess, "shininess",
-                                                             minimum=0.0))
-        object.__setattr__(self, "roughness", v.finite_float(self.roughness, "roughness",
-                                                             minimum=ROUGHNESS_MIN))
-        object.__setattr__(self, "ior", v.finite_float(self.ior, "ior", minimum=1.0,
-                                                       strict_min=True))
+        for name in ("shininess", "roughness", "ior"):
+            object.__setattr__(self, name, check_brdf_parameter(name, getattr(self, name)))
         v.choice(self.fresnel, "fresnel", FRESNELS)
         v.choice(self.masking, "masking", MASKINGS)
         object.__setattr__(self, "brdf", _brdf_table(self.brdf))
 
     def __repr__(self) -> str:
         ke = f"ke {vec(self.emissive)}, " if any(self.emissive) else ""
-        table = "" if self.brdf is None else f"; brdf {type(self.brdf).__name__}"
+        if self.brdf is not None:   # the table replaces kd, ks, ns and the Cook-Torrance terms
+            name = getattr(self.brdf, "name", "")
+            return (f"Material({ke}ka {vec(self.ambient)}; brdf {type(self.brdf).__name__}"
+                    f"{' ' + repr(name) if name else ''})")
         return (f"Material({ke}ka {vec(self.ambient)}, kd {vec(self.diffuse)}, ks "
                 f"{vec(self.specular)}, ns {num(self.shininess)}; Cook-Torrance m "
-                f"{num(self.roughness)}, ior {num(self.ior)}, masking {self.masking}{table})")
+                f"{num(self.roughness)}, ior {num(self.ior)}, masking {self.masking})")
 
 
 def _brdf_table(brdf) -> BrdfTable | AnisotropicBrdfTable | None:

@@ -72,12 +72,14 @@ class GlshadeSnapshot:
 
     def assert_match(self, image, name: str | None = None, *, format: str | None = None,
                      tolerance: Tolerance | None = None, **fields):
-        """Compare ``image`` (a Frame, or an (H, W, 3 | 4) array: alpha = coverage) with its
+        """Compare ``image`` (a Frame, or an (H, W), (H, W, 3) or (H, W, 4) array: grey,
+        RGB, or RGB with alpha = coverage; float, uint8 or uint16) with its
         baseline within ``tolerance`` (default: the accuracy targets; fields as keywords).
         ``format`` "png" (RGBA 8-bit) or "npy" (float32).  Returns the DiffReport, or None
         when the baseline was just written (--glshade-update)."""
         __tracebackhide__ = True
         tol = Tolerance.of(tolerance, **fields)
+        image = snapshot_image(image, self.nodeid)
         check_float_for_npy(image, "." + format if format else self.session.extension,
                             self.nodeid)
         path = self._next_path(name, "." + format if format else None)
@@ -124,6 +126,26 @@ class GlshadeSnapshot:
         if report is not None:
             lines.append(str(report))
         return "\n".join(lines)
+
+
+def snapshot_image(image, nodeid: str):
+    """``image`` as :func:`glshade.diff` and the baseline writer take it: a Frame as it is, an
+    (H, W) or (H, W, 1) grey array as (H, W, 3), an (H, W, 3 | 4) array as it is; ValueError
+    naming the shapes and dtypes accepted otherwise."""
+    if isinstance(image, Frame):
+        return image
+    arr = np.asarray(image)
+    if arr.ndim == 3 and arr.shape[2] == 1:
+        arr = arr[..., 0]
+    if arr.ndim == 2:
+        arr = np.repeat(arr[..., None], 3, axis=2)       # grey: the same level in R, G, B
+    ok_dtype = arr.dtype in (np.uint8, np.uint16) or arr.dtype.kind == "f"
+    if arr.ndim != 3 or arr.shape[2] not in (3, 4) or min(arr.shape[:2]) < 1 or not ok_dtype:
+        raise ValueError(f"{nodeid}: glshade_snapshot.assert_match takes a Frame or an image "
+                         f"array of shape (H, W) (grey), (H, W, 3) (RGB) or (H, W, 4) (RGBA, "
+                         f"alpha = coverage) with float, uint8 or uint16 values; got shape "
+                         f"{arr.shape} {arr.dtype}")
+    return arr
 
 
 def check_float_for_npy(image, extension: str, nodeid: str) -> None:

@@ -35,7 +35,7 @@ def test_did_you_mean(tmp_path, capsys, monkeypatch, argv, hint):
     monkeypatch.chdir(tmp_path)
     code, err = one_line_error(capsys, argv)
     assert code == 2 and hint in err, err
-    assert err.startswith("glshade brdf")
+    assert err.startswith("glshade: error: ")       # the one prefix of every command
     assert not list(tmp_path.iterdir())
     code, err = one_line_error(capsys, ["plot", "zzzz"])
     assert code == 2 and "did you mean" not in err and "neither a model" in err
@@ -73,7 +73,7 @@ def test_usage_names_the_command_run(argv, prog):
     assert out.returncode == 0 and out.stdout.startswith(f"usage: {prog} "), out.stdout[:80]
     bad = subprocess.run([sys.executable, *argv, "plot", "nope"], capture_output=True,
                          text=True)
-    assert bad.returncode == 2 and bad.stderr.startswith(f"{prog}: plot: 'nope'")
+    assert bad.returncode == 2 and bad.stderr.startswith("glshade: error: plot: 'nope'")
 
 
 def test_default_output_names(tmp_path, monkeypatch, capsys):

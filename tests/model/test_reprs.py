@@ -60,3 +60,30 @@ def test_advice_repr(scene):
     advice = Advice("gouraud", scene, 1.0, (320, 240), choices)
     compact(advice, "gouraud: 0.80 levels at 1.25 ms/frame", "budget 1 levels at 320x240",
             "flat over")
+
+
+def test_array_holding_objects_show_shapes_not_values():
+    """A MERL table, a GonioResult and the BRDF tables used to print their whole arrays (a
+    MERL table's repr was ~150 lines)."""
+    from glshade.brdf.gonio import simulate
+    from glshade.brdf.micro import make_geometry
+    from glshade.io.merlfile import MerlBRDF
+
+    merl = MerlBRDF.from_values(np.full((90, 90, 180), 0.1))
+    compact(merl, "MerlBRDF(raw 3x90x90x180 float64", "path None")
+    result = simulate(make_geometry("lambert-plane"), L=2, rays=2000, seed=0, progress=False)
+    compact(result, "GonioResult(C 14 float64, se 14 float64, L 2", "'lambert-plane'",
+            "params {rho: 0.5}", "rays 2000")
+    table = result.to_brdf_table()
+    compact(table, "BrdfTable(values 32x32x64x3 float32, name 'simulated lambert-plane')")
+    compact(gs.AnisotropicBrdfTable(np.ones((4, 4, 4, 4))), "values 4x4x4x4x3 float32")
+    from glshade.accuracy.exact import ExactSurface
+    compact(ExactSurface("sphere"), "model_matrix 4x4 float64")
+
+
+def test_a_material_with_a_brdf_shows_only_the_terms_it_uses():
+    table = gs.BrdfTable(np.ones((8, 8, 8)), name="felt")
+    text = compact(gs.Material(ambient=0.2, brdf=table), "ka (0.2, 0.2, 0.2)",
+                   "brdf BrdfTable 'felt'")
+    for ignored in ("kd", "ks", "ns", "Cook-Torrance"):
+        assert ignored not in text, text
