@@ -19,7 +19,7 @@ from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.io.outputs import UsageError, check_output, size_type
 from glshade.cli.limits import add_limit_options
-from glshade.io.argparser import Parser
+from glshade.io.argparser import ERROR_PREFIX, Parser
 from glshade.cli.batch import encoding
 from glshade.model.scene import SHADING_CHOICES
 
@@ -281,7 +281,7 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     with warnings.catch_warnings():
-        warnings.simplefilter("default")
+        warnings.simplefilter("once")   # each warning printed once, however often raised
         if getattr(args, "strict", False):
             warnings.simplefilter("error", RenderWarning)
             warnings.simplefilter("error", MeshWarning)
@@ -289,7 +289,7 @@ def main(argv=None) -> int:
         try:
             return args.run(args)
         except (RenderWarning, MeshWarning) as exc:   # only with --strict
-            print(f"glshade: error (--strict): {exc}", file=sys.stderr)
+            print(f"{ERROR_PREFIX} {exc} (a warning; an error under --strict)", file=sys.stderr)
             return EXIT_OVER_TOLERANCE
         except BrokenPipeError:  # e.g. `glshade presets | head`: stop quietly
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
@@ -297,7 +297,7 @@ def main(argv=None) -> int:
         except (GlshadeError, OSError) as exc:
             if debug:
                 traceback.print_exc()
-            print(f"glshade: error: {_message(exc)}", file=sys.stderr)
+            print(f"{ERROR_PREFIX} {_message(exc)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             print("glshade: interrupted", file=sys.stderr)
@@ -317,7 +317,9 @@ def _message(exc: Exception) -> str:
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    print(f"glshade: warning: {message}", file=sys.stderr)
+    from tqdm import tqdm  # tqdm.write: a progress bar (turntable, batch) moves below the line
+
+    tqdm.write(f"glshade: warning: {message}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import os
-import warnings
 import zipfile
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import numpy as np
 
 from glshade.io.merlfile import read_merl
 from glshade.model.brdf_table import BrdfTable
-from glshade.model.errors import RenderWarning, SceneError
+from glshade.model.errors import RenderWarning, SceneError, warn_at_caller
 
 BRDF_FORMATS = (".binary", ".npz")
 
@@ -47,8 +46,8 @@ def _npz_table(path: Path) -> BrdfTable:
         meta = json.loads(bytes(z["meta"]).decode("utf-8")) if "meta" in z.files else {}
     geometry = meta.get("geometry", path.stem)
     if meta.get("isotropic") is False:  # scene files carry no tangents: say what is drawn
-        warnings.warn(f"{path}: {geometry} is anisotropic, but a scene file renders its "
-                      "azimuthal average (scene files carry no tangents); for the anisotropy, "
-                      "in Python: Material(brdf=GonioResult.load(path).anisotropic_table()) on "
-                      "mesh.with_tangents(axis)", RenderWarning, stacklevel=2)
+        warn_at_caller(f"{path}: {geometry} is anisotropic, but a scene file renders its "
+                       "azimuthal average (scene files carry no tangents); for the anisotropy, "
+                       "in Python: Material(brdf=GonioResult.load(path).anisotropic_table()) on "
+                       "mesh.with_tangents(axis)", RenderWarning)
     return BrdfTable(values, name=f"simulated {geometry}")

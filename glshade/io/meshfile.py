@@ -2,11 +2,10 @@
 from __future__ import annotations
 
 import io
-import warnings
 from pathlib import Path
 
 from glshade.io.meshcheck import check_stl, obj_face_problem
-from glshade.model.errors import SceneError
+from glshade.model.errors import SceneError, warn_at_caller
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, MeshWarning
 
@@ -74,8 +73,8 @@ def read_trimesh(path: Path):
     if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
         raise SceneError(f"{path.name} contains no triangles")
     if resolver.asked:
-        warnings.warn(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
-                      "reads only the mesh file it is given)", MeshWarning, stacklevel=3)
+        warn_at_caller(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
+                       "reads only the mesh file it is given)", MeshWarning)
     return tm
 
 

@@ -40,3 +40,22 @@ class RenderWarning(UserWarning):
     lights, lights that reach no mesh, a spot cone that misses every mesh. The CLI prints each
     as one line; ``--strict`` (or ``warnings.simplefilter("error", RenderWarning)``) makes
     them errors."""
+
+
+def warn_at_caller(message: str, category: type[Warning]) -> None:
+    """``warnings.warn(message, category)`` attributed to the first frame outside glshade: the
+    user's line that called into glshade, however deep the warning is raised (the frames of
+    glshade's own modules are skipped, as ``stacklevel`` would skip a fixed number)."""
+    import sys
+    import warnings
+
+    frame = sys._getframe(1)
+    level = 2                              # 2: warn_at_caller's caller
+    while frame.f_back is not None and _inside_glshade(frame):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
+
+
+def _inside_glshade(frame) -> bool:
+    name = frame.f_globals.get("__name__") or ""
+    return name == "glshade" or name.startswith("glshade.")

@@ -6,7 +6,6 @@ tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.
 """
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -14,7 +13,7 @@ import numpy as np
 
 from glshade.lighting import SAFE_NORMALIZE_EPS
 from glshade.model import validate as v
-from glshade.model.errors import SceneError
+from glshade.model.errors import SceneError, warn_at_caller
 from glshade.model.material import Material
 from glshade.model.normals import creased_normals, merged_with_note
 from glshade.model.reprs import vec
@@ -120,6 +119,7 @@ class Mesh:
         index, faces, normals = creased_normals(self.positions, self.faces, angle,
                                                 face_cross(self.positions, self.faces))
         object.__setattr__(self, "crease_angle", angle)
+        object.__setattr__(self, "_vertex_source", index)   # for warnings: the given numbers
         object.__setattr__(self, "positions", self.positions[index])
         object.__setattr__(self, "faces", faces)
         if self.colors is not None:
@@ -346,15 +346,18 @@ def _warn_degenerate(mesh: Mesh) -> None:
         used = np.zeros(len(mesh.positions), bool)
         used[mesh.faces.reshape(-1)] = True
         zero_n = zero_n[used[zero_n]]
+    source = getattr(mesh, "_vertex_source", None)    # split at creases: number as given
+    if len(zero_n) and source is not None:
+        zero_n = np.unique(source[zero_n])
     if len(zero_n):
-        warnings.warn(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
-                      f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
-                      f"(ambient and emissive only)", MeshWarning, stacklevel=3)
+        warn_at_caller(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
+                       f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
+                       f"(ambient and emissive only)", MeshWarning)
     # the faces face_normals leaves at zero (lighting.safe_normalize's threshold)
     a = np.abs(mesh._face_cross)
     zero_f = np.nonzero((a[:, 0] < SAFE_NORMALIZE_EPS) & (a[:, 1] < SAFE_NORMALIZE_EPS)
                         & (a[:, 2] < SAFE_NORMALIZE_EPS))[0]
     if len(zero_f):
-        warnings.warn(f"{mesh.name}: {len(zero_f)} faces have zero area "
-                      f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
-                      MeshWarning, stacklevel=3)
+        warn_at_caller(f"{mesh.name}: {len(zero_f)} faces have zero area "
+                       f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
+                       MeshWarning)

@@ -5,12 +5,11 @@ reference checks every skip the GL backend takes.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
 from glshade.lighting import CT_NV_MIN
-from glshade.model.errors import RenderWarning
+from glshade.model.errors import RenderWarning, warn_at_caller
 from glshade.model.lights import DirectionalLight, Light, SpotLight
 from glshade.model.scene import Scene
 
@@ -102,9 +101,8 @@ def face_culling(scene: Scene, mesh, mode: str) -> tuple[str, str]:
     the near plane (so the camera never sees its inside); otherwise it says why not."""
     if mode != "auto":
         if mode in ("back", "front") and not mesh.is_closed:
-            warnings.warn(f"{mesh.name}: cull={mode!r} on a mesh that is not closed "
-                          f"({mesh.closed_note}); culling may open holes", RenderWarning,
-                          stacklevel=3)
+            warn_at_caller(f"{mesh.name}: cull={mode!r} on a mesh that is not closed "
+                           f"({mesh.closed_note}); culling may open holes", RenderWarning)
         return mode, ""
     if not mesh.is_closed:
         return "none", f"mesh {mesh.closed_note}"

@@ -6,7 +6,6 @@ skips the GL backend takes, and a wrong skip shows up as a difference between th
 """
 from __future__ import annotations
 
-import warnings
 import weakref
 from dataclasses import dataclass, replace
 
@@ -16,7 +15,7 @@ from glshade.plan.culling import (CULL_MODES, LIGHT_THRESHOLD_LEVELS, face_culli
                                   outside_frustum)
 from glshade.plan.diagnose import warn_lighting
 from glshade.plan.lightset import LightSet, pack_lights
-from glshade.model.errors import RenderWarning
+from glshade.model.errors import RenderWarning, warn_at_caller
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.tiles import LIGHT_LISTS, TileLists, tile_draw
@@ -202,8 +201,7 @@ def _warn_depth(scene: Scene, mesh) -> None:
     if step > Z_FIGHT_RELATIVE * z:
         buffer, fix = ("float32 (reversed-Z)", "") if cam.depth == "reversed" else \
             ("24-bit", ", or use reversed-Z: Camera(depth=\"reversed\")")
-        warnings.warn(f"camera near={cam.near:g}, far={cam.far:g}: at distance {z:g} the "
-                      f"{buffer} depth buffer resolves only {step:.3g} world units, so surfaces "
-                      f"of {mesh.name} closer than that will z-fight; raise near (depth "
-                      f"precision grows with near, not with far){fix}", DepthWarning,
-                      stacklevel=4)
+        warn_at_caller(f"camera near={cam.near:g}, far={cam.far:g}: at distance {z:g} the "
+                       f"{buffer} depth buffer resolves only {step:.3g} world units, so surfaces "
+                       f"of {mesh.name} closer than that will z-fight; raise near (depth "
+                       f"precision grows with near, not with far){fix}", DepthWarning)

@@ -38,6 +38,12 @@ def test_a_framed_lit_scene_warns_nothing(small):
     (gs.Camera(eye=(0, 0, 3), target=(0, 30, 3.5)), {}, "outside the view frustum"),
     (gs.Camera(eye=(0, 0, 0.1), target=(0, 0, -1), near=0.01), {"cull": "back"}, "culled"),
     (gs.Camera(eye=(0, 0, 3e6), far=4e6, near=1e6), {}, "zero size"),
+    # inside the mesh: everything in view beyond far (or nearer than near) is clipped away;
+    # this used to be reported as "triangles fall between pixel centres"
+    (gs.Camera(eye=(0, 0, 0), target=(0, 0, -1), near=0.1, far=0.5), {},
+     "every part of it in view lies beyond the far plane (far=0.5; the nearest is at 0.9"),
+    (gs.Camera(eye=(0, 0, 0), target=(0, 0, -1), near=2, far=10), {},
+     "every part of it in view lies nearer than the near plane (near=2"),
 ])
 def test_an_empty_frame_says_why(small, backend, camera, kwargs, reason):
     scene = gs.Scene(meshes=[SPHERE], lights=LIGHT, camera=camera)
@@ -93,7 +99,8 @@ def test_cli_warns_one_line_each_and_strict_exits_1(tmp_path, capsys):
     out.unlink()
     assert main(["render", unlit, "-o", str(out), "--size", "32x32", "--strict"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("glshade: error (--strict): the scene has no")
+    assert len(err) == 1 and err[0].startswith("glshade: error: the scene has no")
+    assert err[0].endswith("(a warning; an error under --strict)")
     assert not out.exists()
     behind = write_scene(tmp_path, '[[lights]]\nkind = "point"\nposition = [0, 0, 3]\n'
                                    '[camera]\neye = [0, 0, -3]\ntarget = [0, 0, -6]\n')
