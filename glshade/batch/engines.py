@@ -19,9 +19,12 @@ Dask reschedules the tasks of a lost worker itself, and quarantines the ones it 
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing
 import os
+import signal
+import threading
 from pathlib import Path
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -29,7 +32,8 @@ from itertools import islice
 
 from glshade.batch import store as batch_store
 from glshade.batch.isolate import quarantine
-from glshade.batch.worker import JobResult, init_local_worker, run_job
+from glshade.batch.jobwarnings import run_job_warned
+from glshade.batch.worker import JobResult, init_local_worker
 from glshade.model.errors import GlshadeError
 from glshade.model.limits import MEMORY_FRACTION, frame_bytes
 from glshade.io.outputs import UsageError
@@ -169,7 +173,7 @@ def _local_pass(jobs, workers: int, config, collect):
 def _submit(pool, job, config, inflight: dict):
     """Submit ``job``; the BrokenProcessPool if the pool is already broken, else None."""
     try:
-        inflight[pool.submit(run_job, job, config)] = job
+        inflight[pool.submit(run_job_warned, job, config)] = job
     except BrokenProcessPool as exc:
         return exc
     return None
@@ -207,7 +211,8 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         import dask
 
         # a task on a worker that dies is not retried on the next one: it is quarantined
-        with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+                _sigint_ignored_by_children():
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
                                                silence_logs=logging.ERROR)
@@ -224,6 +229,23 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         if cluster is not None:
             cluster.close()
     return 0
+
+
+@contextlib.contextmanager
+def _sigint_ignored_by_children():
+    """Ignore SIGINT while the LocalCluster starts its worker processes, which inherit that
+    (Python then installs no KeyboardInterrupt handler in them): Ctrl-C, which a terminal
+    sends to every process of the group, stops the batch here -- the jobs in flight finish
+    (:func:`_finish_in_flight`) -- instead of killing each worker with a traceback.  Only
+    the main thread can set a handler; elsewhere nothing changes."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 class ClusterError(GlshadeError):
@@ -296,7 +318,7 @@ def _dask_loop(client, distributed, queue, window: int, config, collect) -> None
     by_key, completed = {}, distributed.as_completed()
 
     def submit(job, alone: bool = False) -> None:
-        task, kind = (quarantine, "alone") if alone else (run_job, "job")
+        task, kind = (quarantine, "alone") if alone else (run_job_warned, "job")
         future = client.submit(task, job, config, pure=False,
                                key=f"glshade-{kind}-{job.line}-{job.hash[:12]}")
         by_key[future.key] = (future, job, alone)
@@ -319,6 +341,22 @@ def _dask_loop(client, distributed, queue, window: int, config, collect) -> None
             nxt = next(queue, None)
             if nxt is not None:
                 submit(nxt)
-    except KeyboardInterrupt:
-        client.cancel([entry[0] for entry in by_key.values()])
+    except KeyboardInterrupt:   # as the local engine: the jobs in flight finish first
+        _finish_in_flight(distributed, by_key, collect)
         raise
+
+
+def _finish_in_flight(distributed, by_key: dict, collect) -> None:
+    """After Ctrl-C: wait for the tasks in flight (at most PER_WORKER per worker) and collect
+    the results that come back, so the summary counts every output written.  A second
+    Ctrl-C stops waiting; the tasks left are cancelled (their outputs, if any get written,
+    verify on the next run and are skipped)."""
+    futures = [entry[0] for entry in by_key.values()]
+    try:
+        distributed.wait(futures)
+    except KeyboardInterrupt:
+        pass
+    for future, _, _ in list(by_key.values()):
+        if future.status == "finished":
+            collect(future.result())
+    distributed.default_client().cancel([f for f in futures if f.status != "finished"])

@@ -71,13 +71,14 @@ def quarantine(job, config: WorkerConfig, attempts: int = CRASH_ATTEMPTS) -> Job
 
 
 def _main() -> int:
-    from glshade.batch.worker import init_alone_worker, run_job
+    from glshade.batch.jobwarnings import run_job_warned
+    from glshade.batch.worker import init_alone_worker
 
     job, config = pickle.loads(sys.stdin.buffer.read())
     channel = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())  # stray prints cannot garble the result
     init_alone_worker()
-    result = run_job(job, config)
+    result = run_job_warned(job, config)
     channel.write(pickle.dumps(result))
     channel.close()
     return 0

@@ -23,6 +23,7 @@ from glshade.batch.manifest import load_manifest
 from glshade.model.limits import Limits, check_memory
 
 ENGINES = ("local", "dask", "ray")
+WARNED_LISTED = 5   # jobs that warned named in the summary
 
 
 @dataclass
@@ -53,6 +54,11 @@ class Summary:
             self.failed += 1
         self.first_s = elapsed if self.first_s is None else self.first_s
         self.last_s = elapsed
+
+    @property
+    def warned(self) -> list:
+        """The results of jobs that were done but raised a RenderWarning or MeshWarning."""
+        return [r for r in self.results if r.status == "done" and r.warnings]
 
     @property
     def images_per_s(self) -> float:
@@ -98,7 +104,9 @@ class Summary:
         if self.restarts:
             notes.append(f"{self.restarts} pool restart(s) after a worker died")
         head = ("interrupted: " if self.interrupted else "") + \
-            (f"{self.manifest}: {self.total} jobs: {self.done} done, {self.skipped} skipped, "
+            (f"{self.manifest}: {self.total} jobs: {self.done} done"
+             f"{f' ({len(self.warned)} with warnings)' if self.warned else ''}, "
+             f"{self.skipped} skipped, "
              f"{self.failed} failed in {self.wall_s:.1f} s: {self.images_per_s:.2f} images/s "
              f"({'; '.join(notes)})")
         lines = [head]
@@ -109,6 +117,14 @@ class Summary:
                          f"{w['busy_s']:.1f} s busy, {w['cpu_s']:.1f} s CPU (median ms/job: "
                          f"{stages}), "
                          f"{w['mesh_loads']} mesh load(s)")
+        warned = self.warned
+        for r in warned[:WARNED_LISTED]:
+            more = f" (+{len(r.warnings) - 1} more)" if len(r.warnings) > 1 else ""
+            lines.append(f"  warned: {self.manifest}:{r.line} -> {r.output}: "
+                         f"{r.warnings[0]}{more}")
+        if len(warned) > WARNED_LISTED:
+            lines.append(f"  ... {len(warned) - WARNED_LISTED} more job(s) warned; --strict "
+                         "makes a warning fail its job")
         failed = [r for r in self.results if r.status != "done"]
         for r in failed[:10]:
             lines.append(f"  failed: {self.manifest}:{r.line} -> {r.output}: {r.error}")
@@ -145,7 +161,7 @@ def _recovered(job) -> JobResult:
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
               progress: bool = True, scheduler: str | None = None,
-              limits: Limits = Limits(), srgb: bool = True) -> Summary:
+              limits: Limits = Limits(), srgb: bool = True, strict: bool = False) -> Summary:
     """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
 
     workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device
@@ -154,7 +170,9 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     (engine "dask" only; default: a LocalCluster of ``workers`` processes).  limits: the
     pixel and triangle budgets every line is checked against; with the local engine or a
     LocalCluster, ``workers`` times the largest job must fit this machine's memory too.
-    srgb: the PNG encoding of lines that do not set ``srgb``.
+    srgb: the PNG encoding of lines that do not set ``srgb``.  strict: a job whose render
+    raises a RenderWarning or MeshWarning fails, writing nothing (without it the job is done
+    and the summary counts and names it).
     """
     from glshade.batch import engines as batch_engines
 
@@ -174,7 +192,8 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
             bar.set_postfix(failed=summary.failed)
 
     config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env),
-                          max_pixels=limits.max_pixels, max_triangles=limits.max_triangles)
+                          max_pixels=limits.max_pixels, max_triangles=limits.max_triangles,
+                          strict=strict)
     try:
         if todo:
             summary.restarts = run(todo, workers, config, collect,

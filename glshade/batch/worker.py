@@ -41,13 +41,16 @@ class WorkerConfig:
     env: tuple = ()
     max_pixels: int = DEFAULT_MAX_PIXELS
     max_triangles: int = DEFAULT_MAX_TRIANGLES
+    strict: bool = False   # a job whose render warns fails (nothing written), as --strict
 
 
 @dataclass
 class JobResult:
     """One job's outcome.  status: "done" or "failed".  times: wall seconds per stage (scene,
     render, save).  cpu_s: CPU seconds of the worker process (every thread, llvmpipe's
-    included) during the job.  mesh_loads: geometries this worker has built so far."""
+    included) during the job.  mesh_loads: geometries this worker has built so far.
+    warnings: the job's RenderWarning / MeshWarning messages, each once
+    (:mod:`glshade.batch.jobwarnings`)."""
 
     line: int
     output: str
@@ -59,6 +62,7 @@ class JobResult:
     error: str = ""
     mesh_loads: int = 0
     cpu_s: float = 0.0
+    warnings: list = field(default_factory=list)
 
 
 def assign_device(index: int, devices) -> int | None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 from pathlib import Path
 
 from glshade.io.outputs import UsageError
@@ -46,6 +47,10 @@ def add_batch(sub, common) -> None:
     b.add_argument("--lp-threads", type=int, metavar="N",
                    help="set LP_NUM_THREADS=N in each worker (llvmpipe's rasteriser threads)")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
+    b.add_argument("--strict", action="store_true",
+                   help="a job whose render warns (an empty or unlit frame, degenerate "
+                        "geometry) fails and writes nothing, so the batch exits 1 (without "
+                        "it: done, and the summary counts and names the jobs that warned)")
     encoding(b, "for lines that do not set srgb")
     common(b, gl=False)
     add_limit_options(b)
@@ -96,6 +101,8 @@ def run_batch_command(args) -> int:
     from glshade.batch.worker import parse_devices
 
     devices = parse_devices(args.devices)
+    if args.devices is not None and args.devices.strip() == "auto":
+        print(f"glshade: --devices auto: {devices_note(devices)}", file=sys.stderr)
     workers = args.workers if args.workers is not None else len(devices or (0,))
     if workers < 1:
         raise UsageError(f"--workers: expected at least 1, got {workers}")
@@ -106,9 +113,19 @@ def run_batch_command(args) -> int:
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
                             scheduler=args.scheduler, limits=limits_from(args),
-                            srgb=args.srgb)
+                            srgb=args.srgb, strict=args.strict)
     print(summary.text())
     return summary.exit_code
+
+
+def devices_note(devices) -> str:
+    """What ``--devices auto`` chose (``devices``: :func:`parse_devices`'s answer), in words."""
+    if not devices:
+        return ("no hardware EGL device found; every worker renders on the default EGL "
+                "device (Mesa's software renderer, llvmpipe, where there is no GPU; "
+                "`glshade info` names it)")
+    return (f"hardware EGL device(s) {', '.join(map(str, devices))}; worker i renders on "
+            f"the (i mod {len(devices)})-th of them")
 
 
 def run_sweep_command(args) -> int:

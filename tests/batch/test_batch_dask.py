@@ -48,3 +48,41 @@ def test_dask_local_cluster_of_two_workers_end_to_end(tmp_path):
     again = run_batch(m, workers=2, engine="dask", progress=False)
     assert (again.done, again.skipped, again.failed) == (1, 9, 0), again.text()
     assert all(batch_store.verify(j) for j in load_manifest(m))
+
+
+def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_path):
+    """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) stops a Dask batch
+    as it stops the local engine: exit 130, the summary's "interrupted:" line and nothing on
+    stderr (Dask's processes used to print 7 tracebacks), a summary
+    whose done count is the outputs on disk, and a resume that renders exactly the rest."""
+    _require_dask()
+    import os
+    import re
+    import signal
+
+    from batch_helpers import check_outputs, start_batch, wait_for_sidecars, wait_session_gone
+
+    n = 60
+    slow = {"meshes": [{"primitive": "icosphere", "subdivisions": 5}],
+            "lights": [{"kind": "point", "position": [2, 2, 3 + 0.01 * i]} for i in range(16)]}
+    m = write_manifest(tmp_path / "jobs.jsonl", orbit_jobs(n, size=(192, 192), scene=slow))
+    jobs, out = load_manifest(m), tmp_path / "out"
+    proc = start_batch(m, "--engine", "dask", "--workers", "2")
+    try:
+        assert wait_for_sidecars(out, 3, proc, timeout=120) < n
+        os.killpg(proc.pid, signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=90)
+        wait_session_gone(proc.pid)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, stdout + stderr
+    assert stderr == "", stderr       # no traceback nor log line from Dask's processes
+    assert stdout.startswith("interrupted: ") and "Traceback" not in stdout, stdout
+    done, skipped, failed = (int(x) for x in re.search(
+        r"(\d+) done, (\d+) skipped, (\d+) failed", stdout).groups())
+    on_disk = check_outputs(jobs, out)
+    assert (skipped, failed) == (0, 0) and done == on_disk["verified"] == on_disk["images"]
+    assert 3 <= done < n
+    again = run_batch(m, workers=2, engine="dask", progress=False)
+    assert (again.done, again.skipped, again.failed) == (n - done, done, 0), again.text()
+    assert check_outputs(jobs, out) == {"images": n, "verified": n, "temporaries": 0}
