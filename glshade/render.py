@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from glshade.model.validate import choice
+from glshade.model.validate import check_size, choice
 from glshade.plan.options import RenderOptions
 
 if TYPE_CHECKING:
@@ -23,12 +23,15 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
     Parameters
     ----------
     scene : Scene or path
-        A :class:`Scene`, or a scene file (``.toml`` / ``.json``, read with
-        :func:`glshade.load_scene`).
+        A :class:`Scene`, a scene file (``.toml`` / ``.json``, read with
+        :func:`glshade.load_scene`) or a mesh file (.obj, .stl, ...), shown in the same default
+        studio as ``glshade render part.stl`` (glshade.io.studio: fitted camera, key and fill
+        light, the "plastic" preset).
     shading : str
         ``"phong"``, ``"gouraud"``, ``"flat"``, ``"auto"`` or ``"adaptive"``.
-    size : (width, height) or None
-        In pixels; None means the scene file's ``size`` if it has one, else 512x512.
+    size : (width, height), N or None
+        In pixels (N means N x N); None means the scene file's ``size`` if it has one, else
+        512x512.
     backend : {"gl", "reference"}
         GL on EGL, or the float64 NumPy reference (no MSAA: ``samples`` must be 1).
     device, samples :
@@ -41,12 +44,13 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
     each time it uses GL.
     """
     choice(backend, "backend", BACKENDS)
+    size = None if size is None else check_size(size)
     given = options.pop("options", None)
     opts = RenderOptions.of(given, **({"shading": shading} if given is None else {}), **options)
     if isinstance(scene, (str, Path)):
-        from glshade.io.scenefile import load_scene
+        from glshade.io.studio import load_input
 
-        loaded = load_scene(scene, size)      # a fitted camera frames this size
+        loaded = load_input(scene, size)      # a fitted camera frames this size
         scene, size = loaded.scene, size or loaded.size
     size = size or (512, 512)
     if backend == "reference":

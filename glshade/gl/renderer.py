@@ -104,7 +104,7 @@ class Renderer:
         self.lock = threading.RLock()
         self._meshes: dict[int, tuple[weakref.ref, MeshBuffers]] = {}
         self.limits = Limits(max_pixels=max_pixels, max_triangles=max_triangles)
-        check_size(size)  # before any GL call; the device's own limit is checked below
+        size = check_size(size)  # before any GL call; the device's own limit is checked below
         self.limits.check_size(size)
         check_memory(size, 1, samples if isinstance(samples, int) else 1)
         self._gl = GLContext(device)
@@ -151,8 +151,9 @@ class Renderer:
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
                dtype: str = "float32", srgb: bool = False, light_lists: str = "auto",
                options: RenderOptions | None = None) -> Frame:
-        """Draw ``scene`` (a :class:`Scene`, or a scene file path read with
-        :func:`glshade.load_scene`) at this renderer's size and return a :class:`Frame`.
+        """Draw ``scene`` (a :class:`Scene`, a scene file path read with
+        :func:`glshade.load_scene`, or a mesh file path in the default studio of
+        glshade.io.studio) at this renderer's size and return a :class:`Frame`.
 
         The keywords are the fields of :class:`glshade.RenderOptions` (documented there);
         ``options``, a RenderOptions, gives them all at once (then the other keywords are
@@ -173,11 +174,12 @@ class Renderer:
     def _render_locked(self, scene: Scene | str | Path, options: RenderOptions) -> Frame:
         ctx = self._gl.ctx
         if isinstance(scene, (str, Path)):
-            from glshade.io.scenefile import load_scene  # trimesh loads only for files
+            from glshade.io.studio import load_input  # trimesh loads only for files
 
-            scene = load_scene(scene, self.size).scene   # a fitted camera frames this size
+            scene = load_input(scene, self.size).scene   # a fitted camera frames this size
         if not isinstance(scene, Scene):
             raise SceneError(f"scene: expected a glshade.Scene, got {type(scene).__name__}")
+        scene = scene.framed(self.size)   # a Scene without a camera: fitted to this aspect
         fmt = target_format(options.dtype, options.srgb)
         if scene.camera.depth == "reversed":
             clip_control.require_clip_control(ctx)   # before any GL work for this frame

@@ -6,7 +6,6 @@ tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.
 """
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from functools import cached_property
@@ -17,7 +16,7 @@ from numpy.typing import ArrayLike
 
 from glshade.lighting import SAFE_NORMALIZE_EPS
 from glshade.model import validate as v
-from glshade.model.errors import SceneError
+from glshade.model.errors import SceneError, warn_at_caller
 from glshade.model.material import Material
 from glshade.model.normals import creased_normals, merged_with_note
 from glshade.model.reprs import vec
@@ -41,6 +40,8 @@ class MeshArrays(NamedTuple):
     notes: tuple[str, ...]
     tangents: np.ndarray | None
     normals_source: str
+    vertex_source: np.ndarray | None = None   # (N,) the given vertex of each stored one, where
+    #                                           the crease split duplicated vertices
 
 
 def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | None = None,
@@ -66,12 +67,14 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
         v.float_array(colors, "colors", (len(pos), 3), nonnegative=True)
     tan = None if tangents is None else v.float_array(tangents, "tangents", (len(pos), 3))
     notes = tuple(str(n) for n in notes)
+    source_index = None
     if crease_angle is not None:
         angle = v.finite_float(crease_angle, "crease_angle", minimum=0.0, maximum=180.0)
         if normals is not None:
             raise SceneError("crease_angle: computes the normals, but normals were given; "
                              "pass normals=None or leave crease_angle out")
         index, idx, nrm = creased_normals(pos, idx, angle, face_cross(pos, idx))
+        source_index = index
         if len(index) > len(pos):
             notes += (f"split {len(pos)} vertices into {len(index)} at edges sharper than "
                       f"{angle:g}°",)
@@ -87,10 +90,11 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
         source = "given"
     if tan is not None:
         tan = checked_tangents(tan, nrm, used_vertices(idx, len(pos)))
-    for arr in (pos, idx, nrm, col, tan):
+    for arr in (pos, idx, nrm, col, tan, source_index):
         if arr is not None:
             arr.setflags(write=False)
-    return MeshArrays(pos, idx, nrm, col, matrix, crease_angle, notes, tan, source)
+    return MeshArrays(pos, idx, nrm, col, matrix, crease_angle, notes, tan, source,
+                      source_index)
 
 
 @v.known_arguments
@@ -126,6 +130,9 @@ class Mesh:
         fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong shape
         are SceneErrors naming ``tangents``.
 
+    Attributes beyond the parameters: ``normals_source`` (which normals were used) and
+    ``vertex_source`` ((N,) int64: the given vertex each stored vertex came from, where the
+    crease split duplicated vertices; None otherwise), so warnings number vertices as given.
     Meshes compare by identity, so renderers can cache their GPU buffers.
     """
 
@@ -140,6 +147,7 @@ class Mesh:
     notes: tuple[str, ...] = ()
     tangents: np.ndarray | None = None
     normals_source: str = field(default="given", init=False)
+    vertex_source: np.ndarray | None = field(default=None, init=False)
 
     def __init__(self, positions: ArrayLike, faces: ArrayLike,
                  normals: ArrayLike | None = None, colors: ArrayLike | None = None,
@@ -397,15 +405,17 @@ def _warn_degenerate(mesh: Mesh) -> None:
     zero_n = np.nonzero((n[:, 0] == 0) & (n[:, 1] == 0) & (n[:, 2] == 0))[0]
     if len(zero_n):
         zero_n = zero_n[mesh._used_vertices[zero_n]]
+    if len(zero_n) and mesh.vertex_source is not None:   # split at creases: number as given
+        zero_n = np.unique(mesh.vertex_source[zero_n])
     if len(zero_n):
-        warnings.warn(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
-                      f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
-                      f"(ambient and emissive only)", MeshWarning, stacklevel=3)
+        warn_at_caller(f"{mesh.name}: {len(zero_n)} vertex normals have zero length "
+                       f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
+                       f"(ambient and emissive only)", MeshWarning)
     # the faces face_normals leaves at zero (lighting.safe_normalize's threshold)
     a = np.abs(mesh._face_cross)
     zero_f = np.nonzero((a[:, 0] < SAFE_NORMALIZE_EPS) & (a[:, 1] < SAFE_NORMALIZE_EPS)
                         & (a[:, 2] < SAFE_NORMALIZE_EPS))[0]
     if len(zero_f):
-        warnings.warn(f"{mesh.name}: {len(zero_f)} faces have zero area "
-                      f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
-                      MeshWarning, stacklevel=3)
+        warn_at_caller(f"{mesh.name}: {len(zero_f)} faces have zero area "
+                       f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
+                       MeshWarning)

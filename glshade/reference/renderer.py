@@ -60,6 +60,7 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
     """The float32 frame of ``scene`` (steps: plan, rasterize every draw, resolve depth
     across draws, shade each draw's winning fragments, mark the ambiguous pixels)."""
     width, height = size
+    scene = scene.framed((width, height))   # a Scene without a camera: fitted to this aspect
     t0 = time.perf_counter()
     plan = plan_draws(scene, (width, height), options)
     mode = scene.camera.depth

@@ -36,8 +36,12 @@ def test_fit_frames_any_scale_anywhere(make_renderer, projection, scale, offset)
                         aspect=160 / 120)
     mask = covered(make_renderer, mesh, cam)
     assert framed(mask), (mask.mean(), cam)
-    # negative control: the default camera does not frame it
-    assert not framed(covered(make_renderer, mesh, gs.Camera()))
+    # negative control: the default camera does not frame it (and says so when it sees nothing)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", gs.RenderWarning)
+        default = covered(make_renderer, mesh, gs.Camera())
+    assert not framed(default)
+    assert default.any() or any("covers no pixels" in str(w.message) for w in caught)
 
 
 def test_fit_margin_and_fov_change_the_framing(make_renderer):
