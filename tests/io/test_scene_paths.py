@@ -13,6 +13,9 @@ eye = [0, 0, 4]
 [[meshes]]
 primitive = "icosphere"
 subdivisions = 2
+[[lights]]
+kind = "point"
+position = [2, 2.5, 4]
 """
 
 

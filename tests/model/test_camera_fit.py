@@ -1,4 +1,6 @@
 """Camera.fit frames meshes of any size anywhere, perspective and orthographic."""
+import warnings
+
 import numpy as np
 import pytest
 import trimesh

@@ -36,7 +36,7 @@ def test_import_contracts_hold():
 
 # (file to change, line to add, the contract that must break)
 VIOLATIONS = {
-    "model imports gl": ("glshade/model/validate.py",
+    "model imports gl": ("glshade/model/primitives.py",
                          "from glshade.gl import renderer as _gl_renderer",
                          "Layers (docs/architecture.md)"),
     "reference imports moderngl": ("glshade/reference/raster.py", "import moderngl",

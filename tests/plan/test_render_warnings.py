@@ -53,7 +53,8 @@ def test_an_empty_frame_says_why(small, backend, camera, kwargs, reason):
 
 
 def test_zero_area_mesh_is_zero_size(small):
-    flat = gs.Mesh([[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 1, 2]])
+    with pytest.warns(gs.MeshWarning, match="zero area"):
+        flat = gs.Mesh([[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 1, 2]])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", gs.MeshWarning)
         messages = render_warnings(gs.Scene(meshes=[flat], lights=LIGHT), renderer=small)

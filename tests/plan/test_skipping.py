@@ -41,13 +41,14 @@ def test_lights_that_cannot_contribute_are_dropped(renderer):
     miss = gs.SpotLight(position=(0, 0, 4), direction=(0, 1, 0), cutoff=10.0)  # points away
     hit = gs.SpotLight(position=(0, 0, 4), direction=(0, 0, -1), cutoff=10.0)
     busy = scene.replace(lights=list(scene.lights) + [far, dark, miss, hit])
-    (key,) = keys_of(renderer, busy)
-    assert (key.n_point, key.n_spot) == (1, 1), "far, dark and missing lights are culled"
-    everything = renderer.render(busy, light_threshold=0.0)
-    assert (everything.keys[0].n_point, everything.keys[0].n_spot) == (3, 2)
-    culled = renderer.render(busy)
-    gs.assert_close(culled, everything)
-    gs.assert_close(culled, gs.render_reference(busy, "phong", renderer.size))
+    with pytest.warns(gs.RenderWarning, match="spot light's cone .* misses every mesh"):
+        (key,) = keys_of(renderer, busy)
+        assert (key.n_point, key.n_spot) == (1, 1), "far, dark and missing lights are culled"
+        everything = renderer.render(busy, light_threshold=0.0)
+        assert (everything.keys[0].n_point, everything.keys[0].n_spot) == (3, 2)
+        culled = renderer.render(busy)
+        gs.assert_close(culled, everything)
+        gs.assert_close(culled, gs.render_reference(busy, "phong", renderer.size))
 
 
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
