@@ -53,7 +53,7 @@ def test_an_empty_frame_says_why(small, backend, camera, kwargs, reason):
 
 
 def test_zero_area_mesh_is_zero_size(small):
-    with pytest.warns(gs.MeshWarning, match="zero area"):
+    with pytest.warns(gs.MeshWarning, match="have zero (length|area)"):
         flat = gs.Mesh([[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 1, 2]])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", gs.MeshWarning)
