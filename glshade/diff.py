@@ -1,14 +1,22 @@
 """Pixel diffs between frames: the numbers a failing image test needs to explain itself.
 
 Error is measured in 8-bit levels (1/255 of full scale) after clamping and quantising both
-images as llvmpipe does; a pixel's error is its largest channel error.  Pixels covered by both
-images split into *interior* (every pixel within ``silhouette_width`` covered in both) and the
-*silhouette* band.  One :class:`~glshade.tolerance.Tolerance` decides the verdict.
+images as llvmpipe does; a pixel's error is its largest channel error.  The levels are linear
+or sRGB (see docs/colour.md): an 8-bit frame or a PNG whose colour chunks say so fixes them
+(two sides that say different things are refused), a float frame is quantised in whichever the
+other side holds, ``srgb=`` asks, and otherwise they are linear; the report's ``levels`` says
+which, and how each side's encoding was known (an untagged PNG is *assumed* to match).
+
+Pixels covered by both images are ``covered``; they split into *interior* (every pixel within
+``silhouette_width`` covered in both) and the *silhouette* band.  One
+:class:`~glshade.tolerance.Tolerance` decides the verdict.
 
 Coverage: a Frame's mask; an image's alpha channel (RGBA PNG or (H, W, 4) array, alpha above
 half scale = covered); or a mask passed in.  An image without any (plain RGB) is judged on the
-other image's coverage, and only when neither has one does every pixel count as covered.  The
-report's ``coverage`` says which rule each side used.
+other image's coverage, and its pixels outside that coverage are compared too, with the other
+image's background there (the report's ``background``): a change anywhere fails.  Only when
+neither has coverage does every pixel count as covered.  The report's ``coverage`` says which
+rule each side used.
 """
 from __future__ import annotations
 
@@ -17,14 +25,23 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.frame import Frame, atomic_write, pil_png, quantize
-from glshade.io.images import read_image
+from glshade.frame import Frame, quantize
+from glshade.io.heatmap import heat_rgb, heatmap_png
+from glshade.io.images import png_encoding, read_image
 from glshade.model.errors import GlshadeError
 from glshade.tolerance import Tolerance, ToleranceError
 
 
 class SizeMismatchError(GlshadeError, ValueError):
     """The two images of a diff differ in size (:func:`assert_close` fails instead)."""
+
+
+class EncodingMismatchError(GlshadeError, ValueError):
+    """The two images of a diff hold levels of different encodings (sRGB and linear)."""
+
+
+__all__ = ["DiffReport", "EncodingMismatchError", "SizeMismatchError", "Stats", "assert_close",
+           "diff", "heat_rgb", "interior_pixels"]
 
 
 @dataclass(frozen=True)
@@ -40,7 +57,7 @@ class Stats:
     at_2_or_more: int
 
     @classmethod
-    def of(cls, err: np.ndarray) -> "Stats":
+    def of(cls, err: np.ndarray) -> Stats:
         if err.size == 0:
             return cls(0, 0, 0.0, 0.0, 0, 0, 0)
         return cls(int(err.size), int(err.max()), float(err.mean()),
@@ -77,14 +94,40 @@ class DiffReport:
     mask_b: np.ndarray           # (H, W) bool coverage of b
     tolerance: Tolerance = Tolerance()   # the rule of :attr:`passed` and :meth:`failures`
     coverage: str = ""           # which coverage rule each image's mask came from
+    levels: str = "linear"       # the encoding of the 8-bit levels compared: linear or sRGB
+    encoding: str = ""           # how each side's encoding was known (or assumed)
+    # pixels outside the lent coverage, compared with the other image's background (see the
+    # module docstring); empty when both images carry coverage
+    background: Stats = Stats(0, 0, 0.0, 0.0, 0, 0, 0)
+    background_of: str = ""      # whose background: "a" or "b" (the side with coverage)
     # float |a - b| (largest channel) of the interior pixels exactly 1 level apart, when both
     # images carry float colour: those within the float tolerance are rounding ties
     float_at_1: np.ndarray | None = None
+    ambiguous_at: np.ndarray | None = None   # (H, W) bool: the ambiguous pixels, if any
 
     @property
     def mismatch(self) -> np.ndarray:
         """(H, W) bool: pixels covered by exactly one of the images."""
         return self.mask_a != self.mask_b
+
+    @property
+    def covered(self) -> Stats:
+        """Statistics over every pixel both images cover (interior and silhouette, not the
+        ambiguous ones): the one figure glshade prints for a comparison."""
+        both = self.mask_a & self.mask_b & ~self._ambiguous_mask()
+        return Stats.of(self.error[both])
+
+    def _ambiguous_mask(self) -> np.ndarray:
+        return self.ambiguous_at if self.ambiguous_at is not None else \
+            np.zeros(self.error.shape, bool)
+
+    def figure(self) -> str:
+        """One line: the largest error and how many pixels differ by more than 1 level, in
+        which levels and over which pixels (what compare, view and diff all print)."""
+        s = self.covered
+        return (f"max {s.max} {self.levels} levels over the {s.pixels:,} px both images cover; "
+                f"{s.at_2_or_more:,} px ({100 * s.at_2_or_more / max(s.pixels, 1):.2f} %) "
+                f"differ by > 1 level")
 
     @property
     def fraction_interior_at_1(self) -> float:
@@ -124,6 +167,12 @@ class DiffReport:
         if self.silhouette.max > tol.silhouette_max_levels:
             out.append(f"silhouette max {self.silhouette.max} > {tol.silhouette_max_levels} "
                        "levels")
+        if self.background.max > tol.max_levels:
+            other = "b" if self.background_of == "a" else "a"
+            out.append(f"background max {self.background.max} > {tol.max_levels} levels "
+                       f"({self.background.above_0:,} px of {other}, which has no coverage "
+                       f"of its own, differ from {self.background_of}'s background outside "
+                       f"{self.background_of}'s coverage)")
         if self.coverage_mismatches > tol.max_coverage_mismatches:
             out.append(f"{self.coverage_mismatches} coverage mismatches > "
                        f"{tol.max_coverage_mismatches}")
@@ -147,13 +196,11 @@ class DiffReport:
 
     def heatmap(self, path) -> Path:
         """Write a PNG: error levels black -> red -> yellow -> white (scaled to the max),
-        pixels covered only by ``a`` in cyan, only by ``b`` in magenta (see :func:`heat_rgb`)."""
-        from PIL import Image
-
-        pixels = heat_rgb(self.error, int(self.error.max()), self.mask_a & ~self.mask_b,
-                          self.mask_b & ~self.mask_a)
-        return atomic_write(Path(path), lambda f: Image.fromarray(pixels, "RGB").save(
-            f, **pil_png(srgb=True)))            # heat colours are display (sRGB) colours
+        pixels covered only by ``a`` in cyan, only by ``b`` in magenta (see :func:`heat_rgb`),
+        with a colour bar of its scale in :attr:`levels` levels beside the map (the map's
+        pixels are columns 0..W-1, rows 0..H-1 of the picture)."""
+        return heatmap_png(path, self.error, self.mask_a & ~self.mask_b,
+                           self.mask_b & ~self.mask_a, f"{self.levels} levels")
 
     def __repr__(self) -> str:
         verdict = "; ".join(self.failures()) or "within the DESIGN targets"
@@ -163,14 +210,23 @@ class DiffReport:
                 f"mismatches {self.coverage_mismatches}\n           {verdict})")
 
     def __str__(self) -> str:
-        lines = [f"diff of {self.size[0]}x{self.size[1]} images",
+        lines = [f"diff of {self.size[0]}x{self.size[1]} images, errors in 8-bit {self.levels} "
+                 "levels (largest channel)",
+                 f"  levels: {self.levels} ({self.encoding})" if self.encoding else
+                 f"  levels: {self.levels}",
                  f"  coverage: {self.coverage}",
+                 f"  both cover: {self.figure()}",
                  f"  interior:   {self.interior}",
-                 f"  silhouette: {self.silhouette}",
+                 f"  silhouette: {self.silhouette}"]
+        if self.background.pixels:
+            lines.append(f"  background (outside {self.background_of}'s coverage, against "
+                         f"its background): {self.background}")
+        lines += [
                  f"  coverage mismatches: {self.coverage_mismatches} "
                  f"(only in a: {self.only_in_a}, only in b: {self.only_in_b})",
                  f"  worst pixel: {self.worst or None}",
-                 f"  ambiguous pixels (within 1/256 px of an edge, or of a jump of the model; excluded): "
+                 "  ambiguous pixels (within 1/256 px of an edge, or of a jump of the model; "
+                 f"excluded): "
                  f"{self.ambiguous}, of which coverage mismatches {self.ambiguous_mismatches}, "
                  f"max error {self.ambiguous_max}"]
         if self.float_max_interior is not None:
@@ -182,59 +238,128 @@ class DiffReport:
         return "\n".join(lines)
 
 
-def heat_rgb(error: np.ndarray, top: int, only_a=None, only_b=None) -> np.ndarray:
-    """(H, W, 3) uint8 heat-map of ``error`` (H, W) levels: black -> red -> yellow -> white
-    over 0..``top``; pixels covered only by image a in cyan, only by b in magenta."""
-    t = np.asarray(error, dtype=np.float64) / max(int(top), 1)
-    rgb = np.stack([np.clip(3 * t, 0, 1), np.clip(3 * t - 1, 0, 1), np.clip(3 * t - 2, 0, 1)],
-                   axis=-1)
-    if only_a is not None:
-        rgb[only_a] = (0.0, 1.0, 1.0)
-    if only_b is not None:
-        rgb[only_b] = (1.0, 0.0, 1.0)
-    return quantize(rgb)
-
-
 def _ambiguous(x, shape) -> np.ndarray:
     amb = getattr(x, "ambiguous", None)
     return np.zeros(shape, bool) if amb is None else np.asarray(amb, bool)
 
 
-def _as_image(x, mask):
-    """(levels uint8 (H, W, 3), float colour or None, mask (H, W) bool or None, rule)."""
+@dataclass
+class _Side:
+    """One image of a diff as read: ``levels`` (H, W, 3) uint8 where they are stored (8-bit
+    frames and files), ``colour`` (H, W, 3) float where there is float colour, the coverage
+    mask and its rule, the encoding it declares (None: float, either; or unknown) and what
+    it is, for the report."""
+
+    levels: np.ndarray | None
+    colour: np.ndarray | None
+    mask: np.ndarray | None
+    rule: str | None
+    encoding: str | None
+    source: str
+    linear_float: bool = True    # colour holds linear values (16-bit sRGB files do not)
+    frame: bool = False          # a Frame (not a file or an array)
+
+    def quantised(self, encoding: str) -> np.ndarray:
+        if self.levels is not None:
+            return self.levels
+        assert self.colour is not None      # a float side
+        return quantize(self.colour, srgb=encoding == "sRGB")
+
+    def describe(self, encoding: str) -> str:
+        if self.encoding is not None:
+            return self.source
+        if self.levels is None:
+            return f"{self.source}, quantised to {encoding} levels"
+        return f"{self.source}, assumed {encoding}"
+
+
+def _frame_side(x: Frame, mask) -> _Side:
+    m, rule = ((np.asarray(mask, bool), "the mask given") if mask is not None
+               else (x.mask, "its Frame's coverage"))
+    if x.color.dtype == np.uint8:     # an 8-bit frame: its levels only
+        enc = "sRGB" if x.srgb else "linear"
+        return _Side(x.to_uint8(x.srgb), None, m, rule, enc, f"an 8-bit {enc} frame",
+                     frame=True)
+    return _Side(None, x.color, m, rule, None, "a float frame", frame=True)
+
+
+def _as_image(x, mask) -> _Side:
     if isinstance(x, Frame):
-        color = None if x.color.dtype == np.uint8 else x.color  # an 8-bit frame: levels only
-        if mask is not None:
-            return x.to_uint8(x.srgb), color, np.asarray(mask, bool), "the mask given"
-        return x.to_uint8(x.srgb), color, x.mask, "its Frame's coverage"
+        return _frame_side(x, mask)
     arr = read_image(x) if isinstance(x, (str, Path)) else np.asarray(x)
     if arr.ndim != 3 or arr.shape[2] not in (3, 4):
         raise ValueError(f"expected a Frame, an (H, W, 3) or (H, W, 4) array or an image "
                          f"file, got shape {arr.shape}")
     full = {np.dtype(np.uint8): 255, np.dtype(np.uint16): 65535}.get(arr.dtype, 1.0)
+    m: np.ndarray | None = None
+    rule: str | None = None
     if mask is not None:
         m, rule = np.asarray(mask, bool), "the mask given"
     elif arr.shape[2] == 4:
         m, rule = arr[..., 3] > full / 2, "its alpha channel"
-    else:
-        m, rule = None, None
     rgb = arr[..., :3]
+    enc, source = _file_encoding(x, arr)
+    if arr.dtype.kind == "f":
+        return _Side(None, rgb, m, rule, None, source)
     if arr.dtype == np.uint8:
-        return rgb, None, m, rule
-    colour = rgb.astype(np.float64) / full
-    return quantize(colour), colour, m, rule
+        return _Side(rgb, None, m, rule, enc, source)
+    colour = rgb.astype(np.float64) / full      # 16-bit: float colour in its own encoding
+    return _Side(quantize(colour), colour, m, rule, enc, source, linear_float=enc != "sRGB")
 
 
-def _masks(ma, ra, mb, rb, shape):
-    """Both masks and the report's coverage text, lending one image's mask to the other."""
+def _file_encoding(x, arr) -> tuple[str | None, str]:
+    """(declared encoding or None, what the image is) of a file or an array."""
+    bits = {np.dtype(np.uint8): "8-bit", np.dtype(np.uint16): "16-bit"}.get(arr.dtype)
+    if not isinstance(x, (str, Path)):
+        return None, (f"a {bits} array" if bits else "a float array (linear)")
+    if bits is None:
+        return None, f"{Path(x).name} (float, linear)"
+    enc = png_encoding(x)
+    if enc is None:
+        return None, f"{Path(x).name} (untagged {bits} PNG)"
+    chunk = "its sRGB chunk" if enc == "sRGB" else "its gAMA 1.0 chunk"
+    return enc, f"{Path(x).name} ({bits} {enc}, {chunk})"
+
+
+def _levels(sa: _Side, sb: _Side, srgb: bool | None) -> tuple[str, str]:
+    """The encoding both sides are compared in, and the report's line on how it was chosen;
+    EncodingMismatchError where the sides (or ``srgb``) contradict each other."""
+    declared = [(n, s) for n, s in (("a", sa), ("b", sb)) if s.encoding is not None]
+    if len({s.encoding for _, s in declared}) > 1:
+        raise EncodingMismatchError(
+            f"a holds {sa.encoding} levels ({sa.source}) and b {sb.encoding} levels "
+            f"({sb.source}): not comparable; save both with srgb=False (linear, the exact "
+            "values) or both with srgb=True")
+    asked = None if srgb is None else ("sRGB" if srgb else "linear")
+    if asked is not None and declared and declared[0][1].encoding != asked:
+        n, s = declared[0]
+        raise EncodingMismatchError(f"srgb={srgb}: {n} holds {s.encoding} levels "
+                                    f"({s.source}), which cannot be re-encoded; pass "
+                                    f"srgb={not srgb} or leave srgb out")
+    chosen = asked or (declared[0][1].encoding or "linear" if declared else "linear")
+    # files and arrays only: a Frame's float and 8-bit paths give the same report
+    said = [f"{n}: {s.describe(chosen)}" for n, s in (("a", sa), ("b", sb)) if not s.frame]
+    return chosen, "; ".join(said) or "frames"
+
+
+def _masks(sa: _Side, sb: _Side, shape):
+    """Both masks, the background to compare (H, W) bool and whose it is, and the report's
+    coverage text, lending one image's mask to the other."""
+    none = np.zeros(shape, bool)
+    ma, mb, ra, rb = sa.mask, sb.mask, sa.rule, sb.rule
     if ma is None and mb is None:
         full = np.ones(shape, bool)
-        return full, full, "neither image carries coverage (plain RGB): every pixel counts"
+        return full, full, none, "", "neither image carries coverage (plain RGB): every " \
+                                     "pixel counts"
     if ma is None:
-        return mb, mb, f"b: {rb}; a: b's (a is plain RGB)"
+        assert mb is not None
+        return mb, mb, ~mb, "b", f"b: {rb}; a: b's, and b's background elsewhere (a is " \
+                                 "plain RGB)"
     if mb is None:
-        return ma, ma, f"a: {ra}; b: a's (b is plain RGB)"
-    return ma, mb, f"a: {ra}; b: {rb}"
+        assert ma is not None
+        return ma, ma, ~ma, "a", f"a: {ra}; b: a's, and a's background elsewhere (b is " \
+                                 "plain RGB)"
+    return ma, mb, none, "", f"a: {ra}; b: {rb}"
 
 
 def interior_pixels(mask: np.ndarray, width: int = 1) -> np.ndarray:
@@ -251,27 +376,33 @@ def interior_pixels(mask: np.ndarray, width: int = 1) -> np.ndarray:
 
 
 def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
-         **fields) -> DiffReport:
+         srgb: bool | None = None, **fields) -> DiffReport:
     """Compare image ``a`` (under test) with ``b`` (reference): Frames, (H, W, 3 | 4) arrays
     (float linear, uint8 or uint16 levels; a 4th channel is coverage) or ``.png`` / ``.npy``
     files.  ``tolerance`` (with any of its fields as keywords) is what the report's
     :attr:`~DiffReport.passed` and :meth:`~DiffReport.verdict` judge by; its
-    ``silhouette_width`` sets the band.  Coverage: see the module docstring."""
+    ``silhouette_width`` sets the band.  ``srgb``: compare sRGB (True) or linear (False)
+    levels; None: as the images say, else linear (see the module docstring).  Coverage: see
+    the module docstring."""
     tol = Tolerance.of(tolerance, **fields)
-    qa, fa, ma, ra = _as_image(a, mask_a)
-    qb, fb, mb, rb = _as_image(b, mask_b)
+    sa, sb = _as_image(a, mask_a), _as_image(b, mask_b)
+    levels, encoding = _levels(sa, sb, srgb)
+    qa, qb = sa.quantised(levels), sb.quantised(levels)
     if qa.shape != qb.shape:
         raise SizeMismatchError(f"image sizes differ: a is {qa.shape[1]}x{qa.shape[0]}, "
                                 f"b is {qb.shape[1]}x{qb.shape[0]} pixels")
-    ma, mb, coverage = _masks(ma, ra, mb, rb, qa.shape[:2])
+    ma, mb, ground, ground_of, coverage = _masks(sa, sb, qa.shape[:2])
     amb = _ambiguous(a, ma.shape) | _ambiguous(b, mb.shape)
     err = np.abs(qa.astype(np.int32) - qb.astype(np.int32)).max(axis=2)
-    err = np.where(ma & mb, err, 0)
+    ground &= ~amb
+    err = np.where((ma & mb) | ground, err, 0)
     both = ma & mb & ~amb
     interior = interior_pixels(ma, tol.silhouette_width) & \
         interior_pixels(mb, tol.silhouette_width) & both
     silhouette = both & ~interior
     float_max = float_at_1 = None
+    fa = sa.colour if sa.linear_float and levels == "linear" or sa.levels is None else None
+    fb = sb.colour if sb.linear_float and levels == "linear" or sb.levels is None else None
     if fa is not None and fb is not None and interior.any():
         float_err = np.abs(fa - fb).max(axis=2)
         float_max = float(float_err[interior].max())
@@ -286,7 +417,9 @@ def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
                       ambiguous_max=int(err[amb].max()) if amb.any() else 0,
                       worst=_worst(err, both, qa, qb), float_max_interior=float_max, error=err,
                       mask_a=ma, mask_b=mb, tolerance=tol, coverage=coverage,
-                      float_at_1=float_at_1)
+                      float_at_1=float_at_1, ambiguous_at=amb if amb.any() else None,
+                      levels=levels, encoding=encoding, background=Stats.of(err[ground]),
+                      background_of=ground_of)
 
 
 def _worst(err, both, qa, qb) -> dict:
@@ -299,15 +432,16 @@ def _worst(err, both, qa, qb) -> dict:
 
 
 def assert_close(a, b, *, tolerance: Tolerance | None = None, heatmap=None, mask_a=None,
-                 mask_b=None, **fields) -> DiffReport:
+                 mask_b=None, srgb: bool | None = None, **fields) -> DiffReport:
     """Raise AssertionError (message: what failed, then the full report) unless ``a``
     matches ``b`` within ``tolerance`` (default: glshade's accuracy targets, see
-    :class:`Tolerance`; its fields may be given as keywords).  Inputs as for :func:`diff`;
+    :class:`Tolerance`; its fields may be given as keywords).  Inputs and ``srgb`` as for
+    :func:`diff`;
     images of different sizes fail too.  ``heatmap``: a PNG path written on failure."""
     __tracebackhide__ = True  # pytest shows the caller's line, not this one
     tol = Tolerance.of(tolerance, **fields)
     try:
-        report = diff(a, b, mask_a=mask_a, mask_b=mask_b, tolerance=tol)
+        report = diff(a, b, mask_a=mask_a, mask_b=mask_b, tolerance=tol, srgb=srgb)
     except SizeMismatchError as exc:
         raise AssertionError(f"{exc} (re-render at the baseline's size, or update the "
                              "baseline)") from None

@@ -183,11 +183,17 @@ class Frame:
                                f"with dtype='float32' for {bits}-bit output")
         return self.to_uint8(srgb) if bits == 8 else quantize(self.color, srgb, bits)
 
-    def save(self, path, srgb: bool = False, bits: int = 8, alpha: bool = False) -> Path:
+    def save(self, path, srgb: bool | None = None, bits: int = 8, alpha: bool = False) -> Path:
         """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically:
         the file appears complete or not at all, and an existing file is replaced only then.
-        alpha=True adds the coverage as a 4th channel (full scale covered, 0 not: RGBA PNG,
-        (H, W, 4) .npy), so the file can serve as a baseline that carries its coverage."""
+        srgb: None (default) writes what displays right -- a float frame sRGB-encoded, an 8-bit
+        frame exactly its own levels -- with the PNG chunks of that encoding (see
+        docs/colour.md); True / False ask for sRGB / linear levels (an 8-bit frame can only
+        give its own).  alpha=True adds the coverage as a 4th channel (full scale covered, 0
+        not: RGBA PNG, (H, W, 4) .npy), so the file can serve as a baseline that carries its
+        coverage."""
+        if srgb is None:
+            srgb = self.srgb if self.color.dtype == np.uint8 else True
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix not in (".png", ".npy"):

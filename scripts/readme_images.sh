@@ -1,5 +1,6 @@
 #!/bin/sh
-# Regenerate the README's command-line pictures in docs/images/ with the glshade command.
+# Regenerate the README's command-line pictures in docs/images/ (and docs/brdf/compare-models.png)
+# with the glshade command: every picture that depends on the colour policy (docs/colour.md).
 # Usage: sh scripts/readme_images.sh [PYTHON]   (default: .venv/bin/python)
 set -e
 PY=${1:-.venv/bin/python}
@@ -13,9 +14,14 @@ for s in materials.toml spotlight.json torus.toml knot.toml; do
 done
 $G render assets/torus.toml --turntable 16 --fps 8 --size 160x120 --srgb -o "$T/turn.gif"
 cp "$T/turn.gif" $D/torus_turntable.gif
-$G render assets/highlight_miss.toml --shading gouraud --alpha --linear -o "$T/g.png"
-$G render assets/highlight_miss.toml --shading phong --alpha --linear -o "$T/p.png"
+$G render assets/highlight_miss.toml --shading gouraud --alpha -o "$T/g.png"
+$G render assets/highlight_miss.toml --shading phong --alpha -o "$T/p.png"
 $G diff "$T/g.png" "$T/p.png" --heatmap $D/diff_heatmap.png > "$T/diff.txt" || test $? = 1
+cat "$T/diff.txt"
+# the README's first picture (make demo's side by side) and the specular models panel
+$PY -m glshade.compare.demo --out "$T/demo" > /dev/null
+cp "$T/demo/side_by_side.png" $D/side_by_side.png
+$G compare --models --reference --srgb -o docs/brdf/compare-models.png
 # "Use glshade in your tests": a consumer suite, its baseline, then the scene turned by 3 degrees
 mkdir "$T/suite"
 ABS_PY=$(cd "$(dirname "$PY")" && pwd)/$(basename "$PY")

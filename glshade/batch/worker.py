@@ -178,9 +178,12 @@ def run_job(job, config: WorkerConfig) -> JobResult:
 
 
 def _frame_dtype(job) -> dict:
-    """8-bit PNG outputs render into an 8-bit target (GL quantises; sRGB-encodes with srgb)."""
-    if job.bits == 8 and Path(job.output).suffix.lower() == ".png":
-        return {"dtype": "uint8", "srgb": bool(job.srgb)}
+    """8-bit linear PNG outputs render into an 8-bit target (GL quantises exactly as
+    quantize() does); sRGB ones stay float and are encoded exactly when saved (GL's sRGB
+    target is within 1 level only, and every sRGB image glshade writes or measures is
+    ``quantize(c, srgb=True)``: docs/colour.md)."""
+    if job.bits == 8 and Path(job.output).suffix.lower() == ".png" and not job.srgb:
+        return {"dtype": "uint8", "srgb": False}
     return {}
 
 

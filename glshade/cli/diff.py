@@ -2,7 +2,9 @@
 (``.npy``) with :func:`glshade.diff`, print the report and exit 0 / 1 by the
 :class:`~glshade.Tolerance` its options give (one option per field; the defaults are the
 library's, so ``glshade diff`` and ``glshade.assert_close`` agree).  An alpha channel is the
-image's coverage, as in the library."""
+image's coverage, as in the library; the levels compared are the ones the PNGs' colour chunks
+name (an untagged PNG is assumed to match the other, and the report says so).  Exit 0 within
+tolerance, 1 over it or when the sizes differ, 2 for bad input."""
 from __future__ import annotations
 
 import argparse
@@ -10,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import SizeMismatchError, diff
-from glshade.io.images import ImageFileError, read_array, read_image
+from glshade.diff import diff
+from glshade.io.images import ImageFileError, png_encoding, read_array, read_image
 from glshade.io.outputs import UsageError, check_output
 from glshade.tolerance import Tolerance, ToleranceError
 
@@ -75,23 +77,6 @@ def read_mask(path, shape: tuple[int, int]) -> np.ndarray:
     return arr != 0
 
 
-def png_encoding(path) -> str | None:
-    """"sRGB" or "linear" as a PNG's colour chunks say (sRGB chunk; gAMA 1.0), else None."""
-    path = Path(path)
-    if path.suffix.lower() != ".png" or not path.is_file():
-        return None
-    from PIL import Image
-
-    try:
-        with Image.open(path) as im:
-            info = im.info
-    except Exception:  # unreadable: image() names the problem
-        return None
-    if "srgb" in info:
-        return "sRGB"
-    return "linear" if info.get("gamma") == 1.0 else None
-
-
 def same_encoding(a, b) -> None:
     """UsageError if A and B are PNGs that say they are encoded differently."""
     ea, eb = png_encoding(a), png_encoding(b)
@@ -131,13 +116,12 @@ def run(args) -> int:
     if args.heatmap:
         heat = check_output(args.heatmap, [args.a, args.b] + list(args.mask or []), (".png",),
                             "--heatmap")
-    try:
-        report = diff(a, b, mask_a=mask_a, mask_b=mask_b, tolerance=tol)
-    except SizeMismatchError:
-        raise UsageError(f"A and B differ in size: {a.shape[1]}x{a.shape[0]} vs "
-                         f"{b.shape[1]}x{b.shape[0]}") from None
-    print(report)
+    if a.shape[:2] != b.shape[:2]:     # a failed comparison, not bad input
+        print(f"FAIL: image sizes differ: A ({args.a}) is {a.shape[1]}x{a.shape[0]}, B "
+              f"({args.b}) is {b.shape[1]}x{b.shape[0]} pixels")
+        return 1
+    report = diff(Path(args.a), Path(args.b), mask_a=mask_a, mask_b=mask_b, tolerance=tol)
     if heat is not None:
         print(f"heat-map -> {report.heatmap(heat)}")
-    print(report.verdict())
+    print(report)       # its last line is the verdict
     return 0 if report.passed else 1

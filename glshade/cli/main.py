@@ -241,8 +241,9 @@ def _compare(args) -> int:
     if args.samples != 1 and args.reference:
         raise UsageError("--samples: --reference compares aliased images (the reference draws "
                          "samples 1); leave --samples out or drop --reference")
+    levels = {} if args.models else {"srgb": args.srgb}   # |Gouraud - Phong| as displayed
     c = module.run(sf.scene, args.size or sf.size or (512, 512), reference=args.reference,
-                   device=args.device, repeats=args.repeats, samples=args.samples)
+                   device=args.device, repeats=args.repeats, samples=args.samples, **levels)
     title = "Phong vs Blinn vs Cook-Torrance" if args.models else "Gouraud vs Phong"
     module.write_panel(c, out, srgb=args.srgb, title=f"{title}: {sf.path.name}")
     print(module.summary(c))

@@ -44,8 +44,9 @@ def check_limits(limits: Limits, sf, size, from_option: bool, samples: int = 1) 
 def frame_source(backend: str, size, samples: int = 1, device: int | None = None,
                  eight_bit: bool = False, srgb: bool = False, limits: Limits = Limits()):
     """A :class:`FrameSource` for ``backend`` "gl" (one EGL context) or "reference".
-    eight_bit: the outputs are 8-bit, so GL renders into an RGBA8 (sRGB8 with ``srgb``)
-    target; the reference stays float (its frames are quantised when saved).
+    eight_bit: the outputs are 8-bit, so GL renders linear ones into an RGBA8 target (exactly
+    quantize()'s levels); sRGB ones stay float and are encoded exactly when saved (GL's sRGB
+    target is within 1 level only: docs/colour.md); the reference stays float too.
     limits: the pixel and triangle budgets the GL renderer enforces."""
     if backend == "reference":
         if samples != 1:
@@ -54,7 +55,7 @@ def frame_source(backend: str, size, samples: int = 1, device: int | None = None
         yield FrameSource(lambda scene, shading: render_reference(scene, shading, size),
                           "NumPy reference")
         return
-    options = {"dtype": "uint8", "srgb": srgb} if eight_bit else {}
+    options = {"dtype": "uint8"} if eight_bit and not srgb else {}
     with Renderer(size=size, device=device, samples=samples, max_pixels=limits.max_pixels,
                   max_triangles=limits.max_triangles) as r:
         yield FrameSource(lambda scene, shading: r.render(scene, shading, **options),

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import diff
+from glshade.diff import diff, heat_rgb
 from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.model.primitives import icosphere, torus
 from glshade.gl.renderer import Renderer
@@ -80,17 +80,17 @@ def main(argv=None) -> int:
             ms = 1e3 * (time.perf_counter() - t)
             path = frames[shading].save(out / f"{shading}.png", srgb=srgb)
             print(f"  {shading:8s} {ms:6.1f} ms/frame -> {path}")
-    report = diff(frames["gouraud"], frames["phong"])
-    heat_path = report.heatmap(out / "gouraud_vs_phong_diff.png")
+    report = diff(frames["gouraud"], frames["phong"], srgb=srgb)
+    heat_path = report.heatmap(out / "gouraud_vs_phong_diff.png")   # with its colour bar
     from PIL import Image
 
-    panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]],
-                         np.asarray(Image.open(heat_path).convert("RGB")), srgb)
+    heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
+                    report.mask_b & ~report.mask_a)
+    panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]], heat, srgb)
     atomic_write(out / "side_by_side.png", lambda f: Image.fromarray(panel).save(f, **pil_png(srgb)))
     w = report.worst
-    print(f"  |Gouraud - Phong|: max {report.interior.max} levels at (row {w.get('row')}, "
-          f"col {w.get('col')}); {np.mean(report.error > 1) * 100:.1f} % of pixels differ by "
-          f"> 1 level -> {heat_path}")
+    print(f"  |Gouraud - Phong|: {report.figure()}; largest at (row {w.get('row')}, "
+          f"col {w.get('col')}) -> {heat_path}")
     print(f"  side by side (flat | gouraud | phong | difference) -> {out / 'side_by_side.png'}")
     write_comparison(out / "compare.png", srgb)
     return 0
@@ -102,7 +102,7 @@ def write_comparison(path: Path, srgb: bool) -> None:
     from glshade.io.scenefile import load_scene
 
     sf = load_scene(compare.DEFAULT_SCENE)
-    c = compare.run(sf.scene, sf.size, reference=True)
+    c = compare.run(sf.scene, sf.size, reference=True, srgb=srgb)
     compare.write_panel(c, path, srgb=srgb, title=f"Gouraud vs Phong: {sf.path.name}")
     print("\n" + compare.summary(c))
     print(f"  comparison panel (glshade compare --reference) -> {path}")

@@ -2,7 +2,10 @@
 text summary; with ``reference=True`` also the NumPy reference of both and its difference
 from GL.
 
-Panel (row 1): Gouraud | Phong | |Gouraud - Phong| heat-map with a colour bar in 8-bit levels.
+Panel (row 1): Gouraud | Phong | |Gouraud - Phong| heat-map with a colour bar in 8-bit levels:
+sRGB levels by default (what the panel shows, and what ``glshade diff`` of two sRGB renders
+measures), linear with ``srgb=False``.  The figure printed is ``DiffReport.figure()``: over
+the pixels both images cover, as ``glshade diff``, ``glshade view`` and ``gs.diff`` give it.
 Row 2 (reference): reference Gouraud | reference Phong | |GL - reference| (the larger of the
 two shadings' errors per pixel).  Every heat-map pixel is ``gs.diff(...).error`` coloured by
 :func:`glshade.compare.panel.heat_rgb`, scaled to that map's own maximum.
@@ -34,7 +37,8 @@ class Comparison:
 
     frames: {"gouraud", "phong"} -> GL Frame; references: same keys -> reference Frame (or
     empty).  ms: per-frame milliseconds (GL: median of warm frames; reference: one frame).
-    gouraud_vs_phong: gs.diff(gouraud, phong).  vs_reference: shading -> gs.diff(GL, ref).
+    gouraud_vs_phong: gs.diff(gouraud, phong, srgb=srgb).  vs_reference: shading ->
+    gs.diff(GL, ref) (linear levels: the oracle's rule).
     owner: (H, W) index of the mesh seen at each pixel, -1 for background.
     """
 
@@ -54,9 +58,10 @@ class Comparison:
 
 
 def run(scene: Scene, size, *, reference: bool = False, device: int | None = None,
-        repeats: int = 5, samples: int = 1) -> Comparison:
+        repeats: int = 5, samples: int = 1, srgb: bool = True) -> Comparison:
     """Render ``scene`` with Gouraud and Phong (GL with ``samples`` MSAA samples; ``repeats``
-    warm frames timed, median) and, with ``reference``, with the NumPy reference too."""
+    warm frames timed, median) and, with ``reference``, with the NumPy reference too.
+    srgb: measure |Gouraud - Phong| in sRGB levels (else linear)."""
     frames, ms = {}, {}
     with Renderer(size=size, device=device, samples=samples) as r:
         for shading in SHADINGS:
@@ -64,7 +69,7 @@ def run(scene: Scene, size, *, reference: bool = False, device: int | None = Non
         owner = _owners(r, scene)
         name = r.info["GL_RENDERER"]
     c = Comparison(scene, tuple(r.size), name, frames, ms,
-                   diff(frames["gouraud"], frames["phong"]), owner)
+                   diff(frames["gouraud"], frames["phong"], srgb=srgb), owner)
     if reference:
         for shading in SHADINGS:
             t = time.perf_counter()
@@ -108,8 +113,7 @@ def summary(c: Comparison) -> str:
     """The text ``glshade compare`` prints: where the largest Gouraud-Phong difference is,
     how big, what fraction of pixels differ by more than 1 and 5 levels (overall, per mesh)."""
     gp = c.gouraud_vs_phong
-    covered = gp.mask_a | gp.mask_b
-    s = region_stats(gp.error, covered)
+    s = region_stats(gp.error, gp.mask_a & gp.mask_b)
     lines = [f"compare: {c.size[0]}x{c.size[1]}, {c.triangles} triangles, {c.renderer}"]
     lines += [f"  {sh:8s} {c.ms[sh]:7.2f} ms/frame (GL, median of warm frames)"
               for sh in SHADINGS]
@@ -117,13 +121,12 @@ def summary(c: Comparison) -> str:
     where = "nowhere" if not w else f"at (row {w['row']}, col {w['col']})"
     if w and c.owner[w["row"], w["col"]] >= 0:
         where += f" on {c.scene.meshes[c.owner[w['row'], w['col']]].name}"
-    lines.append(f"  |Gouraud - Phong|: max {s['max']} levels {where}; of {s['pixels']} "
-                 f"covered pixels {s['over_1']:.2f} % differ by > 1 level, "
-                 f"{s['over_5']:.2f} % by > 5")
+    lines.append(f"  |Gouraud - Phong|: {gp.figure()}")
+    lines.append(f"    largest {where}; {s['over_5']:.2f} % of those pixels differ by > 5 levels")
     for i, mesh in enumerate(c.scene.meshes if len(c.scene.meshes) > 1 else ()):
         m = region_stats(gp.error, c.owner == i)
         lines.append(f"    {mesh.name} ({mesh.triangle_count} triangles): max {m['max']} "
-                     f"levels, {m['over_1']:.2f} % > 1, {m['over_5']:.2f} % > 5")
+                     f"{gp.levels} levels, {m['over_1']:.2f} % > 1, {m['over_5']:.2f} % > 5")
     lines += [reference_line(shading, rep, c.ms["reference " + shading])
               for shading, rep in c.vs_reference.items()]
     return "\n".join(lines)
@@ -131,7 +134,7 @@ def summary(c: Comparison) -> str:
 
 def reference_line(name: str, rep: DiffReport, reference_ms: float) -> str:
     """One summary line of a GL-vs-reference diff."""
-    return (f"  GL vs reference, {name}: interior max {rep.interior.max}, "
+    return (f"  GL vs reference, {name} ({rep.levels} levels): interior max {rep.interior.max}, "
             f"{rep.interior.at_1} px at 1 level; silhouette max {rep.silhouette.max}; "
             f"{rep.coverage_mismatches} coverage mismatches; reference {reference_ms:.0f} ms")
 
@@ -139,14 +142,15 @@ def reference_line(name: str, rep: DiffReport, reference_ms: float) -> str:
 def cells(c: Comparison, srgb: bool = False) -> list[list[Cell]]:
     """The panel's rows of cells (see the module docstring)."""
     gp = c.gouraud_vs_phong
-    s = region_stats(gp.error, gp.mask_a | gp.mask_b)
+    s = region_stats(gp.error, gp.mask_a & gp.mask_b)
     row = [Cell(sh, quantize(c.frames[sh].color, srgb),
                 [f"{sh.capitalize()}, GL ({'per-vertex' if sh == 'gouraud' else 'per-fragment'}"
                  " lighting)", f"{c.triangles} triangles, {c.ms[sh]:.2f} ms/frame"])
            for sh in SHADINGS]
     row.append(Cell("gouraud_vs_phong", heat_rgb(gp.error, s["max"], gp.mismatch & gp.mask_a,
                                                  gp.mismatch & gp.mask_b),
-                    ["|Gouraud - Phong|, 8-bit levels", f"max {s['max']}, {s['over_1']:.1f} %"
+                    [f"|Gouraud - Phong|, {gp.levels} levels", f"max {s['max']}, "
+                     f"{s['over_1']:.1f} %"
                      f" > 1, {s['over_5']:.1f} % > 5"], bar_top=s["max"]))
     if not c.references:
         return [row]
@@ -163,7 +167,7 @@ def cells(c: Comparison, srgb: bool = False) -> list[list[Cell]]:
     only_b = np.logical_or.reduce([r.mismatch & r.mask_b for r in reps])
     top = int(err.max())
     ref_row.append(Cell("gl_vs_reference", heat_rgb(err, top, only_a, only_b),
-                        ["|GL - reference|, both shadings", f"max {top}, "
+                        ["|GL - reference|, linear levels", f"max {top}, "
                          f"{sum(r.coverage_mismatches for r in reps)} coverage mismatches"],
                         bar_top=top))
     return [row, ref_row]

@@ -70,6 +70,29 @@ def decode_png(data: bytes, path="PNG data", grey: bool = False) -> np.ndarray:
         raise ImageFileError(f"{path}: not a readable PNG ({exc})") from None
 
 
+def png_encoding(path) -> str | None:
+    """"sRGB" or "linear", as a PNG file's colour chunks say (an ``sRGB`` chunk or ``gAMA``
+    1/2.2: sRGB; ``gAMA`` 1.0: linear); None for an untagged PNG or any other file."""
+    path = Path(path)
+    if path.suffix.lower() != ".png" or not path.is_file():
+        return None
+    data = path.read_bytes()
+    if data[:8] != PNG_SIGNATURE:
+        return None
+    gamma = None
+    try:
+        for tag, body in _chunks(data, path):
+            if tag in (b"IDAT", b"IEND"):
+                break
+            if tag == b"sRGB":
+                return "sRGB"
+            if tag == b"gAMA" and len(body) == 4:
+                gamma = struct.unpack(">I", body)[0]
+    except ImageFileError:   # damaged: read_image names the problem
+        return None
+    return None if gamma is None else {100000: "linear", 45455: "sRGB"}.get(gamma)
+
+
 def _chunks(data: bytes, path):
     pos = 8
     while pos + 8 <= len(data):

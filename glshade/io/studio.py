@@ -22,6 +22,9 @@ from glshade.model.lights import DirectionalLight
 from glshade.model.scene import Scene
 
 SCENE_SUFFIXES = (".toml", ".json")
+#: (width, height) of a mesh file's image when no size is given: glshade render, compare and
+#: view (each panel) alike
+STUDIO_SIZE = (512, 512)
 STUDIO_PRESET = "plastic"
 # degrees: a mesh file without normals of its own keeps edges sharper than this split, as
 # modelling tools do (a cube stays a cube); --crease-angle 180 smooths every edge

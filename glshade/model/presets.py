@@ -9,16 +9,22 @@ A kind turns one linear RGB colour ``c`` into Phong terms (the rule of the class
 
 Metal colours are the diffuse column of the classic OpenGL material table (McReynolds and
 Blythe): gold, brass, copper, bronze, silver, chrome; the plastic colours are its plastics.
+Those tables are display-referred: their numbers were tuned on screens that showed them as
+sRGB-like values.  :data:`TABLE` keeps them as published and :data:`COLOURS` holds them decoded
+from sRGB to the linear RGB glshade shades in, so a gold sphere looks gold (docs/colour.md).
 Named presets are a kind with a colour: ``"gold"`` is a gold metal, ``"red plastic"`` a red
 plastic; ``metal``, ``plastic`` and ``planet`` alone use the kind's default colour.
 """
 from __future__ import annotations
 
-from glshade.model.material import Material
-from glshade.model.errors import SceneError
+import numpy as np
 
-#: Named linear RGB colours (metals first).
-COLOURS: dict[str, tuple[float, float, float]] = {
+from glshade.model.errors import SceneError
+from glshade.model.material import Material
+from glshade.model.mesh import srgb_to_linear
+
+#: The named colours as the classic tables publish them: display-referred (sRGB) values.
+TABLE: dict[str, tuple[float, float, float]] = {
     "gold": (0.75164, 0.60648, 0.22648),
     "brass": (0.780392, 0.568627, 0.113725),
     "copper": (0.7038, 0.27048, 0.0828),
@@ -34,6 +40,10 @@ COLOURS: dict[str, tuple[float, float, float]] = {
     "grey": (0.3, 0.3, 0.3),
     "black": (0.01, 0.01, 0.01),
 }
+#: Named linear RGB colours (metals first): :data:`TABLE` decoded from sRGB.
+COLOURS: dict[str, tuple[float, float, float]] = {
+    name: (float(r), float(g), float(b)) for name, (r, g, b) in
+    ((name, srgb_to_linear(np.asarray(rgb))) for name, rgb in TABLE.items())}
 METALS = ("gold", "brass", "copper", "bronze", "silver", "chrome")
 PLAIN = tuple(name for name in COLOURS if name not in METALS)
 
@@ -97,6 +107,8 @@ def listing() -> str:
         m = preset(name)
         lines.append(f"  {name:15s} {PRESETS[name][0]:8s} ambient {fmt(m.ambient)} diffuse "
                      f"{fmt(m.diffuse)} specular {fmt(m.specular)} shininess {m.shininess:g}")
-    lines += ["", "colours (color = \"NAME\" or [r, g, b]):"]
-    lines += [f"  {name:8s} {fmt(rgb)}" for name, rgb in COLOURS.items()]
+    lines += ["", "colours (color = \"NAME\" or [r, g, b] in linear RGB; a NAME is the classic "
+              "table's sRGB value, decoded):"]
+    lines += [f"  {name:8s} {fmt(rgb)}  (table, sRGB: {fmt(TABLE[name])})"
+              for name, rgb in COLOURS.items()]
     return "\n".join(lines)

@@ -37,7 +37,9 @@ def write_image(image, path: Path) -> Path:
     float and 16-bit values quantised; linear levels, tagged so) or ``.npy`` (float32 for
     floats), atomically."""
     if isinstance(image, Frame):
-        return image.save(path, alpha=True)
+        # baselines keep the exact linear levels of a float frame (an 8-bit one: its own)
+        return image.save(path, srgb=None if image.color.dtype == np.uint8 else False,
+                          alpha=True)
     arr = np.asarray(image)
     if path.suffix == ".npy":
         out = arr.astype(np.float32) if arr.dtype.kind == "f" else arr

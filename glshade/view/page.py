@@ -3,35 +3,26 @@
 The template ``assets/page.html`` and the scripts ``assets/core.js``, ``draw.js`` and
 ``view.js`` (joined in that order into the page's one script) ship in the wheel; the scene's
 data (:func:`glshade.view.data.page_data`) is embedded as JSON.  Also the inputs the command
-accepts: a scene file, a mesh file (framed by :func:`mesh_scene`), or nothing (the built-in
-coarse / fine sphere pair of ``glshade compare``).
+accepts: a scene file, a mesh file (in the studio scene of ``glshade render`` and ``glshade
+compare``: :func:`glshade.io.studio.studio_scene`, at their default size), or nothing (the
+built-in coarse / fine sphere pair of ``glshade compare``).
 """
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-import numpy as np
-
 from glshade.frame import atomic_write
-from glshade.io.meshfile import load_mesh
 from glshade.io.scenefile import load_scene
-from glshade.model.camera import Camera
+from glshade.io.studio import STUDIO_SIZE, studio_scene
 from glshade.model.errors import SceneError
-from glshade.model.lights import DirectionalLight
-from glshade.model.material import Material
 from glshade.model.scene import Scene
 from glshade.view.data import page_data
 
 DEFAULT_SIZE = (320, 200)
 SCENE_SUFFIXES = (".toml", ".json")
-# a mesh file gets: a glossy grey, lit from the upper left behind the viewer
-MESH_MATERIAL = Material(ambient=0.1, diffuse=0.7, specular=0.6, shininess=40)
-MESH_LIGHT = DirectionalLight(direction=(0.45, -0.5, -0.74))
-MESH_VIEW = (0.35, 0.3, 1.0)          # direction from the mesh centre to the eye
 MAX_PANEL = 2048
 SCRIPTS = ("core.js", "draw.js", "view.js")   # one function scope, in this order
 
@@ -57,33 +48,10 @@ class ViewInput:
     title: str
 
 
-def frame_mesh(centre, radius: float, fov_y: float = 35.0, aspect: float = 1.6) -> Camera:
-    """A perspective camera that shows the sphere (``centre`` (3,), ``radius``) whole, seen
-    from ``MESH_VIEW``: distance = radius / sin(half the narrower field of view) x 1.1."""
-    half = math.radians(fov_y) / 2
-    narrow = min(half, math.atan(math.tan(half) * aspect))
-    dist = 1.1 * radius / math.sin(narrow)
-    view = np.asarray(MESH_VIEW) / np.linalg.norm(MESH_VIEW)
-    centre = np.asarray(centre, float)
-    eye = centre + dist * view
-    near = max(dist - 1.5 * radius, 1e-3 * dist)
-    return Camera(eye=tuple(eye), target=tuple(centre), fov_y=fov_y, near=near,
-                  far=dist + 2 * radius)
-
-
-def mesh_scene(path, aspect: float = 1.6) -> Scene:
-    """A default scene around the mesh file at ``path`` (any format gs.load_mesh reads),
-    framed for panels of ``aspect`` = width / height."""
-    mesh = load_mesh(path, material=MESH_MATERIAL)
-    centre, radius = mesh.bounding_sphere
-    camera = frame_mesh(centre, max(radius, 1e-9), aspect=aspect)
-    return Scene(meshes=[mesh], lights=[MESH_LIGHT], camera=camera, ambient=0.15,
-                 background=(0.02, 0.02, 0.025))
-
-
 def load_input(path=None, size=None) -> ViewInput:
-    """A scene file (.toml / .json), any other file as a mesh (framed for panels of ``size``,
-    default DEFAULT_SIZE), or None: the built-in pair."""
+    """A scene file (.toml / .json), any other file as a mesh in the studio scene of ``glshade
+    render`` / ``compare`` (framed for panels of ``size``, default theirs:
+    :data:`glshade.io.studio.STUDIO_SIZE`), or None: the built-in pair."""
     if path is None:
         sf = load_scene(default_scene_path())
         return ViewInput(sf.scene, sf.size, (), "glshade view: coarse / fine spheres")
@@ -91,8 +59,8 @@ def load_input(path=None, size=None) -> ViewInput:
     if path.suffix.lower() in SCENE_SUFFIXES:
         sf = load_scene(path)
         return ViewInput(sf.scene, sf.size, sf.inputs, f"glshade view: {path.name}")
-    w, h = size or DEFAULT_SIZE
-    return ViewInput(mesh_scene(path, w / h), None, (path,), f"glshade view: {path.name}")
+    sf = studio_scene(path, size)
+    return ViewInput(sf.scene, STUDIO_SIZE, sf.inputs, f"glshade view: {path.name}")
 
 
 def panel_size(size) -> tuple[int, int]:

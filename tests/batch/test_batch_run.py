@@ -43,9 +43,8 @@ def test_images_match_direct_renders_and_meshes_load_once_per_worker(tmp_path, m
     assert all(w["mesh_loads"] == 1 for w in workers.values())  # 2 materials, 1 geometry
     jobs = load_manifest(m)
     for i in (0, 1, 3):
-        # sRGB by default, drawn into GL's 8-bit sRGB target as batch does (issues 13, 15)
-        want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer,
-                      dtype="uint8", srgb=True)
+        # sRGB by default, the float frame encoded exactly (docs/colour.md)
+        want = direct(tmp_path, jobs[i].scene, (72, 56), jobs[i].shading, make_renderer)
         got = np.asarray(Image.open(jobs[i].output))
         np.testing.assert_array_equal(got, want.to_uint8(srgb=True), err_msg=f"job {i}")
     want = direct(tmp_path, jobs[5].scene, (72, 56), "phong", make_renderer)

@@ -280,7 +280,8 @@ def test_render_alpha_writes_coverage_and_diff_reads_it(tmp_path, capsys):
     capsys.readouterr()
     assert main(["diff", str(rgb), str(rgba)]) == 0       # plain RGB judged on rgba's alpha
     out = capsys.readouterr().out
-    assert "coverage: b: its alpha channel; a: b's (a is plain RGB)" in out
+    assert "coverage: b: its alpha channel; a: b's, and b's background elsewhere (a is plain " \
+        "RGB)" in out
     from glshade.diff import interior_pixels
 
     assert f"interior:   {interior_pixels(frame.mask).sum()} px: max 0" in out

@@ -61,7 +61,8 @@ def test_turntable_frames_are_tagged(tmp_path, capsys):
 
 def test_library_png_writers_tag_their_encoding(tmp_path):
     frame = gs.Frame(color=np.full((4, 5, 3), 0.2, np.float32), mask=np.ones((4, 5), bool))
-    assert encoding(frame.save(tmp_path / "lin.png")) == "linear"      # the library: linear
+    assert encoding(frame.save(tmp_path / "s.png")) == "srgb"          # displays right
+    assert encoding(frame.save(tmp_path / "lin.png", srgb=False)) == "linear"   # when asked
     assert encoding(frame.save(tmp_path / "s.png", srgb=True)) == "srgb"
     shown = tmp_path / "repr.png"
     shown.write_bytes(frame._repr_png_())

@@ -196,8 +196,6 @@ OPTION_CASES = [
                                  "-o", t / "x.gif"], "--fps: expected 0 < fps <= 100, got 0"),
     ("compare-output", lambda t: ["compare", t / "s.toml", "-o", t / "c.jpg"],
      "-o: {t}/c.jpg: unsupported extension '.jpg'; use .png"),
-    ("diff-sizes", lambda t: ["diff", _png(t / "a.png"), _png(t / "b.png", (4, 5))],
-     "A and B differ in size: 4x4 vs 5x4"),
     ("diff-16-bit-grey", lambda t: ["diff", _grey16(t / "a.png"), _png(t / "b.png")],
      "A: {t}/a.png: 16-bit PNG of colour type 0; glshade reads 16-bit RGB or RGBA, not "
      "interlaced (or save the image as .npy)"),

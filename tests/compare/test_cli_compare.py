@@ -35,7 +35,7 @@ def test_default_panel_is_the_frames_and_gs_diff(tmp_path, capsys, default_scene
     boxes = compare.panel_boxes(SIZE, reference=False)
     with gs.Renderer(size=SIZE) as r:
         g, p = r.render(default_scene, "gouraud"), r.render(default_scene, "phong")
-    report = gs.diff(g, p)
+    report = gs.diff(g, p, srgb=True)              # the panel's levels: sRGB by default
     top = int(report.error.max())
     np.testing.assert_array_equal(crop(panel, boxes["gouraud"]), g.to_uint8(srgb=True))
     np.testing.assert_array_equal(crop(panel, boxes["phong"]), p.to_uint8(srgb=True))
@@ -46,8 +46,8 @@ def test_default_panel_is_the_frames_and_gs_diff(tmp_path, capsys, default_scene
     bar = levels_from_heat(panel[y0:y1, x1 + 4:x1 + 4 + BAR_W], top)
     assert (bar[0] == top).all() and (bar[-1] == 0).all() and (np.diff(bar[:, 0]) <= 0).all()
     w = report.worst
-    assert f"|Gouraud - Phong|: max {top} levels at (row {w['row']}, col {w['col']}) on coarse" \
-        in text
+    assert f"|Gouraud - Phong|: {report.figure()}" in text and report.levels == "sRGB"
+    assert f"largest at (row {w['row']}, col {w['col']}) on coarse" in text
     assert "coarse (80 triangles)" in text and "fine (20480 triangles)" in text
     assert "ms/frame" in text and f"panel -> {out}" in text
 
@@ -71,7 +71,8 @@ def test_reference_rows_are_the_reference_and_its_diff(tmp_path, capsys, default
     assert main(["compare", "-o", str(out), "--size", "160x100", "--reference", "--srgb",
                  "--repeats", "1"]) == 0
     text = capsys.readouterr().out
-    assert "GL vs reference, gouraud: interior max" in text and "FAIL" not in text
+    assert "GL vs reference, gouraud (linear levels): interior max" in text
+    assert "FAIL" not in text
     panel = np.asarray(Image.open(out).convert("RGB"))
     boxes = compare.panel_boxes(size, reference=True)
     with gs.Renderer(size=size) as r:
@@ -94,7 +95,7 @@ def test_heat_colours_are_diffreports(tmp_path):
     report = gs.diff(a, b, mask_a=ma, mask_b=mb)
     mine = heat_rgb(report.error, report.error.max(), ma & ~mb, mb & ~ma)
     theirs = np.asarray(Image.open(report.heatmap(tmp_path / "h.png")).convert("RGB"))
-    np.testing.assert_array_equal(mine, theirs)
+    np.testing.assert_array_equal(mine, theirs[:20, :30])      # beside it: its colour bar
     levels = np.arange(256).reshape(16, 16)
     np.testing.assert_array_equal(levels_from_heat(heat_rgb(levels, 255), 255), levels)
 

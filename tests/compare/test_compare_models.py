@@ -40,7 +40,7 @@ def test_panel_is_the_three_models_and_their_reference_diffs(tmp_path, capsys, d
         err = gs.diff(frame, ref).error
         heat = crop(panel, boxes[f"{model} vs reference"])
         np.testing.assert_array_equal(levels_from_heat(heat, int(err.max())), err)
-        assert f"GL vs reference, {model}: interior max" in text
+        assert f"GL vs reference, {model} (linear levels): interior max" in text
     assert "m 0.2, ior 1.5 (exact F), ks 1" in text and "ns 32, ks 1" in text
     assert "FAIL" not in text and f"panel -> {out}" in text
 

@@ -39,9 +39,9 @@ def test_save_alpha_writes_coverage(tmp_path, name, kwargs):
     if name == "rgba8.png":
         with Image.open(out) as im:
             assert im.mode == "RGBA"
-        np.testing.assert_array_equal(arr[..., :3], f.to_uint8())
+        np.testing.assert_array_equal(arr[..., :3], f.to_uint8(srgb=True))   # sRGB by default
     if name == "rgba16.png":
-        np.testing.assert_array_equal(arr[..., :3], gs.quantize(f.color, bits=16))
+        np.testing.assert_array_equal(arr[..., :3], gs.quantize(f.color, srgb=True, bits=16))
 
 
 def test_save_without_alpha_is_unchanged(tmp_path):
@@ -74,21 +74,30 @@ def test_report_says_which_coverage_rule(tmp_path):
     rgba = f.save(tmp_path / "b.png", alpha=True)
     rgb = f.save(tmp_path / "c.png")
     assert gs.diff(f, rgba).coverage == "a: its Frame's coverage; b: its alpha channel"
-    assert gs.diff(f, rgb).coverage == "a: its Frame's coverage; b: a's (b is plain RGB)"
-    assert gs.diff(rgb, rgba).coverage == "b: its alpha channel; a: b's (a is plain RGB)"
+    assert gs.diff(f, rgb).coverage == \
+        "a: its Frame's coverage; b: a's, and a's background elsewhere (b is plain RGB)"
+    assert gs.diff(rgb, rgba).coverage == \
+        "b: its alpha channel; a: b's, and b's background elsewhere (a is plain RGB)"
     assert gs.diff(rgb, rgb).coverage.startswith("neither image carries coverage")
     m = np.ones((H, W), bool)
     assert gs.diff(f, rgb, mask_b=m).coverage == "a: its Frame's coverage; b: the mask given"
     assert "coverage: a: its Frame's coverage; b: its alpha channel" in str(gs.diff(f, rgba))
 
 
-def test_plain_rgb_baselines_use_the_frames_coverage_not_everything(tmp_path):
-    """Negative control: the same pair judged with every pixel covered (the old rule) fails on
-    the background, which the Frame says is not covered."""
+def test_plain_rgb_baselines_use_the_frames_coverage_and_its_background(tmp_path):
+    """A plain RGB image is judged on the other side's coverage, and its pixels outside that
+    coverage must show the other side's background: a different background fails (it used to
+    pass unseen), the same one passes, and the report counts those pixels apart."""
     f = shaded_frame()
     b = f.to_uint8()
-    b[~f.mask] = 200                          # a different background: not covered, ignored
-    assert gs.assert_close(f, b).coverage_mismatches == 0
+    rep = gs.assert_close(f, b)
+    assert rep.coverage_mismatches == 0 and rep.background.pixels == (~f.mask).sum()
+    assert rep.background.max == 0 and rep.background_of == "a"
+    b[~f.mask] = 200                          # a different background
+    with pytest.raises(AssertionError, match="background max 124 > 1 levels"):
+        gs.assert_close(f, b)
+    with pytest.raises(AssertionError, match="background max 124 > 1 levels"):
+        gs.assert_close(b, f)                 # either side may be the plain one
     everything = np.ones((H, W), bool)
     with pytest.raises(AssertionError, match="coverage mismatches"):
         gs.assert_close(f, b, mask_b=everything)
@@ -111,7 +120,7 @@ def test_16_bit_colour_is_read_at_16_bits(tmp_path):
     a value just below a level's rounding edge stays on the right level."""
     color = np.full((4, 4, 3), (100.49 / 255), np.float32)
     f = gs.Frame(color=color, mask=np.ones((4, 4), bool))
-    path = f.save(tmp_path / "x.png", bits=16)
+    path = f.save(tmp_path / "x.png", srgb=False, bits=16)
     arr = read_image(path)
     assert arr.dtype == np.uint16
     np.testing.assert_array_equal(arr, gs.quantize(color, bits=16))

@@ -211,8 +211,9 @@ def test_heatmap_png(tmp_path):
     rep = gs.diff(a, b, mask_a=ma, mask_b=mb)
     out = rep.heatmap(tmp_path / "heat.png")
     with Image.open(out) as im:
-        assert im.format == "PNG" and im.size == (W, H) and im.mode == "RGB"
-        px = np.asarray(im)
+        assert im.format == "PNG" and im.mode == "RGB" and im.size[0] > W and im.size[1] > H
+        picture = np.asarray(im)
+    px = picture[:H, :W]                      # the map; its colour bar and scale beside it
     assert px[20, 24].tolist() == [255, 255, 255]
     assert px[18, 22].tolist() == [255, 0, 0]
     assert px[20, 20].tolist() == [0, 0, 0]            # covered, no error
@@ -232,7 +233,7 @@ def test_heatmap_png(tmp_path):
 def test_heatmap_all_black_when_equal(tmp_path):
     out = gs.diff(levels(), levels()).heatmap(tmp_path / "h.png")
     with Image.open(out) as im:
-        assert im.size == (W, H) and not np.asarray(im).any()
+        assert not np.asarray(im)[:H, :W].any()
 
 
 # --------------------------------------------------------------------------- assert_close
@@ -261,7 +262,7 @@ def test_assert_close_failure_message_explains_itself(tmp_path):
     assert "[100, 103, 100]" in msg
     assert heat.exists()                      # heat map written on failure
     with Image.open(heat) as im:
-        assert im.size == (W, H)
+        assert im.size[0] > W and im.size[1] > H    # the map, its colour bar and scale
 
 
 def test_assert_close_no_heatmap_on_success(tmp_path):

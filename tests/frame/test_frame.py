@@ -163,7 +163,7 @@ def decode_png(data: bytes):
 
 def test_save_png_8_bit(tmp_path):
     f = make_frame(lo=-0.1, hi=1.1)
-    out = f.save(tmp_path / "a.png")
+    out = f.save(tmp_path / "a.png", srgb=False)
     assert Path(out) == tmp_path / "a.png"
     with Image.open(out) as im:
         assert im.format == "PNG" and im.mode == "RGB" and im.size == (7, 5)
@@ -176,8 +176,10 @@ def test_save_png_8_bit(tmp_path):
 
 def test_save_png_8_bit_srgb(tmp_path):
     f = gs.Frame(color=np.full((2, 3, 3), 0.5, np.float32), mask=np.ones((2, 3), bool))
-    with Image.open(f.save(tmp_path / "lin.png")) as im:
+    with Image.open(f.save(tmp_path / "lin.png", srgb=False)) as im:
         assert np.asarray(im).max() == 128 == np.asarray(im).min()
+    with Image.open(f.save(tmp_path / "default.png")) as im:   # a float frame: sRGB
+        assert np.asarray(im).max() == 188 == np.asarray(im).min()
     with Image.open(f.save(tmp_path / "srgb.png", srgb=True)) as im:
         assert np.asarray(im).max() == 188 == np.asarray(im).min()
 
@@ -185,7 +187,7 @@ def test_save_png_8_bit_srgb(tmp_path):
 def test_save_png_16_bit(tmp_path):
     f = make_frame(h=6, w=9, seed=3, lo=-0.1, hi=1.1)
     f.color[0, 0] = (0.0, 0.5, 1.0)
-    out = f.save(tmp_path / "deep.png", bits=16)
+    out = f.save(tmp_path / "deep.png", srgb=False, bits=16)
     expected = llvmpipe_rule(f.color, bits=16)
     # the documented values: rint(c * 65535) of the clamped colour
     np.testing.assert_array_equal(expected, np.rint(np.clip(f.color, 0, 1).astype(np.float32)

@@ -93,7 +93,9 @@ def test_notebook_iframe_renders_the_page(browser, default_scene):
         frame = tab.locator("iframe").element_handle().content_frame()
         vh.Page.wait_ready(frame)
         r = frame.evaluate("glshadeView.readouts()")
-        assert (r["max_levels"], r["over1"], r["covered"]) == (204, 4516, 11388)
+        # sRGB levels, the page's default (linear: 204, 4516)
+        assert (r["levels"], r["max_levels"], r["over1"], r["covered"]) == \
+            ("sRGB", 226, 4138, 11388)
     finally:
         ctx.close()
 

@@ -1,4 +1,5 @@
-"""What `glshade view` shows: the built-in pair, a scene file, or a mesh file framed whole."""
+"""What `glshade view` shows: the built-in pair, a scene file, or a mesh file framed whole (in
+the studio scene of `glshade render`)."""
 import numpy as np
 import pytest
 import trimesh
@@ -27,12 +28,12 @@ def test_a_mesh_file_is_framed_whole(tmp_path, make_renderer, offset, scale, siz
     path = tmp_path / "t.ply"
     tm.export(path)
     inp = view_page.load_input(path, size)
-    assert inp.inputs == (path,) and inp.size is None
+    assert inp.inputs == (path.resolve(),) and inp.size == (512, 512)   # render's default
     frame = make_renderer(size).render(inp.scene, shading="phong")
     m = frame.mask
     assert m.mean() > 0.05, m.mean()
     assert not (m[0].any() or m[-1].any() or m[:, 0].any() or m[:, -1].any())
-    assert float(frame.to_uint8()[m].max()) > 200       # lit, with a highlight
+    assert float(frame.to_uint8(srgb=True)[m].max()) > 200   # lit, with a highlight
 
 
 def test_an_empty_scene_is_refused():

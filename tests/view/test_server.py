@@ -102,7 +102,7 @@ def test_served_page_renders_in_chromium(served, browser, default_scene):
         pg.close()
     with gs.Renderer(size=(512, 320)) as gl:
         d = gs.diff(gl.render(default_scene, shading="gouraud"),
-                    gl.render(default_scene, shading="phong"))
+                    gl.render(default_scene, shading="phong"), srgb=True)   # the page's default
     both = d.mask_a & d.mask_b
     assert (r["max_levels"], r["over1"]) == (int(d.error[both].max()),
                                              int((d.error[both] > 1).sum()))

@@ -89,7 +89,7 @@ function q8(c) {
   return d > 0.5 ? fl + 1 : d < 0.5 ? fl : (fl % 2 === 0 ? fl : fl + 1);
 }
 
-function srgb(c) {            // frame.linear_to_srgb (display only; readouts stay linear)
+function srgb(c) {            // frame.linear_to_srgb (the sRGB box: images, readouts, heat-map)
   c = c > 0 ? Math.min(c, 1) : 0;
   return c <= 0.0031308 ? 12.92 * c : 1.055 * Math.pow(c, 1 / 2.4) - 0.055;
 }

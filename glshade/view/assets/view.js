@@ -1,5 +1,6 @@
 // glshade view, part 3 of 3 (view.js): the controls' state, the images, |G - P| and its heat-map
-// exactly as glshade.diff computes them (8-bit levels, max channel, pixels both panels cover),
+// exactly as glshade.diff computes them (8-bit levels, sRGB with the sRGB box ticked as by
+// default, else linear; max channel; pixels both panels cover),
 // the readouts, the input handlers, and window.glshadeView (the API the tests drive).
 
 // ---------------------------------------------------------------- state
@@ -7,7 +8,7 @@ const init = DATA.meshes[0] ? DATA.meshes[0].material : { ns: 32, ka: [0.1, 0.1,
 function defaults() {
   return { tess: "scene", ns: null, ka: null, kd: null, ks: null, roughness: null,
            model: DATA.specular_model, yaw: 0, pitch: 0, zoom: 1, lyaw: 0, lpitch: 0,
-           wire: false, flat: false, split: false, divider: 0.5, srgb: false };
+           wire: false, flat: false, split: false, divider: 0.5, srgb: true };
 }
 let S = defaults();
 function scaled(base, level) {   // keep the hue, set the largest component to level
@@ -52,9 +53,9 @@ function geometryId(mesh) {
 const HEAT = { lut: bytes(DATA.heat.lut), a: DATA.heat.only_a, b: DATA.heat.only_b };
 function levels(px) {        // (H*W*4) floats -> {rgb: Uint8 H*W*3 levels, mask: Uint8 coverage}
   const n = W * H, rgb = new Uint8Array(3 * n), mask = new Uint8Array(n);
-  const isFloat = px instanceof Float32Array;
+  const isFloat = px instanceof Float32Array, enc = S.srgb && isFloat;   // gs.quantize(c, srgb)
   for (let i = 0; i < n; i++) {
-    for (let k = 0; k < 3; k++) rgb[3 * i + k] = isFloat ? q8(px[4 * i + k]) : px[4 * i + k];
+    for (let k = 0; k < 3; k++) rgb[3 * i + k] = enc ? q8(srgb(px[4 * i + k])) : isFloat ? q8(px[4 * i + k]) : px[4 * i + k];
     mask[i] = isFloat ? (px[4 * i + 3] > 0.5) : (px[4 * i + 3] > 127);
   }
   return { rgb, mask };
@@ -83,10 +84,9 @@ function heatImage(dif, a, b) {     // diff.heat_rgb(error, top = max, only_a, o
   return out;
 }
 function rgba(img, wire) {
-  const n = W * H, out = new Uint8ClampedArray(4 * n), raw = img.raw;
-  const enc = S.srgb && raw instanceof Float32Array;
+  const n = W * H, out = new Uint8ClampedArray(4 * n);
   for (let i = 0; i < n; i++) {
-    for (let k = 0; k < 3; k++) out[4 * i + k] = enc ? q8(srgb(raw[4 * i + k])) : img.rgb[3 * i + k];
+    for (let k = 0; k < 3; k++) out[4 * i + k] = img.rgb[3 * i + k];
     out[4 * i + 3] = 255;
     if (wire && wire[4 * i + 3] > 0) for (let k = 0; k < 3; k++) out[4 * i + k] = 0.55 * out[4 * i + k] + 0.45 * 255;
   }
@@ -126,8 +126,12 @@ function render() {
   last.raw = raw; last.wire = wire; last.frames++;
   last.readouts = { max_levels: dif.max, over1_percent: dif.covered ? 100 * dif.over1 / dif.covered : 0,
                     over1: dif.over1, covered: dif.covered, triangles: tris,
+                    levels: S.srgb && raw.gouraud instanceof Float32Array ? "sRGB" : "linear",
                     gl_ms: t1 - t0, frame_ms: t2 - t0 };
   $("r-max").textContent = dif.max;
+  for (const id of ["r-levels", "heat-levels"]) $(id).textContent = last.readouts.levels;
+  $("r-covered").textContent = dif.covered.toLocaleString("en");
+  $("r-over1").textContent = dif.over1.toLocaleString("en");
   $("r-over").textContent = last.readouts.over1_percent.toFixed(2);
   $("r-tris").textContent = tris.toLocaleString("en");
   $("r-ms").textContent = `${(t2 - t0).toFixed(1)} (GL ${(t1 - t0).toFixed(1)})`;
@@ -140,7 +144,7 @@ function colourBar(top) {
   }
   const c = $("c-bar"); c.width = bw; c.height = 10;
   c.getContext("2d").putImageData(new ImageData(out, bw, 10), 0, 0);
-  $("bar-top").textContent = `${top} levels`;
+  $("bar-top").textContent = `${top} ${S.srgb ? "sRGB" : "linear"} levels`;
 }
 let pending = false;
 function schedule() { if (!pending) { pending = true; requestAnimationFrame(() => { pending = false; syncUi(); render(); }); } }
