@@ -8,8 +8,6 @@ moderngl: the GL backend (and its EGL stack) loads only when a :class:`Renderer`
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 from typing import TYPE_CHECKING
 
 from glshade.version import __version__
@@ -35,18 +33,24 @@ _LAZY = {
     "Renderer": "glshade.gl.renderer",
     "render_reference": "glshade.reference.renderer",
     "Frame": "glshade.frame", "quantize": "glshade.frame",
-    "DiffReport": "glshade.diff", "assert_close": "glshade.diff",
+    "DiffReport": "glshade.pixeldiff", "assert_close": "glshade.pixeldiff",
     "Tolerance": "glshade.tolerance",
     "advise": "glshade.accuracy.advise",
-    "diff": "glshade.diff", "render": "glshade.render",
+    "diff": "glshade.pixeldiff", "render": "glshade.oneshot",
     "view": "glshade.view",
 }
-_FUNCTION_MODULES = ("diff", "render")  # both a submodule and a public function
+__all__ = [
+    "AnisotropicBrdfTable", "BrdfTable", "Camera", "ClipControlError", "ClosedError",
+    "DiffReport", "DirectionalLight", "EGLError", "Frame", "GlshadeError", "Material", "Mesh",
+    "MeshWarning", "PointLight", "RenderOptions", "RenderWarning", "Renderer", "Scene",
+    "SceneError", "ShaderError", "SpotLight", "Tolerance", "VariantKey", "__version__", "advise",
+    "assert_close", "cube", "diff", "icosphere", "load_mesh", "load_scene", "plane", "preset",
+    "quantize", "render", "render_reference", "torus", "uv_sphere", "variant_key", "view",
+]
+# the lazily loaded names are exactly the public ones (tests/package/test_typing.py checks it)
 
-__all__ = sorted(_LAZY)
 
-
-def __getattr__(name: str):
+def __getattr__(name: str) -> object:
     """Import the module that defines public ``name`` on first access, and cache it here."""
     module = _LAZY.get(name)
     if module is None:
@@ -60,27 +64,14 @@ def __dir__() -> list[str]:
     return sorted(set(globals()) | set(__all__))
 
 
-class _Package(types.ModuleType):
-    """Importing ``glshade.diff`` / ``glshade.render`` would bind the submodule over the
-    function of the same name; keep the function (the submodule stays in sys.modules)."""
-
-    def __setattr__(self, name, value):
-        if name in _FUNCTION_MODULES and isinstance(value, types.ModuleType):
-            return
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package
-
-
 if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.accuracy.advise import advise
-    from glshade.diff import DiffReport, assert_close
     from glshade.frame import Frame, quantize
     from glshade.gl.renderer import Renderer
     from glshade.io.meshfile import load_mesh
     from glshade.io.scenefile import load_scene
     from glshade.model.brdf_aniso import AnisotropicBrdfTable
+    from glshade.model.brdf_table import BrdfTable
     from glshade.model.camera import Camera
     from glshade.model.errors import (
         ClipControlError,
@@ -97,6 +88,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.model.presets import preset
     from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
     from glshade.model.scene import Scene
+    from glshade.pixeldiff import DiffReport, assert_close
     from glshade.plan.options import RenderOptions
     from glshade.plan.variant import VariantKey, variant_key
     from glshade.reference.renderer import render_reference

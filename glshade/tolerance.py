@@ -1,6 +1,7 @@
 """``Tolerance``: the one rule that decides whether two images match.
 
-:func:`glshade.diff` (its :class:`~glshade.diff.DiffReport` verdict), :func:`glshade.assert_close`,
+:func:`glshade.diff` (its :class:`~glshade.pixeldiff.DiffReport` verdict),
+:func:`glshade.assert_close`,
 ``glshade diff`` (one option per field) and the pytest plugin's ``glshade_snapshot`` all take a
 Tolerance, so the same pair of images gets the same verdict on every path.  The defaults are
 glshade's own accuracy targets for GL against the NumPy reference: interior error at most 1

@@ -1,7 +1,7 @@
 """Error of a rendered frame against ground truth, in 8-bit levels (1/255 of full scale).
 
 Regions: pixels covered by both frames split into *interior* (all 8 neighbours covered in
-both, :func:`glshade.diff.interior_pixels`, the definition :func:`glshade.diff` uses) and the
+both, :func:`glshade.pixeldiff.interior_pixels`, the definition :func:`glshade.diff` uses) and the
 *silhouette* band (the rest): tessellated outlines differ from the true outline, so errors
 there are geometric and reported apart.  A pixel's error is its largest channel error.
 "Float" metrics (suffix ``_f``) compare the clamped linear colours before quantisation;
@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.diff import interior_pixels
 from glshade.frame import quantize
+from glshade.pixeldiff import interior_pixels
 
 
 def regions(mask_a: np.ndarray, mask_b: np.ndarray):

@@ -19,13 +19,13 @@ from glshade.brdf import gonio, micro, models, read_merl, write_merl
 from glshade.brdf.fileplot import plot_file
 from glshade.brdf.merl import tabulate
 from glshade.compare.panel import Cell, write_panel_png
-from glshade.diff import diff
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import PointLight
 from glshade.model.material import Material
 from glshade.model.primitives import icosphere
 from glshade.model.scene import Scene
+from glshade.pixeldiff import diff
 from glshade.reference.renderer import render_reference
 
 LOBES = {"lambert": (micro.LambertPlane(0.7), 6),

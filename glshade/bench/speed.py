@@ -16,13 +16,13 @@ import numpy as np
 
 from glshade.bench.raw import RawPhong
 from glshade.bench.writer import Timing
-from glshade.diff import diff
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, PointLight
 from glshade.model.material import Material
 from glshade.model.primitives import icosphere
 from glshade.model.scene import Scene
+from glshade.pixeldiff import diff
 from glshade.reference.renderer import render_reference
 
 LEVEL_TRIANGLES = {3: 1280, 5: 20480, 6: 81920, 7: 327680, 8: 1310720}

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import diff
 from glshade.io.images import ImageFileError, png_encoding, read_array, read_image
 from glshade.io.outputs import UsageError, check_output
+from glshade.pixeldiff import diff
 from glshade.tolerance import Tolerance, ToleranceError
 
 # Tolerance field -> (option, metavar, type, help)

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import diff, heat_rgb
 from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
@@ -21,6 +20,7 @@ from glshade.model.lights import DirectionalLight, PointLight
 from glshade.model.material import Material
 from glshade.model.primitives import icosphere, torus
 from glshade.model.scene import Scene
+from glshade.pixeldiff import diff, heat_rgb
 from glshade.plan.transforms import translation
 
 

@@ -17,11 +17,11 @@ import numpy as np
 
 from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
 from glshade.compare.shading import reference_line, timed_render
-from glshade.diff import DiffReport, diff
 from glshade.frame import quantize
 from glshade.gl.renderer import Renderer
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import Scene
+from glshade.pixeldiff import DiffReport, diff
 from glshade.reference.renderer import render_reference
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "models.toml"

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from glshade.diff import heat_rgb
 from glshade.frame import atomic_write, pil_png
+from glshade.pixeldiff import heat_rgb
 
 FONT_SIZE = 13
 LINE = FONT_SIZE + 5       # caption line height, px

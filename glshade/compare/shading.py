@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 
 from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
-from glshade.diff import DiffReport, diff
 from glshade.frame import Frame, quantize
 from glshade.gl.renderer import Renderer
 from glshade.model.reprs import compact_repr
 from glshade.model.scene import Scene
+from glshade.pixeldiff import DiffReport, diff
 from glshade.reference.renderer import render_reference
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "highlight_miss.toml"

@@ -28,9 +28,9 @@ from glshade.conformance.scenes import (
     sphere_mesh,
     window_vertices,
 )
-from glshade.diff import DiffReport, diff
 from glshade.frame import Frame
 from glshade.gl.renderer import Renderer
+from glshade.pixeldiff import DiffReport, diff
 from glshade.version import __version__
 
 __all__ = ["NEAR_EDGE_PX", "SIZE", "Case", "Result", "area_weighted_normals", "camera_for",

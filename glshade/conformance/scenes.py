@@ -25,7 +25,7 @@ from glshade.model.lights import PointLight
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, area_weighted_normals
 from glshade.model.scene import Scene
-from glshade.render import render
+from glshade.oneshot import render
 
 SIZE = (512, 512)
 _NAME = re.compile(r"test_simple_sphere_(?:(?P<batched>batched)_(?P<bshader>flat|gouraud|phong)"

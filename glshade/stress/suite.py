@@ -15,7 +15,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from glshade.diff import diff
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
@@ -23,6 +22,7 @@ from glshade.model.material import Material
 from glshade.model.mesh import Mesh
 from glshade.model.primitives import icosphere, plane
 from glshade.model.scene import Scene
+from glshade.pixeldiff import diff
 from glshade.plan.transforms import translation
 from glshade.reference.renderer import render_reference
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import DiffReport, heat_rgb
 from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.io.images import read_image
+from glshade.pixeldiff import DiffReport, heat_rgb
 
 FONT_SIZE = 13
 LINE = FONT_SIZE + 5   # caption line height, px

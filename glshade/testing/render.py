@@ -90,7 +90,7 @@ class ReferenceRenderer:
     def render(self, scene, shading: str = "phong", **options):
         """``glshade.render`` on the reference backend (dtype "uint8": quantised by
         :meth:`Frame.to_uint8`, as the GL target quantises)."""
-        from glshade.render import render
+        from glshade.oneshot import render
 
         return render(scene, shading, self.size, backend="reference", **options)
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import SizeMismatchError, diff
 from glshade.frame import Frame
+from glshade.pixeldiff import SizeMismatchError, diff
 from glshade.testing.artifacts import Failure, write_failure, write_image
 from glshade.tolerance import Tolerance
 

@@ -18,9 +18,9 @@ import io
 import numpy as np
 from syrupy.extensions.single_file import SingleFileSnapshotExtension
 
-from glshade.diff import SizeMismatchError, diff
 from glshade.frame import Frame
 from glshade.io.images import decode_png
+from glshade.pixeldiff import SizeMismatchError, diff
 from glshade.tolerance import Tolerance
 
 

@@ -5,7 +5,7 @@ the float32 normals the GL backend uploads, uint32 indices), the GLSL ES 3.00 te
 variant a control can reach (made from glshade's own assembled sources by
 :mod:`glshade.view.shaders`, keyed by glshade's own :func:`~glshade.plan.variant.variant_key`
 on real meshes), camera, lights, the ``Lights`` block layout and the heat-map colours of
-:func:`glshade.diff.heat_rgb`.
+:func:`glshade.pixeldiff.heat_rgb`.
 """
 from __future__ import annotations
 
@@ -15,11 +15,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from glshade.diff import heat_rgb
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.primitives import icosphere
 from glshade.model.scene import SHADINGS, Scene
+from glshade.pixeldiff import heat_rgb
 from glshade.plan.culling import face_culling
 from glshade.plan.lightset import BLOCK_LAYOUT
 from glshade.plan.variant import variant_key

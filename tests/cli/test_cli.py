@@ -282,7 +282,7 @@ def test_render_alpha_writes_coverage_and_diff_reads_it(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "coverage: b: its alpha channel; a: b's, and b's background elsewhere (a is plain " \
         "RGB)" in out
-    from glshade.diff import interior_pixels
+    from glshade.pixeldiff import interior_pixels
 
     assert f"interior:   {interior_pixels(frame.mask).sum()} px: max 0" in out
 

@@ -8,8 +8,8 @@ from PIL import Image
 
 import glshade as gs
 from glshade.cli.main import main
-from glshade.diff import EncodingMismatchError
 from glshade.frame import colour_chunks, png_info
+from glshade.pixeldiff import EncodingMismatchError
 
 H, W = 40, 48
 

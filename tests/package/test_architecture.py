@@ -123,17 +123,20 @@ def test_reference_backend_renders_without_moderngl():
 def test_import_glshade_loads_nothing_heavy_and_the_functions_stay_functions():
     """Issue 13: ``import glshade`` loads neither NumPy nor trimesh (about 15 ms instead of
     120-200); a mesh from arrays renders with cull="auto" without trimesh; importing the
-    ``diff`` / ``render`` submodules leaves ``gs.diff`` / ``gs.render`` the functions."""
+    ``pixeldiff`` / ``oneshot`` submodules leaves ``gs.diff`` / ``gs.render`` the functions
+    (the modules are named apart from the functions, so nothing swaps the package's class)."""
     script = textwrap.dedent("""
         import sys, types
         import glshade as gs
         heavy = [m for m in ("numpy", "trimesh", "moderngl", "PIL") if m in sys.modules]
         assert not heavy, heavy
         import numpy as np
-        import glshade.diff, glshade.render
-        from glshade.diff import DiffReport
-        assert isinstance(gs.diff, types.FunctionType) and gs.diff.__module__ == "glshade.diff"
+        import glshade.oneshot, glshade.pixeldiff
+        from glshade.pixeldiff import DiffReport
+        assert isinstance(gs.diff, types.FunctionType)
+        assert gs.diff.__module__ == "glshade.pixeldiff"
         assert isinstance(gs.render, types.FunctionType)
+        assert type(sys.modules["glshade"]) is types.ModuleType   # no class swapped in
         t = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
         mesh = gs.Mesh(t, [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
         frame = gs.render(gs.Scene(meshes=[mesh], lights=[gs.PointLight((2, 2, 4))]), "phong",

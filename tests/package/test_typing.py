@@ -9,8 +9,8 @@ from glshade import typing as gt
 from glshade.model.camera import DEPTH_MODES, PROJECTIONS
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import SHADING_CHOICES, SHADINGS
+from glshade.oneshot import BACKENDS
 from glshade.plan.culling import CULL_MODES
-from glshade.render import BACKENDS
 
 
 @pytest.mark.parametrize("alias, accepted", [
@@ -26,3 +26,12 @@ def test_the_package_ships_its_type_information():
     from importlib.resources import files
 
     assert files("glshade").joinpath("py.typed").is_file()
+
+
+def test_all_lists_the_lazily_loaded_names_and_each_resolves():
+    import glshade
+
+    lazy = set(glshade._LAZY)   # the table __all__ must match, by design
+    assert lazy == set(glshade.__all__) - {"__version__"}
+    for name in glshade.__all__:
+        assert getattr(glshade, name) is not None, name

@@ -4,8 +4,8 @@ chunks) whose frame cells are the sRGB encoding of those levels."""
 import numpy as np
 from PIL import Image
 
-from glshade.diff import diff
 from glshade.frame import Frame, quantize
+from glshade.pixeldiff import diff
 from glshade.testing.artifacts import LINE, MARGIN, write_failure
 
 

@@ -88,7 +88,7 @@ def test_changed_scene_fails_with_artifacts_and_summary(consumer):
         "test_consumer.py::test_sphere" in out
     # __tracebackhide__: the user's line is the one shown, glshade's frames are not
     assert ">       glshade_snapshot.assert_match(frame)" in out
-    assert "glshade/testing/snapshot.py" not in out and "glshade/diff.py" not in out
+    assert "glshade/testing/snapshot.py" not in out and "glshade/pixeldiff.py" not in out
     page = (art / "summary.html").read_text()
     assert "1 of 1 failed" in page and 'src="test_consumer.py_test_sphere/test_sphere/' \
         'panel.png"' in page

@@ -11,8 +11,8 @@ import view_helpers as vh
 from PIL import Image
 
 import glshade as gs
-from glshade.diff import heat_rgb
 from glshade.gl.glsl import load_glsl, program_sources
+from glshade.pixeldiff import heat_rgb
 from glshade.view.shaders import desktop_body
 
 # the README's picture: scripts/readme_images.sh sets this to docs/images/view.png
