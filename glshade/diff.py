@@ -205,6 +205,7 @@ class DiffReport:
     def __repr__(self) -> str:
         verdict = "; ".join(self.failures()) or "within the DESIGN targets"
         return (f"DiffReport({self.size[0]}x{self.size[1]}: interior max {self.interior.max} "
+                f"{self.levels} levels "
                 f"({self.interior.at_1:,} px at 1, {self.interior.at_2_or_more:,} at >=2 of "
                 f"{self.interior.pixels:,}), silhouette max {self.silhouette.max}, coverage "
                 f"mismatches {self.coverage_mismatches}\n           {verdict})")

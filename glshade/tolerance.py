@@ -29,7 +29,8 @@ class Tolerance:
     a pixel's error being its largest channel error).
 
     max_levels: largest error allowed in the interior (pixels more than ``silhouette_width``
-    pixels from any uncovered pixel, in both images).
+    pixels from any uncovered pixel, in both images), and in the background an image without
+    coverage of its own shows outside the other's coverage (see :mod:`glshade.diff`).
     max_fraction_above_0: fraction (0..1) of interior pixels allowed an error above 0 levels.
     max_coverage_mismatches: pixels allowed to be covered in one image and not the other.
     silhouette_width: width in pixels of the band along coverage edges that is judged apart
