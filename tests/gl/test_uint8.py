@@ -34,8 +34,11 @@ def test_srgb_frame_saves_its_own_levels(renderer, tmp_path):
     assert s.srgb is True
     s.save(tmp_path / "s.png", srgb=True)
     np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "s.png")), s.color)
+    s.save(tmp_path / "d.png")                    # the default: its own levels, tagged sRGB
+    with Image.open(tmp_path / "d.png") as im:
+        assert "srgb" in im.info and np.array_equal(np.asarray(im), s.color)
     with pytest.raises(gs.GlshadeError, match="srgb"):
-        s.save(tmp_path / "l.png")
+        s.save(tmp_path / "l.png", srgb=False)    # linear would round twice
     # the encoding happened on the GPU: the levels are not the linear ones
     assert (s.color.astype(int) - renderer.render(scene(), dtype="uint8").color).max() > 50
 
@@ -71,22 +74,28 @@ def test_msaa_uint8_coverage_equals_float_coverage(make_renderer):
         assert np.abs(u.color.astype(int) - f.to_uint8()).max() <= 1
 
 
-def test_cli_and_batch_pick_the_8bit_target_only_for_8bit_outputs(tmp_path):
+def test_cli_and_batch_pick_the_8bit_target_only_for_8bit_linear_outputs(tmp_path):
     from glshade.batch.worker import _frame_dtype
     from glshade.cli.render import eight_bit_only, frame_source
 
     assert eight_bit_only(["a.png", "b.gif"], 8)
     assert not eight_bit_only(["a.png"], 16) and not eight_bit_only(["a.png", "a.npy"], 8)
-    with frame_source("gl", (32, 24), eight_bit=True, srgb=True) as src:
+    with frame_source("gl", (32, 24), eight_bit=True) as src:
         frame = src.draw(scene(), "phong")
-    assert frame.color.dtype == np.uint8 and frame.srgb
+    assert frame.color.dtype == np.uint8 and not frame.srgb
+    # sRGB outputs stay float and are encoded exactly when saved (docs/colour.md): GL's sRGB8
+    # target is within 1 level only
+    with frame_source("gl", (32, 24), eight_bit=True, srgb=True) as src:
+        assert src.draw(scene(), "phong").color.dtype == np.float32
     with frame_source("gl", (32, 24)) as src:
         assert src.draw(scene(), "phong").color.dtype == np.float32
 
     class Job:
         bits, srgb, output = 8, False, "x/out.PNG"
     assert _frame_dtype(Job) == {"dtype": "uint8", "srgb": False}
-    Job.bits = 16
+    Job.srgb = True
+    assert _frame_dtype(Job) == {}
+    Job.srgb, Job.bits = False, 16
     assert _frame_dtype(Job) == {}
     Job.bits, Job.output = 8, "x/out.npy"
     assert _frame_dtype(Job) == {}
