@@ -54,7 +54,7 @@ def synthetic_scene() -> gs.Scene:
 
 
 # point, spot and directional lights, blinn, uv spheres, a cube and a plane, a mesh file read
-# as `glshade view MESHFILE` (framed by page.frame_mesh), and the synthetic scene above
+# as `glshade view MESHFILE` (the studio scene, glshade.io.studio), and the synthetic scene above
 CASES = ["materials.toml", "spotlight.json", "knot.obj", "synthetic"]
 
 
