@@ -74,7 +74,10 @@ def test_msaa_uint8_coverage_equals_float_coverage(make_renderer):
         assert np.abs(u.color.astype(int) - f.to_uint8()).max() <= 1
 
 
-def test_cli_and_batch_pick_the_8bit_target_only_for_8bit_linear_outputs(tmp_path):
+def test_cli_and_batch_pick_their_8bit_targets(tmp_path):
+    """glshade render draws only linear 8-bit outputs into RGBA8 (sRGB ones are encoded
+    exactly from float); glshade batch, built for throughput, draws 8-bit sRGB PNGs into GL's
+    sRGB8 target too (docs/colour.md names it the one exception)."""
     from glshade.batch.worker import _frame_dtype
     from glshade.cli.render import eight_bit_only, frame_source
 
@@ -94,7 +97,7 @@ def test_cli_and_batch_pick_the_8bit_target_only_for_8bit_linear_outputs(tmp_pat
         bits, srgb, output = 8, False, "x/out.PNG"
     assert _frame_dtype(Job) == {"dtype": "uint8", "srgb": False}
     Job.srgb = True
-    assert _frame_dtype(Job) == {}
+    assert _frame_dtype(Job) == {"dtype": "uint8", "srgb": True}
     Job.srgb, Job.bits = False, 16
     assert _frame_dtype(Job) == {}
     Job.bits, Job.output = 8, "x/out.npy"
