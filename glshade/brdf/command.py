@@ -1,5 +1,6 @@
 """``glshade brdf`` / ``python -m glshade.brdf``: reciprocity and albedo tables, lobe plots of
-the models and of BRDF files, and the virtual gonioreflectometer (``simulate``).
+the models and of BRDF files, the checks of one BRDF file or function (``check``), and the
+virtual gonioreflectometer (``simulate``).
 
 ``plot`` writes brdf-NAME.png in the current folder by default (NAME: the model's registry
 name, or the BRDF file's stem).  Models are named as in :data:`MODELS` or as scene files name
@@ -66,6 +67,28 @@ def _parser(prog=PROG):
                         "brdf-velvet.png for velvet.npz)")
     q.add_argument("--size", type=size_type, default=(320, 320), metavar="N|WxH",
                    help="3-D render size in pixels: N (square) or WxH (default 320)")
+    c = sub.add_parser("check", help="reciprocity, white-furnace albedo and negativity of a "
+                                     "BRDF file or function, with a lobe plot; exit 1 when "
+                                     "a check fails")
+    c.add_argument("brdf", metavar="FILE|module:function|MODEL",
+                   help="a MERL .binary, a glshade .npz (brdf simulate's output, or any .npz "
+                        "with a 'table' array), a Python function f(wi, wo) -> 1/sr as "
+                        "module:function (importable from here), or a model name")
+    c.add_argument("--param", action="append", default=[], metavar="K=V",
+                   help="parameter of a model or function (repeatable)")
+    c.add_argument("--order", type=int, default=64,
+                   help="Gauss-Legendre nodes in cos(theta_o) for the albedo (checked at 2x, "
+                        "error estimated against 1x; default 64)")
+    c.add_argument("--pairs", type=int, default=100_000,
+                   help="random direction pairs for reciprocity and negativity")
+    c.add_argument("--albedo-tolerance", type=float, default=1e-3, metavar="T",
+                   help="an albedo above 1 + T fails (default 1e-3)")
+    c.add_argument("--reciprocity-tolerance", type=float, default=1e-6, metavar="T",
+                   help="a relative reciprocity error above T fails (default 1e-6)")
+    c.add_argument("-o", "--out", default=None, metavar="OUT.png",
+                   help="lobe plot (default: brdf-check-NAME.png in the current folder)")
+    c.add_argument("--no-plot", action="store_true", help="write no plot (no matplotlib needed)")
+    c.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("simulate", help="virtual gonioreflectometer: SH matrix of a surface",
                        epilog=_simulate_epilog(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -99,6 +122,32 @@ def simulate_command(args) -> str:
             f"({result.rays / max(result.seconds, 1e-9):,.0f} rays/s)")
 
 
+def check_command(args) -> int:
+    """Run ``check``: print the verdict, write the plot; 0 if every check passed, else 1."""
+    from glshade.brdf.verdict import run_checks, write_plot
+
+    for option, value in (("--order", args.order), ("--pairs", args.pairs)):
+        if value < 1:
+            raise ValueError(f"{option}: expected at least 1, got {value}")
+    out = None
+    if not args.no_plot:
+        stem = Path(args.brdf).stem if ":" not in args.brdf else args.brdf.replace(":", "-")
+        inputs = [args.brdf] if Path(args.brdf).exists() else []
+        out = check_output(args.out or f"brdf-check-{stem}.png", inputs, (".png",), "-o")
+    report = run_checks(args.brdf, order=args.order, pairs=args.pairs,
+                        reciprocity_tolerance=args.reciprocity_tolerance,
+                        albedo_tolerance=args.albedo_tolerance,
+                        progress=not args.quiet and sys.stderr.isatty(),
+                        **parse_params(args.param))
+    print(report)
+    if out is not None:
+        print(f"  lobe plot -> {write_plot(report, out)}")
+    if report.passed:
+        return 0
+    print("FAIL: " + " | ".join(report.failures()))
+    return 1
+
+
 def plot_command(args) -> Path:
     """Run ``plot`` (a model or a BRDF file); returns the PNG written."""
     if Path(args.model).is_file() and args.model not in MODELS:
@@ -128,7 +177,10 @@ def main(argv=None, prog=PROG) -> int:
     try:
         if args.command == "table":
             from glshade.brdf.checks import markdown_tables
-            print(markdown_tables(order=args.order, pairs=args.pairs))
+            print(markdown_tables(order=args.order, pairs=args.pairs,
+                                  progress=sys.stderr.isatty()))
+        elif args.command == "check":
+            return check_command(args)
         elif args.command == "simulate":
             print(simulate_command(args))
         else:

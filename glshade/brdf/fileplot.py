@@ -82,13 +82,23 @@ def plot_file(path, out=None, theta=THETAS):
 
 def figure(path, theta=THETAS):
     """The matplotlib figure of :func:`plot_file` (the caller closes it)."""
-    plt = pyplot()
     title, lines, albedo = curves(path)
-    fig = plt.figure(figsize=(11.0, 3.6), dpi=90)
+    th = np.arange(0, 89, 2.0)
+    return lobe_figure(title, lines, th, albedo(th), theta)
+
+
+def lobe_figure(title, lines, albedo_thetas, albedo_values, theta=THETAS,
+                albedo_title="(c) directional albedo of the file's BRDF"):
+    """Polar lobes in the plane of incidence at each incoming angle of ``theta`` (degrees) for
+    ``lines`` [(label, f(wi, wo) -> (...,), line style)], and the directional albedo
+    ``albedo_values`` (T,) or (T, 3) (RGB: a line per channel) at ``albedo_thetas`` (T,)
+    degrees against the bound 1.  The caller closes the figure."""
+    plt = pyplot()
+    fig = plt.figure(figsize=(3.7 * (len(theta) + 1), 3.6), dpi=90)
     t = np.radians(np.linspace(-89.5, 89.5, 359))
     wo = np.stack([np.sin(t), np.zeros_like(t), np.cos(t)], axis=1)
     for i, th in enumerate(theta):
-        ax = fig.add_subplot(1, 3, i + 1, projection="polar")
+        ax = fig.add_subplot(1, len(theta) + 1, i + 1, projection="polar")
         ax.set_theta_zero_location("N")
         ax.set_theta_direction(-1)
         ax.set_thetamin(-90)
@@ -98,17 +108,23 @@ def figure(path, theta=THETAS):
         ax.plot([np.radians(th)] * 2, [0, ax.get_ylim()[1]], color="goldenrod", lw=1, ls="--")
         ax.set_rlabel_position(-22.5)
         radial_ticks(ax)
-        ax.set_title(f"({'ab'[i]}) f [1/sr], θi = {th:g}°", fontsize=9)
+        ax.set_title(f"({'abcdefg'[i]}) f [1/sr], θi = {th:g}°", fontsize=9)
         if i == 0:
             ax.legend(loc="lower left", fontsize=7, frameon=False, bbox_to_anchor=(-0.1, -0.2))
-    ax = fig.add_subplot(1, 3, 3)
-    th = np.arange(0, 89, 2.0)
-    ax.plot(th, albedo(th), color="tab:blue", lw=1.8)
+    ax = fig.add_subplot(1, len(theta) + 1, len(theta) + 1)
+    values = np.asarray(albedo_values, dtype=np.float64)
+    if values.ndim == 2:
+        for c, colour in enumerate(("tab:red", "tab:green", "tab:blue")):
+            ax.plot(albedo_thetas, values[:, c], color=colour, lw=1.5, label="RGB"[c])
+        ax.legend(fontsize=7, frameon=False)
+    else:
+        ax.plot(albedo_thetas, values, color="tab:blue", lw=1.8)
     ax.axhline(1.0, color="crimson", lw=0.8, ls="--")
     ax.set_xlim(0, 90)
-    ax.set_ylim(0, 1.15)
+    finite = values[np.isfinite(values)]
+    ax.set_ylim(0, max(1.15, 1.05 * float(finite.max())) if finite.size else 1.15)
     ax.set_xlabel("θi [deg]")
-    ax.set_title("(c) directional albedo of the file's BRDF", fontsize=9)
+    ax.set_title(albedo_title, fontsize=9)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return fig
