@@ -17,7 +17,7 @@ from pathlib import Path
 
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
-from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.io.outputs import UsageError, check_folder, check_output, size_type
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import Parser
 from glshade.cli.batch import encoding
@@ -131,6 +131,10 @@ def _add_compare(sub) -> None:
                    help="instead: Phong | Blinn | Cook-Torrance specular models side by side, "
                         "Phong shading (default scene: one sphere; with --reference, "
                         "|GL - reference| per model)")
+    c.add_argument("--split", type=Path, metavar="DIR",
+                   help="also write the panel's pictures as separate files into DIR (created): "
+                        "gouraud.png, phong.png, diff.png (with its colour bar and caption) and "
+                        "numbers.json, for a report's subfigures")
     _studio(c)
     _common(c)
     c.set_defaults(run=_compare)
@@ -241,12 +245,22 @@ def _compare(args) -> int:
     if args.samples != 1 and args.reference:
         raise UsageError("--samples: --reference compares aliased images (the reference draws "
                          "samples 1); leave --samples out or drop --reference")
+    if args.split is not None:
+        check_folder(args.split, "--split")
+        if args.models:
+            raise UsageError("--split: writes the Gouraud and Phong subfigures; not with "
+                             "--models (leave one of them out)")
     c = module.run(sf.scene, args.size or sf.size or (512, 512), reference=args.reference,
                    device=args.device, repeats=args.repeats, samples=args.samples)
     title = "Phong vs Blinn vs Cook-Torrance" if args.models else "Gouraud vs Phong"
     module.write_panel(c, out, srgb=args.srgb, title=f"{title}: {sf.path.name}")
     print(module.summary(c))
     print(f"  panel -> {out}")
+    if args.split is not None:
+        from glshade.compare.split import write_split
+
+        files = write_split(c, args.split, srgb=args.srgb)
+        print(f"  split -> {args.split}/ ({', '.join(p.name for p in files.values())})")
     problems = [f"{sh}: {'; '.join(rep.failures())}" for sh, rep in c.vs_reference.items()
                 if rep.failures()]
     if problems:

@@ -64,6 +64,21 @@ def check_output(path, inputs, suffixes: tuple[str, ...], option: str) -> Path:
     return path
 
 
+def check_folder(path, option: str) -> Path:
+    """``path`` as a Path if files may be written into it: a folder, created if missing (not
+    an existing file)."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{option}: {path}: is a file, not a folder; name a folder (it is "
+                         "created if missing)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{option}: {path}: cannot create the folder "
+                         f"({exc.strerror or exc})") from None
+    return path
+
+
 def distinct(paths: list[Path], option: str) -> list[Path]:
     """``paths`` unless two name the same file."""
     seen = set()
