@@ -70,7 +70,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"glshade {_version()}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in (_add_render, _add_compare, _add_diff, _add_info, _add_presets, _add_bench,
-                _add_batch, _add_sweep, _add_view, _add_tools):
+                _add_batch, _add_sweep, _add_view, _add_study, _add_tools):
         add(sub)
     return ap
 
@@ -199,6 +199,12 @@ def _add_view(sub) -> None:
     from glshade.cli import view as view_cli  # options and command in glshade.cli.view
 
     view_cli.add_view(sub, _common, _size)
+
+
+def _add_study(sub) -> None:
+    from glshade.study import command as study_cli  # options and command in glshade.study
+
+    study_cli.add_study(sub, _common)
 
 
 def _version() -> str:
