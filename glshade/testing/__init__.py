@@ -11,5 +11,8 @@ it adds options and fixtures only, so it does nothing until a test asks for its 
   dtype=None, **options) -> Frame`` on the backend ``--glshade-backend`` picks (one EGL context
   per size); 8-bit frames for PNG baselines, float for ``.npy`` ones or ``dtype="float32"``;
 * ``pytest --glshade-update`` writes missing or changed baselines; ``--glshade-artifacts DIR``
-  and ``--glshade-summary html`` say where failure pictures and their summary page go.
+  and ``--glshade-summary html`` say where failure pictures and the summary page of every
+  comparison go; unused baselines are listed at the end of a run and ``--glshade-prune``
+  deletes them; ini ``glshade_tolerance`` sets the suite's tolerance and
+  ``--glshade-metrics rms,psnr,flip`` adds figures beside the levels (docs/snapshots.md).
 """

@@ -11,6 +11,7 @@ import numpy as np
 from glshade.diff import DiffReport, heat_rgb
 from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.io.images import read_image
+from glshade.testing.metrics import metrics_text
 
 FONT_SIZE = 13
 LINE = FONT_SIZE + 5   # caption line height, px
@@ -108,7 +109,7 @@ def write_panel(path: Path, cells: list[tuple[str, np.ndarray]], head: list[str]
     for i, text in enumerate(head):
         draw.text((MARGIN, MARGIN + i * LINE), text, fill=(20, 20, 20), font=font)
     x = MARGIN
-    for (caption, _), pic in zip(cells, pics):
+    for (caption, _), pic in zip(cells, pics, strict=True):
         canvas.paste(Image.fromarray(pic), (x, top))
         for i, text in enumerate(caption.split("\n")):
             draw.text((x, top - (captions - i) * LINE), _fit(text, pic.shape[1], font),
@@ -126,21 +127,42 @@ def _fit(text: str, width: int, font) -> str:
     return text
 
 
-def write_summary(path: Path, failures: list[Failure], compared: int) -> Path:
-    """An HTML page (no scripts, no external files) of every failure, pictures relative."""
-    rows = []
-    for f in failures:
-        links = " | ".join(f'<a href="{_rel(p, path)}">{k}</a>' for k, p in f.files.items())
-        panel = f.files.get("panel")
-        img = f'<img src="{_rel(panel, path)}" alt="panel">' if panel else ""
-        rows.append(f"<h2>{html.escape(f.nodeid)} {html.escape(f.name)}</h2>\n<p>{links}</p>\n"
-                    f"{img}\n<pre>{html.escape(f.summary)}</pre>")
-    body = "\n".join(rows) or "<p>No failures.</p>"
-    page = (f"<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>glshade snapshot "
-            f"failures</title></head>\n<body>\n<h1>glshade snapshots: {len(failures)} of "
-            f"{compared} failed</h1>\n{body}\n</body></html>\n")
+THUMBNAIL = 160   # px: the width of the summary page's pictures (the panels link in full)
+STATUS = {"passed": "passed", "failed": "FAILED", "new": "written (new)",
+          "changed": "written (changed)"}
+
+
+def write_summary(path: Path, entries: list[dict]) -> Path:
+    """An HTML page (no scripts, no external files) of every comparison of the run, failures
+    first: status, test, baseline, a thumbnail (a failure's panel, else the baseline itself;
+    links to the full pictures), the level counts and any metrics.  ``entries``: the
+    :class:`glshade.testing.ledger.Ledger`'s."""
+    order = {"failed": 0, "changed": 1, "new": 2, "passed": 3}
+    rows = [_summary_row(e, path) for e in sorted(entries, key=lambda e: order[e["status"]])]
+    failed = sum(e["status"] == "failed" for e in entries)
+    page = (f"<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>glshade snapshots"
+            f"</title>\n<style>td{{vertical-align:top;padding:4px 8px}} .failed{{color:#b00}}"
+            f" pre{{white-space:pre-wrap}}"
+            f"</style></head>\n<body>\n<h1>glshade snapshots: {failed} of {len(entries)} "
+            f"failed</h1>\n<table>\n<tr><th>status</th><th>picture</th><th>test and baseline"
+            f"</th></tr>\n" + "\n".join(rows) + "\n</table>\n</body></html>\n")
     path.parent.mkdir(parents=True, exist_ok=True)
     return atomic_write(path, lambda fh: fh.write(page.encode()))
+
+
+def _summary_row(e: dict, page: Path) -> str:
+    files = {k: Path(v) for k, v in e["files"].items()}
+    baseline = Path(e["baseline"])
+    picture = files.get("panel") or (baseline if baseline.suffix == ".png" else None)
+    img = (f'<a href="{_rel(picture, page)}"><img src="{_rel(picture, page)}" '
+           f'width="{THUMBNAIL}" alt="{html.escape(picture.name)}"></a>') if picture else ""
+    links = " | ".join(f'<a href="{_rel(p, page)}">{k}</a>' for k, p in files.items())
+    extra = metrics_text(e.get("metrics", {}))
+    text = "\n".join(t for t in (e.get("summary", ""), extra) if t)
+    status = e["status"]
+    return (f'<tr class="{status}"><td>{STATUS[status]}</td><td>{img}</td><td>'
+            f"<b>{html.escape(e['nodeid'])}</b><br>{html.escape(str(baseline))}"
+            f"{'<br>' + links if links else ''}<pre>{html.escape(text)}</pre></td></tr>")
 
 
 def _rel(target: Path, page: Path) -> str:

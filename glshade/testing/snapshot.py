@@ -3,14 +3,16 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from glshade.diff import SizeMismatchError, diff
+from glshade.diff import DiffReport, SizeMismatchError, diff
 from glshade.frame import Frame
-from glshade.testing.artifacts import Failure, write_failure, write_image
+from glshade.testing.artifacts import Failure, rgb_levels, write_failure, write_image
+from glshade.testing.metrics import metrics, metrics_text
 from glshade.tolerance import Tolerance
 
 FORMATS = (".png", ".npy")
@@ -22,14 +24,20 @@ class SnapshotSession:
 
     update: --glshade-update.  artifacts: the failure folder.  baseline_dir: folder name next to
     each test module.  extension: ".png" or ".npy".  command: the pytest command line that
-    reruns a test (rerun(nodeid) -> str).  written: (path, "new" | "changed").
+    reruns a test (rerun(nodeid) -> str).  tolerance: the suite's default (ini
+    ``glshade_tolerance``; None: the accuracy targets).  metrics: names of
+    :mod:`glshade.testing.metrics` to report beside the levels.  written: (path, "new" |
+    "changed").  failures, compared: this process's failures and comparison count (the run's
+    whole record is :class:`glshade.testing.ledger.Ledger`).
     """
 
     update: bool
     artifacts: Path
     baseline_dir: str
     extension: str
-    rerun: object
+    rerun: Callable[[str], str]
+    tolerance: Tolerance | None = None
+    metrics: tuple = ()
     written: list = field(default_factory=list)
     failures: list = field(default_factory=list)
     compared: int = 0
@@ -45,11 +53,20 @@ class GlshadeSnapshot:
     """The ``glshade_snapshot`` fixture of one test."""
 
     def __init__(self, session: SnapshotSession, module_path: Path, test_name: str,
-                 nodeid: str):
+                 nodeid: str, properties: list | None = None):
         self.session = session
         self.folder = module_path.parent / session.baseline_dir / module_path.stem
         self.test_name, self.nodeid = slug(test_name), nodeid
         self._used: set[str] = set()
+        # the test's user_properties: one ("glshade", entry) per comparison (ledger.py)
+        self.properties = [] if properties is None else properties
+
+    def _record(self, path: Path, status: str, files=None, summary: str = "",
+                values=None) -> None:
+        self.properties.append(("glshade", {
+            "nodeid": self.nodeid, "baseline": str(path), "status": status,
+            "files": {k: str(v) for k, v in (files or {}).items()}, "summary": summary,
+            "metrics": dict(values or {})}))
 
     def path(self, name: str | None = None, extension: str | None = None) -> Path:
         """The baseline file of snapshot ``name`` (None: the test's own name)."""
@@ -74,10 +91,11 @@ class GlshadeSnapshot:
                      tolerance: Tolerance | None = None, **fields):
         """Compare ``image`` (a Frame, or an (H, W, 3 | 4) array: alpha = coverage) with its
         baseline within ``tolerance`` (default: the accuracy targets; fields as keywords).
-        ``format`` "png" (RGBA 8-bit) or "npy" (float32).  Returns the DiffReport, or None
-        when the baseline was just written (--glshade-update)."""
+        ``format`` "png" (RGBA 8-bit) or "npy" (float32).  The default tolerance is the
+        suite's (ini ``glshade_tolerance``), else the accuracy targets.  Returns the
+        DiffReport, or None when the baseline was just written (--glshade-update)."""
         __tracebackhide__ = True
-        tol = Tolerance.of(tolerance, **fields)
+        tol = Tolerance.of(tolerance or self.session.tolerance, **fields)
         check_float_for_npy(image, "." + format if format else self.session.extension,
                             self.nodeid)
         path = self._next_path(name, "." + format if format else None)
@@ -88,42 +106,63 @@ class GlshadeSnapshot:
             raise AssertionError(
                 f"glshade baseline {path} does not exist; create it with:\n"
                 f"    {self.session.rerun(self.nodeid)}")
+        report: DiffReport | None = None
         try:
-            report = diff(image, path, tolerance=tol)
+            compared = diff(image, path, tolerance=tol)
         except SizeMismatchError as exc:
-            report, problem = None, f"{exc}"
+            problem = f"{exc}"
         else:
-            if report.passed:
-                return report
-            problem = "; ".join(report.failures())
+            if compared.passed:
+                self._record(path, "passed", summary=_levels_line(compared),
+                             values=self._metrics(image, path, compared))
+                return compared
+            report, problem = compared, "; ".join(compared.failures())
         if self.session.update:
             return self._write(image, path, "changed")
         raise AssertionError(self._fail(image, path, report, problem, tol))
+
+    def _metrics(self, image, path: Path, report) -> dict:
+        """The requested figures (:mod:`glshade.testing.metrics`) of this comparison."""
+        if not self.session.metrics:
+            return {}
+        return metrics(rgb_levels(image), rgb_levels(path), report.mask_a & report.mask_b,
+                       self.session.metrics)
 
     def _write(self, image, path: Path, why: str):
         path.parent.mkdir(parents=True, exist_ok=True)
         write_image(image, path)
         self.session.written.append((path, why))
+        self._record(path, why)
         return None
 
     def _fail(self, image, path: Path, report, problem: str, tol: Tolerance) -> str:
         folder = self.session.artifacts / slug(self.nodeid) / path.stem
         head = [f"{self.nodeid}: {path.name} differs from its baseline", f"FAIL: {problem}",
                 f"tolerance: {tol}", f"a: this run's image; b: the baseline {path.name}"]
+        values = {}
         if report is not None:
-            head.append(f"interior max {report.interior.max} levels, "
-                        f"{report.interior.above_0} of {report.interior.pixels} px above 0; "
-                        f"silhouette max {report.silhouette.max}; "
-                        f"{report.coverage_mismatches} coverage mismatches")
+            head.append(_levels_line(report))
+            values = self._metrics(image, path, report)
+            if values:
+                head.append(f"metrics: {metrics_text(values)}")
         files = write_failure(folder, path, image, report, head)
         summary = "\n".join(head[1:]) + ("\n" + str(report) if report is not None else "")
         self.session.failures.append(Failure(self.nodeid, path.stem, folder, files, summary))
-        lines = [f"{path} differs: {problem}", f"  (a: this run's image; b: the baseline)",
+        self._record(path, "failed", files, summary, values)
+        lines = [f"{path} differs: {problem}", "  (a: this run's image; b: the baseline)",
+                 *([f"  {head[-1]}"] if values else []),
                  *(f"  {k}: {v}" for k, v in files.items()),
                  f"  accept the new image: {self.session.rerun(self.nodeid)}"]
         if report is not None:
             lines.append(str(report))
         return "\n".join(lines)
+
+
+def _levels_line(report) -> str:
+    """The level counts of a DiffReport in one line."""
+    return (f"interior max {report.interior.max} levels, {report.interior.above_0} of "
+            f"{report.interior.pixels} px above 0; silhouette max {report.silhouette.max}; "
+            f"{report.coverage_mismatches} coverage mismatches")
 
 
 def check_float_for_npy(image, extension: str, nodeid: str) -> None:
