@@ -30,7 +30,8 @@ BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"
 TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on both backends"),
          "advise": ("glshade.accuracy.advise",
                     "which shading and tessellation meets an error budget"),
-         "brdf": ("glshade.brdf.command", "BRDF tables (reciprocity, albedo) and lobe plots")}
+         "brdf": ("glshade.brdf.command",
+                  "BRDF tables, checks of a BRDF file or function, lobe plots")}
 
 
 _size = size_type

@@ -69,7 +69,6 @@ def run(args) -> int:
     from glshade.io.studio import load_input
     from glshade.study import study
 
-    out = check_folder(args.output, "-o")
     if min(args.levels) < 0 or max(args.levels) > 6:
         raise UsageError(f"--levels: expected levels 0..6 (each is 4x the triangles), got "
                          f"{','.join(map(str, args.levels))}")
@@ -79,6 +78,7 @@ def run(args) -> int:
         raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")
     size = args.size or (256, 256)
     sf = load_input(args.scene, size, args.preset)
+    out = check_folder(args.output, "-o")      # created only once the input has loaded
     if any(Path(p).resolve() == out.resolve() for p in sf.inputs):
         raise UsageError(f"-o {out}: is an input of this command")
     result = study(sf.scene, out, levels=args.levels, shininess=args.shininess,

@@ -105,3 +105,8 @@ def test_levels_must_be_integers(tmp_path, capsys, ball, text):
 def test_bad_options_are_one_line(tmp_path, capsys, ball, args, words):
     assert main(["study", str(ball), "-o", str(tmp_path / "s")] + args) == 2
     assert words in capsys.readouterr().err
+
+
+def test_a_missing_mesh_creates_no_folder(tmp_path, capsys):
+    assert main(["study", str(tmp_path / "nope.stl"), "-o", str(tmp_path / "s")]) == 2
+    assert "nope.stl" in capsys.readouterr().err and not (tmp_path / "s").exists()
