@@ -18,7 +18,7 @@ from pathlib import Path
 from glshade.cli.batch import encoding
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import ERROR_PREFIX, Parser
-from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.io.outputs import UsageError, check_folder, check_output, size_type
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.model.scene import SHADING_CHOICES
@@ -30,7 +30,8 @@ BENCHES = {"speed": "glshade.bench.report", "accuracy": "glshade.bench.accuracy"
 TOOLS = {"stress": ("glshade.stress.suite", "the numerical-stability suite on both backends"),
          "advise": ("glshade.accuracy.advise",
                     "which shading and tessellation meets an error budget"),
-         "brdf": ("glshade.brdf.command", "BRDF tables (reciprocity, albedo) and lobe plots")}
+         "brdf": ("glshade.brdf.command",
+                  "BRDF tables, checks of a BRDF file or function, lobe plots")}
 
 
 _size = size_type
@@ -70,7 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"glshade {_version()}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in (_add_render, _add_compare, _add_diff, _add_info, _add_presets, _add_bench,
-                _add_batch, _add_sweep, _add_view, _add_tools):
+                _add_batch, _add_sweep, _add_view, _add_study, _add_tools):
         add(sub)
     return ap
 
@@ -131,6 +132,10 @@ def _add_compare(sub) -> None:
                    help="instead: Phong | Blinn | Cook-Torrance specular models side by side, "
                         "Phong shading (default scene: one sphere; with --reference, "
                         "|GL - reference| per model)")
+    c.add_argument("--split", type=Path, metavar="DIR",
+                   help="also write the panel's pictures as separate files into DIR (created): "
+                        "gouraud.png, phong.png, diff.png (with its colour bar and caption) and "
+                        "numbers.json, for a report's subfigures")
     _studio(c)
     _common(c)
     c.set_defaults(run=_compare)
@@ -197,6 +202,12 @@ def _add_view(sub) -> None:
     view_cli.add_view(sub, _common, _size)
 
 
+def _add_study(sub) -> None:
+    from glshade.study import command as study_cli  # options and command in glshade.study
+
+    study_cli.add_study(sub, _common)
+
+
 def _version() -> str:
     from glshade.version import __version__
 
@@ -242,6 +253,11 @@ def _compare(args) -> int:
     if args.samples != 1 and args.reference:
         raise UsageError("--samples: --reference compares aliased images (the reference draws "
                          "samples 1); leave --samples out or drop --reference")
+    if args.split is not None:
+        check_folder(args.split, "--split")
+        if args.models:
+            raise UsageError("--split: writes the Gouraud and Phong subfigures; not with "
+                             "--models (leave one of them out)")
     levels = {} if args.models else {"srgb": args.srgb}   # |Gouraud - Phong| as displayed
     c = module.run(sf.scene, args.size or sf.size or (512, 512), reference=args.reference,
                    device=args.device, repeats=args.repeats, samples=args.samples, **levels)
@@ -249,6 +265,11 @@ def _compare(args) -> int:
     module.write_panel(c, out, srgb=args.srgb, title=f"{title}: {sf.path.name}")
     print(module.summary(c))
     print(f"  panel -> {out}")
+    if args.split is not None:
+        from glshade.compare.split import write_split
+
+        files = write_split(c, args.split, srgb=args.srgb)
+        print(f"  split -> {args.split}/ ({', '.join(p.name for p in files.values())})")
     problems = [f"{sh}: {'; '.join(rep.failures())}" for sh, rep in c.vs_reference.items()
                 if rep.failures()]
     if problems:
