@@ -42,13 +42,13 @@ def reference_numbers(rep: DiffReport) -> dict:
 
 def numbers(c: Comparison) -> dict:
     """The comparison's numbers: size (width, height), triangles, renderer, GL ms per frame per
-    shading, |Gouraud - Phong| over the covered pixels (:func:`error_numbers`, encoding
-    "8-bit levels"), its worst pixel, and GL vs reference per shading when it was rendered."""
+    shading, |Gouraud - Phong| over the covered pixels (:func:`error_numbers`, in the levels the
+    comparison measured: "8-bit sRGB levels" by default, as the panel shows), its worst pixel, and GL vs reference per shading when it was rendered."""
     gp = c.gouraud_vs_phong
     out = {"size": list(c.size), "triangles": c.triangles, "renderer": c.renderer,
            "ms_per_frame": {sh: round(c.ms[sh], 4) for sh in SHADINGS},
            "gouraud_vs_phong": {**error_numbers(gp.error, gp.mask_a | gp.mask_b),
-                                "encoding": "8-bit levels of the linear frames"},
+                                "encoding": f"8-bit {gp.levels} levels"},
            "worst_pixel": gp.worst or None}
     if c.vs_reference:
         out["gl_vs_reference"] = {sh: reference_numbers(rep) for sh, rep in

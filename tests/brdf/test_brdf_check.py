@@ -109,7 +109,7 @@ def test_check_command_fails_naming_the_check_and_worst_value(user_module, capsy
 def test_check_command_bad_input_is_one_line(user_module, capsys):
     assert main(["check", "nope.binary", "--no-plot"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["glshade brdf: nope.binary: no such file"]
+    assert err == ["glshade: error: nope.binary: no such file"]
 
 
 def test_run_checks_reports_negativity_and_nan():

@@ -23,7 +23,7 @@ def test_split_writes_the_frames_the_heat_map_and_the_numbers(tmp_path, capsys):
     scene = load_scene(compare.DEFAULT_SCENE).scene
     with gs.Renderer(size=SIZE) as r:
         g, p = r.render(scene, "gouraud"), r.render(scene, "phong")
-    report = gs.diff(g, p)
+    report = gs.diff(g, p, srgb=True)      # compare measures what it shows: sRGB levels
     for name, frame in (("gouraud", g), ("phong", p)):
         np.testing.assert_array_equal(np.asarray(Image.open(out / f"{name}.png")),
                                       frame.to_uint8(srgb=True))
@@ -37,6 +37,7 @@ def test_split_writes_the_frames_the_heat_map_and_the_numbers(tmp_path, capsys):
     numbers = json.loads((out / "numbers.json").read_text())
     covered = report.mask_a | report.mask_b
     gp = numbers["gouraud_vs_phong"]
+    assert gp["encoding"] == "8-bit sRGB levels"
     assert gp["max"] == top and gp["pixels"] == int(covered.sum())
     assert gp["p99"] == float(np.percentile(report.error[covered], 99))
     assert gp["over_5"] == 100.0 * float((report.error[covered] > 5).sum()) / covered.sum()
