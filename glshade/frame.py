@@ -27,12 +27,27 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
 
 
 def quantize(color: np.ndarray, srgb: bool = False, bits: int = 8) -> np.ndarray:
-    """Clamp to [0, 1] and quantise as llvmpipe does: ``rint(float32(c) * (2^bits - 1))``,
-    round half to even, multiplied in float32 (sRGB: encode in float64 first; NaN -> 0).
-    Returns uint8 (bits 8) or uint16 (bits 16), shaped like ``color``.
+    """Clamp to [0, 1] and quantise as llvmpipe does.
 
-    Float32 input takes a fast path with the same results bit for bit: cache-sized chunks of
-    float32 passes (linear), or an exact lookup on the float's bits (8-bit sRGB)."""
+    ``rint(float32(c) * (2^bits - 1))``, round half to even, multiplied in float32 (sRGB: encode
+    in float64 first; NaN -> 0).  Float32 input takes a fast path with the same results bit for
+    bit: cache-sized chunks of float32 passes (linear), or an exact lookup on the float's bits
+    (8-bit sRGB).
+
+    Parameters
+    ----------
+    color : array_like
+        Linear colour, any shape, float (values outside [0, 1] are clamped).
+    srgb : bool
+        sRGB-encode before quantising.
+    bits : {8, 16}
+        Bits per level.
+
+    Returns
+    -------
+    numpy.ndarray
+        uint8 (bits 8) or uint16 (bits 16) levels, shaped like ``color``.
+    """
     c = np.asarray(color)
     if srgb and not (bits == 8 and c.dtype == np.float32):
         return _quantize_formula(c, srgb, bits)  # the definition; float64 sRGB of float64 c
@@ -178,23 +193,46 @@ def _eye_depth(frame: Any, given: Any) -> np.ndarray | None:
 
 @dataclass(repr=False)
 class Frame:
-    """One rendered image.
+    """One rendered image, as :meth:`Renderer.render` and :func:`render_reference` return it.
 
-    color: (H, W, 3) float32 linear RGB, unclamped -- or, from ``render(..., dtype="uint8")``,
-    (H, W, 3) uint8 levels, sRGB-encoded when ``srgb`` is True.  mask: (H, W) bool coverage (the GL
-    backend may pass a :class:`CoverageFromAlpha`; it becomes the bool array on first use).
-    depth: (H, W) float32 eye-space depth (world units, +inf uncovered) or None if not read.
-    keys: the variant key of each mesh drawn.  culling: per scene mesh, "none" | "back" |
-    "front" | "outside frustum" (not drawn), with the reason in parentheses where cull="auto"
-    did not cull.  choices: with shading="auto", per drawn mesh
-    "<shading>: <reason>"; with shading="adaptive", per drawn mesh how its triangles were lit.
-    split: with shading="adaptive", per drawn mesh (vertex-lit, fragment-lit) triangle
-    counts.  light_lists: per tiled draw (``light_lists=``), a glshade.plan.tiles.TileStats:
-    lights binned, tiles, mean and max list length.  timings: milliseconds per stage.
-    ambiguous: (H, W) bool or None; the reference backend marks pixels where float32 GL may
-    legitimately differ: centres within 1/256 px of an edge of a visible triangle (sub-pixel
-    snapping decides coverage) and shading within rounding of a jump of the model (the
-    specular gate at N.L = 0, a spot cone edge, a vanishing interpolated normal).
+    Attributes
+    ----------
+    color : (H, W, 3) numpy.ndarray
+        float32 linear RGB, unclamped -- or, from ``render(..., dtype="uint8")``, uint8 levels,
+        sRGB-encoded when ``srgb`` is True.
+    mask : (H, W) numpy.ndarray of bool
+        Coverage (the GL backend may pass a :class:`CoverageFromAlpha`; it becomes the bool
+        array on first use).
+    depth : (H, W) numpy.ndarray of float32 or None
+        Eye-space depth in world units, +inf uncovered; None if not read.
+    shading : str
+        The shading asked for (``"phong"``, ``"auto"``, ...).
+    backend : str
+        ``"gl"`` or ``"reference"``.
+    keys : tuple of VariantKey
+        The variant key of each mesh drawn.
+    culling : tuple of str
+        Per scene mesh, "none" | "back" | "front" | "outside frustum" (not drawn), with the
+        reason in parentheses where cull="auto" did not cull.
+    choices : tuple of str
+        With shading="auto", per drawn mesh "<shading>: <reason>"; with shading="adaptive", per
+        drawn mesh how its triangles were lit.
+    split : tuple of (int, int)
+        With shading="adaptive", per drawn mesh (vertex-lit, fragment-lit) triangle counts.
+    light_lists : tuple of TileStats
+        Per tiled draw (``light_lists=``), a glshade.plan.tiles.TileStats: lights binned, tiles,
+        mean and max list length.
+    timings : dict of str to float
+        Milliseconds per stage.
+    ambiguous : (H, W) numpy.ndarray of bool or None
+        The reference backend marks pixels where float32 GL may legitimately differ: centres
+        within 1/256 px of an edge of a visible triangle (sub-pixel snapping decides coverage)
+        and shading within rounding of a jump of the model (the specular gate at N.L = 0, a spot
+        cone edge, a vanishing interpolated normal).  None from GL.
+    srgb : bool
+        An 8-bit ``color`` holds sRGB-encoded levels.
+    size : (int, int)
+        (width, height) in pixels (a property).
     """
 
     color: np.ndarray
@@ -232,8 +270,24 @@ class Frame:
         return self.color.shape[1], self.color.shape[0]
 
     def to_uint8(self, srgb: bool = False) -> np.ndarray:
-        """(H, W, 3) uint8, clamped and quantised (sRGB-encoded only when asked).  An 8-bit
-        frame returns its own levels; it cannot be re-encoded (that would round twice)."""
+        """The colour as clamped, quantised 8-bit levels (sRGB-encoded only when asked).
+
+        An 8-bit frame returns its own levels; it cannot be re-encoded (that would round twice).
+
+        Parameters
+        ----------
+        srgb : bool
+            sRGB-encode (True) or keep linear levels (False).
+
+        Returns
+        -------
+        (H, W, 3) numpy.ndarray of uint8
+
+        Raises
+        ------
+        GlshadeError
+            An 8-bit frame asked for the other encoding than it holds.
+        """
         if self.color.dtype != np.uint8:
             return quantize(self.color, srgb=srgb)
         if srgb != self.srgb:
@@ -249,14 +303,36 @@ class Frame:
         return self.to_uint8(srgb) if bits == 8 else quantize(self.color, srgb, bits)
 
     def save(self, path, srgb: bool | None = None, bits: int = 8, alpha: bool = False) -> Path:
-        """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically:
-        the file appears complete or not at all, and an existing file is replaced only then.
-        srgb: None (default) writes what displays right -- a float frame sRGB-encoded, an 8-bit
-        frame exactly its own levels -- with the PNG chunks of that encoding (see
-        docs/colour.md); True / False ask for sRGB / linear levels (an 8-bit frame can only
-        give its own).  alpha=True adds the coverage as a 4th channel (full scale covered, 0
-        not: RGBA PNG, (H, W, 4) .npy), so the file can serve as a baseline that carries its
-        coverage."""
+        """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically.
+
+        The file appears complete or not at all, and an existing file is replaced only then.
+
+        Parameters
+        ----------
+        path : str or Path
+            The ``.png`` or ``.npy`` file; its folder must exist.
+        srgb : bool or None
+            None (default) writes what displays right -- a float frame sRGB-encoded, an 8-bit
+            frame exactly its own levels -- with the PNG chunks of that encoding (see
+            docs/colour.md); True / False ask for sRGB / linear levels (an 8-bit frame can only
+            give its own).  Ignored for ``.npy``.
+        bits : {8, 16}
+            PNG bits per channel (16 needs a float frame).
+        alpha : bool
+            Add the coverage as a 4th channel (full scale covered, 0 not: RGBA PNG, (H, W, 4)
+            .npy), so the file can serve as a baseline that carries its coverage.
+
+        Returns
+        -------
+        Path
+            The file written.
+
+        Raises
+        ------
+        GlshadeError
+            An unsupported extension, ``bits`` not 8 or 16, a missing folder, ``.npy`` or 16 bits
+            of an 8-bit frame, or an encoding an 8-bit frame does not hold.
+        """
         if srgb is None:
             srgb = self.srgb if self.color.dtype == np.uint8 else True
         path = Path(path)

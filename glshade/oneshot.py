@@ -20,6 +20,9 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
            **options: Any) -> Frame:
     """Render ``scene`` once and return its :class:`Frame`.
 
+    For many frames keep a :class:`Renderer`: this call creates and closes an EGL context
+    each time it uses GL.
+
     Parameters
     ----------
     scene : Scene or path
@@ -40,8 +43,16 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
         The other fields of :class:`glshade.RenderOptions` (depth, cull, specialize,
         light_threshold, max_error, light_lists, dtype, srgb), or ``options=RenderOptions(...)``.
 
-    For many frames keep a :class:`Renderer`: this call creates and closes an EGL context
-    each time it uses GL.
+    Returns
+    -------
+    Frame
+        (H, W, 3) colour, (H, W) coverage and, with ``depth=True``, (H, W) eye-space depth.
+
+    Raises
+    ------
+    SceneError
+        An unknown backend, a bad size or option, ``samples`` other than 1 with the reference
+        backend, or a scene file that cannot be read.
     """
     choice(backend, "backend", BACKENDS)
     size = None if size is None else check_size(size)

@@ -76,7 +76,63 @@ class Stats:
 
 @dataclass(repr=False)
 class DiffReport:
-    """Result of :func:`diff` (``a`` is the image under test, ``b`` the reference)."""
+    """Result of :func:`diff` (``a`` is the image under test, ``b`` the reference).
+
+    All errors are in 8-bit levels (of :attr:`levels`), a pixel's error being its largest
+    channel error; snap-ambiguous pixels are left out of every count but the ``ambiguous`` ones.
+
+    Attributes
+    ----------
+    size : (int, int)
+        (width, height) in pixels.
+    interior, silhouette : Stats
+        Error statistics over the interior pixels and over the silhouette band (both covered).
+    coverage_mismatches : int
+        Pixels covered by exactly one image.
+    only_in_a, only_in_b : int
+        Pixels covered by ``a`` only, by ``b`` only.
+    worst : dict
+        The worst covered pixel: ``row``, ``col``, ``levels`` and the levels of ``a`` and
+        ``b`` there; empty when no pixel is covered by both.
+    float_max_interior : float or None
+        Largest interior float ``|a - b|`` (linear units) when both images carry float colour.
+    ambiguous : int
+        Snap-ambiguous pixels (excluded from the counts above).
+    ambiguous_mismatches : int
+        Coverage disagreements among them.
+    ambiguous_max : int
+        Largest error among them where both images cover.
+    error : (H, W) numpy.ndarray of int
+        Error in levels, 0 where not covered by both (nor compared as background).
+    mask_a, mask_b : (H, W) numpy.ndarray of bool
+        Coverage of ``a`` and of ``b``.
+    tolerance : Tolerance
+        The rule of :attr:`passed` and :meth:`failures`.
+    coverage : str
+        Which coverage rule each image's mask came from.
+    levels : {"linear", "sRGB"}
+        The encoding of the 8-bit levels compared.
+    encoding : str
+        How each side's encoding was known (or assumed).
+    background : Stats
+        Pixels outside the lent coverage, compared with the other image's background (see the
+        module docstring); empty when both images carry coverage.
+    background_of : {"a", "b", ""}
+        Whose background: the side with coverage.
+    float_at_1 : numpy.ndarray of float or None
+        Float ``|a - b|`` (largest channel) of the interior pixels exactly 1 level apart, when
+        both images carry float colour: those within the float tolerance are rounding ties.
+    ambiguous_at : (H, W) numpy.ndarray of bool or None
+        The ambiguous pixels, if any.
+    mismatch : (H, W) numpy.ndarray of bool
+        Pixels covered by exactly one of the images (a property).
+    covered : Stats
+        Statistics over every pixel both images cover (a property; see :attr:`covered`).
+    fraction_interior_at_1, fraction_interior_above_0 : float
+        Fractions (0..1) of interior pixels exactly 1 level off, and at least 1 level off.
+    passed : bool
+        True when the images match within :attr:`tolerance` (a property).
+    """
 
     size: tuple[int, int]
     interior: Stats
@@ -131,25 +187,56 @@ class DiffReport:
 
     @property
     def fraction_interior_at_1(self) -> float:
+        """Fraction (0..1) of interior pixels exactly 1 level off."""
         return self.interior.at_1 / max(self.interior.pixels, 1)
 
     @property
     def fraction_interior_above_0(self) -> float:
+        """Fraction (0..1) of interior pixels at least 1 level off."""
         return self.interior.above_0 / max(self.interior.pixels, 1)
 
     def rounding_ties(self, max_float_error: float | None = None) -> int:
-        """Interior pixels 1 level apart whose float colours differ by at most
-        ``max_float_error`` (default: the tolerance's): a quantisation boundary lies between
-        two values that agree to float precision, so either level is right.  0 unless both
-        images are float and a float tolerance is set."""
+        """Interior pixels 1 level apart whose float colours differ by at most ``max_float_error``.
+
+        A quantisation boundary lies between two values that agree to float precision, so either
+        level is right.
+
+        Parameters
+        ----------
+        max_float_error : float or None
+            Linear units; None: the tolerance's.
+
+        Returns
+        -------
+        int
+            The count; 0 unless both images are float and a float tolerance is set.
+        """
         limit = self.tolerance.max_float_error if max_float_error is None else max_float_error
         if limit is None or self.float_at_1 is None:
             return 0
         return int(np.count_nonzero(self.float_at_1 <= limit))
 
     def failures(self, tolerance: Tolerance | None = None, **fields) -> list[str]:
-        """Reasons this diff breaks ``tolerance`` (default: the report's own), with any
-        :class:`Tolerance` fields given as keywords replaced; empty when it passes."""
+        """Reasons this diff breaks ``tolerance``; empty when it passes.
+
+        Parameters
+        ----------
+        tolerance : Tolerance or None
+            None: the report's own.
+        **fields
+            :class:`Tolerance` fields replacing those of ``tolerance``.
+
+        Returns
+        -------
+        list of str
+            One line per broken limit.
+
+        Raises
+        ------
+        ToleranceError
+            An unknown field, or a ``silhouette_width`` other than the one the report split the
+            pixels with (pass it to :func:`diff` instead).
+        """
         tol = Tolerance.of(self.tolerance if tolerance is None else tolerance, **fields)
         if tol.silhouette_width != self.tolerance.silhouette_width:
             raise ToleranceError("silhouette_width", f"this report split the pixels with a "
@@ -195,10 +282,23 @@ class DiffReport:
         return f"PASS ({self.tolerance})"
 
     def heatmap(self, path) -> Path:
-        """Write a PNG: error levels black -> red -> yellow -> white (scaled to the max),
-        pixels covered only by ``a`` in cyan, only by ``b`` in magenta (see :func:`heat_rgb`),
-        with a colour bar of its scale in :attr:`levels` levels beside the map (the map's
-        pixels are columns 0..W-1, rows 0..H-1 of the picture)."""
+        """Write a PNG of the error.
+
+        Error levels black -> red -> yellow -> white (scaled to the max), pixels covered only by
+        ``a`` in cyan, only by ``b`` in magenta (see :func:`heat_rgb`), with a colour bar of its
+        scale in :attr:`levels` levels beside the map (the map's pixels are columns 0..W-1, rows
+        0..H-1 of the picture).
+
+        Parameters
+        ----------
+        path : str or Path
+            The ``.png`` file.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
         return heatmap_png(path, self.error, self.mask_a & ~self.mask_b,
                            self.mask_b & ~self.mask_a, f"{self.levels} levels")
 
@@ -377,13 +477,37 @@ def interior_pixels(mask: np.ndarray, width: int = 1) -> np.ndarray:
 
 def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
          srgb: bool | None = None, **fields) -> DiffReport:
-    """Compare image ``a`` (under test) with ``b`` (reference): Frames, (H, W, 3 | 4) arrays
-    (float linear, uint8 or uint16 levels; a 4th channel is coverage) or ``.png`` / ``.npy``
-    files.  ``tolerance`` (with any of its fields as keywords) is what the report's
-    :attr:`~DiffReport.passed` and :meth:`~DiffReport.verdict` judge by; its
-    ``silhouette_width`` sets the band.  ``srgb``: compare sRGB (True) or linear (False)
-    levels; None: as the images say, else linear (see the module docstring).  Coverage: see
-    the module docstring."""
+    """Compare image ``a`` (under test) with ``b`` (reference).
+
+    Parameters
+    ----------
+    a, b : Frame, numpy.ndarray, str or Path
+        Frames, (H, W, 3 | 4) arrays (float linear, uint8 or uint16 levels; a 4th channel is
+        coverage) or ``.png`` / ``.npy`` files.
+    mask_a, mask_b : (H, W) array_like of bool or None
+        Coverage passed in (see the module docstring for the coverage rules).
+    tolerance : Tolerance or None
+        What the report's :attr:`~DiffReport.passed` and :meth:`~DiffReport.verdict` judge by;
+        its ``silhouette_width`` sets the band.  None: glshade's accuracy targets.
+    srgb : bool or None
+        Compare sRGB (True) or linear (False) levels; None: as the images say, else linear (see
+        the module docstring).
+    **fields
+        :class:`Tolerance` fields replacing those of ``tolerance``.
+
+    Returns
+    -------
+    DiffReport
+
+    Raises
+    ------
+    SizeMismatchError
+        The images differ in size.
+    EncodingMismatchError
+        The two sides say they hold levels of different encodings.
+    ToleranceError
+        An unknown tolerance field.
+    """
     tol = Tolerance.of(tolerance, **fields)
     sa, sb = _as_image(a, mask_a), _as_image(b, mask_b)
     levels, encoding = _levels(sa, sb, srgb)
@@ -433,11 +557,34 @@ def _worst(err, both, qa, qb) -> dict:
 
 def assert_close(a, b, *, tolerance: Tolerance | None = None, heatmap=None, mask_a=None,
                  mask_b=None, srgb: bool | None = None, **fields) -> DiffReport:
-    """Raise AssertionError (message: what failed, then the full report) unless ``a``
-    matches ``b`` within ``tolerance`` (default: glshade's accuracy targets, see
-    :class:`Tolerance`; its fields may be given as keywords).  Inputs and ``srgb`` as for
-    :func:`diff`;
-    images of different sizes fail too.  ``heatmap``: a PNG path written on failure."""
+    """Raise AssertionError unless ``a`` matches ``b`` within ``tolerance``.
+
+    Parameters
+    ----------
+    a, b : Frame, numpy.ndarray, str or Path
+        As for :func:`diff`.
+    tolerance : Tolerance or None
+        Default: glshade's accuracy targets, see :class:`Tolerance`.
+    heatmap : str, Path or None
+        A PNG path written on failure (:meth:`DiffReport.heatmap`).
+    mask_a, mask_b : (H, W) array_like of bool or None
+        As for :func:`diff`.
+    srgb : bool or None
+        As for :func:`diff`.
+    **fields
+        :class:`Tolerance` fields replacing those of ``tolerance``.
+
+    Returns
+    -------
+    DiffReport
+        The report of a match.
+
+    Raises
+    ------
+    AssertionError
+        The images differ beyond the tolerance (message: what failed, then the full report);
+        images of different sizes fail too.
+    """
     __tracebackhide__ = True  # pytest shows the caller's line, not this one
     tol = Tolerance.of(tolerance, **fields)
     try:

@@ -26,21 +26,36 @@ class ToleranceError(GlshadeError, ValueError):
 
 @dataclass(frozen=True)
 class Tolerance:
-    """How far an image under test may be from its reference (all errors in 8-bit levels,
-    a pixel's error being its largest channel error).
+    """How far an image under test may be from its reference.
 
-    max_levels: largest error allowed in the interior (pixels more than ``silhouette_width``
-    pixels from any uncovered pixel, in both images).
-    max_fraction_above_0: fraction (0..1) of interior pixels allowed an error above 0 levels.
-    max_coverage_mismatches: pixels allowed to be covered in one image and not the other.
-    silhouette_width: width in pixels of the band along coverage edges that is judged apart
-    from the interior (0: no band, every covered pixel is interior).
-    silhouette_max_levels: largest error allowed in that band (pixels covered by both).
-    max_float_error: where both images carry float colour, the largest interior
-    ``|a - b|`` in linear units allowed; None (default) skips this check.  When set, interior
-    pixels 1 level apart whose float colours agree within it are rounding ties (a
-    quantisation boundary falls between two equally right values) and do not count toward
-    ``max_fraction_above_0``; the report lists them.
+    All errors are in 8-bit levels, a pixel's error being its largest channel error.  The
+    defaults are glshade's accuracy targets (see the module docstring).
+
+    Parameters
+    ----------
+    max_levels : int
+        Largest error allowed in the interior (pixels more than ``silhouette_width`` pixels
+        from any uncovered pixel, in both images), >= 0.
+    max_fraction_above_0 : float
+        Fraction (0..1) of interior pixels allowed an error above 0 levels (0.0005 is 0.05 %).
+    max_coverage_mismatches : int
+        Pixels allowed to be covered in one image and not the other, >= 0.
+    silhouette_width : int
+        Width in pixels of the band along coverage edges that is judged apart from the interior
+        (0: no band, every covered pixel is interior).
+    silhouette_max_levels : int
+        Largest error allowed in that band (pixels covered by both), >= 0.
+    max_float_error : float or None
+        Where both images carry float colour, the largest interior ``|a - b|`` in linear units
+        allowed; None (default) skips this check.  When set, interior pixels 1 level apart
+        whose float colours agree within it are rounding ties (a quantisation boundary falls
+        between two equally right values) and do not count toward ``max_fraction_above_0``; the
+        report lists them.
+
+    Raises
+    ------
+    ToleranceError
+        A field out of range (``field`` names it).
     """
 
     max_levels: int = 1
@@ -67,8 +82,25 @@ class Tolerance:
 
     @classmethod
     def of(cls, tolerance: Tolerance | None = None, **overrides) -> Tolerance:
-        """``tolerance`` (default: the targets) with the fields in ``overrides`` replaced;
-        an unknown keyword is a ToleranceError naming it and the fields there are."""
+        """``tolerance`` with the fields in ``overrides`` replaced (a new, validated record).
+
+        Parameters
+        ----------
+        tolerance : Tolerance or None
+            None: the targets, ``Tolerance()``.
+        **overrides
+            Tolerance fields and their new values.
+
+        Returns
+        -------
+        Tolerance
+
+        Raises
+        ------
+        ToleranceError
+            ``tolerance`` not a Tolerance, or an unknown keyword (naming it and the fields there
+            are).
+        """
         base = cls() if tolerance is None else tolerance
         if not isinstance(base, cls):
             raise ToleranceError("tolerance", f"expected a glshade.Tolerance, got "
@@ -82,6 +114,7 @@ class Tolerance:
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
+        """The field names, in order."""
         return tuple(f.name for f in fields(cls))
 
     def __str__(self) -> str:

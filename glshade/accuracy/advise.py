@@ -88,8 +88,33 @@ class Advice:
 
 def advise(scene, max_error: float = 1.0, size=(512, 512), *, shadings=SHADINGS,
            frames: int = 5, max_triangles: int = 400_000) -> Advice:
-    """Pick the shading and tessellation that keep the largest interior error within
-    ``max_error`` levels at ``size`` (width, height) at the lowest measured ms/frame."""
+    """Pick the shading and tessellation that meet an error budget at the lowest measured cost.
+
+    The largest interior error stays within ``max_error`` levels at ``size`` at the lowest
+    measured ms/frame (median of warm GL frames).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene; each mesh is re-tessellated along its ladder (glshade.accuracy.ladder).
+    max_error : float
+        The budget: largest interior error, in 8-bit levels (float).
+    size : (width, height)
+        Image size in pixels.
+    shadings : sequence of str
+        The shadings tried (default ``("phong", "gouraud", "flat")``).
+    frames : int
+        Warm frames timed per shading.
+    max_triangles : int
+        Finest tessellation tried per mesh, in triangles.
+
+    Returns
+    -------
+    Advice
+        ``shading`` (None when no shading meets the budget) and ``scene`` (the chosen
+        tessellations) to render; ``choices`` holds every shading considered; ``str(advice)``
+        explains the pick.
+    """
     size = tuple(int(s) for s in size)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshWarning)

@@ -250,6 +250,7 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
     (>= 2).  chunk: rays traced per vectorised call (part of the reproducibility key: same
     seed, rays, batches, chunk -> identical C).  progress: None, True (tqdm bar) or a
     callable ``progress(done_rays, total_rays)``.  Returns a :class:`GonioResult`."""
+    # 1. Validate the arguments; split the rays into batches of near-equal size.
     L = int(L)
     sh.n_coeffs(L)
     rays, batches, chunk = int(rays), int(batches), int(chunk)
@@ -259,6 +260,7 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
     iso = bool(geometry.isotropic if isotropic is None else isotropic)
     sizes = np.full(batches, rays // batches)
     sizes[: rays % batches] += 1
+    # 2. Progress reporting: a tqdm bar, the caller's callable, or none.
     bar = None
     if progress is True:
         from tqdm import tqdm
@@ -268,6 +270,7 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         report = progress
     else:
         report = None
+    # 3. Trace every batch with its own seeded generator, in chunks.
     t0 = time.perf_counter()
     est = []
     w_sum, w_sq, lost, bounce_sum, done = 0.0, 0.0, 0, 0, 0
@@ -282,14 +285,17 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         left = int(sizes[b])
         while left > 0:
             n = min(chunk, left)
+            # 3a. Cosine-distributed incident directions, traced on the microsurface.
             wi = sample_cosine(n, rng)
             wo, w, nb = geometry.trace(wi, rng)
             w = np.asarray(w, dtype=np.float64)
+            # 3b. Project the surviving rays' (wi, wo) pairs onto SH coefficients.
             live = w > 0.0
             if iso:
                 _accumulate_iso(acc, wi[live], wo[live], w[live], L)
             else:
                 _accumulate_full(acc, wi[live], wo[live], w[live], L)
+            # 3c. Energy, lost-ray and bounce bookkeeping; report progress.
             wb += float(w.sum())
             w_sq += float(np.dot(w, w))
             lost += int(np.count_nonzero((w == 0.0) & (nb >= getattr(geometry, "max_bounces",
@@ -299,6 +305,7 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
             done += n
             if report is not None:
                 report(done, rays)
+        # 4. This batch's estimate: mean per ray, reciprocity-symmetrised on request.
         if iso:
             flat = np.concatenate([a.ravel() for a in acc])
         else:
@@ -308,10 +315,12 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         w_sum += wb
     if bar is not None:
         bar.close()
+    # 5. Combine the batches: weighted mean and its standard error.
     est = np.array(est)
     wts = sizes / rays
     C = np.tensordot(wts, est, axes=1)
     se = np.std(est, axis=0, ddof=1) / np.sqrt(batches)
+    # 6. The result, with everything needed to reproduce it.
     return GonioResult(
         C=C, se=se, L=L, isotropic=iso, geometry=geometry.name, params=geometry.params(),
         rays=rays, seed=int(seed), batches=batches, chunk=chunk, albedo=w_sum / rays,

@@ -85,17 +85,52 @@ def check_samples(samples, max_samples: int) -> int:
 class Renderer:
     """Headless GL renderer.
 
-    size: (width, height) in pixels.  device: EGL device index or None.  samples: MSAA sample
-    count, 1 (default) for aliased, pixel-exact output.  max_pixels / max_triangles: the
-    budgets of :class:`glshade.model.limits.Limits` (0: none), checked with the memory the
-    target needs before any GL allocation.  Use ``with Renderer(...) as r`` or call
-    :meth:`close`; meshes are uploaded on first use and reused while they are alive.
+    Use ``with Renderer(...) as r`` or call :meth:`close`; meshes are uploaded on first use and
+    reused while they are alive.
 
     Threads: an EGL context is current in at most one thread at a time, so each call makes
     this renderer's context current in the calling thread for its duration only, under
     :attr:`lock` (an RLock).  One Renderer may therefore be shared by threads (its calls run
     one at a time), and renderers in different threads run side by side.  Direct moderngl
     use goes inside ``with renderer.lock, renderer.ctx:``.
+
+    Parameters
+    ----------
+    size : (width, height) or int
+        Image size in pixels (N means N x N), within the device's texture and viewport
+        limits.
+    device : int or None
+        EGL device index; None: the default device.
+    samples : int
+        MSAA sample count, a power of two up to the device's GL_MAX_SAMPLES; 1 (default) for
+        aliased, pixel-exact output.
+    max_pixels, max_triangles : int
+        The budgets of :class:`glshade.model.limits.Limits` (0: none), checked with the memory
+        the target needs before any GL allocation.
+
+    Attributes
+    ----------
+    size : (int, int)
+        (width, height) in pixels.
+    samples : int
+        The MSAA sample count.
+    lock : threading.RLock
+        Held by every call that uses the context.
+    limits : Limits
+        The pixel and triangle budgets.
+    max_size : int
+        The largest width or height this device renders, in pixels.
+    programs : ProgramCache
+        The compiled GL programs, one per :class:`VariantKey`.
+
+    Raises
+    ------
+    SceneError
+        A bad ``size`` or ``samples`` (the message lists the counts that work).
+    LimitError
+        A size, or the memory its target needs, over a budget.
+    EGLError
+        No headless GL context could be created.
     """
 
     def __init__(self, size=(512, 512), device: int | None = None, samples: int = 1, *,
@@ -137,7 +172,7 @@ class Renderer:
 
     @property
     def info(self) -> dict:
-        """GL renderer, vendor, version and EGL device actually used."""
+        """GL renderer, vendor, version and EGL device actually used (a new dict each time)."""
         return dict(self._gl.info)
 
     @property
@@ -151,17 +186,52 @@ class Renderer:
                light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
                dtype: str = "float32", srgb: bool = False, light_lists: str = "auto",
                options: RenderOptions | None = None) -> Frame:
-        """Draw ``scene`` (a :class:`Scene`, a scene file path read with
-        :func:`glshade.load_scene`, or a mesh file path in the default studio of
-        glshade.io.studio) at this renderer's size and return a :class:`Frame`.
+        """Draw ``scene`` at this renderer's size and return a :class:`Frame`.
 
-        The keywords are the fields of :class:`glshade.RenderOptions` (documented there);
-        ``options``, a RenderOptions, gives them all at once (then the other keywords are
-        ignored).  In short: depth also reads the depth buffer (24-bit, or float32 for a
-        camera with ``depth="reversed"``; :class:`ClipControlError` where GL lacks clip
-        control); dtype "uint8" renders into an RGBA8 target (sRGB-encoded on write with
-        srgb=True), equal to ``to_uint8()`` of the float frame; cull, specialize,
-        light_threshold, max_error and light_lists change what is drawn.
+        The keywords are the fields of :class:`glshade.RenderOptions` (documented there), in short
+        below; ``options``, a RenderOptions, gives them all at once (then the other keywords are
+        ignored).
+
+        Parameters
+        ----------
+        scene : Scene, str or Path
+            A :class:`Scene`, a scene file path read with :func:`glshade.load_scene`, or a mesh file
+            path in the default studio of glshade.io.studio.
+        shading : {"phong", "gouraud", "flat", "auto", "adaptive"}
+            Where lighting runs.
+        depth : bool
+            Also read the depth buffer (24-bit, or float32 for a camera with
+            ``depth="reversed"``).
+        cull : {"auto", "none", "back", "front"}
+            Face culling; changes what is drawn.
+        specialize : bool
+            False draws with the general program; changes what is drawn.
+        light_threshold : float
+            8-bit levels below which a light is dropped for a mesh; changes what is drawn.
+        max_error : float
+            The budget in 8-bit levels of ``shading="auto"`` / ``"adaptive"``.
+        dtype : {"float32", "uint8"}
+            "uint8" renders into an RGBA8 target, equal to ``to_uint8()`` of the float frame.
+        srgb : bool
+            With dtype "uint8": sRGB-encode on write.
+        light_lists : {"auto", "tiled", "all"}
+            Per-tile light lists for fragment-lit draws; changes what is drawn.
+        options : RenderOptions or None
+            All of the above at once.
+
+        Returns
+        -------
+        Frame
+            (H, W, 3) colour, (H, W) coverage and, with ``depth``, (H, W) eye-space depth.
+
+        Raises
+        ------
+        ClipControlError
+            A camera with ``depth="reversed"`` where GL lacks clip control.
+        SceneError
+            ``scene`` is not a Scene or a readable file, or an option is invalid.
+        LimitError
+            More triangles than ``max_triangles``.
         """
         if options is None:
             options = RenderOptions(shading=shading, depth=depth, cull=cull,
@@ -230,10 +300,29 @@ class Renderer:
         return target
 
     def depth_report(self, depth: str = "reversed", dtype: str = "float32") -> dict:
-        """What GL reports for the depth set-up of a frame whose camera has depth mode
-        ``depth`` (the same calls a frame makes, undone afterwards): ``clip_depth_mode``
-        ("ZERO_TO_ONE" / "NEGATIVE_ONE_TO_ONE"), ``depth_func`` (GL enum), ``formats`` (GL
-        internal formats of the depth texture and, with MSAA, the depth renderbuffer)."""
+        """What GL reports for the depth set-up of a frame whose camera has depth mode ``depth``.
+
+        The same calls a frame makes, undone afterwards.
+
+        Parameters
+        ----------
+        depth : {"reversed", "standard"}
+            The camera's depth mode.
+        dtype : {"float32", "uint8"}
+            The colour format of the target.
+
+        Returns
+        -------
+        dict
+            ``clip_depth_mode`` ("ZERO_TO_ONE" / "NEGATIVE_ONE_TO_ONE"), ``depth_func`` (GL enum,
+            int), ``formats`` (GL internal formats of the depth texture and, with MSAA, the depth
+            renderbuffer).
+
+        Raises
+        ------
+        ClipControlError
+            ``depth="reversed"`` where GL lacks clip control.
+        """
         choice(depth, "depth", DEPTH_MODES)
         with self.lock, self._gl.ctx as ctx:
             if depth == "reversed":
@@ -304,11 +393,17 @@ class Renderer:
 
     @property
     def uploaded_meshes(self) -> int:
+        """Meshes whose GPU buffers this renderer holds."""
         return len(self._meshes)
 
     def gl_objects(self) -> int:
-        """GL objects this renderer holds: programs, buffers, vertex arrays, framebuffer parts
-        (0 after :meth:`close`)."""
+        """GL objects this renderer holds: programs, buffers, vertex arrays, framebuffer parts.
+
+        Returns
+        -------
+        int
+            The count (0 after :meth:`close`).
+        """
         if self.closed:
             return 0
         return (len(self.programs) + self._light_buffer.object_count
@@ -318,6 +413,7 @@ class Renderer:
 
     @property
     def closed(self) -> bool:
+        """True after :meth:`close`."""
         return self._gl.closed
 
     def close(self) -> None:

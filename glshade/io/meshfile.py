@@ -14,9 +14,29 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
 
     Only the named file is read: materials, textures or other files it refers to are not.
-    Vertices repeated per triangle (STL) are merged, so normals smooth; ``crease_angle=30``
-    (degrees) computes normals that stay split at sharper edges. Other keyword arguments go
-    to :meth:`Mesh.from_trimesh` (``vertex_colors``, ``model_matrix``, ``name``)."""
+    Vertices repeated per triangle (STL) are merged, so normals smooth.
+
+    Parameters
+    ----------
+    path : str or Path
+        The mesh file.
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Go to :meth:`Mesh.from_trimesh`: ``crease_angle=30`` (degrees) computes normals that
+        stay split at sharper edges; ``vertex_colors``, ``model_matrix``, ``name`` (default: the
+        file's stem).
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    SceneError
+        No such file (with the closest names in its folder), a file trimesh cannot read, or
+        invalid geometry; the message starts with the path.
+    """
     path = Path(path)
     if not path.is_file():
         raise SceneError(f"{path}: no such mesh file{similar_files(path)}")

@@ -62,8 +62,27 @@ class SceneFile:
 
 
 def load_scene(path, size=None) -> SceneFile:
-    """Read a ``.toml`` or ``.json`` scene file; raises :class:`SceneFileError`. ``size``
-    (W, H): the image a fitted camera frames (default: the file's ``size``, else square)."""
+    """Read a ``.toml`` or ``.json`` scene file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The scene file.
+    size : (width, height) or None
+        The image, in pixels, a fitted camera frames (default: the file's ``size``, else
+        square).
+
+    Returns
+    -------
+    SceneFile
+        The validated ``scene``, the ``path``, the ``inputs`` (scene and mesh files read), the
+        file's default ``size`` and ``shading``.
+
+    Raises
+    ------
+    SceneFileError
+        A file that cannot be read or is invalid; the message starts with the file name.
+    """
     path = Path(path)
     data = parse_text(read_text(path), path)
     try:

@@ -35,9 +35,30 @@ MAX_ANISO_NODES = 45     # n * n <= 2048: the texture's depth (GL_MAX_3D_TEXTURE
 
 @dataclass(frozen=True, eq=False)
 class AnisotropicBrdfTable:
-    """values: (n, n, n, n, 3) float32 f >= 0 in 1/sr at the nodes above (a (n, n, n, n) array
-    is grey); 2 <= n <= 45.  name: for titles and logs.  Compared by identity (the renderers
-    cache one texture per table)."""
+    """A tabulated anisotropic BRDF on the equal-area disk nodes of the module docstring.
+
+    Compared by identity (the renderers cache one texture per table).
+
+    Parameters
+    ----------
+    values : (n, n, n, n, 3) or (n, n, n, n) array_like
+        f >= 0 in 1/sr at the nodes (a_i, b_j) of L and (a_k, b_l) of V, linear RGB (stored
+        float32; a 4-D array is grey); 2 <= n <= 45.
+    name : str
+        For titles and logs.
+
+    Attributes
+    ----------
+    n : int
+        Nodes per disk axis.
+    peak : float
+        Max f over the table and channels (1/sr).
+
+    Raises
+    ------
+    SceneError
+        ``values`` of the wrong shape, negative or not finite, or ``name`` not a string.
+    """
 
     __repr__ = compact_repr   # shapes, not values
 

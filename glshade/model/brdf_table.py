@@ -27,9 +27,30 @@ MAX_TABLE_SIZE = 2048   # bins per axis: GL_MAX_3D_TEXTURE_SIZE is at least 256,
 
 @dataclass(frozen=True, eq=False)
 class BrdfTable:
-    """values: (n_h, n_d, n_p, 3) float32 f >= 0 in 1/sr at the bin centres above (a
-    (n_h, n_d, n_p) array is grey); every axis has 2..2048 bins.  name: for titles and logs.
-    Compared by identity (the renderers cache one texture per table)."""
+    """A tabulated isotropic BRDF over Rusinkiewicz's half/difference angles.
+
+    Compared by identity (the renderers cache one texture per table).
+
+    Parameters
+    ----------
+    values : (n_h, n_d, n_p, 3) or (n_h, n_d, n_p) array_like
+        f >= 0 in 1/sr at the bin centres of the module docstring, linear RGB (stored float32;
+        a 3-D array is grey); every axis has 2..2048 bins.
+    name : str
+        For titles and logs.
+
+    Attributes
+    ----------
+    shape : tuple of int
+        (n_h, n_d, n_p) bins.
+    peak : float
+        Max f over the table and channels (1/sr).
+
+    Raises
+    ------
+    SceneError
+        ``values`` of the wrong shape, negative or not finite, or ``name`` not a string.
+    """
 
     __repr__ = compact_repr   # shapes, not values
 

@@ -20,13 +20,32 @@ DEPTH_MODES = ("standard", "reversed")
 class Camera:
     """Look-at camera, OpenGL conventions (right-handed, looks down -Z of eye space).
 
-    fov_y: full vertical field of view in degrees (perspective).
-    height: full view height in world units (orthographic).
-    near, far: clip distances along the view axis, 0 < near < far.
-    depth: "standard" (24-bit depth, window depth 0 at near, ``less`` test) or "reversed"
-    (reversed-Z: float32 depth, glClipControl ZERO_TO_ONE, window depth 1 at near and 0 at far,
-    ``greater`` test), which resolves about 1e-7 of the distance at every distance; see
-    :func:`glshade.plan.transforms.depth_step`.
+    Parameters
+    ----------
+    eye : (3,) float
+        Camera position, world units.
+    target : (3,) float
+        The point looked at, world units; must differ from ``eye``.
+    up : (3,) float
+        Up direction, world; nonzero and not parallel to ``target - eye``.
+    fov_y : float
+        Full vertical field of view in degrees, 0 < fov_y <= 179 (perspective).
+    near, far : float
+        Clip distances along the view axis in world units, 0 < near < far.
+    projection : {"perspective", "orthographic"}
+        The projection.
+    height : float
+        Full view height in world units, > 0 (orthographic).
+    depth : {"standard", "reversed"}
+        ``"standard"``: 24-bit depth, window depth 0 at near, ``less`` test.  ``"reversed"``
+        (reversed-Z): float32 depth, glClipControl ZERO_TO_ONE, window depth 1 at near and 0 at
+        far, ``greater`` test, which resolves about 1e-7 of the distance at every distance; see
+        :func:`glshade.plan.transforms.depth_step`.
+
+    Raises
+    ------
+    SceneError
+        A field out of range (the message names ``camera.<field>``).
     """
 
     eye: Vec3 = (0.0, 0.0, 3.0)

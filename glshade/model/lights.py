@@ -33,9 +33,25 @@ def _attenuation(value) -> Vec3:
 class PointLight:
     """Point light at ``position`` (world), ``att = 1/(a + b*d + c*d^2)``, d in world units.
 
-    range: None (default: the falloff never reaches 0) or r > 0 in world units: the falloff
-    is multiplied by the window ``max(1 - (d/r)^4, 0)^2`` (three.js, Filament, Godot), exactly 0
-    from d = r on, so the light costs nothing where it cannot reach."""
+    Parameters
+    ----------
+    position : (3,) float
+        World position.
+    intensity : (3,) float or float
+        Linear RGB intensity Il, >= 0 (a scalar is grey).
+    attenuation : (3,) float
+        (a, b, c) of ``att = 1/(a + b*d + c*d^2)``, >= 0, not all 0 ((1, 0, 0): no falloff;
+        (0, 0, 1): inverse-square).
+    range : float or None
+        None (default: the falloff never reaches 0) or r > 0 in world units: the falloff is
+        multiplied by the window ``max(1 - (d/r)^4, 0)^2`` (three.js, Filament, Godot), exactly 0
+        from d = r on, so the light costs nothing where it cannot reach.
+
+    Raises
+    ------
+    SceneError
+        A field out of range (the message names it).
+    """
 
     position: Vec3 = (0.0, 0.0, 5.0)
     intensity: Vec3 = (1.0, 1.0, 1.0)
@@ -57,7 +73,20 @@ class PointLight:
 @v.known_arguments
 @dataclass(frozen=True, repr=False)
 class DirectionalLight:
-    """Light from infinity; ``direction`` is the way the light travels (L = -direction)."""
+    """Light from infinity; ``direction`` is the way the light travels (L = -direction).
+
+    Parameters
+    ----------
+    direction : (3,) float
+        World direction the light travels, nonzero (stored unit length).
+    intensity : (3,) float or float
+        Linear RGB intensity Il, >= 0 (a scalar is grey).
+
+    Raises
+    ------
+    SceneError
+        A field out of range (the message names it).
+    """
 
     direction: Vec3 = (0.0, 0.0, -1.0)
     intensity: Vec3 = (1.0, 1.0, 1.0)
@@ -75,9 +104,37 @@ class DirectionalLight:
 @v.known_arguments
 @dataclass(frozen=True, repr=False)
 class SpotLight:
-    """Point light limited to a cone (OpenGL 1.x): ``spot = max(-L.D, 0)^exponent`` inside
-    ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90.  range: as for
-    :class:`PointLight` (None: unbounded)."""
+    """Point light limited to a cone (OpenGL 1.x).
+
+    ``spot = max(-L.D, 0)^exponent`` inside ``-L.D >= cos(cutoff)``, else 0.
+
+    Parameters
+    ----------
+    position : (3,) float
+        World position.
+    direction : (3,) float
+        World direction D of the cone's axis, nonzero (stored unit length).
+    intensity : (3,) float or float
+        Linear RGB intensity Il, >= 0 (a scalar is grey).
+    attenuation : (3,) float
+        (a, b, c) of ``att = 1/(a + b*d + c*d^2)``, as for :class:`PointLight`.
+    cutoff : float
+        Half-angle of the cone in degrees, 0..90.
+    exponent : float
+        Spot exponent, >= 0.
+    range : float or None
+        As for :class:`PointLight` (None: unbounded).
+
+    Attributes
+    ----------
+    cos_cutoff : float
+        ``cos(cutoff)``.
+
+    Raises
+    ------
+    SceneError
+        A field out of range (the message names it).
+    """
 
     position: Vec3 = (0.0, 0.0, 5.0)
     direction: Vec3 = (0.0, 0.0, -1.0)

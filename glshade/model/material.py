@@ -56,22 +56,38 @@ def check_brdf_parameter(name: str, value, field: str | None = None):
 class Material:
     """Phong material: ``I = ke + ka*c*Ia + sum att*spot*Il*(kd*c*max(N.L,0) + ks*S)``.
 
-    emissive, ambient, diffuse, specular: (3,) linear RGB, >= 0.
-    shininess: Phong exponent ns >= 0 (0 means S = 1 wherever N.L > 0); phong and blinn only.
-    Cook-Torrance only (``Scene.specular_model="cook-torrance"``; ks then scales F*D*G/(4 N.V)):
-    roughness: Beckmann rms slope m >= 1e-3 (ROUGHNESS_MIN; 0.1 glossy, 0.6 rough);
-    ior: index of refraction > 1 of the dielectric (1.5 glass/plastic: F0 = 0.04), which sets
-    the Fresnel term; fresnel: "exact" (unpolarised dielectric) or "schlick" (F0 from ior);
-    masking: the geometric term G, "v-cavity" (Cook-Torrance 1982, the default) or "smith"
-    (Smith's G1(L) G1(V) for the Beckmann surface, what a simulated Beckmann microsurface gives).
-    brdf: an arbitrary isotropic BRDF -- a :class:`~glshade.model.brdf_table.BrdfTable`, or
-    anything with a ``to_brdf_table()`` method returning one (``glshade.brdf``'s simulated
-    ``GonioResult`` and the ``MerlBRDF`` of ``read_merl``), converted here.  It replaces
-    diffuse and specular (and the scene's specular model) for this material:
-    each light adds ``att*spot*Il*c*pi*f(L, V)*max(N.L, 0)``; emissive and ambient still apply.
-    An :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` (e.g. a simulated anisotropic
-    ``GonioResult.anisotropic_table()``) is measured against the mesh's tangents, which every
-    mesh using it must have (``Mesh.tangents``).
+    Parameters
+    ----------
+    emissive, ambient, diffuse, specular : (3,) float or float
+        ke, ka, kd, ks: linear RGB, >= 0 (a scalar is grey).
+    shininess : float
+        Phong exponent ns >= 0 (0 means S = 1 wherever N.L > 0); phong and blinn only.
+    roughness : float
+        Cook-Torrance only (``Scene.specular_model="cook-torrance"``; ks then scales
+        F*D*G/(4 N.V)): Beckmann rms slope m >= 1e-3 (ROUGHNESS_MIN; 0.1 glossy, 0.6 rough).
+    ior : float
+        Cook-Torrance only: index of refraction > 1 of the dielectric (1.5 glass/plastic:
+        F0 = 0.04), which sets the Fresnel term.
+    fresnel : {"exact", "schlick"}
+        Cook-Torrance only: "exact" (unpolarised dielectric) or "schlick" (F0 from ior).
+    masking : {"v-cavity", "smith"}
+        Cook-Torrance only: the geometric term G, "v-cavity" (Cook-Torrance 1982, the default)
+        or "smith" (Smith's G1(L) G1(V) for the Beckmann surface, what a simulated Beckmann
+        microsurface gives).
+    brdf : BrdfTable, AnisotropicBrdfTable, object with ``to_brdf_table()``, or None
+        An arbitrary isotropic BRDF -- a :class:`~glshade.model.brdf_table.BrdfTable`, or
+        anything with a ``to_brdf_table()`` method returning one (``glshade.brdf``'s simulated
+        ``GonioResult`` and the ``MerlBRDF`` of ``read_merl``), converted here.  It replaces
+        diffuse and specular (and the scene's specular model) for this material: each light adds
+        ``att*spot*Il*c*pi*f(L, V)*max(N.L, 0)``; emissive and ambient still apply.  An
+        :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` (e.g. a simulated anisotropic
+        ``GonioResult.anisotropic_table()``) is measured against the mesh's tangents, which every
+        mesh using it must have (``Mesh.tangents``).
+
+    Raises
+    ------
+    SceneError
+        A field out of range or of the wrong kind (the message names it).
     """
 
     emissive: Vec3 = (0.0, 0.0, 0.0)

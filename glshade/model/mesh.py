@@ -102,6 +102,8 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
 class Mesh:
     """A triangle mesh with one material and an object-to-world ``model_matrix`` (4x4, affine).
 
+    Meshes compare by identity, so renderers can cache their GPU buffers.
+
     Parameters
     ----------
     positions : (N, 3) array_like
@@ -130,10 +132,18 @@ class Mesh:
         fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong shape
         are SceneErrors naming ``tangents``.
 
-    Attributes beyond the parameters: ``normals_source`` (which normals were used) and
-    ``vertex_source`` ((N,) int64: the given vertex each stored vertex came from, where the
-    crease split duplicated vertices; None otherwise), so warnings number vertices as given.
-    Meshes compare by identity, so renderers can cache their GPU buffers.
+    Attributes
+    ----------
+    normals_source : str
+        Which normals were used: "given", "area-weighted" or "area-weighted, crease A°".
+    vertex_source : (N,) numpy.ndarray of int64 or None
+        The given vertex each stored vertex came from, where the crease split duplicated
+        vertices; None otherwise, so warnings number vertices as given.
+
+    Raises
+    ------
+    SceneError
+        Invalid geometry or a field of the wrong shape (the message names the field).
     """
 
     positions: np.ndarray

@@ -80,10 +80,32 @@ def kind_terms(kind: str, colour) -> dict:
 
 
 def preset(name: str, colour=None, **overrides) -> Material:
-    """The :class:`Material` of preset ``name`` (see :data:`PRESETS`; ``glshade presets``
-    lists them), optionally recoloured (``colour``: a name from :data:`COLOURS` or (3,) linear
-    RGB) and with fields overridden: ``gs.preset("gold", shininess=80)``.  An unknown name
-    raises :class:`SceneError` listing the choices, with the closest one."""
+    """The :class:`Material` of preset ``name``, optionally recoloured and with fields overridden.
+
+    Parameters
+    ----------
+    name : str
+        A preset of :data:`PRESETS` (``glshade presets`` lists them).
+    colour : str, (3,) float or None
+        A name from :data:`COLOURS` or (3,) linear RGB; None: the preset's own colour.
+    **overrides
+        :class:`Material` fields replacing the preset's (not ``brdf``, which would replace the
+        terms the preset sets).
+
+    Returns
+    -------
+    Material
+
+    Raises
+    ------
+    SceneError
+        An unknown name or colour (listing the choices, with the closest one), or a ``brdf``
+        override.
+
+    Examples
+    --------
+    >>> gold = gs.preset("gold", shininess=80)
+    """
     kind, default = PRESETS[choice(name, "preset", tuple(PRESETS))]
     if overrides.get("brdf") is not None:   # the scene file's rule too (io.scenemesh)
         raise SceneError(f"brdf: cannot be combined with preset {name!r}: a brdf replaces the "

@@ -20,7 +20,24 @@ def _creation():
 
 def icosphere(subdivisions: int = 3, radius: float = 1.0, material: Material | None = None,
               **kwargs) -> Mesh:
-    """Subdivided icosahedron, 20 * 4**subdivisions faces, radial unit normals."""
+    """Subdivided icosahedron, 20 * 4**subdivisions faces, radial unit normals.
+
+    Parameters
+    ----------
+    subdivisions : int
+        Times each triangle is split into 4, >= 0.
+    radius : float
+        Radius in object units.
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Other :class:`Mesh` fields (``name``, ``model_matrix``, ``colors``, ...).
+
+    Returns
+    -------
+    Mesh
+        Float64 positions and normals, object space, centred at the origin.
+    """
     tm = _creation().icosphere(subdivisions=subdivisions, radius=radius)
     kwargs.setdefault("name", f"icosphere{subdivisions}")
     return _smooth(tm.vertices, tm.faces, tm.vertices / radius, material, **kwargs)
@@ -28,7 +45,26 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0, material: Material | N
 
 def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
               material: Material | None = None, **kwargs) -> Mesh:
-    """Latitude-longitude sphere with radial unit normals."""
+    """Latitude-longitude sphere with radial unit normals.
+
+    Parameters
+    ----------
+    segments : int
+        Divisions around the z axis (longitude).
+    rings : int
+        Divisions from pole to pole (latitude).
+    radius : float
+        Radius in object units.
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Other :class:`Mesh` fields (``name``, ``model_matrix``, ``colors``, ...).
+
+    Returns
+    -------
+    Mesh
+        Float64 positions and normals, object space, centred at the origin.
+    """
     tm = _creation().uv_sphere(radius=radius, count=[rings, segments])
     tm.merge_vertices()
     kwargs.setdefault("name", "uv_sphere")
@@ -37,7 +73,28 @@ def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
 
 def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections: int = 48,
           minor_sections: int = 24, material: Material | None = None, **kwargs) -> Mesh:
-    """Torus around the z axis with analytic unit normals."""
+    """Torus around the z axis with analytic unit normals.
+
+    Parameters
+    ----------
+    major_radius : float
+        Distance from the z axis to the centre of the tube, object units.
+    minor_radius : float
+        Radius of the tube, object units.
+    major_sections : int
+        Divisions around the z axis.
+    minor_sections : int
+        Divisions around the tube.
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Other :class:`Mesh` fields (``name``, ``model_matrix``, ``colors``, ...).
+
+    Returns
+    -------
+    Mesh
+        Float64 positions and normals, object space, centred at the origin.
+    """
     tm = _creation().torus(major_radius, minor_radius, major_sections, minor_sections)
     p = np.asarray(tm.vertices, dtype=np.float64)
     ring = p.copy()
@@ -49,14 +106,46 @@ def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections:
 
 
 def cube(size: float = 1.0, material: Material | None = None, **kwargs) -> Mesh:
-    """Axis-aligned cube of edge ``size`` centred at the origin, 12 faces, face normals."""
+    """Axis-aligned cube of edge ``size`` centred at the origin, 12 faces, face normals.
+
+    Parameters
+    ----------
+    size : float
+        Edge length, object units.
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Other :class:`Mesh` fields (``name``, ``model_matrix``, ``colors``, ...).
+
+    Returns
+    -------
+    Mesh
+        36 vertices (none shared between faces), one normal per face.
+    """
     kwargs.setdefault("name", "cube")
     return _faceted(_creation().box(extents=(size, size, size)), material, **kwargs)
 
 
 def plane(size: float = 2.0, divisions: int = 1, material: Material | None = None,
           **kwargs) -> Mesh:
-    """Square in the z = 0 plane facing +z, split into divisions^2 quads."""
+    """Square in the z = 0 plane facing +z, split into divisions^2 quads.
+
+    Parameters
+    ----------
+    size : float
+        Edge length, object units, centred at the origin.
+    divisions : int
+        Quads per edge, >= 1 (2 * divisions^2 triangles).
+    material : Material or None
+        None: ``Material()``.
+    **kwargs
+        Other :class:`Mesh` fields (``name``, ``model_matrix``, ``colors``, ...).
+
+    Returns
+    -------
+    Mesh
+        (divisions + 1)^2 vertices, every normal +z.
+    """
     t = np.linspace(-size / 2, size / 2, divisions + 1)
     x, y = np.meshgrid(t, t)
     pos = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)

@@ -39,13 +39,36 @@ def _as_tuple(value, single, name: str) -> tuple:
 class Scene:
     """Meshes, lights and a camera.
 
-    ambient: (3,) scene ambient intensity Ia.  background: (3,) linear RGB of uncovered pixels.
-    specular_model: "phong" (R.V), "blinn" (N.H) or "cook-torrance" (Beckmann, Fresnel, G;
-    the materials' roughness, ior and fresnel).
-    two_sided: light back faces with the normal flipped toward the viewer.
-    camera: None (the default) frames the meshes exactly as a scene file without a camera
-    does: ``Camera.fit(meshes, aspect=width / height)`` at the size it is rendered at
-    (:meth:`framed`); ``camera_fitted`` then says so.  Without meshes: ``Camera()``.
+    Parameters
+    ----------
+    meshes : sequence of Mesh
+        What is drawn (stored as a tuple).
+    lights : sequence of PointLight, DirectionalLight or SpotLight
+        The lights, in order (stored as a tuple).
+    camera : Camera or None
+        None (the default) frames the meshes exactly as a scene file without a camera does:
+        ``Camera.fit(meshes, aspect=width / height)`` at the size it is rendered at
+        (:meth:`framed`); ``camera_fitted`` then says so.  Without meshes: ``Camera()``.
+    ambient : (3,) float or float
+        Scene ambient intensity Ia, linear RGB, >= 0 (a scalar is grey).
+    background : (3,) float or float
+        Linear RGB of uncovered pixels, >= 0.
+    specular_model : {"phong", "blinn", "cook-torrance"}
+        "phong" (R.V), "blinn" (N.H) or "cook-torrance" (Beckmann, Fresnel, G; the materials'
+        roughness, ior and fresnel).
+    two_sided : bool
+        Light back faces with the normal flipped toward the viewer.
+
+    Attributes
+    ----------
+    camera_fitted : bool
+        True when ``camera`` was None and the camera is fitted to the meshes.
+
+    Raises
+    ------
+    SceneError
+        A field of the wrong kind or out of range, e.g. ``meshes[i].tangents`` for a mesh with
+        an anisotropic BRDF and no tangents (the message names the field).
     """
 
     meshes: Sequence = ()

@@ -19,25 +19,46 @@ NO_ATTENUATION = (1.0, 0.0, 0.0)
 
 @dataclass(frozen=True)
 class VariantKey:
-    """Features one mesh draw uses.
+    """Features one mesh draw uses: the key of a compiled GL program.
 
-    shading: "flat" | "gouraud" | "phong"; specular_model: "phong" | "blinn" | "cook-torrance".
-    fresnel: "exact" | "schlick" for cook-torrance, "" for the other models (so materials that
-    differ only in an unused Fresnel choice share a program).
-    n_directional, n_point, n_spot: light counts.  attenuated: some point/spot light has
-    attenuation other than (1, 0, 0).  ranged: some point/spot light has a ``range`` (the
-    range window is compiled in; off, the program is exactly the unranged one).  specular: ks > 0
-    and some light present.  emissive: ke > 0.  two_sided: back faces lit with a flipped normal.
-    shininess_zero: ns == 0 (no pow; phong and blinn only, never set for cook-torrance, which does
-    not use ns).
-    vertex_colors: the mesh has per-vertex colours other than all ones.
-    brdf_table: the material has a tabulated BRDF (``Material.brdf``), which replaces the
-    diffuse and specular terms (specular and shininess_zero are then False, fresnel "").
-    masking: Cook-Torrance's G, "v-cavity" | "smith" ("" for the other models, like fresnel).
-    brdf_aniso: the table is anisotropic (``AnisotropicBrdfTable``; brdf_table is then True
-    too): the mesh's tangents are a vertex attribute and the lookup is 4-D.
-    tiled: the fragment stage sums only its screen tile's point and spot lights
-    (glshade.plan.tiles; the light counts stay the block's sizes).
+    Parameters
+    ----------
+    shading : {"flat", "gouraud", "phong"}
+        Where lighting runs.
+    specular_model : {"phong", "blinn", "cook-torrance"}
+        The scene's specular model.
+    fresnel : {"exact", "schlick", ""}
+        For cook-torrance; "" for the other models (so materials that differ only in an unused
+        Fresnel choice share a program).
+    n_directional, n_point, n_spot : int
+        Light counts.
+    attenuated : bool
+        Some point/spot light has attenuation other than (1, 0, 0).
+    ranged : bool
+        Some point/spot light has a ``range`` (the range window is compiled in; off, the
+        program is exactly the unranged one).
+    specular : bool
+        ks > 0 and some light present.
+    emissive : bool
+        ke > 0.
+    two_sided : bool
+        Back faces lit with a flipped normal.
+    shininess_zero : bool
+        ns == 0 (no pow; phong and blinn only, never set for cook-torrance, which does not use
+        ns).
+    vertex_colors : bool
+        The mesh has per-vertex colours other than all ones.
+    brdf_table : bool
+        The material has a tabulated BRDF (``Material.brdf``), which replaces the diffuse and
+        specular terms (specular and shininess_zero are then False, fresnel "").
+    masking : {"v-cavity", "smith", ""}
+        Cook-Torrance's G ("" for the other models, like fresnel).
+    brdf_aniso : bool
+        The table is anisotropic (``AnisotropicBrdfTable``; brdf_table is then True too): the
+        mesh's tangents are a vertex attribute and the lookup is 4-D.
+    tiled : bool
+        The fragment stage sums only its screen tile's point and spot lights
+        (glshade.plan.tiles; the light counts stay the block's sizes).
     """
 
     shading: str
@@ -88,8 +109,29 @@ class VariantKey:
 
 
 def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
-    """The key for drawing ``mesh`` of ``scene`` with ``shading``, lit by ``lights`` (default:
-    all the scene's lights; the renderers pass those that can reach the mesh)."""
+    """The key for drawing ``mesh`` of ``scene`` with ``shading``.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene (its specular model, two-sidedness and lights).
+    mesh : Mesh
+        The mesh drawn (its material and vertex colours).
+    shading : {"flat", "gouraud", "phong"}
+        Where lighting runs.
+    lights : sequence of lights or None
+        The lights of the draw; None: all the scene's lights (the renderers pass those that
+        can reach the mesh).
+
+    Returns
+    -------
+    VariantKey
+
+    Raises
+    ------
+    SceneError
+        An unknown ``shading``.
+    """
     choice(shading, "shading", SHADINGS)
     m = mesh.material
     lights = scene.lights if lights is None else tuple(lights)

@@ -57,12 +57,16 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
     """Fragments of triangles ``faces`` (F, 3) over vertices with clip coordinates (V, 4);
     ``cull`` "back" / "front" drops clockwise / counter-clockwise triangles as GL does;
     ``depth`` is the camera's depth mode ("reversed": ZERO_TO_ONE clip volume and window z)."""
+    # 1. Clip against the near and far planes (new triangles keep weights to their face).
     zero_to_one = depth == "reversed"
     tri_clip, weights, face_id = clip_triangles(clip[faces], zero_to_one)
     width, height = size
+    # 2. Window coordinates in float32, as GL computes them.
     win = window_coordinates(tri_clip, width, height, zero_to_one)
+    # 3. Rasterise in chunks of about _CHUNK_CANDIDATES candidate pixels (bounded memory).
     parts = [_raster_chunk(win, tri_clip[..., 3], weights, face_id, sl, width, height, cull)
              for sl in _chunks(win, width, height)]
+    # 4. Concatenate the chunks' fragments (an empty set when nothing is left).
     if not parts:
         empty = np.zeros(0, np.int64)
         return Fragments(empty, empty, np.zeros((0, 3)), np.zeros(0), np.zeros(0, bool),
@@ -157,9 +161,12 @@ def _chunks(win, width, height):
 
 
 def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
+    """The fields of :class:`Fragments` (in order) for the triangles ``sl`` of ``win``."""
+    # 1. This chunk's triangles; vertices snapped to 1/256 px.
     win, clip_w, weights, face_id = win[sl], clip_w[sl], weights[sl], face_id[sl]
     fixed = np.rint(win[..., :2] * np.float32(SUBPIXEL)).astype(np.int64)
     X, Y = fixed[..., 0], fixed[..., 1]
+    # 2. Winding from the snapped signed area: facing, then one winding for all.
     area = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
     front = area < 0   # clockwise in the flipped framebuffer = counter-clockwise in the image
     # make every triangle counter-clockwise in window coordinates (swap vertices 1 and 2)
@@ -169,16 +176,19 @@ def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
         return np.take_along_axis(a, order.reshape(order.shape + (1,) * (a.ndim - 2)), axis=1)
 
     X, Y, win, clip_w, weights = take(X), take(Y), take(win), take(clip_w), take(weights)
+    # 3. Cull zero-area and culled triangles; the pixel-centre bounding box of the others.
     live = (area != 0) & {"none": True, "back": front, "front": ~front}[cull]
     x0, x1 = _pixel_ranges(X.min(1), X.max(1), width)
     y0, y1 = _pixel_ranges(Y.min(1), Y.max(1), height)
     w_box = np.where(live, np.maximum(x1 - x0 + 1, 0), 0)
     h_box = np.where(live, np.maximum(y1 - y0 + 1, 0), 0)
+    # 4. One candidate per (triangle, pixel of its box): triangle index and pixel (px, py).
     counts = w_box * h_box
     tri = np.repeat(np.arange(len(counts)), counts)
     local = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
     px = x0[tri] + local % w_box[tri]
     py = y0[tri] + local // w_box[tri]
+    # 5. Integer edge functions at the pixel centres, with the left / bottom tie rule.
     cx, cy = px * SUBPIXEL + SUBPIXEL // 2, py * SUBPIXEL + SUBPIXEL // 2
     inside = np.ones(len(tri), dtype=bool)
     dist = np.empty((len(tri), 3))  # signed distance to each edge, in 1/256 px (inside > 0)
@@ -189,10 +199,12 @@ def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
         e = dx[tri] * (cy - Y[tri, i]) - dy[tri] * (cx - X[tri, i])
         inside &= (e > 0) | ((e == 0) & tie_ok[tri])
         dist[:, i] = e / np.hypot(dx, dy)[tri]
+    # 6. Centres within 1/256 px of an edge: covered ones are near_edge, uncovered ones misses.
     close = np.abs(dist).min(axis=1) < 1.0
     miss = ~inside & close & (dist > -1.0).all(axis=1)
     pixel_all = py * width + px
     z_miss = _depth(win, tri[miss], px[miss], py[miss])
+    # 7. Covered samples: perspective-correct barycentrics of the original face, screen-linear z.
     tri, px, py, close = tri[inside], px[inside], py[inside], close[inside]
     bary_screen = _screen_barycentrics(win[tri].astype(np.float64), px + 0.5, py + 0.5)
     q = bary_screen / clip_w[tri].astype(np.float64)

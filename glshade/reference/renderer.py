@@ -42,10 +42,35 @@ def render_reference(scene: Scene, shading: ShadingChoice = "phong",
                      light_threshold: float = LIGHT_THRESHOLD_LEVELS, max_error: float = 1.0,
                      dtype: str = "float32", srgb: bool = False, light_lists: str = "auto",
                      options: RenderOptions | None = None) -> Frame:
-    """Render ``scene`` in NumPy at ``size`` (width, height); the keywords (the fields of
-    :class:`glshade.RenderOptions`, or ``options`` giving them all), conventions and outputs
-    are those of :meth:`glshade.Renderer.render`, with the same draw plan (lights, culling,
-    variant keys).  A uint8 frame is the float frame quantised by :meth:`Frame.to_uint8`."""
+    """Render ``scene`` in NumPy (float64, GL's rasterisation rules) and return a :class:`Frame`.
+
+    The conventions and outputs are those of :meth:`glshade.Renderer.render`, with the same
+    draw plan (lights, culling, variant keys).  A uint8 frame is the float frame quantised by
+    :meth:`Frame.to_uint8`.
+
+    Parameters
+    ----------
+    scene : Scene
+        What to draw.
+    shading : {"phong", "gouraud", "flat", "auto", "adaptive"}
+        Where lighting runs.
+    size : (width, height) or int
+        Image size in pixels (N means N x N).
+    depth, cull, specialize, light_threshold, max_error, dtype, srgb, light_lists :
+        The fields of :class:`glshade.RenderOptions`, as for :meth:`glshade.Renderer.render`.
+    options : RenderOptions or None
+        All of them at once (then the other keywords are ignored).
+
+    Returns
+    -------
+    Frame
+        Its ``ambiguous`` marks the pixels where float32 GL may legitimately differ.
+
+    Raises
+    ------
+    SceneError
+        A bad ``size`` or option.
+    """
     if options is None:
         options = RenderOptions(shading=shading, depth=depth, cull=cull, specialize=specialize,
                                 light_threshold=light_threshold, max_error=max_error,

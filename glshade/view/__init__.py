@@ -17,7 +17,29 @@ import types
 
 
 def view(scene, *args, **kwargs):
-    """``gs.view(scene)``: see :func:`glshade.view.notebook.view`."""
+    """``gs.view(scene)``: the `glshade view` page of ``scene`` in a notebook.
+
+    Gouraud | Phong | |Gouraud - Phong| with the live controls; see
+    :func:`glshade.view.notebook.view`.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene shown.
+    *args, **kwargs
+        ``size``, (width, height) of each panel in pixels (default (320, 200)), and ``title``,
+        the page's title, as for :func:`glshade.view.notebook.view`.
+
+    Returns
+    -------
+    IPython.display.HTML
+        An iframe of the exported page; show it as a cell's last expression.
+
+    Raises
+    ------
+    NotebookError
+        IPython is missing, or ``scene`` is not a Scene.
+    """
     from glshade.view.notebook import view as notebook_view
 
     return notebook_view(scene, *args, **kwargs)

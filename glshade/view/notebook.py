@@ -25,11 +25,30 @@ def iframe_html(page: str, width: int, height: int) -> str:
 
 
 def view(scene: Scene, size=DEFAULT_SIZE, title: str = "glshade view"):
-    """An ``IPython.display.HTML`` iframe showing the exported `glshade view` page of ``scene``:
-    Gouraud | Phong | |Gouraud - Phong| with the live controls; ``size`` = (width, height) of
-    each panel in pixels.  The page is the one ``glshade view --export`` writes, so the
-    notebook needs no server and the page no network.  Show it by making it a cell's last
-    expression, or pass it to ``IPython.display.display``."""
+    """An ``IPython.display.HTML`` iframe showing the exported `glshade view` page of ``scene``.
+
+    Gouraud | Phong | |Gouraud - Phong| with the live controls.  The page is the one
+    ``glshade view --export`` writes, so the notebook needs no server and the page no network.
+    Show it by making it a cell's last expression, or pass it to ``IPython.display.display``.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene shown.
+    size : (width, height)
+        Each panel's size in pixels.
+    title : str
+        The page's title.
+
+    Returns
+    -------
+    IPython.display.HTML
+
+    Raises
+    ------
+    NotebookError
+        IPython is missing, or ``scene`` is not a Scene.
+    """
     try:
         from IPython.display import HTML
     except ImportError:
