@@ -26,10 +26,42 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
+from glshade.model.converted import REQUIRED, Converted
 from glshade.model.errors import SceneError
+from glshade.typing import Float32Array
 
 MAX_ANISO_NODES = 45     # n * n <= 2048: the texture's depth (GL_MAX_3D_TEXTURE_SIZE, llvmpipe)
+
+
+def _checked(values: npt.ArrayLike, field: str) -> Float32Array:
+    """``values`` as a read-only, C-contiguous float32 table, or SceneError naming ``field``."""
+    shape = np.shape(values)
+    if len(shape) not in (4, 5) or len(set(shape[:4])) != 1 or \
+            (len(shape) == 5 and shape[4] != 3):
+        raise SceneError(f"{field}: expected shape (n, n, n, n, 3) for an anisotropic "
+                         f"table, got {shape}")
+    if not 2 <= shape[0] <= MAX_ANISO_NODES:
+        raise SceneError(f"{field}: an anisotropic table needs 2..{MAX_ANISO_NODES} nodes "
+                         f"per axis (n * n texture layers <= 2048), got {shape[0]}")
+    try:
+        with np.errstate(over="ignore"):
+            arr = np.array(values, dtype=np.float32)
+    except (TypeError, ValueError):
+        raise SceneError(f"{field}: expected an array of numbers, got "
+                         f"{type(values).__name__}") from None
+    if arr.ndim == 4:
+        arr = np.repeat(arr[..., None], 3, axis=4)
+    bad = np.count_nonzero(~np.isfinite(arr))
+    if bad:
+        raise SceneError(f"{field}: {bad} values are NaN or infinite (in float32); "
+                         "a BRDF table must be finite")
+    if arr.min() < 0:
+        raise SceneError(f"{field}: must be >= 0 (1/sr), got minimum {arr.min():g}")
+    arr = np.ascontiguousarray(arr)
+    arr.setflags(write=False)
+    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,11 +70,11 @@ class AnisotropicBrdfTable:
     is grey); 2 <= n <= 45.  name: for titles and logs.  Compared by identity (the renderers
     cache one texture per table)."""
 
-    values: np.ndarray
+    values: Converted[npt.ArrayLike, Float32Array] = Converted(REQUIRED, _checked,
+                                                               path="brdf.values")
     name: str = "anisotropic table"
 
-    def __post_init__(self):
-        object.__setattr__(self, "values", _checked(self.values))
+    def __post_init__(self) -> None:
         if not isinstance(self.name, str):
             raise SceneError(f"brdf.name: expected a string, got {type(self.name).__name__}")
 
@@ -80,30 +112,3 @@ def node_directions(n: int) -> np.ndarray:
     s = np.sqrt(2.0 - r2)
     return np.stack([a * s, b * s, 1.0 - r2], axis=-1)
 
-
-def _checked(values) -> np.ndarray:
-    shape = np.shape(values)
-    if len(shape) not in (4, 5) or len(set(shape[:4])) != 1 or \
-            (len(shape) == 5 and shape[4] != 3):
-        raise SceneError(f"brdf.values: expected shape (n, n, n, n, 3) for an anisotropic "
-                         f"table, got {shape}")
-    if not 2 <= shape[0] <= MAX_ANISO_NODES:
-        raise SceneError(f"brdf.values: an anisotropic table needs 2..{MAX_ANISO_NODES} nodes "
-                         f"per axis (n * n texture layers <= 2048), got {shape[0]}")
-    try:
-        with np.errstate(over="ignore"):
-            arr = np.array(values, dtype=np.float32)
-    except (TypeError, ValueError):
-        raise SceneError(f"brdf.values: expected an array of numbers, got "
-                         f"{type(values).__name__}") from None
-    if arr.ndim == 4:
-        arr = np.repeat(arr[..., None], 3, axis=4)
-    bad = np.count_nonzero(~np.isfinite(arr))
-    if bad:
-        raise SceneError(f"brdf.values: {bad} values are NaN or infinite (in float32); "
-                         "a BRDF table must be finite")
-    if arr.min() < 0:
-        raise SceneError(f"brdf.values: must be >= 0 (1/sr), got minimum {arr.min():g}")
-    arr = np.ascontiguousarray(arr)
-    arr.setflags(write=False)
-    return arr

@@ -18,10 +18,41 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
+from glshade.model.converted import REQUIRED, Converted
 from glshade.model.errors import SceneError
+from glshade.typing import Float32Array
 
 MAX_TABLE_SIZE = 2048   # bins per axis: GL_MAX_3D_TEXTURE_SIZE is at least 256, llvmpipe 2048
+
+
+def _checked_values(values: npt.ArrayLike, field: str) -> Float32Array:
+    """``values`` as a read-only, C-contiguous float32 table, or SceneError naming ``field``."""
+    try:
+        with np.errstate(over="ignore"):      # beyond float32 becomes inf, reported below
+            arr = np.array(values, dtype=np.float32)
+    except (TypeError, ValueError):
+        raise SceneError(f"{field}: expected an array of numbers, got "
+                         f"{type(values).__name__}") from None
+    if arr.ndim == 3:
+        arr = np.repeat(arr[..., None], 3, axis=3)
+    if arr.ndim != 4 or arr.shape[3] != 3:
+        raise SceneError(f"{field}: expected shape (n_theta_h, n_theta_d, n_phi_d, 3), got "
+                         f"{arr.shape}")
+    if not all(2 <= n <= MAX_TABLE_SIZE for n in arr.shape[:3]):
+        raise SceneError(f"{field}: every axis needs 2..{MAX_TABLE_SIZE} bins, got "
+                         f"{arr.shape[:3]}")
+    bad = np.count_nonzero(~np.isfinite(arr))
+    if bad:
+        raise SceneError(f"{field}: {bad} values are NaN or infinite (in float32); "
+                         "a BRDF table must be finite")
+    if arr.min() < 0:
+        raise SceneError(f"{field}: must be >= 0 (1/sr), got minimum {arr.min():g}; "
+                         "mark bins without data as 0")
+    arr = np.ascontiguousarray(arr)
+    arr.setflags(write=False)
+    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,11 +61,11 @@ class BrdfTable:
     (n_h, n_d, n_p) array is grey); every axis has 2..2048 bins.  name: for titles and logs.
     Compared by identity (the renderers cache one texture per table)."""
 
-    values: np.ndarray
+    values: Converted[npt.ArrayLike, Float32Array] = Converted(REQUIRED, _checked_values,
+                                                               path="brdf.values")
     name: str = "table"
 
-    def __post_init__(self):
-        object.__setattr__(self, "values", _checked_values(self.values))
+    def __post_init__(self) -> None:
         if not isinstance(self.name, str):
             raise SceneError(f"brdf.name: expected a string, got {type(self.name).__name__}")
 
@@ -79,29 +110,3 @@ def fill_missing(values, valid) -> np.ndarray:
     has_any = valid.any(axis=1, keepdims=True)
     return np.where(has_any[..., None], filled, 0.0)
 
-
-def _checked_values(values) -> np.ndarray:
-    try:
-        with np.errstate(over="ignore"):      # beyond float32 becomes inf, reported below
-            arr = np.array(values, dtype=np.float32)
-    except (TypeError, ValueError):
-        raise SceneError(f"brdf.values: expected an array of numbers, got "
-                         f"{type(values).__name__}") from None
-    if arr.ndim == 3:
-        arr = np.repeat(arr[..., None], 3, axis=3)
-    if arr.ndim != 4 or arr.shape[3] != 3:
-        raise SceneError(f"brdf.values: expected shape (n_theta_h, n_theta_d, n_phi_d, 3), got "
-                         f"{arr.shape}")
-    if not all(2 <= n <= MAX_TABLE_SIZE for n in arr.shape[:3]):
-        raise SceneError(f"brdf.values: every axis needs 2..{MAX_TABLE_SIZE} bins, got "
-                         f"{arr.shape[:3]}")
-    bad = np.count_nonzero(~np.isfinite(arr))
-    if bad:
-        raise SceneError(f"brdf.values: {bad} values are NaN or infinite (in float32); "
-                         "a BRDF table must be finite")
-    if arr.min() < 0:
-        raise SceneError(f"brdf.values: must be >= 0 (1/sr), got minimum {arr.min():g}; "
-                         "mark bins without data as 0")
-    arr = np.ascontiguousarray(arr)
-    arr.setflags(write=False)
-    return arr

@@ -2,17 +2,23 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from glshade.model import validate as v
+from glshade.model.converted import Converted
 from glshade.model.errors import SceneError
-from glshade.model.material import Vec3
 from glshade.model.reprs import num, vec
+from glshade.typing import DepthMode, Float64Array, Projection, Vec3, Vec3Like
 
-PROJECTIONS = ("perspective", "orthographic")
-DEPTH_MODES = ("standard", "reversed")
+if TYPE_CHECKING:
+    from glshade.model.mesh import Mesh
+
+PROJECTIONS: tuple[Projection, ...] = ("perspective", "orthographic")
+DEPTH_MODES: tuple[DepthMode, ...] = ("standard", "reversed")
 
 
 @v.known_arguments
@@ -29,20 +35,24 @@ class Camera:
     :func:`glshade.plan.transforms.depth_step`.
     """
 
-    eye: Vec3 = (0.0, 0.0, 3.0)
-    target: Vec3 = (0.0, 0.0, 0.0)
-    up: Vec3 = (0.0, 1.0, 0.0)
-    fov_y: float = 45.0
-    near: float = 0.1
-    far: float = 100.0
-    projection: str = "perspective"
-    height: float = 2.0
-    depth: str = "standard"
+    eye: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, 3.0), v.point, path="camera.eye")
+    target: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, 0.0), v.point,
+                                                  path="camera.target")
+    up: Converted[Vec3Like, Vec3] = Converted((0.0, 1.0, 0.0), v.point, path="camera.up")
+    fov_y: Converted[float, float] = Converted(
+        45.0, v.bounded(minimum=0.0, strict_min=True, maximum=179.0), path="camera.fov_y")
+    near: Converted[float, float] = Converted(
+        0.1, v.bounded(minimum=0.0, strict_min=True), path="camera.near")
+    far: Converted[float, float] = Converted(100.0, v.bounded(), path="camera.far")
+    projection: Converted[Projection, Projection] = Converted(
+        "perspective", v.one_of(PROJECTIONS), path="camera.projection")
+    height: Converted[float, float] = Converted(
+        2.0, v.bounded(minimum=0.0, strict_min=True), path="camera.height")
+    depth: Converted[DepthMode, DepthMode] = Converted(
+        "standard", v.one_of(DEPTH_MODES), path="camera.depth")
 
-    def __post_init__(self):
-        for name in ("eye", "target", "up"):
-            object.__setattr__(self, name, v.vec3(getattr(self, name), f"camera.{name}"))
-        fwd = [t - e for t, e in zip(self.target, self.eye)]
+    def __post_init__(self) -> None:
+        fwd = [t - e for t, e in zip(self.target, self.eye, strict=True)]
         if not any(fwd):
             raise SceneError("camera.target: equals camera.eye; the camera needs a direction")
         cross = (fwd[1] * self.up[2] - fwd[2] * self.up[1],
@@ -52,19 +62,8 @@ class Camera:
         if size == 0 or math.sqrt(sum(x * x for x in cross)) <= 1e-9 * size:
             raise SceneError("camera.up: is zero or parallel to the view direction; "
                              "choose an up vector that is not along target - eye")
-        v.choice(self.projection, "camera.projection", PROJECTIONS)
-        v.choice(self.depth, "camera.depth", DEPTH_MODES)
-        object.__setattr__(self, "fov_y", v.finite_float(self.fov_y, "camera.fov_y",
-                                                         minimum=0.0, strict_min=True,
-                                                         maximum=179.0))
-        object.__setattr__(self, "near", v.finite_float(self.near, "camera.near",
-                                                        minimum=0.0, strict_min=True))
-        object.__setattr__(self, "far", v.finite_float(self.far, "camera.far"))
         if not self.far > self.near:
             raise SceneError(f"camera.far: must be > near ({self.near:g}), got {self.far:g}")
-        object.__setattr__(self, "height", v.finite_float(self.height, "camera.height",
-                                                          minimum=0.0, strict_min=True))
-
 
     def __repr__(self) -> str:
         lens = f"fov_y {num(self.fov_y)}°" if self.projection == "perspective" else \
@@ -74,9 +73,10 @@ class Camera:
                 f"{num(self.far)}{', reversed-Z' if self.depth == 'reversed' else ''})")
 
     @classmethod
-    def fit(cls, meshes, direction=(0.0, 0.0, -1.0), fov_y: float = 45.0, margin: float = 0.1,
-            *, projection: str = "perspective", up=(0.0, 1.0, 0.0),
-            aspect: float = 1.0, depth: str = "standard") -> "Camera":
+    def fit(cls, meshes: Mesh | Sequence[Mesh], direction: Vec3Like = (0.0, 0.0, -1.0),
+            fov_y: float = 45.0, margin: float = 0.1, *,
+            projection: Projection = "perspective", up: Vec3Like = (0.0, 1.0, 0.0),
+            aspect: float = 1.0, depth: DepthMode = "standard") -> Camera:
         """A camera looking along ``direction`` (world, eye -> target) that frames every mesh.
 
         The world bounding boxes of ``meshes`` (a Mesh or a sequence) fit inside the view with
@@ -111,19 +111,24 @@ class Camera:
         far = 1.01 * float(along.max()) + 1e-6 * radius
         near = max(0.99 * float(along.min()), 1e-6 * far)
         eye = target - dist * basis[2]
-        return cls(eye=tuple(eye), target=tuple(target), up=tuple(basis[1]), fov_y=fov_y,
+        return cls(eye=eye, target=target, up=basis[1], fov_y=fov_y,
                    near=near, far=far, projection=projection, height=height, depth=depth)
 
 
-def world_corners(meshes) -> np.ndarray:
+def world_corners(meshes: Mesh | Sequence[Mesh]) -> Float64Array:
     """(8 * len(meshes), 3) world-space corners of each mesh's transformed bounding box."""
-    meshes = [meshes] if hasattr(meshes, "local_corners") else list(meshes)
-    if not meshes:
+    if hasattr(meshes, "local_corners"):
+        items = [cast("Mesh", meshes)]
+    else:
+        items = list(meshes)
+    if not items:
         raise SceneError("meshes: nothing to frame (no meshes)")
     out = []
-    for m in meshes:
+    for m in items:
         local = m.local_corners + m.origin
-        out.append(local @ m.model_matrix[:3, :3].T + m.model_matrix[:3, 3])
+        matrix = m.model_matrix
+        assert matrix is not None  # Mesh fills it in (the identity by default)
+        out.append(local @ matrix[:3, :3].T + matrix[:3, 3])
     return np.concatenate(out)
 
 
@@ -147,4 +152,4 @@ def orbit(camera: Camera, degrees: float) -> Camera:
     rot = np.eye(3) + math.sin(a) * k + (1 - math.cos(a)) * (k @ k)
     target = np.asarray(camera.target, float)
     eye = target + rot @ (np.asarray(camera.eye, float) - target)
-    return replace(camera, eye=tuple(float(x) for x in eye))
+    return replace(camera, eye=eye)

@@ -6,27 +6,38 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Optional, Union
+from typing import TypeAlias
 
 from glshade.model import validate as v
+from glshade.model.converted import Converted
 from glshade.model.errors import SceneError
-from glshade.model.material import Vec3
 from glshade.model.reprs import num, vec
+from glshade.typing import ColorLike, Vec3, Vec3Like
 
 
-def _range(value) -> Optional[float]:
+def _range(value: float | None, field: str) -> float | None:
     """None (no range: today's unbounded falloff) or a finite distance > 0 in world units."""
     if value is None:
         return None
-    return v.finite_float(value, "range", minimum=0.0, strict_min=True)
+    return v.finite_float(value, field, minimum=0.0, strict_min=True)
 
 
-def _attenuation(value) -> Vec3:
-    att = v.vec3(value, "attenuation", nonnegative=True)
+def _attenuation(value: Vec3Like, field: str) -> Vec3:
+    att = v.vec3(value, field, nonnegative=True)
     if not any(att):
-        raise SceneError("attenuation: all three terms are 0; use (1, 0, 0) for no falloff "
+        raise SceneError(f"{field}: all three terms are 0; use (1, 0, 0) for no falloff "
                          "or (0, 0, 1) for inverse-square")
     return att
+
+
+def _unit_direction(value: Vec3Like, name: str) -> Vec3:
+    d = v.vec3(value, name, nonzero=True)
+    scale = max(abs(x) for x in d)
+    x, y, z = (c / scale for c in d)
+    n = math.sqrt(x * x + y * y + z * z)
+    if not (n > 0 and math.isfinite(n)):
+        raise SceneError(f"{name}: cannot be normalised, got {(x, y, z)}")
+    return x / n, y / n, z / n
 
 
 @v.known_arguments
@@ -38,17 +49,10 @@ class PointLight:
     is multiplied by the window ``max(1 - (d/r)^4, 0)^2`` (three.js, Filament, Godot), exactly 0
     from d = r on, so the light costs nothing where it cannot reach."""
 
-    position: Vec3 = (0.0, 0.0, 5.0)
-    intensity: Vec3 = (1.0, 1.0, 1.0)
-    attenuation: Vec3 = (1.0, 0.0, 0.0)
-    range: Optional[float] = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "position", v.vec3(self.position, "position"))
-        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
-                                                     nonnegative=True, broadcast=True))
-        object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
-        object.__setattr__(self, "range", _range(self.range))
+    position: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, 5.0), v.point)
+    intensity: Converted[ColorLike, Vec3] = Converted((1.0, 1.0, 1.0), v.color)
+    attenuation: Converted[Vec3Like, Vec3] = Converted((1.0, 0.0, 0.0), _attenuation)
+    range: Converted[float | None, float | None] = Converted(None, _range)
 
     def __repr__(self) -> str:
         return (f"PointLight(position {vec(self.position)}, intensity {vec(self.intensity)}, "
@@ -60,13 +64,8 @@ class PointLight:
 class DirectionalLight:
     """Light from infinity; ``direction`` is the way the light travels (L = -direction)."""
 
-    direction: Vec3 = (0.0, 0.0, -1.0)
-    intensity: Vec3 = (1.0, 1.0, 1.0)
-
-    def __post_init__(self):
-        object.__setattr__(self, "direction", _unit_direction(self.direction, "direction"))
-        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
-                                                     nonnegative=True, broadcast=True))
+    direction: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, -1.0), _unit_direction)
+    intensity: Converted[ColorLike, Vec3] = Converted((1.0, 1.0, 1.0), v.color)
 
     def __repr__(self) -> str:
         return (f"DirectionalLight(direction {vec(self.direction)}, intensity "
@@ -80,25 +79,13 @@ class SpotLight:
     ``-L.D >= cos(cutoff)``, else 0.  cutoff: half-angle in degrees, 0..90.  range: as for
     :class:`PointLight` (None: unbounded)."""
 
-    position: Vec3 = (0.0, 0.0, 5.0)
-    direction: Vec3 = (0.0, 0.0, -1.0)
-    intensity: Vec3 = (1.0, 1.0, 1.0)
-    attenuation: Vec3 = (1.0, 0.0, 0.0)
-    cutoff: float = 25.0
-    exponent: float = 8.0
-    range: Optional[float] = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "position", v.vec3(self.position, "position"))
-        object.__setattr__(self, "direction", _unit_direction(self.direction, "direction"))
-        object.__setattr__(self, "intensity", v.vec3(self.intensity, "intensity",
-                                                     nonnegative=True, broadcast=True))
-        object.__setattr__(self, "attenuation", _attenuation(self.attenuation))
-        object.__setattr__(self, "cutoff", v.finite_float(self.cutoff, "cutoff",
-                                                          minimum=0.0, maximum=90.0))
-        object.__setattr__(self, "exponent", v.finite_float(self.exponent, "exponent",
-                                                            minimum=0.0))
-        object.__setattr__(self, "range", _range(self.range))
+    position: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, 5.0), v.point)
+    direction: Converted[Vec3Like, Vec3] = Converted((0.0, 0.0, -1.0), _unit_direction)
+    intensity: Converted[ColorLike, Vec3] = Converted((1.0, 1.0, 1.0), v.color)
+    attenuation: Converted[Vec3Like, Vec3] = Converted((1.0, 0.0, 0.0), _attenuation)
+    cutoff: Converted[float, float] = Converted(25.0, v.bounded(minimum=0.0, maximum=90.0))
+    exponent: Converted[float, float] = Converted(8.0, v.bounded(minimum=0.0))
+    range: Converted[float | None, float | None] = Converted(None, _range)
 
     def __repr__(self) -> str:
         return (f"SpotLight(position {vec(self.position)}, direction {vec(self.direction)}, "
@@ -110,14 +97,4 @@ class SpotLight:
         return math.cos(math.radians(self.cutoff))
 
 
-Light = Union[PointLight, DirectionalLight, SpotLight]
-
-
-def _unit_direction(value, name: str) -> Vec3:
-    d = v.vec3(value, name, nonzero=True)
-    scale = max(abs(x) for x in d)
-    d = tuple(x / scale for x in d)
-    n = math.sqrt(sum(x * x for x in d))
-    if not (n > 0 and math.isfinite(n)):
-        raise SceneError(f"{name}: cannot be normalised, got {d}")
-    return tuple(x / n for x in d)
+Light: TypeAlias = PointLight | DirectionalLight | SpotLight

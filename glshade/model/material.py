@@ -6,22 +6,53 @@ Colours are linear RGB triples; a scalar stands for a grey colour (``ambient=0.2
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, Protocol, TypeAlias
 
 from glshade.model import validate as v
 from glshade.model.brdf_aniso import AnisotropicBrdfTable
 from glshade.model.brdf_table import BrdfTable
+from glshade.model.converted import Converted
 from glshade.model.errors import SceneError
 from glshade.model.reprs import num, vec
+from glshade.typing import ColorLike, SpecularModel, Vec3
 
-SPECULAR_MODELS = ("phong", "blinn", "cook-torrance")
-FRESNELS = ("exact", "schlick")
-MASKINGS = ("v-cavity", "smith")
+SPECULAR_MODELS: tuple[SpecularModel, ...] = ("phong", "blinn", "cook-torrance")
+Fresnel = Literal["exact", "schlick"]
+Masking = Literal["v-cavity", "smith"]
+FRESNELS: tuple[Fresnel, ...] = ("exact", "schlick")
+MASKINGS: tuple[Masking, ...] = ("v-cavity", "smith")
 # Smallest Beckmann roughness accepted.  GL evaluates in float32, where the N-H angle carries
 # ~2e-7 rad of rounding: the Beckmann exponent tan^2/m^2 then moves by ~4e-7 tan/m^2, so the
 # relative error of S grows like 1/m -- measured (tests/gl/test_twins.py) <= 4e-6 inside the lobe
 # for m >= 0.05 and 1.3e-4 at m = 1e-3, where the lobe (0.06 deg wide) is far below a pixel.
 ROUGHNESS_MIN = 1e-3
-Vec3 = tuple[float, float, float]
+
+
+class ConvertsToBrdfTable(Protocol):
+    """Anything with a ``to_brdf_table()`` method (a simulated ``GonioResult``, a MERL BRDF)."""
+
+    def to_brdf_table(self) -> BrdfTable: ...
+
+
+BrdfLike: TypeAlias = BrdfTable | AnisotropicBrdfTable | ConvertsToBrdfTable | None
+"""What ``Material(brdf=...)`` accepts."""
+
+
+def _brdf_table(brdf: BrdfLike, field: str) -> BrdfTable | AnisotropicBrdfTable | None:
+    """``brdf`` as a BrdfTable (None and anisotropic tables stay as they are)."""
+    if brdf is None or isinstance(brdf, (BrdfTable, AnisotropicBrdfTable)):
+        return brdf
+    convert = getattr(brdf, "to_brdf_table", None)
+    if convert is None:
+        raise SceneError(f"{field}: expected a glshade.BrdfTable, an AnisotropicBrdfTable or an "
+                         f"object with "
+                         f"to_brdf_table() (glshade.brdf.read_merl's MerlBRDF, a simulated "
+                         f"GonioResult), got {type(brdf).__name__}")
+    table = convert()
+    if not isinstance(table, BrdfTable):
+        raise SceneError(f"{field}: {type(brdf).__name__}.to_brdf_table() returned "
+                         f"{type(table).__name__}, not a glshade.BrdfTable")
+    return table
 
 
 @v.known_arguments
@@ -47,30 +78,17 @@ class Material:
     mesh using it must have (``Mesh.tangents``).
     """
 
-    emissive: Vec3 = (0.0, 0.0, 0.0)
-    ambient: Vec3 = (0.1, 0.1, 0.1)
-    diffuse: Vec3 = (0.6, 0.6, 0.6)
-    specular: Vec3 = (0.3, 0.3, 0.3)
-    shininess: float = 32.0
-    roughness: float = 0.3
-    ior: float = 1.5
-    fresnel: str = "exact"
-    masking: str = "v-cavity"
-    brdf: BrdfTable | AnisotropicBrdfTable | None = None
-
-    def __post_init__(self):
-        for name in ("emissive", "ambient", "diffuse", "specular"):
-            object.__setattr__(self, name, v.vec3(getattr(self, name), name,
-                                                  nonnegative=True, broadcast=True))
-        object.__setattr__(self, "shininess", v.finite_float(self.shininess, "shininess",
-                                                             minimum=0.0))
-        object.__setattr__(self, "roughness", v.finite_float(self.roughness, "roughness",
-                                                             minimum=ROUGHNESS_MIN))
-        object.__setattr__(self, "ior", v.finite_float(self.ior, "ior", minimum=1.0,
-                                                       strict_min=True))
-        v.choice(self.fresnel, "fresnel", FRESNELS)
-        v.choice(self.masking, "masking", MASKINGS)
-        object.__setattr__(self, "brdf", _brdf_table(self.brdf))
+    emissive: Converted[ColorLike, Vec3] = Converted((0.0, 0.0, 0.0), v.color)
+    ambient: Converted[ColorLike, Vec3] = Converted((0.1, 0.1, 0.1), v.color)
+    diffuse: Converted[ColorLike, Vec3] = Converted((0.6, 0.6, 0.6), v.color)
+    specular: Converted[ColorLike, Vec3] = Converted((0.3, 0.3, 0.3), v.color)
+    shininess: Converted[float, float] = Converted(32.0, v.bounded(minimum=0.0))
+    roughness: Converted[float, float] = Converted(0.3, v.bounded(minimum=ROUGHNESS_MIN))
+    ior: Converted[float, float] = Converted(1.5, v.bounded(minimum=1.0, strict_min=True))
+    fresnel: Converted[Fresnel, Fresnel] = Converted("exact", v.one_of(FRESNELS))
+    masking: Converted[Masking, Masking] = Converted("v-cavity", v.one_of(MASKINGS))
+    brdf: Converted[BrdfLike, BrdfTable | AnisotropicBrdfTable | None] = \
+        Converted(None, _brdf_table)
 
     def __repr__(self) -> str:
         ke = f"ke {vec(self.emissive)}, " if any(self.emissive) else ""
@@ -78,20 +96,3 @@ class Material:
         return (f"Material({ke}ka {vec(self.ambient)}, kd {vec(self.diffuse)}, ks "
                 f"{vec(self.specular)}, ns {num(self.shininess)}; Cook-Torrance m "
                 f"{num(self.roughness)}, ior {num(self.ior)}, masking {self.masking}{table})")
-
-
-def _brdf_table(brdf) -> BrdfTable | AnisotropicBrdfTable | None:
-    """``brdf`` as a BrdfTable (None and anisotropic tables stay as they are)."""
-    if brdf is None or isinstance(brdf, (BrdfTable, AnisotropicBrdfTable)):
-        return brdf
-    convert = getattr(brdf, "to_brdf_table", None)
-    if convert is None:
-        raise SceneError(f"brdf: expected a glshade.BrdfTable, an AnisotropicBrdfTable or an "
-                         f"object with "
-                         f"to_brdf_table() (glshade.brdf.read_merl's MerlBRDF, a simulated "
-                         f"GonioResult), got {type(brdf).__name__}")
-    table = convert()
-    if not isinstance(table, BrdfTable):
-        raise SceneError(f"brdf: {type(brdf).__name__}.to_brdf_table() returned "
-                         f"{type(table).__name__}, not a glshade.BrdfTable")
-    return table

@@ -41,7 +41,7 @@ def merged_with_note(positions, faces, normals, colors):
     plus a tuple with the note saying what it did (empty when nothing merged)."""
     n_before = len(positions)
     positions, faces, normals, colors = merge_coincident(positions, faces, normals, colors)
-    notes = ()
+    notes: tuple[str, ...] = ()
     if len(positions) < n_before:
         notes = (f"merged {n_before} vertices into {len(positions)} (coincident vertices "
                  "repeated per triangle)",)

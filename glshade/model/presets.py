@@ -39,7 +39,7 @@ PLAIN = tuple(name for name in COLOURS if name not in METALS)
 
 #: kind -> (ambient factor, diffuse factor, specular: "colour" or a grey level, shininess,
 #: default colour).  ambient = fa * c, diffuse = fd * c.
-KINDS = {
+KINDS: dict[str, tuple[float, float, str | float, float, str]] = {
     "metal": (0.25, 0.4, "colour", 50.0, "silver"),
     "plastic": (1.0, 1.0, 0.5, 32.0, "white"),
     "planet": (1.0, 1.0, 0.0, 0.0, "white"),

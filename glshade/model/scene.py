@@ -5,33 +5,63 @@ Field paths in error messages are relative to the object (``attenuation: ...``);
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import Any, TypeVar
 
 from glshade.model import validate as v
-from glshade.model.camera import Camera
 from glshade.model.brdf_aniso import AnisotropicBrdfTable
+from glshade.model.camera import Camera
+from glshade.model.converted import Converted
 from glshade.model.errors import SceneError
 from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
-from glshade.model.material import SPECULAR_MODELS, Vec3
+from glshade.model.material import SPECULAR_MODELS
 from glshade.model.mesh import Mesh
 from glshade.model.reprs import vec
+from glshade.typing import ColorLike, Shading, ShadingChoice, SpecularModel, Vec3
 
-SHADINGS = ("flat", "gouraud", "phong")        # where one draw runs shade()
+SHADINGS: tuple[Shading, ...] = ("flat", "gouraud", "phong")   # where one draw runs shade()
 # what a render may ask for: a shading, or "auto" (one per mesh) / "adaptive" (per triangle)
-SHADING_CHOICES = SHADINGS + ("auto", "adaptive")
+SHADING_CHOICES: tuple[ShadingChoice, ...] = SHADINGS + ("auto", "adaptive")
 
 
-def _as_tuple(value, single, name: str) -> tuple:
+_T = TypeVar("_T")
+_L = TypeVar("_L", PointLight, DirectionalLight, SpotLight)
+LIGHT_TYPES = (PointLight, DirectionalLight, SpotLight)
+
+
+def _as_tuple(value: _T | Iterable[_T], single: type[_T] | tuple[type, ...],
+              name: str) -> tuple[_T, ...]:
     """A tuple from a sequence, or from one object of type ``single``."""
     if isinstance(value, single):
-        return (value,)
+        return (value,)  # type: ignore[return-value]  # ``single`` is _T's type(s)
     if isinstance(value, (str, bytes)) or value is None:
         raise SceneError(f"{name}: expected a list, got {value!r}")
     try:
-        return tuple(value)
+        return tuple(value)  # type: ignore[arg-type]  # not one _T: TypeError if not iterable
     except TypeError:
         raise SceneError(f"{name}: expected a list, got {type(value).__name__}") from None
+
+
+def _meshes(value: Mesh | Iterable[Mesh], field: str) -> tuple[Mesh, ...]:
+    meshes = _as_tuple(value, Mesh, field)
+    for i, m in enumerate(meshes):
+        if not isinstance(m, Mesh):
+            raise SceneError(f"{field}[{i}]: expected a glshade.Mesh, got {type(m).__name__}")
+        if isinstance(m.material.brdf, AnisotropicBrdfTable) and m.tangents is None:
+            raise SceneError(f"{field}[{i}].tangents: {m.name!r} has an anisotropic BRDF, "
+                             "which needs per-vertex tangents; pass Mesh(tangents=(N, 3) "
+                             "array) or use mesh.with_tangents(axis=(1, 0, 0))")
+    return meshes
+
+
+def _lights(value: Light | Iterable[Light], field: str) -> tuple[Light, ...]:
+    lights: tuple[Light, ...] = _as_tuple(value, LIGHT_TYPES, field)
+    for i, light in enumerate(lights):
+        if not isinstance(light, LIGHT_TYPES):
+            raise SceneError(f"{field}[{i}]: expected PointLight, DirectionalLight or "
+                             f"SpotLight, got {type(light).__name__}")
+    return lights
 
 
 @v.known_arguments
@@ -39,49 +69,31 @@ def _as_tuple(value, single, name: str) -> tuple:
 class Scene:
     """Meshes, lights and a camera.
 
+    meshes: a Mesh or a sequence of them; lights: a light or a sequence (stored as tuples).
     ambient: (3,) scene ambient intensity Ia.  background: (3,) linear RGB of uncovered pixels.
     specular_model: "phong" (R.V), "blinn" (N.H) or "cook-torrance" (Beckmann, Fresnel, G;
     the materials' roughness, ior and fresnel).
     two_sided: light back faces with the normal flipped toward the viewer.
     """
 
-    meshes: Sequence = ()
-    lights: Sequence[Light] = ()
+    meshes: Converted[Mesh | Iterable[Mesh], tuple[Mesh, ...]] = Converted((), _meshes)
+    lights: Converted[Light | Iterable[Light], tuple[Light, ...]] = Converted((), _lights)
     camera: Camera = field(default_factory=Camera)
-    ambient: Vec3 = (0.2, 0.2, 0.2)
-    background: Vec3 = (0.0, 0.0, 0.0)
-    specular_model: str = "phong"
+    ambient: Converted[ColorLike, Vec3] = Converted((0.2, 0.2, 0.2), v.color)
+    background: Converted[ColorLike, Vec3] = Converted((0.0, 0.0, 0.0), v.color)
+    specular_model: SpecularModel = "phong"
     two_sided: bool = False
 
-    def __post_init__(self):
-        meshes = _as_tuple(self.meshes, Mesh, "meshes")
-        for i, m in enumerate(meshes):
-            if not isinstance(m, Mesh):
-                raise SceneError(f"meshes[{i}]: expected a glshade.Mesh, got {type(m).__name__}")
-            if isinstance(m.material.brdf, AnisotropicBrdfTable) and m.tangents is None:
-                raise SceneError(f"meshes[{i}].tangents: {m.name!r} has an anisotropic BRDF, "
-                                 "which needs per-vertex tangents; pass Mesh(tangents=(N, 3) "
-                                 "array) or use mesh.with_tangents(axis=(1, 0, 0))")
-        object.__setattr__(self, "meshes", meshes)
-        lights = _as_tuple(self.lights, (PointLight, DirectionalLight, SpotLight), "lights")
-        for i, light in enumerate(lights):
-            if not isinstance(light, (PointLight, DirectionalLight, SpotLight)):
-                raise SceneError(f"lights[{i}]: expected PointLight, DirectionalLight or "
-                                 f"SpotLight, got {type(light).__name__}")
-        object.__setattr__(self, "lights", lights)
+    def __post_init__(self) -> None:
         if not isinstance(self.camera, Camera):
             raise SceneError(f"camera: expected a glshade.Camera, got "
                              f"{type(self.camera).__name__}")
-        object.__setattr__(self, "ambient", v.vec3(self.ambient, "ambient",
-                                                   nonnegative=True, broadcast=True))
-        object.__setattr__(self, "background", v.vec3(self.background, "background",
-                                                      nonnegative=True, broadcast=True))
         v.choice(self.specular_model, "specular_model", SPECULAR_MODELS)
         if not isinstance(self.two_sided, bool):
             raise SceneError(f"two_sided: expected True or False, got {self.two_sided!r}")
 
     def __repr__(self) -> str:
-        kinds = {}
+        kinds: dict[str, int] = {}
         for light in self.lights:
             name = type(light).__name__.removesuffix("Light").lower()
             kinds[name] = kinds.get(name, 0) + 1
@@ -92,10 +104,10 @@ class Scene:
                 f"{self.specular_model}{', two-sided' if self.two_sided else ''}, ambient "
                 f"{vec(self.ambient)}\n      {self.camera!r})")
 
-    def replace(self, **changes) -> "Scene":
+    def replace(self, **changes: Any) -> Scene:
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
 
-    def lights_of(self, kind: type) -> tuple:
+    def lights_of(self, kind: type[_L]) -> tuple[_L, ...]:
         """The lights of one type, in scene order."""
         return tuple(light for light in self.lights if type(light) is kind)

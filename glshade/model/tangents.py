@@ -40,8 +40,7 @@ def tangents_from_axis(normals: np.ndarray, axis, used: np.ndarray | None = None
     """(N, 3) unit tangents: the fixed object-space ``axis`` (3,) projected onto each vertex's
     tangent plane, a - (a.n) n.  SceneError naming ``axis`` where it is (nearly) parallel to
     a vertex normal (the projection vanishes: a sphere's poles for the axis through them)."""
-    a = v.vec3(axis, "axis")
-    a = np.asarray(a, dtype=np.float64)
+    a = np.asarray(v.vec3(axis, "axis"), dtype=np.float64)
     if not np.linalg.norm(a) > 0:
         raise SceneError("axis: the tangent axis must not be zero")
     a = a / np.linalg.norm(a)

@@ -7,17 +7,23 @@ whose message starts with that path and says what is allowed.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
 from glshade.model.errors import SceneError, UnknownArgumentError
+from glshade.typing import ColorLike, Float64Array, Vec3, Vec3Like
+
+_T = TypeVar("_T")
 
 
 def _fail(field: str, message: str) -> SceneError:
     return SceneError(f"{field}: {message}")
 
 
-def finite_float(value, field: str, *, minimum: float | None = None,
+def finite_float(value: float, field: str, *, minimum: float | None = None,
                  maximum: float | None = None, strict_min: bool = False) -> float:
     """A finite Python float, optionally bounded (``strict_min``: value must exceed ``minimum``)."""
     try:
@@ -36,18 +42,17 @@ def finite_float(value, field: str, *, minimum: float | None = None,
     return out
 
 
-def vec3(value, field: str, *, nonnegative: bool = False, nonzero: bool = False,
-         broadcast: bool = False) -> tuple[float, float, float]:
+def vec3(value: Vec3Like, field: str, *, nonnegative: bool = False, nonzero: bool = False,
+         broadcast: bool = False) -> Vec3:
     """Three finite floats as a tuple; ``broadcast`` lets a single number stand for all three."""
     if value is None:
         raise _fail(field, "expected 3 numbers, got None")
     arr = np.asarray(value, dtype=object)
-    if broadcast and arr.ndim == 0:
-        value = (value, value, value)
+    given: Any = (value, value, value) if broadcast and arr.ndim == 0 else value
     try:
-        arr = np.asarray(value, dtype=np.float64)
+        arr = np.asarray(given, dtype=np.float64)
     except (TypeError, ValueError):
-        raise _fail(field, f"expected 3 numbers, got {value!r}") from None
+        raise _fail(field, f"expected 3 numbers, got {given!r}") from None
     if arr.shape != (3,):
         raise _fail(field, f"expected 3 numbers, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -56,10 +61,39 @@ def vec3(value, field: str, *, nonnegative: bool = False, nonzero: bool = False,
         raise _fail(field, f"must be >= 0 in every component, got {tuple(arr.tolist())}")
     if nonzero and not np.any(arr != 0):
         raise _fail(field, "must not be the zero vector")
-    return tuple(float(x) for x in arr)
+    x, y, z = (float(c) for c in arr)
+    return x, y, z
 
 
-def float_array(value, field: str, shape: tuple, *, nonnegative: bool = False) -> np.ndarray:
+def point(value: Vec3Like, field: str) -> Vec3:
+    """A position or direction: three finite floats (:func:`vec3`)."""
+    return vec3(value, field)
+
+
+def color(value: ColorLike, field: str) -> Vec3:
+    """A linear RGB colour or intensity: three finite floats >= 0, or one number for grey."""
+    return vec3(value, field, nonnegative=True, broadcast=True)
+
+
+def bounded(*, minimum: float | None = None, maximum: float | None = None,
+            strict_min: bool = False) -> Callable[[float, str], float]:
+    """A converter ``(value, field) -> float``: :func:`finite_float` with these bounds."""
+    def convert(value: float, field: str) -> float:
+        return finite_float(value, field, minimum=minimum, maximum=maximum,
+                            strict_min=strict_min)
+    return convert
+
+
+def one_of(allowed: tuple[_T, ...]) -> Callable[[_T, str], _T]:
+    """A converter ``(value, field) -> value``: :func:`choice` among ``allowed``."""
+    def convert(value: _T, field: str) -> _T:
+        choice(value, field, allowed)
+        return value
+    return convert
+
+
+def float_array(value: npt.ArrayLike, field: str, shape: tuple[int, ...], *,
+                nonnegative: bool = False) -> Float64Array:
     """A read-only float64 array of ``shape`` (``-1`` = any length), all finite."""
     try:
         arr = np.array(value, dtype=np.float64)
@@ -78,7 +112,7 @@ def float_array(value, field: str, shape: tuple, *, nonnegative: bool = False) -
     return arr
 
 
-def index_array(value, field: str, count: int) -> np.ndarray:
+def index_array(value: npt.ArrayLike, field: str, count: int) -> npt.NDArray[np.int64]:
     """A read-only int64 (F, 3) face array whose entries index ``count`` vertices."""
     arr = np.asarray(value)
     if arr.dtype.kind not in "iu":
@@ -96,26 +130,27 @@ def index_array(value, field: str, count: int) -> np.ndarray:
     return arr
 
 
-def _check_shape(arr: np.ndarray, field: str, shape: tuple) -> None:
-    ok = arr.ndim == len(shape) and all(s in (-1, n) for s, n in zip(shape, arr.shape))
+def _check_shape(arr: np.ndarray, field: str, shape: tuple[int, ...]) -> None:
+    ok = arr.ndim == len(shape) and all(s in (-1, n)
+                                        for s, n in zip(shape, arr.shape, strict=True))
     if not ok:
         want = "(" + ", ".join("N" if s == -1 else str(s) for s in shape) + ")"
         raise _fail(field, f"expected shape {want}, got {arr.shape}")
 
 
-def _first(indices, n: int = 3) -> str:
+def _first(indices: Sequence[Any] | np.ndarray, n: int = 3) -> str:
     return ", ".join(str(int(i)) for i in indices[:n])
 
 
-def choice(value, field: str, allowed: tuple[str, ...]) -> str:
+def choice(value: _T, field: str, allowed: tuple[_T, ...]) -> _T:
     """One of ``allowed`` (exact string match); the error suggests the closest."""
     if value not in allowed:
-        raise _fail(field, f"{value!r} is not one of {', '.join(allowed)}"
+        raise _fail(field, f"{value!r} is not one of {', '.join(map(str, allowed))}"
                            f"{did_you_mean(value, allowed)}")
     return value
 
 
-def did_you_mean(word, options) -> str:
+def did_you_mean(word: object, options: Iterable[object]) -> str:
     """``"; did you mean 'x'?"`` for the closest of ``options`` to ``word`` (difflib), or ""."""
     import difflib
 
@@ -129,7 +164,7 @@ def did_you_mean(word, options) -> str:
 MAX_REFERENCE_SIZE = 16384
 
 
-def check_size(size, limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
+def check_size(size: Sequence[float], limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
     """(width, height) as ints in 1..limit, or SceneError naming ``size``."""
     try:
         w, h = (int(x) for x in size)
@@ -145,7 +180,7 @@ def check_size(size, limit: int = MAX_REFERENCE_SIZE) -> tuple[int, int]:
 FRAME_DTYPES = ("float32", "uint8")
 
 
-def check_frame_dtype(dtype, srgb) -> bool:
+def check_frame_dtype(dtype: str, srgb: bool) -> bool:
     """Check ``render``'s dtype / srgb arguments; True for an 8-bit frame."""
     choice(dtype, "dtype", FRAME_DTYPES)
     if not isinstance(srgb, bool):
@@ -156,18 +191,21 @@ def check_frame_dtype(dtype, srgb) -> bool:
     return dtype == "uint8"
 
 
-def known_arguments(cls):
+_C = TypeVar("_C", bound=type)
+
+
+def known_arguments(cls: _C) -> _C:
     """Class decorator (put above ``@dataclass``): an unknown keyword argument raises
     :class:`UnknownArgumentError` ``"Material: unknown argument 'shinines' (did you mean
     'shininess'?); allowed: ..."`` instead of Python's bare TypeError."""
     import functools
     import inspect
 
-    init = cls.__init__
+    init = cls.__init__  # type: ignore[misc]  # the class's own __init__, wrapped below
     names = tuple(p for p in inspect.signature(init).parameters if p != "self")
 
     @functools.wraps(init)
-    def __init__(self, *args, **kwargs):
+    def __init__(self: object, *args: Any, **kwargs: Any) -> None:
         for key in kwargs:
             if key not in names:
                 hint = did_you_mean(key, names)
@@ -176,5 +214,5 @@ def known_arguments(cls):
                     f"{hint and ' (' + hint[2:] + ')'}; allowed: {', '.join(names)}")
         init(self, *args, **kwargs)
 
-    cls.__init__ = __init__
+    cls.__init__ = __init__  # type: ignore[misc]  # replacing __init__ is this decorator's job
     return cls
