@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 from glshade.model import validate as v
 from glshade.model.brdf_aniso import AnisotropicBrdfTable
@@ -25,20 +25,19 @@ SHADINGS: tuple[Shading, ...] = ("flat", "gouraud", "phong")   # where one draw 
 SHADING_CHOICES: tuple[ShadingChoice, ...] = SHADINGS + ("auto", "adaptive")
 
 
-_T = TypeVar("_T")
 _L = TypeVar("_L", PointLight, DirectionalLight, SpotLight)
 LIGHT_TYPES = (PointLight, DirectionalLight, SpotLight)
 
 
-def _as_tuple(value: _T | Iterable[_T], single: type[_T] | tuple[type, ...],
-              name: str) -> tuple[_T, ...]:
-    """A tuple from a sequence, or from one object of type ``single``."""
+def _as_tuple(value: object, single: type | tuple[type, ...], name: str) -> tuple[Any, ...]:
+    """A tuple from a sequence, or from one object of type ``single`` (the items are checked
+    by the caller)."""
     if isinstance(value, single):
-        return (value,)  # type: ignore[return-value]  # ``single`` is _T's type(s)
+        return (value,)
     if isinstance(value, (str, bytes)) or value is None:
         raise SceneError(f"{name}: expected a list, got {value!r}")
     try:
-        return tuple(value)  # type: ignore[arg-type]  # not one _T: TypeError if not iterable
+        return tuple(cast(Iterable[Any], value))     # TypeError if it is not iterable
     except TypeError:
         raise SceneError(f"{name}: expected a list, got {type(value).__name__}") from None
 

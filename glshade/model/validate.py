@@ -23,9 +23,10 @@ def _fail(field: str, message: str) -> SceneError:
     return SceneError(f"{field}: {message}")
 
 
-def finite_float(value: float, field: str, *, minimum: float | None = None,
+def finite_float(value: Any, field: str, *, minimum: float | None = None,
                  maximum: float | None = None, strict_min: bool = False) -> float:
-    """A finite Python float, optionally bounded (``strict_min``: value must exceed ``minimum``)."""
+    """A finite Python float, optionally bounded (``strict_min``: value must exceed ``minimum``).
+    ``value`` may be anything: what is not a number is a SceneError naming ``field``."""
     try:
         out = float(value)
     except (TypeError, ValueError):
