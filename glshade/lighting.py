@@ -342,11 +342,12 @@ def aniso_lookup(coords, table):
     axes = [table_axis(0.5 * (n - 1) * (coords[..., k] + 1.0), n, False) for k in range(4)]
     out = 0.0
     for bits in np.ndindex(2, 2, 2, 2):
-        idx, w = [], 1.0
+        idx = []
+        w: np.ndarray | float = 1.0
         for (i0, i1, t), bit in zip(axes, bits):
             idx.append(i1 if bit else i0)
             w = w * (t if bit else 1.0 - t)
-        out = out + w[..., None] * table[tuple(idx)].astype(np.float64)
+        out = out + np.asarray(w)[..., None] * table[tuple(idx)].astype(np.float64)
     return out
 
 

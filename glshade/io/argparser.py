@@ -12,6 +12,8 @@ class Parser(argparse.ArgumentParser):
     """argparse, plus a "did you mean" for a mistyped command, choice or option (difflib).
     Set ``parser.argv`` to the command line for options of the named subcommand."""
 
+    argv: list[str]
+
     def error(self, message: str):
         m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if m:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import io
 import warnings
 from pathlib import Path
+from typing import Any
 
 from glshade.io.meshcheck import check_stl, obj_face_problem
 from glshade.model.errors import SceneError
@@ -66,7 +67,8 @@ def read_trimesh(path: Path):
         raise SceneError(problem)
     try:
         # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
-        tm = trimesh.load(io.BytesIO(data), file_type=ext, process=False, resolver=resolver)
+        tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
+                               resolver=resolver)  # type: ignore[arg-type]  # duck-typed resolver
         if isinstance(tm, trimesh.Scene):
             tm = tm.to_mesh() if tm.geometry else None
     except Exception as exc:  # trimesh raises many types; name the file and the cause

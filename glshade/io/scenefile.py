@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -26,9 +27,9 @@ from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_k
 from glshade.io.toml_hints import describe
 from glshade.io.json_hints import describe_json
 
-try:
+if sys.version_info >= (3, 11):
     import tomllib
-except ModuleNotFoundError:  # Python 3.10
+else:  # Python 3.10
     import tomli as tomllib
 
 LIGHT_KINDS = {"point": PointLight, "directional": DirectionalLight, "spot": SpotLight}
@@ -225,7 +226,7 @@ def _light(t: Table):
         if isinstance(f.default, tuple):
             kwargs[f.name] = t.vec3(f.name, broadcast=f.name == "intensity")
         else:
-            kwargs[f.name] = t.number(f.name, f.default)
+            kwargs[f.name] = t.number(f.name, None)     # present: checked above
     with prefixed(t.path):
         return cls(**kwargs)
 
@@ -263,5 +264,5 @@ def _camera(t: Table) -> Camera:
         elif isinstance(f.default, tuple):
             kwargs[f.name] = t.vec3(f.name)
         else:
-            kwargs[f.name] = t.number(f.name, f.default)
+            kwargs[f.name] = t.number(f.name, None)     # present: checked above
     return Camera(**kwargs)  # its messages already start with "camera."

@@ -9,7 +9,9 @@ from __future__ import annotations
 import contextlib
 import math
 import warnings
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +35,7 @@ MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular"
 # the Material fields a brdf replaces (emissive and ambient still apply)
 REPLACED_BY_BRDF = ("diffuse", "specular", "shininess", "roughness", "ior", "fresnel", "masking")
 # primitive -> (function, {parameter: (kind, default, low, high)}); kind "int" or "positive"
-PRIMITIVES = {
+PRIMITIVES: dict[str, tuple[Callable[..., Mesh], dict[str, tuple[Any, ...]]]] = {
     "icosphere": (primitives.icosphere, {"subdivisions": ("int", 3, 0, 7),
                                          "radius": ("positive", 1.0)}),
     "uv_sphere": (primitives.uv_sphere, {"segments": ("int", 32, 3, 1024),
@@ -95,7 +97,7 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
 
 def _primitive(t: Table, kind: str, material: Material, model, name) -> Mesh:
     make, params = PRIMITIVES[kind]
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     for key, (ptype, default, *bounds) in params.items():
         if ptype == "int":
             kwargs[key] = t.integer(key, default, *bounds)
@@ -165,14 +167,15 @@ def _with_normals(mesh: Mesh, choice: str | None, crease: float | None, field: s
             raise fail(field, f"'file' but {mesh.name} has no vertex normals; "
                               "use smooth or faceted")
         return mesh
-    keep = dict(material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name,
-                notes=mesh.notes)
     if choice == "smooth":
-        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease, **keep)
+        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease,
+                    material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name,
+                    notes=mesh.notes)
     corners = mesh.faces.reshape(-1)
     colors = None if mesh.colors is None else mesh.colors[corners]
     return Mesh(mesh.positions[corners], np.arange(len(corners)).reshape(-1, 3),
-                np.repeat(mesh.face_normals, 3, axis=0), colors, **keep)
+                np.repeat(mesh.face_normals, 3, axis=0), colors, material=mesh.material,
+                model_matrix=mesh.model_matrix, name=mesh.name, notes=mesh.notes)
 
 
 def _model_matrix(t: Table) -> tuple[np.ndarray, str]:

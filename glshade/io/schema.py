@@ -7,6 +7,7 @@ every key against the allowed set before anything is read, so a typo never passe
 from __future__ import annotations
 
 import contextlib
+from typing import Any
 
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
@@ -114,7 +115,10 @@ class Table:
             raise fail(self.field(key), f"expected true or false, got {value!r}")
         return value
 
-    def number(self, key: str, default: float, **bounds) -> float:
+    def number(self, key: str, default: float | None, **bounds: Any) -> float:
+        """``key``'s value (``default`` when absent) as a finite float within ``bounds`` (see
+        :func:`glshade.model.validate.finite_float`); None or a non-number is an error naming
+        the key."""
         value = self.data.get(key, default)
         if isinstance(value, bool):
             raise fail(self.field(key), f"expected a number, got {value!r}")

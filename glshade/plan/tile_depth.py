@@ -134,8 +134,8 @@ def _plane_corners(tri_v, tiles, tri, camera, size, tile):
                 t = (d0 - np.sum(n * origin, axis=1)) / denom
             denoms.append(denom)
             points.append(origin + t[:, None] * ray)
-    denoms = np.array(denoms)
-    ok = (np.all(denoms > 0, axis=0) | np.all(denoms < 0, axis=0))
+    den = np.array(denoms)
+    ok = (np.all(den > 0, axis=0) | np.all(den < 0, axis=0))
     if camera.projection == "perspective":   # the plane in front of the eye along every ray
         ok &= np.all([p[:, 2] < 0 for p in points], axis=0)
     stack = np.array(points)                     # (4, K, 3)

@@ -42,7 +42,7 @@ class TileLists:
     rows: int
     width: int
     n_lights: int
-    bound: tuple
+    bound: tuple[int, int, int, int]
     tile: int = TILE_SIZE
 
     @property
@@ -149,7 +149,8 @@ def bin_lights(rects: np.ndarray, n_point: int, bound: np.ndarray, size: tuple[i
     order = np.argsort(tiles * max(len(rects), 1) + light, kind="stable")
     tiles, light = tiles[order], light[order]
     data = pack_lists(tiles, light, n_point, cols * rows)
-    return TileLists(data, cols, rows, w, len(rects), tuple(int(b) for b in bound), tile)
+    c0, c1, r0, r1 = (int(b) for b in bound)
+    return TileLists(data, cols, rows, w, len(rects), (c0, c1, r0, r1), tile)
 
 
 def pack_lists(tiles: np.ndarray, light: np.ndarray, n_point: int, n_tiles: int) -> np.ndarray:
