@@ -7,6 +7,8 @@ incidence, wi in the xz-plane at phi = 0).  Its error is estimated as |rho_K - r
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from glshade.brdf.models import MODELS, evaluate
@@ -91,7 +93,7 @@ def _frames(normal):
 def parameter_sets():
     """The (label, model, params) rows of the tables: specular-only lobes (kd = 0, ks = 1),
     whose albedo is linear in ks, plus Lambert and glshade's default material."""
-    rows = [("kd=1", "lambert", {"kd": 1.0})]
+    rows: list[tuple[str, str, dict[str, Any]]] = [("kd=1", "lambert", {"kd": 1.0})]
     for model in ("phong", "blinn-phong", "modified-phong", "normalized-blinn-phong"):
         rows += [(f"ns={n}", model, {"kd": 0.0, "ks": 1.0, "ns": float(n)}) for n in NS_VALUES]
     for fresnel in ("none", "exact"):

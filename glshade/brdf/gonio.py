@@ -36,6 +36,7 @@ import zipfile
 from dataclasses import dataclass, field
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -249,11 +250,12 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
     else:
         report = None
     t0 = time.perf_counter()
-    est = []
+    est: list[np.ndarray] = []
     w_sum, w_sq, lost, bounce_sum, done = 0.0, 0.0, 0, 0, 0
     w_batch = []
     for b in range(batches):
         rng = np.random.default_rng([int(seed), b])
+        acc: Any      # per-m blocks (isotropic) or one full matrix
         if iso:
             acc = [np.zeros((L + 1 - m, L + 1 - m)) for m in range(L + 1)]
         else:
@@ -288,10 +290,10 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         w_sum += wb
     if bar is not None:
         bar.close()
-    est = np.array(est)
+    estimates = np.array(est)
     wts = sizes / rays
-    C = np.tensordot(wts, est, axes=1)
-    se = np.std(est, axis=0, ddof=1) / np.sqrt(batches)
+    C = np.tensordot(wts, estimates, axes=1)
+    se = np.std(estimates, axis=0, ddof=1) / np.sqrt(batches)
     return GonioResult(
         C=C, se=se, L=L, isotropic=iso, geometry=geometry.name, params=geometry.params(),
         rays=rays, seed=int(seed), batches=batches, chunk=chunk, albedo=w_sum / rays,

@@ -3,6 +3,8 @@
 See :mod:`glshade.brdf.micro` for the ``trace(wi, rng) -> (wo, w, bounces)`` protocol."""
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode,
@@ -11,7 +13,16 @@ from glshade.brdf.sampling import (BOUNCES_HELP, MAX_BOUNCES_HELP, check_mode,
 
 class GrooveTracer:
     """Shared loop of the groove geometries: rays inside a convex 2-D cross-section (u, z)
-    extruded along t; subclasses give the wall intersection and normal."""
+    extruded along t; subclasses give the wall intersection and normal (and set the
+    attributes below)."""
+
+    bounces: str          # "single" or "multi"
+    max_bounces: int
+    reflectance: float    # per bounce
+
+    def _state(self, idx: np.ndarray) -> Any:
+        """Per-ray state of the rays ``idx`` that the subclass's wall function reads."""
+        raise NotImplementedError
 
     def _trace_groove(self, d3, u_axis, t_axis, s0, wall, rng_unused=None):
         n = d3.shape[0]

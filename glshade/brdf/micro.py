@@ -16,6 +16,8 @@ The sampling helpers live in :mod:`glshade.brdf.sampling` and are re-exported he
 """
 from __future__ import annotations
 
+from typing import Any, Protocol
+
 from glshade.brdf.grooves import BrushedMetal, GrooveTracer, VGrooves
 from glshade.brdf.microfacet import BeckmannMicrosurface, LambertPlane
 from glshade.brdf.sampling import (check_mode, reflect, sample_beckmann_normals,
@@ -24,8 +26,14 @@ from glshade.brdf.velvet import Velvet
 from glshade.model.validate import did_you_mean
 
 __all__ = ["BeckmannMicrosurface", "BrushedMetal", "GEOMETRIES", "GrooveTracer", "LambertPlane",
-           "VGrooves", "Velvet", "check_mode", "make_geometry", "parameter_help", "reflect",
-           "sample_beckmann_normals", "sample_beckmann_vndf", "sample_cosine"]
+           "Microgeometry", "VGrooves", "Velvet", "check_mode", "make_geometry", "parameter_help",
+           "reflect", "sample_beckmann_normals", "sample_beckmann_vndf", "sample_cosine"]
+
+class Microgeometry(Protocol):
+    """What the gonioreflectometer traces: ``trace(wi, rng) -> (wo, w, bounces)`` above."""
+
+    def trace(self, wi: Any, rng: Any) -> Any: ...
+
 
 GEOMETRIES = {g.name: g for g in (LambertPlane, BeckmannMicrosurface, VGrooves, BrushedMetal,
                                   Velvet)}

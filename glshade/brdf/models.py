@@ -25,6 +25,9 @@ for lobe plots (matplotlib, an optional dependency; the 3-D lobe is rendered by 
 """
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
 from glshade.brdf.analytic import smith_G1
@@ -197,7 +200,7 @@ def cook_torrance(wi, wo, kd=0.0, ks=1.0, m=0.3, fresnel="exact", ior=1.5, f0=No
 
 
 # name -> (function, default parameters); the CLI and the tables use this registry.
-MODELS = {
+MODELS: dict[str, tuple[Callable[..., np.ndarray], dict[str, Any]]] = {
     "lambert": (lambert, {"kd": 1.0}),
     "phong": (phong, {"kd": 0.0, "ks": 1.0, "ns": 32.0}),
     "blinn-phong": (blinn_phong, {"kd": 0.0, "ks": 1.0, "ns": 32.0}),

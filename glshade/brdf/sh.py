@@ -29,6 +29,8 @@ blocks, dropping everything else).
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 __all__ = [
@@ -78,7 +80,7 @@ def pmm_reduced(z, L):
       a_lm = sqrt((4l^2-1)/(l^2-m^2)),  b_lm = sqrt(((l-1)^2-m^2)/(4(l-1)^2-1)).
     """
     z = np.asarray(z, dtype=np.float64)
-    p = [[None] * (L + 1) for _ in range(L + 1)]
+    p: list[list[Any]] = [[None] * (L + 1) for _ in range(L + 1)]
     pmm = np.sqrt(1.0 / (4.0 * np.pi))
     for m in range(L + 1):
         if m > 0:

@@ -140,7 +140,7 @@ def bake(result, n_theta=32, n_phi=64, cos_min=0.05, window=BAKE_WINDOW, max_alb
         ti, to, pd = np.meshgrid(th, th, ph, indexing="ij")
         wi = direction(ti, np.zeros_like(ti))
         wo = direction(to, pd)
-        axes = ("theta_i", "theta_o", "phi_d")
+        axes: tuple[str, ...] = ("theta_i", "theta_o", "phi_d")
     else:
         ph = (np.arange(n_phi) + 0.5) * (2.0 * np.pi / n_phi)
         ti, pi_, to, po = np.meshgrid(th, ph, th, ph, indexing="ij")
