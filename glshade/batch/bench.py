@@ -69,7 +69,7 @@ def run_config(root: Path, engine: str, workers: int, lp: int | None, args) -> d
     s = run_batch(manifest, workers=workers, engine=engine, env=env, progress=args.progress)
     if s.failed or s.done != args.jobs:
         raise SystemExit(f"{name}: {s.text()}")
-    stages = {}
+    stages: dict[str, list[float]] = {}
     for w in s.per_worker().values():
         for k, v in w["ms"].items():
             stages.setdefault(k, []).append(v)

@@ -23,9 +23,11 @@ import logging
 import multiprocessing
 import os
 from pathlib import Path
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
+from concurrent.futures import (FIRST_COMPLETED, Future, ProcessPoolExecutor, ThreadPoolExecutor,
+                                wait)
 from concurrent.futures.process import BrokenProcessPool
 from itertools import islice
+from typing import Any
 
 from glshade.batch import store as batch_store
 from glshade.batch.isolate import quarantine
@@ -137,7 +139,8 @@ def _local_pass(jobs, workers: int, config, collect):
         indices.put(i)
     pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=init_local_worker,
                                initargs=(indices, os.getpid()))
-    queue, inflight, broken = iter(jobs), {}, None
+    queue, broken = iter(jobs), None
+    inflight: dict[Future, Any] = {}
     try:  # the pool is shut down on every way out: no worker outlives the pass
         for job in islice(queue, workers * PER_WORKER):
             broken = broken or _submit(pool, job, config, inflight)

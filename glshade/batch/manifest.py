@@ -64,9 +64,9 @@ class Job:
     output: str
     scene: dict
     base: str
-    mesh_files: tuple
+    mesh_files: tuple[str | None, ...]
     shading: str
-    size: tuple
+    size: tuple[int, int]
     srgb: bool
     bits: int
     hash: str
@@ -92,7 +92,8 @@ def load_manifest(path, limits: Limits = Limits(), srgb: bool = True) -> list[Jo
     if not path.is_file():
         raise ManifestError([f"{path}: no such manifest file"])
     resolver = _Resolver(path, limits, srgb)
-    jobs, errors, seen = [], [], {}
+    jobs, errors = [], []
+    seen: dict[str, int] = {}
     # JSON Lines ends lines at "\n" only: a string may hold U+2028 or \x0c, which
     # str.splitlines would take for line breaks, and a lone "\r" is no break either
     with open(path, encoding="utf-8", newline="") as f:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 import json
 import os
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -51,7 +52,7 @@ def sphere(camera: Camera, views: int, seed: int = 0, radius: float | None = Non
     return out
 
 
-def materials(presets: list[str], shininess: list[float] = ()) -> list:
+def materials(presets: list[str], shininess: Sequence[float] = ()) -> list:
     """Material overrides: every preset name, or every (preset, shininess) pair."""
     unknown = [p for p in presets if p not in PRESETS]
     if unknown or not presets:

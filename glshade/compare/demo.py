@@ -18,7 +18,7 @@ from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.model.primitives import icosphere, torus
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
-from glshade.model.lights import DirectionalLight, PointLight
+from glshade.model.lights import DirectionalLight, Light, PointLight
 from glshade.model.material import Material
 from glshade.model.scene import Scene
 from glshade.plan.transforms import translation
@@ -33,7 +33,7 @@ def default_scene() -> Scene:
                                                       diffuse=(0.2, 0.35, 0.8),
                                                       specular=(0.6,) * 3, shininess=40.0),
                  model_matrix=translation((1.05, 0.0, -0.3)) @ _rot_x(1.1))
-    lights = [PointLight(position=(1.5, 2.0, 4.0), intensity=(1.0,) * 3,
+    lights: list[Light] = [PointLight(position=(1.5, 2.0, 4.0), intensity=(1.0,) * 3,
                          attenuation=(1.0, 0.0, 0.01)),
               DirectionalLight(direction=(0.5, -0.3, -1.0), intensity=(0.25,) * 3)]
     return Scene(meshes=[sphere, ring], lights=lights, ambient=(0.08,) * 3,

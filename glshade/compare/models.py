@@ -17,7 +17,7 @@ import numpy as np
 
 from glshade.compare.shading import timed_render, reference_line
 from glshade.diff import DiffReport, diff
-from glshade.frame import quantize
+from glshade.frame import Frame, quantize
 from glshade.compare.panel import Cell, heat_rgb, layout, write_panel_png
 from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
@@ -49,7 +49,8 @@ def run(scene: Scene, size, *, shading: str = "phong", reference: bool = False,
         device: int | None = None, repeats: int = 5, samples: int = 1) -> ModelComparison:
     """Render ``scene`` once per specular model (GL; ``repeats`` warm frames timed, median)
     and, with ``reference``, with the NumPy reference too."""
-    frames, ms = {}, {}
+    frames: dict[str, Frame] = {}
+    ms: dict[str, float] = {}
     with Renderer(size=size, device=device, samples=samples) as r:
         for model in MODELS:
             variant = scene.replace(specular_model=model)

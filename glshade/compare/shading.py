@@ -63,7 +63,7 @@ def run(scene: Scene, size, *, reference: bool = False, device: int | None = Non
             frames[shading], ms[shading] = timed_render(r, scene, shading, repeats)
         owner = _owners(r, scene)
         name = r.info["GL_RENDERER"]
-    c = Comparison(scene, tuple(r.size), name, frames, ms,
+    c = Comparison(scene, r.size, name, frames, ms,
                    diff(frames["gouraud"], frames["phong"]), owner)
     if reference:
         for shading in SHADINGS:
@@ -90,9 +90,15 @@ def _owners(r: Renderer, scene: Scene) -> np.ndarray:
     """(H, W) int: which mesh is nearest at each pixel (each drawn alone), -1 where none."""
     if len(scene.meshes) == 1:
         return np.where(r.render(scene, "flat", depth=False).mask, 0, -1)
-    depths = np.stack([r.render(scene.replace(meshes=[m]), "flat", depth=True).depth
+    depths = np.stack([_depth(r.render(scene.replace(meshes=[m]), "flat", depth=True))
                        for m in scene.meshes])
     return np.where(np.isfinite(depths).any(axis=0), np.argmin(depths, axis=0), -1)
+
+
+def _depth(frame: Frame) -> np.ndarray:
+    depth = frame.depth
+    assert depth is not None  # rendered with depth=True
+    return depth
 
 
 def region_stats(error: np.ndarray, where: np.ndarray) -> dict:

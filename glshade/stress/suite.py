@@ -21,7 +21,7 @@ from glshade.model.primitives import icosphere, plane
 from glshade.reference.renderer import render_reference
 from glshade.gl.renderer import Renderer
 from glshade.model.camera import Camera
-from glshade.model.lights import DirectionalLight, PointLight, SpotLight
+from glshade.model.lights import DirectionalLight, Light, PointLight, SpotLight
 from glshade.model.material import Material
 from glshade.model.scene import Scene  # noqa: F401
 from glshade.plan.transforms import translation
@@ -89,6 +89,7 @@ def _sphere(**material) -> Mesh:
 def cases() -> list[Case]:
     rng = np.random.default_rng(5)
     s = icosphere(3)
+    assert s.normals is not None  # Mesh computes them when none are given
     n = s.normals.copy()
     zero = n.copy(); zero[::7] = 0.0
     denormal = n.copy(); denormal[::5] *= 1e-40
@@ -105,7 +106,7 @@ def cases() -> list[Case]:
         Case("geometry: zero-area and sliver faces", _base(_degenerate(s))),
         Case("geometry: duplicate vertices (every face its own three)",
              _base(Mesh(s.positions[s.faces].reshape(-1, 3), np.arange(3 * len(s.faces)).reshape(-1, 3),
-                        normals=s.normals[s.faces].reshape(-1, 3), material=MATERIAL)),
+                        normals=n[s.faces].reshape(-1, 3), material=MATERIAL)),
              baseline=base),
         Case("geometry: near plane crossing, vertices behind the eye",
              _base(plane(60.0, 6, model_matrix=translation((0, -1, 0)) @ _rot_x(-np.pi / 2))),
@@ -183,7 +184,7 @@ def _depth_cases() -> list[Case]:
             wall = plane(0.3 * z, 4, material=MATERIAL, model_matrix=translation((0, 0, -z)) @ tilt)
             square = plane(0.08 * z, 4, material=replace(MATERIAL, diffuse=(0.2, 0.6, 0.3)),
                            model_matrix=translation((0, 0, -z * (1 - 1e-4))) @ tilt)
-            lights = [DirectionalLight(direction=(-0.3, -0.4, -1.0), intensity=0.4),
+            lights: list[Light] = [DirectionalLight(direction=(-0.3, -0.4, -1.0), intensity=0.4),
                       PointLight(position=(0.05 * z, 0.08 * z, 0.0), intensity=0.5,
                                  attenuation=(1, 0, 0))]
             cam = Camera(eye=(0, 0, 0), target=(0, 0, -1), fov_y=20.0, near=near, far=far,
@@ -238,6 +239,7 @@ def check_case(renderer, case: Case, shading: str) -> dict:
     ref = render_reference(case.scene, shading, renderer.size, **case.options)
     nonfinite = int((~np.isfinite(gl.color)).sum() + (~np.isfinite(ref.color)).sum())
     report = diff(gl, ref)
+    assert ref.ambiguous is not None  # the reference renderer always marks them
     both = gl.mask & ref.mask & ~ref.ambiguous
     scale = max(1.0, float(np.abs(ref.color[both]).max(initial=0.0)))
     rel = float(np.abs(gl.color - ref.color)[both].max(initial=0.0)) / scale

@@ -7,6 +7,7 @@ are ``.npy``, or when the ini ``glshade_dtype`` or a call's ``dtype=`` asks for 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from glshade.model.errors import EGLError
 
@@ -45,7 +46,7 @@ class SnapshotRenderer:
         self.backend = backend
         self.default_size = tuple(default_size)
         self.default_dtype = default_dtype
-        self._renderers: dict[tuple[int, int], object] = {}
+        self._renderers: dict[tuple[int, int], Any] = {}   # a Renderer or ReferenceRenderer
 
     def render(self, scene, shading: str = "phong", size=None, dtype: str | None = None,
                **options):

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,7 +30,7 @@ class SnapshotSession:
     artifacts: Path
     baseline_dir: str
     extension: str
-    rerun: object
+    rerun: Callable[[str], str]
     written: list = field(default_factory=list)
     failures: list = field(default_factory=list)
     compared: int = 0
@@ -89,13 +90,13 @@ class GlshadeSnapshot:
                 f"glshade baseline {path} does not exist; create it with:\n"
                 f"    {self.session.rerun(self.nodeid)}")
         try:
-            report = diff(image, path, tolerance=tol)
+            found = diff(image, path, tolerance=tol)
         except SizeMismatchError as exc:
             report, problem = None, f"{exc}"
         else:
-            if report.passed:
-                return report
-            problem = "; ".join(report.failures())
+            if found.passed:
+                return found
+            report, problem = found, "; ".join(found.failures())
         if self.session.update:
             return self._write(image, path, "changed")
         raise AssertionError(self._fail(image, path, report, problem, tol))

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import warnings
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -72,7 +73,8 @@ def light(x) -> dict:
     if type(x) is DirectionalLight:
         return {"kind": "directional", "direction": list(x.direction),
                 "intensity": list(x.intensity)}
-    out = {"kind": "point" if type(x) is PointLight else "spot", "position": list(x.position),
+    out: dict[str, Any] = {"kind": "point" if type(x) is PointLight else "spot",
+                           "position": list(x.position),
            "intensity": list(x.intensity), "attenuation": list(x.attenuation)}
     if type(x) is SpotLight:
         out.update(direction=list(x.direction), cos_cutoff=x.cos_cutoff, cutoff=x.cutoff,
@@ -158,7 +160,9 @@ def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) ->
             own = ico_ids[level]
     if own not in geometries:
         geometries[own] = geometry(mesh)
-    return {"name": mesh.name, "model": [float(x) for x in mesh.model_matrix.reshape(-1)],
+    matrix = mesh.model_matrix
+    assert matrix is not None  # Mesh fills it in (the identity by default)
+    return {"name": mesh.name, "model": [float(x) for x in matrix.reshape(-1)],
             "material": material(mesh.material), "geometry": own, "icosphere": ico_ids,
             "ico_level": ico[0] if ico else None, "variants": variants(scene, mesh, shaders),
             "cull_auto": face_culling(scene, mesh, "auto")[0]}

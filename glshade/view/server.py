@@ -22,6 +22,8 @@ PAGE_PATHS = ("/", "/index.html")
 class PageHandler(BaseHTTPRequestHandler):
     """Serves ``server.page`` (bytes) and refuses everything else."""
 
+    server: PageServer
+
     server_version = "glshade-view"
     sys_version = ""
 
