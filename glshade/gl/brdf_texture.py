@@ -6,8 +6,12 @@ the NumPy twin), so the sampler's filtering never matters; it is set to nearest 
 from __future__ import annotations
 
 import weakref
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import moderngl
 
 BRDF_TEXTURE_UNIT = 0   # texture unit of ``u_brdf_table`` in the mesh program
 
@@ -29,7 +33,7 @@ class BrdfTextures:
 
     def __init__(self, ctx):
         self._ctx = ctx
-        self._textures: dict[int, tuple[weakref.ref, object]] = {}
+        self._textures: dict[int, tuple[weakref.ref, moderngl.Texture3D]] = {}
 
     def get(self, table):
         """The moderngl 3-D RGB32F texture holding ``table`` (:func:`texture_size`)."""

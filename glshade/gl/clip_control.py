@@ -14,6 +14,7 @@ import contextlib
 import ctypes
 import ctypes.util
 from functools import lru_cache
+from typing import Any
 
 from glshade.model.errors import ClipControlError
 
@@ -36,7 +37,7 @@ GL_LESS, GL_GREATER = 0x0201, 0x0204
 EXTENSION = "GL_ARB_clip_control"
 
 _u, _i, _p = ctypes.c_uint, ctypes.c_int, ctypes.c_void_p
-_SIGNATURES = {  # name: argument types (every one returns void)
+_SIGNATURES: dict[str, tuple[Any, ...]] = {  # name: argument types (all return void)
     "glClipControl": (_u, _u),
     "glGetIntegerv": (_u, ctypes.POINTER(_i)),
     "glBindTexture": (_u, _u),

@@ -11,8 +11,12 @@ import ctypes.util
 import os
 import re
 import threading
+from typing import TYPE_CHECKING, Any
 
 from glshade.model.errors import ClosedError, EGLError
+
+if TYPE_CHECKING:
+    import moderngl
 
 EGL_ERRORS = {
     0x3000: "EGL_SUCCESS", 0x3001: "EGL_NOT_INITIALIZED", 0x3002: "EGL_BAD_ACCESS",
@@ -78,7 +82,7 @@ class GLContext:
                            "backend works without it: render(..., backend=\"reference\")"
                            ) from None
 
-        kwargs = {"backend": "egl", "require": REQUIRED_GL}
+        kwargs: dict[str, Any] = {"backend": "egl", "require": REQUIRED_GL}
         if device is not None:
             kwargs["device_index"] = device
         try:
@@ -86,7 +90,7 @@ class GLContext:
                 ctx = moderngl.create_standalone_context(**kwargs)
         except Exception as exc:  # glcontext raises bare Exception with the EGL step in it
             raise EGLError(self._explain(str(exc), device)) from None
-        self._ctx = ctx
+        self._ctx: moderngl.Context | None = ctx
         self.device = device
         self.info = {k: ctx.info.get(k) for k in ("GL_RENDERER", "GL_VENDOR", "GL_VERSION")}
         self.info["device"] = device if device is not None else os.environ.get(_DEVICE_ENV, 0)
@@ -107,7 +111,7 @@ class GLContext:
         return f"step 'create EGL context' failed: {text}. Fix: {APT_FIX}"
 
     @property
-    def ctx(self):
+    def ctx(self) -> moderngl.Context:
         """The moderngl.Context; raises ClosedError after close()."""
         if self._ctx is None:
             raise ClosedError("the GL context is closed; create a new glshade.Renderer")

@@ -1,6 +1,8 @@
 """GLSL programs: one per variant key and context, compiled on first use and cached."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT
@@ -11,6 +13,9 @@ from glshade.plan.lightset import LightSet, MaterialTerms, light_block
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, MeshTransform
 from glshade.plan.variant import VariantKey
 
+if TYPE_CHECKING:
+    import moderngl
+
 
 LIGHTS_BINDING = 0   # uniform-block binding point of the ``Lights`` block
 
@@ -20,7 +25,7 @@ class ProgramCache:
 
     def __init__(self, ctx):
         self._ctx = ctx
-        self._programs: dict[VariantKey, object] = {}
+        self._programs: dict[VariantKey, moderngl.Program] = {}
         self.compile_count = 0
 
     def get(self, key: VariantKey):

@@ -95,7 +95,7 @@ class RenderTarget:
 
     def depth_formats(self) -> tuple[int, ...]:
         """GL's internal format of the depth texture (and of the MSAA depth renderbuffer)."""
-        out = (texture_internal_format(self._depth),)
+        out: tuple[int, ...] = (texture_internal_format(self._depth),)
         if self._msaa is not None:
             out += (renderbuffer_internal_format(self._msaa_depth),)
         return out

@@ -7,9 +7,15 @@ is computed.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from glshade.model.mesh import Mesh
+
+if TYPE_CHECKING:
+    import moderngl
 
 
 def _f4(a) -> bytes:
@@ -19,6 +25,12 @@ def _f4(a) -> bytes:
 def _colors(mesh: Mesh) -> np.ndarray:
     """(N, 3) vertex colours; ones for a mesh without them (the general program reads them)."""
     return mesh.colors if mesh.colors is not None else np.ones_like(mesh.positions)
+
+
+def _tangents(mesh: Mesh) -> np.ndarray:
+    """(N, 3) tangents of a mesh drawn with an anisotropic BRDF (Scene made sure it has them)."""
+    assert mesh.tangents is not None
+    return mesh.tangents
 
 
 def _active(program, content):
@@ -31,11 +43,11 @@ class MeshBuffers:
 
     def __init__(self, ctx):
         self._ctx = ctx  # holds no reference to the mesh, so the renderer's cache can be weak
-        self._buffers: dict[str, object] = {}
-        self._vaos: dict[object, object] = {}
+        self._buffers: dict[str, moderngl.Buffer] = {}
+        self._vaos: dict[object, moderngl.VertexArray] = {}
         self._orders: dict[int, np.ndarray] = {}   # face order now in "idx_order_<slot>"
 
-    def _buffer(self, name: str, make) -> object:
+    def _buffer(self, name: str, make: Callable[[], bytes]) -> moderngl.Buffer:
         if name not in self._buffers:
             self._buffers[name] = self._ctx.buffer(make())
         return self._buffers[name]
@@ -83,14 +95,14 @@ class MeshBuffers:
                     _colors(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_color"))
             if key.brdf_aniso:
                 content.append((self._buffer("flat_tan", lambda: _f4(np.repeat(
-                    m.tangents[m.faces].mean(axis=1), 3, 0))), "3f", "in_tangent"))
+                    _tangents(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_tangent"))
             return self._ctx.vertex_array(program, _active(program, content))
         content = [(self._buffer("pos", lambda: _f4(local)), "3f", "in_position"),
                    (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
         if key.vertex_colors:
             content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
         if key.brdf_aniso:
-            content.append((self._buffer("tan", lambda: _f4(m.tangents)), "3f", "in_tangent"))
+            content.append((self._buffer("tan", lambda: _f4(_tangents(m))), "3f", "in_tangent"))
         if index is None:
             index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
         return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,
@@ -125,11 +137,12 @@ class IndexRange:
         self.vao.render(vertices=self.vertices, first=self.first)
 
 
-def face_orders(draws) -> list:
+def face_orders(draws) -> list[tuple[np.ndarray, int, int, int] | None]:
     """Per draw: None, or (face order (F,), first, count, slot) for the draws that cover part
     of a mesh (MeshDraw.faces): the mesh's parts are concatenated in draw order into one face
     order, and each draw gets its range of it; slot is the scene's mesh index."""
-    out, by_mesh = [None] * len(draws), {}
+    out: list[tuple[np.ndarray, int, int, int] | None] = [None] * len(draws)
+    by_mesh: dict[int, list[int]] = {}
     for i, draw in enumerate(draws):
         if draw.faces is not None:
             by_mesh.setdefault(draw.index, []).append(i)
