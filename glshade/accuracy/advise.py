@@ -21,6 +21,7 @@ from glshade.accuracy.sweep import GLTimer, time_frames
 from glshade.accuracy.ladder import ladder
 from glshade.accuracy.exact import render_exact
 from glshade.model.mesh import MeshWarning
+from glshade.model.scene import Scene
 from glshade.gl.renderer import Renderer
 from glshade.io.outputs import size_type
 
@@ -50,9 +51,9 @@ class Advice:
     ``choices`` holds every shading considered; ``str(advice)`` explains the pick."""
 
     shading: str | None
-    scene: object
+    scene: Scene
     max_error: float
-    size: tuple
+    size: tuple[int, int]
     choices: dict
 
     def __repr__(self) -> str:
@@ -100,7 +101,7 @@ def advise(scene, max_error: float = 1.0, size=(512, 512), *, shadings=SHADINGS,
             choices[shading] = _choose(renderer, scene, ladders, shading, max_error, size,
                                        frames)
     feasible = [c for c in choices.values() if c.feasible]
-    best = min(feasible, key=lambda c: c.frame_ms) if feasible else None
+    best = min(feasible, key=lambda c: c.frame_ms or 0.0) if feasible else None  # all timed
     chosen = scene.replace(meshes=[r.mesh for r in best.rungs]) if best else scene
     return Advice(best.shading if best else None, chosen, max_error, size, choices)
 
@@ -197,7 +198,8 @@ def main(argv=None) -> int:
     return 0 if result.shading else 1
 
 
-advise.main = main   # ``glshade.accuracy.advise`` is this function once the package exports it
+# ``glshade.advise`` is this function once the package exports it; gs.advise.main is its CLI
+advise.main = main  # type: ignore[attr-defined]  # an attribute set on a function
 
 
 if __name__ == "__main__":

@@ -174,7 +174,7 @@ class Hits:
     N: np.ndarray
     index: np.ndarray
     t: np.ndarray
-    size: tuple
+    size: tuple[int, int]
     ms: float
 
     @property

@@ -38,6 +38,7 @@ def identify(mesh: Mesh) -> ExactSurface | None:
     c = mesh.origin
     p = mesh.positions - c
     n = mesh.normals
+    assert n is not None  # Mesh computes them when none are given
     r = np.linalg.norm(p, axis=1)
     radius = float(r.mean())
     place = mesh.model_matrix @ translation(c)

@@ -9,6 +9,8 @@ there are geometric and reported apart.  A pixel's error is its largest channel 
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from glshade.diff import interior_pixels
@@ -54,7 +56,7 @@ def compare(frame, truth, flip: bool = False) -> tuple[dict, np.ndarray]:
     interior, sil = regions(frame.mask, truth.mask)
     err_f = float_error(frame.color, truth.color)
     err_q = level_error(frame.color, truth.color)
-    out = {"interior_px": int(interior.sum()), "silhouette_px": int(sil.sum()),
+    out: dict[str, Any] = {"interior_px": int(interior.sum()), "silhouette_px": int(sil.sum()),
            "only_frame_px": int((frame.mask & ~truth.mask).sum()),
            "only_truth_px": int((truth.mask & ~frame.mask).sum())}
     out.update(_summary(err_q[interior], ""))

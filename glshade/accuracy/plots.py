@@ -137,7 +137,7 @@ def _save(fig, path: Path, tight: bool = True) -> Path:
 
 def plot_all(rows, heatmaps, out: Path, metric: str = "max_f") -> dict:
     """Write every plot that has data; {name: path}."""
-    figures = {}
+    figures: dict[str, Path | None] = {}
     size = an.main_size(rows)
     sphere = an.select(rows, surface="sphere", size=size)
     head = an.select(sphere, model="phong", ns=32.0)

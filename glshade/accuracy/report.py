@@ -19,7 +19,7 @@ def machine_info() -> dict:
     """Host, CPU count, GL renderer string and package versions."""
     from glshade.gl.renderer import Renderer
 
-    versions = {}
+    versions: dict[str, str | None] = {}
     for pkg in ("glshade", "numpy", "moderngl", "trimesh", "matplotlib", "flip-evaluator",
                 "tqdm"):
         try:

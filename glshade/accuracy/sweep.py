@@ -25,6 +25,7 @@ from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight
 from glshade.model.material import Material
 from glshade.model.scene import Scene
+from glshade.typing import SpecularModel
 
 HEADLINE = {"model": "phong", "ns": 32.0}
 LIGHT_DIRECTION = (-1.0, -1.0, -1.2)     # the way the light travels: from upper right front
@@ -51,7 +52,7 @@ def material(ns: float) -> Material:
     return Material(ambient=0.1, diffuse=0.55, specular=0.4, shininess=ns)
 
 
-def sweep_scene(mesh, model: str) -> Scene:
+def sweep_scene(mesh, model: SpecularModel) -> Scene:
     """One mesh, one directional light (highlight and terminator both in view)."""
     return Scene(meshes=[mesh], lights=[DirectionalLight(direction=LIGHT_DIRECTION)],
                  camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=40.0, near=0.5, far=20.0),
@@ -128,7 +129,10 @@ def time_frames(renderer, timer, scene, shading, frames):
     t = time.perf_counter()
     renderer.render(scene, shading, depth=False)
     first = 1e3 * (time.perf_counter() - t)
-    walls, draws, reads, gls = [], [], [], []
+    walls: list[float] = []
+    draws: list[float] = []
+    reads: list[float] = []
+    gls: list[float] = []
     while len(walls) < frames or (sum(walls) < MIN_TIMED_MS and len(walls) < MAX_FRAMES):
         t = time.perf_counter()
         frame, gl_ms = timer.measure(lambda: renderer.render(scene, shading, depth=False))
@@ -150,7 +154,7 @@ def _wanted(policy: str, model: str, ns: float) -> bool:
 def run_grid(grid: Grid, opts: Options, progress=None, heatmaps=None) -> list[dict]:
     """Rows (one dict per point) of ``grid``; ``progress`` is called once per point;
     ``heatmaps`` (dict) receives the error maps of the points named in ``opts.heatmaps``."""
-    rows = []
+    rows: list[dict] = []
     for size in grid.sizes:
         with Renderer(size=(size, size)) as renderer:
             timer = GLTimer(renderer)
@@ -241,7 +245,7 @@ def retime_interleaved(rows, rounds: int = 12) -> None:
             warnings.simplefilter("ignore", MeshWarning)
             scenes = [sweep_scene(SURFACES[r["surface"]].tessellate(
                 r["family"], r["level"], material(r["ns"])), r["model"]) for r in chosen]
-        times = [[] for _ in chosen]
+        times: list[list[float]] = [[] for _ in chosen]
         with Renderer(size=(size, size)) as renderer:
             for scene, r in zip(scenes, chosen):
                 renderer.render(scene, r["shading"], depth=False)      # compile + upload
@@ -250,7 +254,7 @@ def retime_interleaved(rows, rounds: int = 12) -> None:
                     t = time.perf_counter()
                     renderer.render(scene, r["shading"], depth=False)
                     times[i].append(1e3 * (time.perf_counter() - t))
-        for r, t in zip(chosen, times):
+        for r, ms in zip(chosen, times):
             r["frame_ms_sweep"] = r["frame_ms"]
-            r["frame_ms"] = statistics.median(t)
+            r["frame_ms"] = statistics.median(ms)
             r["retimed"] = "interleaved"

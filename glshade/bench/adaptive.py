@@ -48,7 +48,7 @@ def classification_ms(scene, size) -> float:
 def measure(renderers, scene, frames: int) -> dict:
     """One row: split, medians per shading, ratios, classification cost, errors vs Phong."""
     out = {s: r.render(scene, s) for s, r in renderers.items()}      # warm: plan, compile
-    times = {s: [] for s in renderers}
+    times: dict[str, list[float]] = {s: [] for s in renderers}
     for _ in range(frames):
         for s, r in renderers.items():
             t = time.perf_counter()

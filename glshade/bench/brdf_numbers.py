@@ -7,6 +7,7 @@ import dataclasses
 import math
 import statistics
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -72,7 +73,8 @@ def truncation(exponents=(4, 16, 32, 64, 128), bands=range(2, 41, 2)):
     return rows
 
 
-GEOMETRIES = {"lambert-plane": lambda: micro.LambertPlane(0.5),
+GEOMETRIES: dict[str, Callable[[], micro.Microgeometry]] = {
+              "lambert-plane": lambda: micro.LambertPlane(0.5),
               "beckmann single m=0.5": lambda: micro.BeckmannMicrosurface(0.5, "single"),
               "beckmann multi m=0.5": lambda: micro.BeckmannMicrosurface(0.5, "multi"),
               "v-grooves multi m=0.5": lambda: micro.VGrooves(0.5, "multi"),
@@ -142,7 +144,7 @@ def frame_cost(size=512, frames=30, subdivisions=5):
     rows = []
     with Renderer(size=(size, size)) as r:
         for shading in ("phong", "gouraud"):
-            times = {k: [] for k in cases}
+            times: dict[str, list[float]] = {k: [] for k in cases}
             for k, s in cases.items():
                 r.render(s, shading)              # compile, upload
             for _ in range(frames):
@@ -180,7 +182,8 @@ def _cone_ratio(geo, theta_i, cone, n, seed):
 def velvet_signature(n=200_000):
     """Velvet against a Lambertian of the same albedo: back-scatter, forward scatter, the
     view straight down, and the directional albedo at 0 and 80 deg (rows for the report)."""
-    geos = {"velvet": micro.Velvet(), "lambert": micro.LambertPlane(0.5)}
+    geos: dict[str, micro.Microgeometry] = {"velvet": micro.Velvet(),
+                                            "lambert": micro.LambertPlane(0.5)}
     cones = {"f toward the light (wo near wi) / (rho/pi)": (67.5, 82.5, 0.0, 30.0),
              "f at the mirror direction / (rho/pi)": (67.5, 82.5, 180.0, 30.0),
              "f straight up (theta_o < 15 deg) / (rho/pi)": (0.0, 15.0, None, 360.0)}

@@ -9,6 +9,7 @@ import argparse
 import dataclasses
 import os
 import tempfile
+from typing import Any
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,7 @@ def panel_materials(tmp: Path, rays: int):
     write_merl(tmp / "ct.binary", tabulate(merl_ct))
     velvet = gonio.simulate(micro.Velvet(), L=8, rays=rays, seed=8)
     brushed = gonio.simulate(BRUSHED, L=12, rays=rays, seed=7)
-    base = dict(ambient=0.08, diffuse=(0.5, 0.25, 0.1), specular=0.5)
+    base: dict[str, Any] = dict(ambient=0.08, diffuse=(0.5, 0.25, 0.1), specular=0.5)
     return [("Phong ns=32", Material(shininess=32, **base), "phong", None),
             ("Cook-Torrance m=0.2", Material(roughness=0.2, **base), "cook-torrance", None),
             ("simulated velvet (L=8)", Material(ambient=0.08, brdf=velvet), "phong", None),

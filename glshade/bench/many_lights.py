@@ -56,7 +56,7 @@ def time_frames(renderers: dict, scene, shading: str, frames: int,
     so each keeps its cached plan as a repeated frame does), frames interleaved mode by mode
     after one warm-up frame each (which compiles, plans and bins); at least 2 frames each,
     fewer than ``frames`` once ``budget_s`` is spent."""
-    times = {mode: [] for mode in renderers}
+    times: dict[str, list[float]] = {mode: [] for mode in renderers}
     for mode, renderer in renderers.items():
         renderer.render(scene, shading, light_lists=mode)
     start = time.perf_counter()

@@ -20,9 +20,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 # name -> (kind, options); glshade options go to Renderer(...) / render(...)
-SYSTEMS = {
+SYSTEMS: dict[str, tuple[str, dict[str, Any]]] = {
     "glshade float": ("glshade", {}),
     "glshade 8-bit": ("glshade", {"dtype": "uint8"}),
     "glshade 8-bit + depth readback": ("glshade", {"dtype": "uint8", "depth": True}),
@@ -93,7 +94,8 @@ def _raw(arrays, size, frames, opts):
 
     from glshade.bench.raw import RawPhong
 
-    ctx = moderngl.create_standalone_context(backend="egl")
+    ctx = moderngl.create_standalone_context(
+        backend="egl")  # type: ignore[arg-type]  # moderngl's stub types each setting as a dict
     scene = _scene(arrays)   # untimed: the raw floor times GL work only
     state = {}
 
@@ -180,6 +182,7 @@ def sphere_arrays(level: int, path: Path) -> None:
 
     m = icosphere(level)
     import numpy as np
+    assert m.normals is not None  # Mesh computes them when none are given
     np.savez(path, positions=m.positions, faces=m.faces, normals=m.normals)
 
 

@@ -46,8 +46,8 @@ def measure(levels, sizes, tests: int) -> list[dict]:
 def _cell(paths: dict, scene, session, folder: Path, tests: int) -> dict:
     update = SnapshotSession(**{**session.__dict__, "update": True})
     _snapshot(update, folder).assert_match(paths["float32"].render(scene))   # the baseline
-    times = {dt: [] for dt in paths}
-    render = {dt: [] for dt in paths}
+    times: dict[str, list[float]] = {dt: [] for dt in paths}
+    render: dict[str, list[float]] = {dt: [] for dt in paths}
     for _ in range(tests + 1):                     # the first round warms both paths up
         for dt, renderer in paths.items():
             t = time.perf_counter()

@@ -11,6 +11,7 @@ noise hits both alike.  ``--quick`` shrinks every sweep.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -48,7 +49,8 @@ def _median_ms(fn, frames: int) -> Timing:
 
 def _ab(fa, fb, frames: int) -> tuple[Timing, Timing]:
     """Medians of two interleaved workloads (ms, as :class:`Timing`)."""
-    ta, tb = [], []
+    ta: list[float] = []
+    tb: list[float] = []
     for _ in range(frames):
         for fn, out in ((fa, ta), (fb, tb)):
             t = time.perf_counter()
@@ -94,7 +96,7 @@ def versus_raw(levels, sizes, frames: int) -> list[dict]:
 
 
 def specialised_vs_general(levels, sizes, frames: int) -> list[dict]:
-    cases = {
+    cases: dict[str, dict[str, Any]] = {
         "diffuse only": dict(material=Material(specular=0.0)),
         "one directional light": dict(lights=[DirectionalLight(direction=(-1, -1, -1))]),
         "no attenuation": dict(lights=[PointLight(position=(2, 2, 3))]),
@@ -114,7 +116,7 @@ def specialised_vs_general(levels, sizes, frames: int) -> list[dict]:
 
 
 def scaling(levels, sizes, light_counts, frames: int) -> dict:
-    out = {"triangles": [], "pixels": [], "lights": []}
+    out: dict[str, list[tuple[Any, Timing]]] = {"triangles": [], "pixels": [], "lights": []}
     with Renderer(size=(512, 512)) as r:
         for level in levels:
             scene = sphere_scene(level)

@@ -84,6 +84,7 @@ def _with_faces(scene: Scene, faces: np.ndarray, renumber: bool = False) -> Scen
     """The scene with its mesh's faces in this order (and its vertices renumbered)."""
     m = scene.meshes[0]
     positions, normals = m.positions, m.normals
+    assert normals is not None  # Mesh computes them when none are given
     if renumber:
         new = first_use_order(faces, len(positions))
         inverse = np.argsort(new)
@@ -127,7 +128,7 @@ def measure(level: int, size: int, rounds: int, frames: int) -> list[dict]:
     renderers = {name: Renderer(size=(size, size)) for name in scenes}
     try:
         images = {n: renderers[n].render(s, dtype="uint8") for n, s in scenes.items()}
-        times = {n: [[] for _ in range(rounds)] for n in scenes}
+        times: dict[str, list[list[float]]] = {n: [[] for _ in range(rounds)] for n in scenes}
         for k in range(rounds):
             for _ in range(frames):
                 for name, scene in scenes.items():
@@ -142,10 +143,10 @@ def measure(level: int, size: int, rounds: int, frames: int) -> list[dict]:
     for name, scene in scenes.items():
         img = images[name]
         differ = np.any(img.color != ref.color, axis=-1) | (img.mask != ref.mask)
-        rounds = [Timing(t) for t in times[name]]
-        ratios = [r / Timing(o) for r, o in zip(rounds, times["original"])]
+        per_round = [Timing(t) for t in times[name]]
+        ratios = [r / Timing(o) for r, o in zip(per_round, times["original"])]
         faces = scene.meshes[0].faces
-        rows.append({"order": name, "size": size, "triangles": len(faces), "rounds": rounds,
+        rows.append({"order": name, "size": size, "triangles": len(faces), "rounds": per_round,
                      "ms": Timing(sum(times[name], [])), "ratio": float(np.median(ratios)),
                      "acmr": fifo_acmr(faces), "vsplit": vsplit_acmr(faces),
                      "reorder_ms": cost[name], "pixels_differ": int(differ.sum())})

@@ -14,14 +14,20 @@ import os
 import platform
 import statistics
 import time
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 
 class Timing(float):
     """A median in ms that also carries ``min``, ``max`` and ``frames`` of its samples; it
     behaves as the median float in arithmetic (ratios stay plain floats)."""
 
-    def __new__(cls, times_ms):
+    min: float
+    max: float
+    frames: int
+
+    def __new__(cls, times_ms: Iterable[float]) -> Timing:
         times = [float(t) for t in times_ms]
         value = super().__new__(cls, statistics.median(times))
         value.min, value.max, value.frames = min(times), max(times), len(times)
@@ -65,7 +71,9 @@ class Report:
     """Collects headed Markdown text and tables; :meth:`write` saves .md, .json and .csv."""
 
     def __init__(self, title: str, header: dict):
-        self.header, self.tables = header, []
+        self.header = header
+        # (section, rows, columns or None for data-only sections)
+        self.tables: list[tuple[str, list[dict], list[tuple] | None]] = []
         self.lines = [f"# {title}", "", " · ".join(f"{k}: {v}" for k, v in header.items()), ""]
 
     def text(self, *lines: str) -> None:
@@ -107,7 +115,7 @@ class Report:
         return out
 
     def json(self) -> str:
-        sections = {}
+        sections: dict[str, list[Any]] = {}
         for rec in self.records():
             sections.setdefault(rec["section"], []).append(
                 {k: v for k, v in rec.items() if k != "section"})

@@ -61,7 +61,7 @@ def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
                             "errors: exit 1 and write nothing more")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> Parser:
     """The argument parser of every command; each sets ``run`` to its function."""
     ap = Parser(prog="glshade", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,

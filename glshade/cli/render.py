@@ -9,6 +9,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -54,7 +55,7 @@ def frame_source(backend: str, size, samples: int = 1, device: int | None = None
         yield FrameSource(lambda scene, shading: render_reference(scene, shading, size),
                           "NumPy reference")
         return
-    options = {"dtype": "uint8", "srgb": srgb} if eight_bit else {}
+    options: dict[str, Any] = {"dtype": "uint8", "srgb": srgb} if eight_bit else {}
     with Renderer(size=size, device=device, samples=samples, max_pixels=limits.max_pixels,
                   max_triangles=limits.max_triangles) as r:
         yield FrameSource(lambda scene, shading: r.render(scene, shading, **options),

@@ -26,6 +26,7 @@ from glshade.model.material import Material
 from glshade.model.mesh import Mesh, area_weighted_normals
 from glshade.model.scene import Scene
 from glshade.render import render
+from glshade.typing import Projection
 
 SIZE = (512, 512)
 _NAME = re.compile(r"test_simple_sphere_(?:(?P<batched>batched)_(?P<bshader>flat|gouraud|phong)"
@@ -130,7 +131,7 @@ def camera_for(case: Case) -> Camera:
     length 1), orthographic views 2 units high; near 1, far 100."""
     e, a = np.radians(case.elevation), np.radians(case.azimuth)
     eye = case.distance * np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
-    projection = "orthographic" if case.orthographic else "perspective"
+    projection: Projection = "orthographic" if case.orthographic else "perspective"
     fov = 90.0 if case.camera == "Perspective" else 60.0
     return Camera(eye=tuple(eye), target=(0, 0, 0), up=(0, 1, 0), fov_y=fov,
                           near=1.0, far=100.0, projection=projection, height=2.0)
