@@ -357,11 +357,11 @@ def aniso_lookup(coords, table):
     out: Any = 0.0
     for bits in np.ndindex(2, 2, 2, 2):
         idx: list[np.ndarray] = []
-        w: Any = 1.0
+        w: np.ndarray | float = 1.0
         for (i0, i1, t), bit in zip(axes, bits, strict=True):
             idx.append(i1 if bit else i0)
             w = w * (t if bit else 1.0 - t)
-        out = out + w[..., None] * table[tuple(idx)].astype(np.float64)
+        out = out + np.asarray(w)[..., None] * table[tuple(idx)].astype(np.float64)
     return out
 
 

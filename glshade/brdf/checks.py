@@ -12,6 +12,8 @@ whole circle [0, 2 pi] instead.  Its error is estimated as |rho_K - rho_2K|.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from glshade.brdf.functions import brdf_function, is_model
@@ -132,7 +134,7 @@ def _frames(normal):
 def parameter_sets():
     """The (label, model, params) rows of the tables: specular-only lobes (kd = 0, ks = 1),
     whose albedo is linear in ks, plus Lambert and glshade's default material."""
-    rows: list[tuple[str, str, dict]] = [("kd=1", "lambert", {"kd": 1.0})]
+    rows: list[tuple[str, str, dict[str, Any]]] = [("kd=1", "lambert", {"kd": 1.0})]
     for model in ("phong", "blinn-phong", "modified-phong", "normalized-blinn-phong"):
         rows += [(f"ns={n}", model, {"kd": 0.0, "ks": 1.0, "ns": float(n)}) for n in NS_VALUES]
     for fresnel in ("none", "exact"):

@@ -35,6 +35,7 @@ import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -272,11 +273,12 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
         report = None
     # 3. Trace every batch with its own seeded generator, in chunks.
     t0 = time.perf_counter()
-    est = []
+    est: list[np.ndarray] = []
     w_sum, w_sq, lost, bounce_sum, done = 0.0, 0.0, 0, 0, 0
     w_batch = []
     for b in range(batches):
         rng = np.random.default_rng([int(seed), b])
+        acc: Any      # per-m blocks (isotropic) or one full matrix
         if iso:
             acc = [np.zeros((L + 1 - m, L + 1 - m)) for m in range(L + 1)]
         else:
@@ -316,10 +318,10 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
     if bar is not None:
         bar.close()
     # 5. Combine the batches: weighted mean and its standard error.
-    est = np.array(est)
+    estimates = np.array(est)
     wts = sizes / rays
-    C = np.tensordot(wts, est, axes=1)
-    se = np.std(est, axis=0, ddof=1) / np.sqrt(batches)
+    C = np.tensordot(wts, estimates, axes=1)
+    se = np.std(estimates, axis=0, ddof=1) / np.sqrt(batches)
     # 6. The result, with everything needed to reproduce it.
     return GonioResult(
         C=C, se=se, L=L, isotropic=iso, geometry=geometry.name, params=geometry.params(),

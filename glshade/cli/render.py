@@ -7,6 +7,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from glshade.cli.limits import limits_from
 from glshade.frame import atomic_write
@@ -51,7 +52,7 @@ def frame_source(backend: str, size, samples: int = 1, device: int | None = None
         yield FrameSource(lambda scene, shading: render_reference(scene, shading, size),
                           "NumPy reference")
         return
-    options: dict = {"dtype": "uint8"} if eight_bit and not srgb else {}
+    options: dict[str, Any] = {"dtype": "uint8"} if eight_bit and not srgb else {}
     with Renderer(size=size, device=device, samples=samples, max_pixels=limits.max_pixels,
                   max_triangles=limits.max_triangles) as r:
         yield FrameSource(lambda scene, shading: r.render(scene, shading, **options),

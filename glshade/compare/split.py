@@ -43,7 +43,8 @@ def reference_numbers(rep: DiffReport) -> dict:
 def numbers(c: Comparison) -> dict:
     """The comparison's numbers: size (width, height), triangles, renderer, GL ms per frame per
     shading, |Gouraud - Phong| over the covered pixels (:func:`error_numbers`, in the levels the
-    comparison measured: "8-bit sRGB levels" by default, as the panel shows), its worst pixel, and GL vs reference per shading when it was rendered."""
+    comparison measured: "8-bit sRGB levels" by default, as the panel shows), its worst
+    pixel, and GL vs reference per shading when it was rendered."""
     gp = c.gouraud_vs_phong
     out = {"size": list(c.size), "triangles": c.triangles, "renderer": c.renderer,
            "ms_per_frame": {sh: round(c.ms[sh], 4) for sh in SHADINGS},

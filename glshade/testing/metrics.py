@@ -54,10 +54,11 @@ def flip(a: np.ndarray, b: np.ndarray) -> float:
     """Mean FLIP (LDR) of linear 8-bit ``a`` against ``b``, both sRGB-encoded first."""
     import flip_evaluator
 
-    from glshade.testing.artifacts import SRGB_OF_LINEAR
+    from glshade.frame import quantize
 
-    test = SRGB_OF_LINEAR[a].astype(np.float32) / 255.0
-    ref = SRGB_OF_LINEAR[b].astype(np.float32) / 255.0
+    srgb_of_linear = quantize(np.arange(256) / 255.0, srgb=True)   # the 256 levels' encodings
+    test = srgb_of_linear[a].astype(np.float32) / 255.0
+    ref = srgb_of_linear[b].astype(np.float32) / 255.0
     _, mean, _ = flip_evaluator.evaluate(ref, test, "LDR", inputsRGB=True, applyMagma=False)
     return float(mean)
 
