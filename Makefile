@@ -39,8 +39,11 @@ demo: $(CORE_STAMP)
 	$(VBIN)/python -m glshade.compare.demo --out out
 	@echo "glshade is in $(VENV)/: run $(VBIN)/glshade --help (or: . $(VENV)/bin/activate)"
 
-# the import walls first (pyproject.toml [tool.importlinter], docs/architecture.md), then pytest
+# lint (ruff), types (mypy), the import walls (pyproject.toml [tool.importlinter],
+# docs/architecture.md), then pytest; each is configured in pyproject.toml
 test: system $(STAMP)
+	$(VBIN)/ruff check glshade tests scripts
+	$(VBIN)/mypy
 	$(VBIN)/lint-imports --no-cache
 	GLSHADE_EXPECT_INSTALLED=1 $(VBIN)/pytest $(PYTEST_ARGS)
 

@@ -9,7 +9,6 @@ pair is kept too, so a renderer's GPU buffers, cached per Mesh object, stay uplo
 """
 from __future__ import annotations
 
-import copy
 import functools
 import hashlib
 import json
@@ -92,9 +91,9 @@ class MeshCache:
         if dressed is None:
             mesh, path = geometry
             if material is not None:
-                mesh = copy.copy(mesh)  # shares the read-only arrays and cached normals
-                object.__setattr__(mesh, "material",
-                                   material_from_table(Table({"material": material}, t.path)))
+                # the same read-only arrays, bit for bit, with this material (a new identity)
+                mesh = mesh.with_material(
+                    material_from_table(Table({"material": material}, t.path)))
             dressed = (mesh, path)
             self._put(self._dressed, dressed_key, dressed)
         return dressed

@@ -20,6 +20,7 @@ from glshade.model.material import Material
 from glshade.model.primitives import icosphere, plane
 from glshade.model.scene import Scene
 from glshade.plan.transforms import translation
+from glshade.typing import ShadingChoice
 
 LIGHT_COUNTS = (1, 4, 16, 64, 256, 1024)
 FLOOR = 40.0       # floor edge, world units
@@ -50,7 +51,7 @@ def many_light_scene(n_lights: int, seed: int = 0, light_range: float = LIGHT_RA
     return Scene(meshes=[floor] + balls, lights=lights, camera=camera, ambient=(1.0,) * 3)
 
 
-def time_frames(renderers: dict, scene, shading: str, frames: int,
+def time_frames(renderers: dict, scene, shading: ShadingChoice, frames: int,
                 budget_s: float = 20.0) -> dict:
     """Median ms of ``scene`` per ``light_lists`` mode, one renderer each ({mode: Renderer},
     so each keeps its cached plan as a repeated frame does), frames interleaved mode by mode
@@ -70,7 +71,7 @@ def time_frames(renderers: dict, scene, shading: str, frames: int,
     return {mode: statistics.median(t) for mode, t in times.items()}
 
 
-def list_stats(renderer, scene, shading: str) -> tuple[float, int, float]:
+def list_stats(renderer, scene, shading: ShadingChoice) -> tuple[float, int, float]:
     """(mean list length over the tiles the floor covers, max, ms to plan and bin once)."""
     from glshade.plan.draws import plan_draws
     from glshade.plan.options import RenderOptions

@@ -14,9 +14,9 @@ import os
 import platform
 import statistics
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 
 class Timing(float):
@@ -141,7 +141,7 @@ class Report:
         out = []
         for target, text in ((path, self.markdown()), (path.with_suffix(".json"), self.json()),
                              (path.with_suffix(".csv"), self.csv())):
-            out.append(atomic_write(target, lambda f, t=text: f.write(t.encode())))
+            out.append(atomic_write(target, _writer(text.encode())))
         return out
 
 
@@ -151,3 +151,8 @@ def _cell(value, fmt) -> str:
     if isinstance(value, Timing):
         return value.cell(fmt)
     return f"{value:{fmt}}" if fmt else str(value)
+
+
+def _writer(data: bytes) -> Callable[[BinaryIO], object]:
+    """A ``write(fileobj)`` for :func:`atomic_write` that writes ``data``."""
+    return lambda f: f.write(data)

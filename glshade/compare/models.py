@@ -23,6 +23,7 @@ from glshade.model.material import SPECULAR_MODELS
 from glshade.model.scene import Scene
 from glshade.pixeldiff import DiffReport, diff
 from glshade.reference.renderer import render_reference
+from glshade.typing import ShadingChoice
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "models.toml"
 MODELS = SPECULAR_MODELS            # ("phong", "blinn", "cook-torrance")
@@ -39,13 +40,13 @@ class ModelComparison:
     scene: Scene
     size: tuple[int, int]
     renderer: str
-    shading: str
+    shading: ShadingChoice
     frames: dict
     ms: dict
     vs_reference: dict = field(default_factory=dict)
 
 
-def run(scene: Scene, size, *, shading: str = "phong", reference: bool = False,
+def run(scene: Scene, size, *, shading: ShadingChoice = "phong", reference: bool = False,
         device: int | None = None, repeats: int = 5, samples: int = 1) -> ModelComparison:
     """Render ``scene`` once per specular model (GL; ``repeats`` warm frames timed, median)
     and, with ``reference``, with the NumPy reference too."""

@@ -26,9 +26,10 @@ from glshade.model.reprs import compact_repr
 from glshade.model.scene import Scene
 from glshade.pixeldiff import DiffReport, diff
 from glshade.reference.renderer import render_reference
+from glshade.typing import Shading, ShadingChoice
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "highlight_miss.toml"
-SHADINGS = ("gouraud", "phong")
+SHADINGS: tuple[Shading, ...] = ("gouraud", "phong")
 CAPTION_LINES, TITLE_LINES = 2, 2
 
 
@@ -65,13 +66,14 @@ def run(scene: Scene, size, *, reference: bool = False, device: int | None = Non
     """Render ``scene`` with Gouraud and Phong (GL with ``samples`` MSAA samples; ``repeats``
     warm frames timed, median) and, with ``reference``, with the NumPy reference too.
     srgb: measure |Gouraud - Phong| in sRGB levels (else linear)."""
-    frames, ms = {}, {}
+    frames: dict[str, Frame] = {}
+    ms: dict[str, float] = {}
     with Renderer(size=size, device=device, samples=samples) as r:
         for shading in SHADINGS:
             frames[shading], ms[shading] = timed_render(r, scene, shading, repeats)
         owner = _owners(r, scene)
         name = r.info["GL_RENDERER"]
-    c = Comparison(scene, tuple(r.size), name, frames, ms,
+    c = Comparison(scene, (r.size[0], r.size[1]), name, frames, ms,
                    diff(frames["gouraud"], frames["phong"], srgb=srgb), owner)
     if reference:
         for shading in SHADINGS:
@@ -82,7 +84,8 @@ def run(scene: Scene, size, *, reference: bool = False, device: int | None = Non
     return c
 
 
-def timed_render(r: Renderer, scene: Scene, shading: str, repeats: int) -> tuple[Frame, float]:
+def timed_render(r: Renderer, scene: Scene, shading: ShadingChoice,
+                 repeats: int) -> tuple[Frame, float]:
     """The first frame of ``scene`` (compiles and uploads) and the median ms of ``repeats``
     more (at least one)."""
     frame = r.render(scene, shading, depth=False)  # compile and upload; the frame shown

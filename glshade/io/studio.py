@@ -6,7 +6,6 @@ any mesh format :func:`glshade.load_mesh` reads gets the studio.
 """
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -65,7 +64,7 @@ def studio_scene(path, size=None, preset: str | None = None, shininess: float | 
         overrides["shininess"] = v.finite_float(shininess, "--shininess", minimum=0.0)
     mesh = load_mesh(path, material=presets.preset(name, **overrides), crease_angle=crease_angle)
     if crease_angle is None and mesh.normals_source != "given":  # keep a box a box
-        mesh = replace(mesh, normals=None, crease_angle=STUDIO_CREASE_ANGLE)
+        mesh = mesh.replace(normals=None, crease_angle=STUDIO_CREASE_ANGLE)
     aspect = 1.0 if size is None else size[0] / size[1]
     camera = Camera.fit([mesh], direction=STUDIO_DIRECTION, aspect=aspect)
     scene = Scene(meshes=[mesh], camera=camera, lights=studio_lights(camera),

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from functools import cached_property
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -193,6 +193,42 @@ class Mesh:
         out = object.__new__(type(self))
         out._store(self.arrays._replace(tangents=t), self.material, self.name)
         return out
+
+    def with_material(self, material: Material) -> Mesh:
+        """This mesh with ``material``: the same validated arrays, bit for bit (nothing is
+        recomputed), as a new mesh (a new identity: renderers upload it again).
+
+        Parameters
+        ----------
+        material : Material
+            The new material.
+
+        Returns
+        -------
+        Mesh
+        """
+        if not isinstance(material, Material):
+            raise SceneError(f"material: expected a glshade.Material, got "
+                             f"{type(material).__name__}")
+        out = object.__new__(type(self))
+        out._store(self.arrays, material, self.name)
+        return out
+
+    def replace(self, **changes: Any) -> Mesh:
+        """A new mesh validated from this one's constructor arguments with ``changes``
+        (``mesh.replace(normals=None, crease_angle=30)`` recomputes split normals).
+
+        Parameters
+        ----------
+        **changes
+            Constructor arguments of :class:`Mesh` to change.
+
+        Returns
+        -------
+        Mesh
+        """
+        given = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
+        return Mesh(**{**given, **changes})
 
     @property
     def _used_vertices(self) -> np.ndarray:

@@ -25,9 +25,10 @@ from glshade.model.scene import Scene
 from glshade.pixeldiff import diff
 from glshade.plan.transforms import translation
 from glshade.reference.renderer import render_reference
+from glshade.typing import ShadingChoice
 
 SIZE = (160, 160)   # big enough that 0.05 % of interior pixels is several pixels
-SHADINGS = ("flat", "gouraud", "phong", "adaptive")
+SHADINGS: tuple[ShadingChoice, ...] = ("flat", "gouraud", "phong", "adaptive")
 
 
 @dataclass(frozen=True)
@@ -238,7 +239,7 @@ def run(renderer: Renderer, selected=None) -> list[dict]:
     return rows
 
 
-def check_case(renderer, case: Case, shading: str) -> dict:
+def check_case(renderer, case: Case, shading: ShadingChoice) -> dict:
     """One row of the report: ``case`` rendered with ``shading`` on GL and the reference (and
     its baseline on GL), judged against the accuracy targets (docs/design.md)."""
     gl = renderer.render(case.scene, shading, **case.options)
