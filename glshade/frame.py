@@ -16,6 +16,7 @@ import numpy as np
 
 from glshade.model.errors import GlshadeError
 from glshade.model.reprs import num, shape
+from glshade.png import DEFAULT_COMPRESSION, check_compression, encode_png
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
@@ -183,11 +184,14 @@ class Frame:
                                f"with dtype='float32' for {bits}-bit output")
         return self.to_uint8(srgb) if bits == 8 else quantize(self.color, srgb, bits)
 
-    def save(self, path, srgb: bool = False, bits: int = 8, alpha: bool = False) -> Path:
+    def save(self, path, srgb: bool = False, bits: int = 8, alpha: bool = False,
+             compression: str | int = DEFAULT_COMPRESSION) -> Path:
         """Write ``.png`` (8- or 16-bit RGB) or ``.npy`` (float32 linear colour) atomically:
         the file appears complete or not at all, and an existing file is replaced only then.
         alpha=True adds the coverage as a 4th channel (full scale covered, 0 not: RGBA PNG,
-        (H, W, 4) .npy), so the file can serve as a baseline that carries its coverage."""
+        (H, W, 4) .npy), so the file can serve as a baseline that carries its coverage.
+        compression (PNG): "fast" (default), "small" or a level 0-9; the pixels are the same
+        whichever (:mod:`glshade.png`)."""
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix not in (".png", ".npy"):
@@ -208,7 +212,9 @@ class Frame:
         if alpha:
             cover = (self.mask * ((1 << bits) - 1)).astype(pixels.dtype)
             pixels = np.concatenate([pixels, cover[..., None]], axis=-1)
-        return atomic_write(path, lambda f: _write_png(f, pixels, colour_chunks(srgb)))
+        compression = check_compression(compression)
+        return atomic_write(path, lambda f: _write_png(f, pixels, colour_chunks(srgb),
+                                                       compression))
 
     def _repr_png_(self) -> bytes:
         """PNG bytes of :meth:`to_uint8` sRGB-encoded (an 8-bit frame: its own levels), with the
@@ -249,26 +255,9 @@ def pil_png(srgb: bool) -> dict:
     return {"format": "PNG", "pnginfo": png_info(colour_chunks(srgb))}
 
 
-def _write_png(fileobj, pixels: np.ndarray, chunks=()) -> None:
-    from PIL import Image
-
-    h, w, channels = pixels.shape
-    if pixels.dtype == np.uint8:
-        Image.fromarray(pixels, mode="RGBA" if channels == 4 else "RGB").save(
-            fileobj, format="PNG", pnginfo=png_info(chunks))
-        return
-    # Pillow cannot write 16-bit RGB(A); write it with the standard library's zlib.
-    import struct
-    import zlib
-
-    raw = b"".join(b"\x00" + pixels[r].astype(">u2").tobytes() for r in range(h))
-    chunk = lambda tag, data: (struct.pack(">I", len(data)) + tag + data +  # noqa: E731
-                               struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
-    fileobj.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16,
-                                                                     2 if channels == 3 else 6,
-                                                                     0, 0, 0))
-                  + b"".join(chunk(tag, data) for tag, data in chunks)
-                  + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+def _write_png(fileobj, pixels: np.ndarray, chunks=(),
+               compression: str | int = DEFAULT_COMPRESSION) -> None:
+    fileobj.write(encode_png(pixels, chunks, compression))
 
 
 def _file_mode() -> int:
@@ -326,16 +315,18 @@ def _set_depth(frame, value) -> None:
 Frame.depth = property(_get_depth, _set_depth, doc="(H, W) float32 eye-space depth or None.")
 
 
-def atomic_write(path: Path, write) -> Path:
+def atomic_write(path: Path, write, sync: bool = True) -> Path:
     """Write a file through ``write(fileobj)`` into a temporary sibling, then rename it (the
-    file gets the usual umask-based permissions, not mkstemp's 0600)."""
+    file gets the usual umask-based permissions, not mkstemp's 0600).  sync=False skips the
+    fsync before the rename: for callers that check what they read back (the batch)."""
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         os.chmod(tmp, _file_mode())
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
-            os.fsync(f.fileno())
+            if sync:
+                os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
-from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.io.outputs import UsageError, add_compression_option, check_output, size_type
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import Parser
 from glshade.cli.batch import encoding
@@ -102,6 +102,7 @@ def _add_render(sub) -> None:
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
     r.add_argument("--bits", type=int, choices=(8, 16), default=None,
                    help="PNG bits per channel (default 8; a .npy is always float32)")
+    add_compression_option(r)
     r.add_argument("--alpha", action="store_true",
                    help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
                         "that glshade diff and assert_close compare on its own coverage")

@@ -96,7 +96,7 @@ def run(args) -> int:
         ms = 1e3 * (time.perf_counter() - t)
     for out in outs:
         frame.save(out, srgb=args.srgb, bits=args.bits,
-                   alpha=args.alpha)
+                   alpha=args.alpha, compression=args.compression)
     tris = sum(m.triangle_count for m in sf.scene.meshes)
     note = " (a first frame: includes compile and upload)" if args.backend == "gl" else ""
     print(f"{sf.path}: {args.shading}, {size[0]}x{size[1]}, {tris} triangles, {src.name}, "
@@ -136,7 +136,7 @@ def _turntable(args, sf, size) -> int:
             frame = src.draw(scene, args.shading)
             times.append(1e3 * (time.perf_counter() - t))
             frame.save(paths[i], srgb=args.srgb, bits=args.bits,
-                       alpha=args.alpha)
+                       alpha=args.alpha, compression=args.compression)
             pictures.append(frame.to_uint8(srgb=args.srgb))
     _write_gif(gif, pictures, args.fps)
     steady = times[1:] or times

@@ -73,3 +73,23 @@ def distinct(paths: list[Path], option: str) -> list[Path]:
             raise UsageError(f"{option}: {p}: given twice")
         seen.add(key)
     return paths
+
+
+def add_compression_option(parser) -> None:
+    """``--compression fast|small|0-9`` (``args.compression``): how hard PNG outputs are
+    deflated; the pixels are the same whichever (:mod:`glshade.png`, docs/png.md)."""
+    import argparse
+
+    from glshade.png import DEFAULT_COMPRESSION, check_compression
+
+    def parse(text: str):
+        try:
+            return check_compression(text, "--compression")
+        except GlshadeError as exc:
+            raise argparse.ArgumentTypeError(str(exc).removeprefix("--compression: ")) from None
+
+    parser.add_argument("--compression", type=parse, default=DEFAULT_COMPRESSION,
+                        metavar="fast|small|0-9",
+                        help="PNG compression: fast (default: ISA-L, what datasets want), small "
+                             "(libdeflate 9: about 0.55x the size, slower) or a deflate level; "
+                             "the pixels are identical")
