@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -37,6 +38,7 @@ kind = "directional"
 direction = [-1, -0.5, -1]
 intensity = 0.3
 """
+STAGES = ("render", "encode", "hash", "write")
 #: (engine, workers, LP_NUM_THREADS or None)
 CONFIGS = [("local", 1, None), ("local", 2, None), ("dask", 2, None),
            ("local", 1, 1), ("local", 2, 1), ("dask", 2, 1)]
@@ -69,7 +71,7 @@ def run_config(root: Path, engine: str, workers: int, lp: int | None, args) -> d
     s = run_batch(manifest, workers=workers, engine=engine, env=env, progress=args.progress)
     if s.failed or s.done != args.jobs:
         raise SystemExit(f"{name}: {s.text()}")
-    stages = {}
+    stages: dict[str, list[float]] = {}
     for w in s.per_worker().values():
         for k, v in w["ms"].items():
             stages.setdefault(k, []).append(v)
@@ -77,10 +79,9 @@ def run_config(root: Path, engine: str, workers: int, lp: int | None, args) -> d
     cpu = sum(w["cpu_s"] for w in s.per_worker().values())
     return {"engine": engine, "workers": workers, "lp": lp or "default", "wall": s.wall_s,
             "ips": s.images_per_s, "steady": s.steady_images_per_s,
-            "render": sum(stages["render"]) / len(stages["render"]),
-            "save": sum(stages["save"]) / len(stages["save"]),
+            **{k: sum(stages[k]) / len(stages[k]) for k in STAGES},
             "busy": busy / (s.wall_s * workers), "cpu": 1e3 * cpu / s.done, "load": load,
-            "folder": manifest}
+            "folder": manifest, "results": s.results}
 
 
 def resume_row(manifest: Path, progress: bool) -> str:
@@ -92,7 +93,26 @@ def resume_row(manifest: Path, progress: bool) -> str:
             "sidecar, SHA-256 and a full PNG decode each)")
 
 
-def report(rows: list[dict], resume: str, args, renderer: str) -> str:
+def fsync_row(folder: Path, nbytes: int, files: int = 200) -> str:
+    """What fsync adds to one atomic write of ``nbytes`` (a typical output) in ``folder``:
+    ``files`` writes with and without it, interleaved; medians and 90th percentiles."""
+    from glshade.frame import atomic_write
+
+    folder.mkdir(parents=True, exist_ok=True)
+    data, times = os.urandom(nbytes), {True: [], False: []}
+    for i in range(files):
+        for sync in (True, False):
+            t = time.perf_counter()
+            atomic_write(folder / f"f{i}_{sync}.bin", lambda f: f.write(data), sync=sync)
+            times[sync].append(1e3 * (time.perf_counter() - t))
+    q = {k: (statistics.median(v), statistics.quantiles(v, n=10)[-1]) for k, v in times.items()}
+    return (f"fsync per image: an atomic write of {nbytes / 1e3:.0f} kB here takes "
+            f"{q[False][0]:.2f} ms without fsync (p90 {q[False][1]:.2f}) and {q[True][0]:.2f} ms "
+            f"with it (p90 {q[True][1]:.2f}), {files} of each, interleaved; a batch job writes "
+            "two files (image and sidecar), neither fsynced (docs/png.md).")
+
+
+def report(rows: list[dict], resume: str, args, renderer: str, fsync: str = "") -> str:
     base = next((r["ips"] for r in rows if (r["engine"], r["workers"], r["lp"]) ==
                  ("local", 1, "default")), rows[0]["ips"])
     out = [f"# Batch throughput: {args.jobs} jobs, {args.size}x{args.size}, "
@@ -100,20 +120,22 @@ def report(rows: list[dict], resume: str, args, renderer: str) -> str:
            f"triangles), Phong, PNG", "",
            f"{renderer}; {os.cpu_count()} CPUs; Python {sys.version.split()[0]}", "",
            "| engine | workers | LP_NUM_THREADS | wall s | images/s | steady images/s | "
-           "vs local x1 | render ms | save ms | CPU ms/image | workers busy | "
-           "load avg at start |",
-           "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+           "vs local x1 | render ms | encode ms | hash ms | write ms | CPU ms/image | "
+           "workers busy | load avg at start |",
+           "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         out.append(f"| {r['engine']} | {r['workers']} | {r['lp']} | {r['wall']:.1f} | "
                    f"{r['ips']:.2f} | {r['steady']:.2f} | {r['ips'] / base:.2f}x | "
-                   f"{r['render']:.1f} | {r['save']:.1f} | {r['cpu']:.0f} | "
+                   + "".join(f"{r[k]:.1f} | " for k in STAGES) + f"{r['cpu']:.0f} | "
                    f"{100 * r['busy']:.0f} % | "
                    f"{r['load']:.1f} |")
-    out += ["", "render / save: median wall ms per job in each worker (save = PNG encode + "
-            "atomic write + sidecar), averaged over workers; CPU ms/image: the workers' process "
+    out += ["", "render / encode / hash / write: median wall ms per job in each worker "
+            "(encode: PNG in memory, glshade.png's default compression; hash: SHA-256 of those "
+            "bytes; write: the image and its sidecar, atomically, no fsync), averaged over "
+            "workers; CPU ms/image: the workers' process "
             "CPU time (all threads) per image; workers busy: job time / (wall x workers); "
             "load avg: the 1-minute load when the run started (this machine is shared).", "",
-            resume, ""]
+            resume, "", fsync, ""]
     return "\n".join(out)
 
 
@@ -164,7 +186,9 @@ def main(argv=None) -> int:
             print(f"{engine} x{workers} LP_NUM_THREADS={lp or 'default'}: "
                   f"{rows[-1]['ips']:.2f} images/s ({time.perf_counter() - t:.0f} s)",
                   file=sys.stderr)
-        text = report(rows, resume_row(rows[0]["folder"], args.progress), args, renderer)
+        typical = statistics.median(Path(r.output).stat().st_size for r in rows[0]["results"])
+        text = report(rows, resume_row(rows[0]["folder"], args.progress), args, renderer,
+                      fsync_row(root / "fsync", int(typical)))
     print(text)
     if args.output:
         args.output.parent.mkdir(parents=True, exist_ok=True)

@@ -29,13 +29,15 @@ from itertools import islice
 
 from glshade.batch import store as batch_store
 from glshade.batch.isolate import quarantine
-from glshade.batch.worker import JobResult, init_local_worker, run_job
+from glshade.batch.worker import JobResult, init_local_worker, run_job, run_jobs
 from glshade.model.errors import GlshadeError
 from glshade.model.limits import MEMORY_FRACTION, frame_bytes
 from glshade.io.outputs import UsageError
 
 MAX_RESTARTS = 3
-PER_WORKER = 4  # jobs in flight per worker
+PER_WORKER = 4  # jobs in flight per Dask worker
+CHUNK = 4  # jobs per local task: each job's write overlaps the next one's render
+LOCAL_TASKS = 2  # tasks in flight per local worker (one runs while the next waits)
 CONNECT_TIMEOUT_S = 10.0  # --scheduler: time for the scheduler to answer
 WORKER_WAIT_S = 30.0  # --scheduler: time for a first worker to join
 
@@ -137,28 +139,31 @@ def _local_pass(jobs, workers: int, config, collect):
         indices.put(i)
     pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=init_local_worker,
                                initargs=(indices, os.getpid()))
-    queue, inflight, broken = iter(jobs), {}, None
+    queue, broken = _chunks(jobs), None
+    inflight: dict = {}
     try:  # the pool is shut down on every way out: no worker outlives the pass
-        for job in islice(queue, workers * PER_WORKER):
-            broken = broken or _submit(pool, job, config, inflight)
+        for chunk in islice(queue, workers * LOCAL_TASKS):
+            broken = broken or _submit(pool, chunk, config, inflight)
         while inflight and not broken:
             done, _ = wait(inflight, return_when=FIRST_COMPLETED)
             for future in done:
-                job = inflight[future]
+                chunk = inflight[future]
                 try:
-                    result = future.result()
+                    results = future.result()
                 except BrokenProcessPool as exc:
                     broken = exc
                     continue
                 except Exception as exc:  # e.g. a result that cannot be unpickled
                     del inflight[future]
-                    _give_up(job, f"{type(exc).__name__}: {exc}", collect)
+                    for job in chunk:
+                        _give_up(job, f"{type(exc).__name__}: {exc}", collect)
                 else:
                     del inflight[future]
-                    collect(result)
-                job = next(queue, None)
-                if job is not None and not broken:
-                    broken = _submit(pool, job, config, inflight)
+                    for result in results:
+                        collect(result)
+                chunk = next(queue, None)
+                if chunk is not None and not broken:
+                    broken = _submit(pool, chunk, config, inflight)
     except BaseException:  # Ctrl-C: local workers ignore SIGINT, the jobs in flight finish
         _drain(pool, inflight, collect)
         raise
@@ -166,25 +171,34 @@ def _local_pass(jobs, workers: int, config, collect):
     return None if broken is None else (broken, lost)
 
 
-def _submit(pool, job, config, inflight: dict):
-    """Submit ``job``; the BrokenProcessPool if the pool is already broken, else None."""
+def _chunks(jobs):
+    """``jobs`` in lists of ``CHUNK``: one task of the local engine (a worker renders each
+    job while it writes the one before, :func:`glshade.batch.worker.run_jobs`)."""
+    queue = iter(jobs)
+    while chunk := list(islice(queue, CHUNK)):
+        yield chunk
+
+
+def _submit(pool, chunk, config, inflight: dict):
+    """Submit ``chunk``; the BrokenProcessPool if the pool is already broken, else None."""
     try:
-        inflight[pool.submit(run_job, job, config)] = job
+        inflight[pool.submit(run_jobs, chunk, config)] = chunk
     except BrokenProcessPool as exc:
         return exc
     return None
 
 
 def _drain(pool, inflight, collect) -> list:
-    """Shut ``pool`` down (queued jobs cancelled, running ones finished), collect the results
+    """Shut ``pool`` down (queued tasks cancelled, running ones finished), collect the results
     that came back, and return the jobs whose results did not."""
     pool.shutdown(wait=True, cancel_futures=True)
     lost = []
-    for future, job in inflight.items():
+    for future, chunk in inflight.items():
         if future.done() and not future.cancelled() and future.exception() is None:
-            collect(future.result())
+            for result in future.result():
+                collect(result)
         else:
-            lost.append(job)
+            lost.extend(chunk)
     return lost
 
 

@@ -17,10 +17,12 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
 from glshade.batch.worker import JobResult, WorkerConfig
 from glshade.batch.manifest import load_manifest
 from glshade.model.limits import Limits, check_memory
+from glshade.png import DEFAULT_COMPRESSION, check_compression
 
 ENGINES = ("local", "dask", "ray")
 
@@ -65,6 +67,14 @@ class Summary:
         span = (self.last_s or 0) - (self.first_s or 0)
         return (len(self.results) - 1) / span if span > 0 else 0.0
 
+    def rates(self) -> str:
+        """``"overall, X steady after Y s to the first image "`` when two or more results came
+        back (the start-up: the pool, each worker's context and first frame), else ``""``."""
+        if len(self.results) < 2 or not self.steady_images_per_s:
+            return ""
+        return (f"overall, {self.steady_images_per_s:.2f} steady after {self.first_s:.1f} s to "
+                "the first image ")
+
     @property
     def exit_code(self) -> int:
         """130 interrupted, 1 some job failed, else 0."""
@@ -100,7 +110,7 @@ class Summary:
         head = ("interrupted: " if self.interrupted else "") + \
             (f"{self.manifest}: {self.total} jobs: {self.done} done, {self.skipped} skipped, "
              f"{self.failed} failed in {self.wall_s:.1f} s: {self.images_per_s:.2f} images/s "
-             f"({'; '.join(notes)})")
+             f"{self.rates()}({'; '.join(notes)})")
         lines = [head]
         for name, w in self.per_worker().items():
             stages = ", ".join(f"{k} {v:.1f}" for k, v in w["ms"].items())
@@ -145,7 +155,8 @@ def _recovered(job) -> JobResult:
 
 def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, env=(),
               progress: bool = True, scheduler: str | None = None,
-              limits: Limits = Limits(), srgb: bool = True) -> Summary:
+              limits: Limits = Limits(), srgb: bool = True,
+              compression: str | int = DEFAULT_COMPRESSION) -> Summary:
     """Render every unfinished job of ``manifest``; returns the :class:`Summary`.
 
     workers: processes (local) or Dask workers of the LocalCluster.  devices: EGL device
@@ -154,12 +165,15 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     (engine "dask" only; default: a LocalCluster of ``workers`` processes).  limits: the
     pixel and triangle budgets every line is checked against; with the local engine or a
     LocalCluster, ``workers`` times the largest job must fit this machine's memory too.
-    srgb: the PNG encoding of lines that do not set ``srgb``.
+    srgb: the PNG encoding of lines that do not set ``srgb``.  compression: of the PNGs
+    (:mod:`glshade.png`).  The outputs are flushed to disk once, at the end
+    (:func:`glshade.batch.output.sync`).
     """
     from glshade.batch import engines as batch_engines
 
     start = time.perf_counter()
     run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
+    compression = check_compression(compression)
     jobs = load_manifest(manifest, limits, srgb)
     if scheduler is None:  # the workers run here: all of them at once must fit in memory
         check_batch_memory(manifest, jobs, workers)
@@ -174,7 +188,8 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
             bar.set_postfix(failed=summary.failed)
 
     config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env),
-                          max_pixels=limits.max_pixels, max_triangles=limits.max_triangles)
+                          max_pixels=limits.max_pixels, max_triangles=limits.max_triangles,
+                          compression=compression)
     try:
         if todo:
             summary.restarts = run(todo, workers, config, collect,
@@ -186,6 +201,7 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         summary.interrupted = True
     finally:
         bar.close()
+        batch_output.sync()
         summary.wall_s = time.perf_counter() - start
         try:
             batch_store.write_failures(manifest, summary.results)

@@ -33,17 +33,23 @@ def _sha256(path: Path) -> str:
 
 
 def _write_json(path: Path, record: dict) -> None:
+    """Atomically, without fsync: a torn sidecar does not parse, so it vouches for nothing
+    (see :mod:`glshade.batch.output`)."""
     text = json.dumps(record, sort_keys=True, indent=1) + "\n"
-    atomic_write(path, lambda f: f.write(text.encode()))
+    atomic_write(path, lambda f: f.write(text.encode()), sync=False)
 
 
-def record_done(job, seconds: float, worker: str) -> dict:
-    """Write the sidecar of a job whose image is in place; returns the record."""
+def record_done(job, seconds: float, worker: str, sha256: str | None = None,
+                size: int | None = None) -> dict:
+    """Write the sidecar of a job whose image is in place; returns the record.  sha256 / size:
+    of the bytes just written (hashed from memory); by default the file is read back."""
     from glshade.version import __version__
 
     out = Path(job.output)
-    record = {"status": "done", "job": job.hash, "sha256": _sha256(out),
-              "bytes": out.stat().st_size, "line": job.line, "glshade": __version__,
+    record = {"status": "done", "job": job.hash,
+              "sha256": _sha256(out) if sha256 is None else sha256,
+              "bytes": out.stat().st_size if size is None else size, "line": job.line,
+              "glshade": __version__,
               "seconds": round(seconds, 4), "worker": worker, "pid": os.getpid()}
     _write_json(sidecar_path(out), record)
     return record

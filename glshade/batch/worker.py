@@ -15,12 +15,15 @@ import threading
 import time
 import traceback
 from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
 from glshade.batch.meshcache import MeshCache, mesh_digests
 from glshade.model.limits import DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES
+from glshade.png import DEFAULT_COMPRESSION
 
 MAX_RENDERERS = 4  # warm renderers (one per image size) a worker keeps
 _local = threading.local()
@@ -35,19 +38,22 @@ CRASH_ON_MESH_ENV = "GLSHADE_DEBUG_CRASH_ON_MESH"
 class WorkerConfig:
     """What every worker is told: EGL ``devices`` (indices, or None for the default device),
     ``env`` variables to set before its first GL context (e.g. LP_NUM_THREADS) and the
-    budgets of :class:`glshade.model.limits.Limits` its renderers keep to."""
+    budgets of :class:`glshade.model.limits.Limits` its renderers keep to; the PNG
+    ``compression`` (:mod:`glshade.png`)."""
 
     devices: tuple | None = None
     env: tuple = ()
     max_pixels: int = DEFAULT_MAX_PIXELS
     max_triangles: int = DEFAULT_MAX_TRIANGLES
+    compression: str | int = DEFAULT_COMPRESSION
 
 
 @dataclass
 class JobResult:
     """One job's outcome.  status: "done" or "failed".  times: wall seconds per stage (scene,
-    render, save).  cpu_s: CPU seconds of the worker process (every thread, llvmpipe's
-    included) during the job.  mesh_loads: geometries this worker has built so far."""
+    render, encode, hash, write).  cpu_s: CPU seconds of the worker process (every thread,
+    llvmpipe's included) during the job.  mesh_loads: geometries this worker has built so
+    far."""
 
     line: int
     output: str
@@ -104,6 +110,13 @@ class _State:
         self.config = config
         self.renderers: OrderedDict = OrderedDict()
         self.meshes = MeshCache()
+        self._writer: ThreadPoolExecutor | None = None
+
+    def writer(self) -> ThreadPoolExecutor:
+        """This worker's writer thread (made on first use)."""
+        if self._writer is None:
+            self._writer = ThreadPoolExecutor(1, thread_name_prefix="glshade-writer")
+        return self._writer
 
     def renderer(self, size):
         from glshade.gl.renderer import Renderer
@@ -150,31 +163,90 @@ def run_job(job, config: WorkerConfig) -> JobResult:
 
     KeyboardInterrupt and SystemExit pass through (a write in progress is removed by
     :func:`glshade.frame.atomic_write`)."""
+    return run_jobs([job], config)[0]
+
+
+def run_jobs(jobs, config: WorkerConfig) -> list[JobResult]:
+    """:func:`run_job` for each of ``jobs`` in turn, each job's encode and write (on this
+    worker's writer thread) overlapping the next job's render: the deflate,
+    hash and file calls release the GIL.  At most one job is being written while the next
+    renders.  Every result is final (its files written or its failure recorded) when this
+    returns; ``cpu_s`` is the process's CPU time over all of them, shared out equally."""
     state = _state(config)
+    cpu0 = time.process_time()
+    results: list[JobResult] = []
+    writing = None
+    try:
+        for job in jobs:
+            result, frame, t0 = _render_job(job, state)
+            results.append(result)
+            if writing is not None:
+                writing.result()
+                writing = None
+            if frame is None:
+                continue
+            if len(jobs) == 1:  # nothing to overlap with: no thread hop
+                _finish(frame, job, result, config, state.label, t0)
+            else:
+                writing = state.writer().submit(_finish, frame, job, result, config,
+                                                state.label, t0)
+    finally:
+        if writing is not None:  # also on KeyboardInterrupt: no write is left half done
+            writing.result()
+    cpu = (time.process_time() - cpu0) / max(len(results), 1)
+    for result in results:
+        result.mesh_loads, result.cpu_s = state.meshes.loads, cpu
+    return results
+
+
+def _render_job(job, state: _State):
+    """(result, frame or None if it failed, start time): the scene built and drawn."""
     result = JobResult(line=job.line, output=job.output, status="done", worker=state.label,
                        pid=os.getpid(), device=state.device)
-    t0, cpu0 = time.perf_counter(), time.process_time()
+    t0 = time.perf_counter()
     try:
         scene = _build(job, state)
         t1 = time.perf_counter()
         frame = state.renderer(job.size).render(scene, job.shading, **_frame_dtype(job))
-        t2 = time.perf_counter()
-        Path(job.output).parent.mkdir(parents=True, exist_ok=True)
-        frame.save(job.output, srgb=job.srgb, bits=job.bits)
-        batch_store.record_done(job, time.perf_counter() - t0, state.label)
-        t3 = time.perf_counter()
-        result.times = {"scene": t1 - t0, "render": t2 - t1, "save": t3 - t2}
+        result.times = {"scene": t1 - t0, "render": time.perf_counter() - t1}
     except Exception as exc:  # recorded per job; the batch goes on
-        result.status = "failed"
-        result.error = f"{type(exc).__name__}: {exc}"
-        if not isinstance(exc, (OSError, ValueError)):  # unexpected: say where
-            where = traceback.extract_tb(exc.__traceback__)[-1]
-            result.error += f" (at {Path(where.filename).name}:{where.lineno})"
-        result.times = {"total": time.perf_counter() - t0}
-        batch_store.record_failed(job, result.error, state.label)
-    result.mesh_loads = state.meshes.loads
-    result.cpu_s = time.process_time() - cpu0
-    return result
+        _failed(job, result, exc, state.label, t0)
+        return result, None, t0
+    return result, frame, t0
+
+
+def _finish(frame, job, result: JobResult, config: WorkerConfig, worker: str,
+            t0: float) -> None:
+    """Write ``job``'s output and sidecar into ``result`` (its times, or its failure)."""
+    try:
+        result.times.update(save_output(frame, job, config, worker, t0))
+    except Exception as exc:
+        _failed(job, result, exc, worker, t0)
+
+
+def _failed(job, result: JobResult, exc: Exception, worker: str, t0: float) -> None:
+    result.status = "failed"
+    result.error = f"{type(exc).__name__}: {exc}"
+    if not isinstance(exc, (OSError, ValueError)):  # unexpected: say where
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        result.error += f" (at {Path(where.filename).name}:{where.lineno})"
+    result.times = {"total": time.perf_counter() - t0}
+    batch_store.record_failed(job, result.error, worker)
+
+
+def save_output(frame, job, config: WorkerConfig, worker: str, t0: float) -> dict:
+    """Encode, hash (from memory) and write ``job``'s image, then its sidecar; returns the
+    wall seconds of each stage: encode, hash, write (image and sidecar)."""
+    t1 = time.perf_counter()
+    data = batch_output.encode(frame, job, config.compression)
+    t2 = time.perf_counter()
+    digest = batch_output.digest(data)
+    t3 = time.perf_counter()
+    Path(job.output).parent.mkdir(parents=True, exist_ok=True)
+    batch_output.write(job.output, data)
+    batch_store.record_done(job, time.perf_counter() - t0, worker, sha256=digest,
+                            size=len(data))
+    return {"encode": t2 - t1, "hash": t3 - t2, "write": time.perf_counter() - t3}
 
 
 def _frame_dtype(job) -> dict:

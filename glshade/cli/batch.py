@@ -11,7 +11,7 @@ import contextlib
 import signal
 from pathlib import Path
 
-from glshade.io.outputs import UsageError
+from glshade.io.outputs import UsageError, add_compression_option
 from glshade.cli.limits import add_limit_options, limits_from
 from glshade.model.scene import SHADING_CHOICES
 
@@ -47,6 +47,7 @@ def add_batch(sub, common) -> None:
                    help="set LP_NUM_THREADS=N in each worker (llvmpipe's rasteriser threads)")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
     encoding(b, "for lines that do not set srgb")
+    add_compression_option(b)
     common(b, gl=False)
     add_limit_options(b)
     b.set_defaults(run=run_batch_command)
@@ -106,7 +107,7 @@ def run_batch_command(args) -> int:
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
                             scheduler=args.scheduler, limits=limits_from(args),
-                            srgb=args.srgb)
+                            srgb=args.srgb, compression=args.compression)
     print(summary.text())
     return summary.exit_code
 
