@@ -36,8 +36,8 @@ from glshade.io.outputs import UsageError
 
 MAX_RESTARTS = 3
 PER_WORKER = 4  # jobs in flight per Dask worker
-CHUNK = 4  # jobs per local task: each job's write overlaps the next one's render
-LOCAL_TASKS = 2  # tasks in flight per local worker (one runs while the next waits)
+CHUNK = 2  # jobs per local task: the first one's write overlaps the second one's render
+LOCAL_TASKS = 2  # tasks in flight per local worker: 4 jobs, what a crash puts under suspicion
 CONNECT_TIMEOUT_S = 10.0  # --scheduler: time for the scheduler to answer
 WORKER_WAIT_S = 30.0  # --scheduler: time for a first worker to join
 
