@@ -53,7 +53,9 @@ fuzz: system $(STAMP)
 # speed bench, the accuracy sweep (issue 4; its plot and FLIP packages come with the
 # test extra), both into docs/bench/; then the BRDF report (issue 17) into docs/brdf/arbitrary.md.
 # The bench extra adds meshoptimizer (vertex-cache rows; compiled, so it may fail: then they
-# are skipped and the report says so); the plugin's per-test cost goes to docs/bench/plugin.md
+# are skipped and the report says so); the plugin's per-test cost goes to docs/bench/plugin.md;
+# the PNG encoders to docs/bench/png.md; batch throughput, then glshade batch against
+# hand-written moderngl + Pillow, pyrender and PyVista end to end, to docs/bench/batch.md
 bench: system $(STAMP)
 	mkdir -p docs/bench
 	$(VBIN)/python -m pip install --quiet ".[bench]" || echo "bench: the bench extra (meshoptimizer) did not install; its rows are skipped"
@@ -61,6 +63,10 @@ bench: system $(STAMP)
 	$(VBIN)/python -m glshade.bench.plugin -o docs/bench/plugin.md
 	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
 	$(VBIN)/python -m glshade.bench.brdf_report --out docs/brdf
+	$(VBIN)/python -m glshade.bench.png -o docs/bench/png.md
+	$(VBIN)/python -m pip install --quiet pyrender pyvista || echo "bench: pyrender / pyvista did not install; their batch rows are skipped"
+	$(VBIN)/python -m glshade.batch.bench --jobs 240 --only local1,local2 -o docs/bench/batch.md
+	$(VBIN)/python -m glshade.bench.batch_peers -o docs/bench/batch.md
 
 clean:
 	rm -rf $(VENV) out build dist

@@ -133,7 +133,8 @@ def report(rows: list[dict], resume: str, args, renderer: str, fsync: str = "") 
             "(encode: PNG in memory, glshade.png's default compression; hash: SHA-256 of those "
             "bytes; write: the image and its sidecar, atomically, no fsync), averaged over "
             "workers; CPU ms/image: the workers' process "
-            "CPU time (all threads) per image; workers busy: job time / (wall x workers); "
+            "CPU time (all threads) per image; workers busy: job time / (wall x workers), over "
+            "100 % where a job's write overlaps the next job's render; "
             "load avg: the 1-minute load when the run started (this machine is shared).", "",
             resume, "", fsync, ""]
     return "\n".join(out)

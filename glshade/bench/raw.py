@@ -30,19 +30,10 @@ class RawPhong:
     """Draws one mesh of a glshade Scene (first mesh, first point light) with plain moderngl."""
 
     def __init__(self, ctx, scene, size, dtype: str = "f4", samples: int = 1):
-        from glshade.plan.lightset import material_terms, pack_lights
-        from glshade.plan.transforms import mesh_transform
-
         mesh = scene.meshes[0]
         self.ctx, self.size = ctx, size
         self.prog = ctx.program(vertex_shader=VERT, fragment_shader=FRAG)
-        tr = mesh_transform(mesh, scene.camera, size[0] / size[1])
-        m, lights = material_terms(mesh.material, scene.ambient), pack_lights(scene)
-        values = {"mvp": tr.mvp.T, "model": tr.model_rel.T, "light": lights.point_pos[0],
-                  "att": lights.point_att[0], "ka": m.ka * m.Ia, "kd": m.kd * lights.point_I[0],
-                  "ks": m.ks * lights.point_I[0], "ns": np.array(m.ns)}
-        for name, value in values.items():
-            self.prog[name].write(np.ascontiguousarray(value, np.float32).tobytes())
+        self.set_view(scene)
         f4 = lambda a: np.ascontiguousarray(a, np.float32).tobytes()  # noqa: E731
         self.vbo = [ctx.buffer(f4(mesh.positions - mesh.origin)), ctx.buffer(f4(mesh.normals))]
         self.ibo = ctx.buffer(np.ascontiguousarray(mesh.faces, np.int32).tobytes())
@@ -60,6 +51,21 @@ class RawPhong:
             self.draw_fbo = ctx.framebuffer([self.extra[0]], self.extra[1])
             self.extra.append(self.draw_fbo)
         self.out = np.empty((size[1], size[0], 4), np.float32 if dtype == "f4" else np.uint8)
+
+    def set_view(self, scene) -> None:
+        """Write the uniforms of ``scene`` (its camera, first mesh's material, first point
+        light); the mesh uploaded stays."""
+        from glshade.plan.lightset import material_terms, pack_lights
+        from glshade.plan.transforms import mesh_transform
+
+        mesh = scene.meshes[0]
+        tr = mesh_transform(mesh, scene.camera, self.size[0] / self.size[1])
+        m, lights = material_terms(mesh.material, scene.ambient), pack_lights(scene)
+        values = {"mvp": tr.mvp.T, "model": tr.model_rel.T, "light": lights.point_pos[0],
+                  "att": lights.point_att[0], "ka": m.ka * m.Ia, "kd": m.kd * lights.point_I[0],
+                  "ks": m.ks * lights.point_I[0], "ns": np.array(m.ns)}
+        for name, value in values.items():
+            self.prog[name].write(np.ascontiguousarray(value, np.float32).tobytes())
 
     def frame(self) -> np.ndarray:
         """Clear, draw, (resolve,) read back; the (H, W, 4) buffer, rows bottom-up."""

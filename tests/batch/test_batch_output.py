@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from batch_helpers import orbit_jobs, write_manifest
+from PIL import Image
 
 import glshade.batch.store as store_mod
 import glshade.frame as frame_mod
-from PIL import Image
-from batch_helpers import orbit_jobs, write_manifest
 from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
 from glshade.batch.manifest import load_manifest
