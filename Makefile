@@ -4,6 +4,10 @@
 # so the tests exercise the installed wheel (shaders as package data included).
 PYTHON ?= python3
 VENV ?= .venv
+# the PNG encoder candidates and the end-to-end peers (pyrender, PyVista) of make bench live in
+# a venv of their own: the peers pull in scipy and networkx, which trimesh then imports, and
+# the test venv must not have them (tests/testing/test_pytest_extra.py)
+PEERS_VENV ?= .venv-peers
 VBIN := $(VENV)/bin
 STAMP := $(VENV)/.glshade-installed
 CORE_STAMP := $(VENV)/.glshade-core
@@ -63,10 +67,13 @@ bench: system $(STAMP)
 	$(VBIN)/python -m glshade.bench.plugin -o docs/bench/plugin.md
 	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
 	$(VBIN)/python -m glshade.bench.brdf_report --out docs/brdf
-	$(VBIN)/python -m glshade.bench.png -o docs/bench/png.md
-	$(VBIN)/python -m pip install --quiet pyrender pyvista || echo "bench: pyrender / pyvista did not install; their batch rows are skipped"
 	$(VBIN)/python -m glshade.batch.bench --jobs 240 --only local1,local2 -o docs/bench/batch.md
-	$(VBIN)/python -m glshade.bench.batch_peers -o docs/bench/batch.md
+	test -x $(PEERS_VENV)/bin/python || $(PYTHON) -m venv $(PEERS_VENV)
+	$(PEERS_VENV)/bin/python -m pip install --quiet . && $(PEERS_VENV)/bin/python -m pip install --quiet --no-deps --force-reinstall .
+	$(PEERS_VENV)/bin/python -m pip install --quiet zlib-ng fpng imagecodecs opencv-python-headless qoi || echo "bench: some PNG encoder candidates did not install; their rows are skipped"
+	$(PEERS_VENV)/bin/python -m glshade.bench.png -o docs/bench/png.md
+	$(PEERS_VENV)/bin/python -m pip install --quiet pyrender pyvista || echo "bench: pyrender / pyvista did not install; their batch rows are skipped"
+	$(PEERS_VENV)/bin/python -m glshade.bench.batch_peers -o docs/bench/batch.md
 
 clean:
-	rm -rf $(VENV) out build dist
+	rm -rf $(VENV) $(PEERS_VENV) out build dist
