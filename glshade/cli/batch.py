@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from glshade.cli.limits import add_limit_options, limits_from
-from glshade.io.outputs import UsageError
+from glshade.io.outputs import UsageError, add_compression_option
 from glshade.model.scene import SHADING_CHOICES
 
 SWEEPS = ("turntable", "sphere", "materials")
@@ -53,6 +53,7 @@ def add_batch(sub, common) -> None:
                         "geometry) fails and writes nothing, so the batch exits 1 (without "
                         "it: done, and the summary counts and names the jobs that warned)")
     encoding(b, "for lines that do not set srgb")
+    add_compression_option(b)
     common(b, gl=False)
     add_limit_options(b)
     b.set_defaults(run=run_batch_command)
@@ -114,7 +115,7 @@ def run_batch_command(args) -> int:
         summary = run_batch(args.manifest, workers=workers, engine=args.engine,
                             devices=devices, env=env, progress=not args.no_progress,
                             scheduler=args.scheduler, limits=limits_from(args),
-                            srgb=args.srgb, strict=args.strict)
+                            srgb=args.srgb, strict=args.strict, compression=args.compression)
     print(summary.text())
     return summary.exit_code
 

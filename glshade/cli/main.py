@@ -18,7 +18,13 @@ from pathlib import Path
 from glshade.cli.batch import encoding
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import ERROR_PREFIX, Parser
-from glshade.io.outputs import UsageError, check_folder, check_output, size_type
+from glshade.io.outputs import (
+    UsageError,
+    add_compression_option,
+    check_folder,
+    check_output,
+    size_type,
+)
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.model.scene import SHADING_CHOICES
@@ -103,6 +109,7 @@ def _add_render(sub) -> None:
     r.add_argument("--backend", choices=("gl", "reference"), default="gl")
     r.add_argument("--bits", type=int, choices=(8, 16), default=None,
                    help="PNG bits per channel (default 8; a .npy is always float32)")
+    add_compression_option(r)
     r.add_argument("--alpha", action="store_true",
                    help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
                         "that glshade diff and assert_close compare on its own coverage")

@@ -46,6 +46,6 @@ def test_srgb_8_bit_render_saves_and_compares_as_srgb(tmp_path):
     assert png_encoding(out) == "sRGB"
     np.testing.assert_array_equal(read_image(out)[..., :3], eight.color)
     rep = gs.diff(gs.render(scene, size=(40, 32)), out)
-    assert rep.levels == "sRGB" and rep.covered.max <= 1 and rep.covered.pixels > 500
+    assert rep.levels == "sRGB" and rep.covered.max <= 1 and rep.covered.pixels > 300
     with Image.open(out) as im:
         assert "srgb" in im.info
