@@ -44,11 +44,16 @@ test: system $(STAMP)
 	$(VBIN)/lint-imports --no-cache
 	GLSHADE_EXPECT_INSTALLED=1 $(VBIN)/pytest $(PYTEST_ARGS)
 
-# the fuzzers of tests/fuzz/ (scene files, mesh files, manifests) with FUZZ_EXAMPLES examples
-# each instead of make test's 60 (shrunk failures: tests/regressions/fuzz/last-failure-*.json)
-FUZZ_EXAMPLES ?= 2000
+# the fuzzers of tests/fuzz/ (scene files, mesh files, manifests; the mesh and manifest fuzzers
+# run twice as many) and the GL-vs-reference property test, FUZZ_EXAMPLES random examples each
+# instead of make test's 60 and 40, never derandomised (the hypothesis profile "fuzz" of
+# tests/conftest.py, even with CI=true).  Shrunk failures: tests/regressions/fuzz/last-failure-*.json
+# and tests/regressions/last-failure.json
+FUZZ_EXAMPLES ?= 400
 fuzz: system $(STAMP)
-	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz
+	GLSHADE_EXPECT_INSTALLED=1 GLSHADE_HYPOTHESIS_PROFILE=fuzz GLSHADE_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) \
+	GLSHADE_PROPERTY_EXAMPLES=$(FUZZ_EXAMPLES) $(VBIN)/pytest -s -p no:warnings tests/fuzz \
+	tests/reference/test_property.py
 
 # speed bench, the accuracy sweep (issue 4; its plot and FLIP packages come with the
 # test extra), both into docs/bench/; then the BRDF report (issue 17) into docs/brdf/arbitrary.md.

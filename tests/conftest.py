@@ -13,8 +13,13 @@ from hypothesis import settings  # noqa: E402
 # Property tests explore new random examples on every local run; under CI (CI=true) they run a
 # fixed, derandomised set, so a red CI always means the change, never the dice.  A local failure
 # is written to tests/regressions/last-failure.json and replayed (tests/regressions/README.md).
+# `make fuzz` sets GLSHADE_HYPOTHESIS_PROFILE=fuzz: random examples even under CI=true, and no
+# example database (every run explores afresh; a failure is still saved and replayed).
 settings.register_profile("ci", derandomize=True, print_blob=True)
-if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
+settings.register_profile("fuzz", derandomize=False, database=None, print_blob=True)
+if os.environ.get("GLSHADE_HYPOTHESIS_PROFILE"):
+    settings.load_profile(os.environ["GLSHADE_HYPOTHESIS_PROFILE"])
+elif os.environ.get("CI", "").lower() in ("1", "true", "yes"):
     settings.load_profile("ci")
 
 

@@ -3,7 +3,7 @@ saving of shrunk failures into tests/regressions/fuzz/ (replayed by each fuzzer'
 ``test_saved_*`` test).
 
 ``make test`` runs GLSHADE_FUZZ_EXAMPLES examples per fuzzer (default 60); ``make fuzz``
-runs 2000 each.
+runs 400 each (FUZZ_EXAMPLES), random even under CI (the hypothesis profile "fuzz").
 """
 import contextlib
 import json

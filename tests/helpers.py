@@ -136,3 +136,11 @@ def float_error_ratio(gl, ref) -> float:
             inner &= padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w]
     a, b = gl.color[inner].astype(np.float64), ref.color[inner].astype(np.float64)
     return float((np.abs(a - b) / (3e-5 + 1e-4 * np.abs(b))).max())
+
+
+def float_bound(ns: float) -> float:
+    """The interior float error GL may show against the float64 reference for a Phong or
+    Blinn material of shininess ``ns``: 3e-5 + 1e-6 * ns (derivation: docs/float-error.md;
+    the ns term is the slope ns * x**(ns - 1) of pow times the float32 error of its base x
+    near 1, up to ~16 ulps of 2**-24, plus pow's own 1.1e-7 * ns)."""
+    return 3e-5 + 1e-6 * ns

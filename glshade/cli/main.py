@@ -18,6 +18,7 @@ from pathlib import Path
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.io.outputs import UsageError, check_output, size_type
+from glshade.io.schema import printable
 from glshade.cli.limits import add_limit_options
 from glshade.io.argparser import Parser
 from glshade.cli.batch import encoding
@@ -312,12 +313,19 @@ def main(argv=None) -> int:
 
 def _message(exc: Exception) -> str:
     if isinstance(exc, OSError) and not isinstance(exc, GlshadeError) and exc.filename:
-        return f"{exc.filename}: {exc.strerror or exc}"
-    return str(exc)
+        return _one_line(f"{exc.filename}: {exc.strerror or exc}")
+    return _one_line(str(exc))
+
+
+def _one_line(text: str) -> str:
+    """``text`` with non-printable characters escaped (schema.printable), line breaks kept:
+    a control character from a file must not split an error's line (a header line and
+    indented lines are the only multi-line messages)."""
+    return "\n".join(printable(line) for line in text.split("\n"))
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    print(f"glshade: warning: {message}", file=sys.stderr)
+    print(f"glshade: warning: {_one_line(str(message))}", file=sys.stderr)
 
 
 if __name__ == "__main__":

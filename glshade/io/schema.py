@@ -15,6 +15,16 @@ _TYPE_NAMES = {dict: "table", list: "array", str: "string", int: "integer", floa
                bool: "boolean"}
 
 
+def printable(text: str) -> str:
+    """``text`` with every character that is not printable (control characters such as
+    ``\\x1e``, line and paragraph separators, other non-space whitespace) escaped as Python's
+    ``repr`` escapes it, so a key or value echoed from a file keeps an error on one line."""
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def type_name(value) -> str:
     """The TOML / JSON name of a parsed value's type."""
     return _TYPE_NAMES.get(type(value), type(value).__name__)
@@ -59,7 +69,7 @@ def unknown_keys(data: dict, path: str, allowed) -> list[str]:
     for key in data:
         if key not in allowed:
             hint = v.did_you_mean(key, allowed)
-            field = f"{path}.{key}" if path else key
+            field = f"{path}.{printable(key)}" if path else printable(key)
             out.append(f"{field}: unknown key{hint and ' (' + hint[2:] + ')'}; allowed: "
                        f"{', '.join(sorted(allowed))}")
     return out
@@ -89,7 +99,7 @@ class Table:
 
     def field(self, key: str) -> str:
         """The full path of ``key`` in this table."""
-        return f"{self.path}.{key}" if self.path else key
+        return f"{self.path}.{printable(key)}" if self.path else printable(key)
 
     def has(self, key: str) -> bool:
         return key in self.data

@@ -140,6 +140,8 @@ def check(suffix: str, text: str, capsys) -> str:
     err = "\n".join(x for x in capsys.readouterr().err.splitlines()
                     if not x.startswith("glshade: warning: "))
     assert "Traceback" not in err, err
+    # a control character echoed from the file (a key holding \x1e) would split the line
+    assert all(line.isprintable() for line in err.split("\n")), repr(err)
     written = sorted(set(folder.rglob("*")) - set(before))
     if rc == 0:
         assert written == [out] and out.stat().st_size > 0, written

@@ -269,3 +269,11 @@ def test_every_unknown_key_is_reported_at_once(tmp_path):
     path.write_text('[[meshes]]\nprimitive = "icosphere"\nsubdivisions = 99\n')
     with pytest.raises(gs.SceneError, match=r"subdivisions: must be in 0\.\.7"):
         load_scene(path)
+
+
+def test_printable_escapes_every_character_that_would_break_a_line():
+    from glshade.io.schema import printable
+
+    assert printable("ambient") == "ambient"
+    assert printable("a\x1eb\u2028c\x85d\te") == "a\\x1eb\\u2028c\\x85d\\te"
+    assert printable("gr\u00fcn") == "gr\u00fcn"          # printable non-ASCII stays as it is

@@ -3,9 +3,9 @@
 3 shadings x 2 specular models x 4 light sets x 6 meshes x 2 projections.  Each case
 asserts: interior max 1 level with <= 0.05 % of interior pixels at 1 level, silhouette max 1,
 coverage identical (all these meshes lie inside the viewport), float error on interior pixels
-<= 3e-5 + 1e-7 * ns.  (DESIGN's float target is 2e-5 + 1e-7 * ns; on the knot mesh a few single
-pixels reach 2.8e-5 at ns = 32: llvmpipe's varying interpolation error, measured up to 2.7e-5
-of the attribute range in research/accuracy.md 1.6, amplified by the highlight's slope.  The
+<= helpers.float_bound(ns) = 3e-5 + 1e-6 * ns (docs/float-error.md: on the knot mesh a few single
+pixels reach 2.8e-5 at ns = 32, llvmpipe's varying interpolation error amplified by the
+highlight's slope; the ns term is pow's slope times the float32 error of its base.  The
 accuracy report gives the measured maximum per shading.)
 """
 import pytest
@@ -22,7 +22,7 @@ NS = 32.0
 
 
 def float_tolerance(ns):
-    return 3e-5 + 1e-7 * ns
+    return helpers.float_bound(ns)
 
 
 @pytest.mark.parametrize("projection", PROJECTIONS)

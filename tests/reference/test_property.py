@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import glshade as gs
-from helpers import rotation
+from helpers import float_bound, rotation
 
 REGRESSIONS = Path(__file__).resolve().parents[1] / "regressions"
 SIZE = (160, 160)
@@ -88,11 +88,11 @@ def check(renderer, p):
     gl = renderer.render(scene, p["shading"])
     ref = gs.render_reference(scene, p["shading"], SIZE)
     assert np.isfinite(gl.color).all() and np.isfinite(ref.color).all()
-    # the float bound of the GL-vs-reference matrix (tests/reference/test_gl_vs_reference.py:
-    # measured max 2.76e-5 at ns 0.5 on llvmpipe; DESIGN's 2e-5 is not met there); with it, a
-    # pixel 1 level off whose float colours agree is a rounding tie, not an error (a 160x160
-    # interior of ~1000 px could not afford one otherwise)
-    gs.assert_close(gl, ref, max_float_error=3e-5 + 1e-7 * p["shininess"])
+    # the float bound (docs/float-error.md): 3e-5 for varying interpolation and the float32
+    # terms, plus ns times the float32 error of pow's base near its peak; with it, a pixel 1
+    # level off whose float colours agree is a rounding tie, not an error (a 160x160 interior
+    # of ~1000 px could not afford one otherwise)
+    gs.assert_close(gl, ref, max_float_error=float_bound(p["shininess"]))
 
 
 @pytest.fixture(scope="module")
@@ -100,6 +100,7 @@ def prop_renderer(make_renderer):
     return make_renderer(SIZE)
 
 
+# make fuzz runs GLSHADE_PROPERTY_EXAMPLES random (never derandomised) examples
 EXAMPLES = int(__import__("os").environ.get("GLSHADE_PROPERTY_EXAMPLES", "40"))
 
 
