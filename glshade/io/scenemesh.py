@@ -166,7 +166,7 @@ def _with_normals(mesh: Mesh, choice: str | None, crease: float | None, field: s
                               "use smooth or faceted")
         return mesh
     keep = dict(material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name,
-                notes=mesh.notes)
+                notes=mesh.notes, two_sided=mesh.two_sided)
     if choice == "smooth":
         return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease, **keep)
     corners = mesh.faces.reshape(-1)

@@ -39,6 +39,9 @@ class Mesh:
     anisotropic BRDFs (``Material(brdf=AnisotropicBrdfTable)``); :meth:`with_tangents` derives
     them from a fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong
     shape are SceneErrors naming ``tangents``.
+    two_sided: light this mesh's back faces with the normal flipped toward the viewer (as
+    ``Scene.two_sided`` does for every mesh); set by loading when a file stored each face
+    twice with opposite winding (:mod:`glshade.model.double_sided`; ``notes`` says so).
     Meshes compare by identity, so renderers can cache their GPU buffers.
     """
 
@@ -52,6 +55,7 @@ class Mesh:
     crease_angle: float | None = None
     notes: tuple[str, ...] = ()
     tangents: np.ndarray | None = None
+    two_sided: bool = False
 
     def __post_init__(self):
         pos = v.float_array(self.positions, "positions", (-1, 3))
@@ -70,6 +74,8 @@ class Mesh:
             colors = v.float_array(self.colors, "colors", (len(pos), 3), nonnegative=True)
             object.__setattr__(self, "colors", colors)
         object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
+        if not isinstance(self.two_sided, bool):
+            raise SceneError(f"two_sided: expected True or False, got {self.two_sided!r}")
         if self.tangents is not None:
             object.__setattr__(self, "tangents", v.float_array(self.tangents, "tangents",
                                                                (len(pos), 3)))
@@ -165,19 +171,20 @@ class Mesh:
         faces = np.asarray(tm.faces, dtype=np.int64)
         if positions.ndim == 2 and faces.ndim == 2 and len(faces) and faces.min() >= 0 \
                 and faces.max() < len(positions) and np.isfinite(positions).all():
-            positions, faces, normals, colors, notes = merged_with_note(positions, faces,
-                                                                        normals, colors)
+            positions, faces, normals, colors, notes, two_sided = merged_with_note(
+                positions, faces, normals, colors)
         else:  # let validation report what is wrong
-            notes = ()
+            notes, two_sided = (), False
         return cls(positions, faces, normals=normals, colors=colors,
                    material=material or Material(), model_matrix=model_matrix,
                    name=name or (tm.metadata.get("name") or "mesh"),
-                   crease_angle=crease_angle, notes=notes)
+                   crease_angle=crease_angle, notes=notes, two_sided=two_sided)
 
     def __repr__(self) -> str:
         lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
         colours = ", vertex colours" if self.colors is not None else ""
         colours += ", tangents" if self.tangents is not None else ""
+        colours += ", two-sided" if self.two_sided else ""
         moved = "" if np.array_equal(self.model_matrix, np.eye(4)) else ", model_matrix set"
         lines = [f"Mesh({self.name!r}: {len(self.positions):,} vertices, "
                  f"{self.triangle_count:,} faces, normals {self.normals_source}{colours}, "

@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from glshade.lighting import safe_normalize
+from glshade.model.double_sided import fold_twins, unmerge_zero_normals, vertex_normals
 
 
 def merge_coincident(positions: np.ndarray, faces: np.ndarray, *attributes):
@@ -37,15 +38,36 @@ def merge_coincident(positions: np.ndarray, faces: np.ndarray, *attributes):
 
 
 def merged_with_note(positions, faces, normals, colors):
-    """:func:`merge_coincident` of positions with file normals and colours (None or (N, 3)),
-    plus a tuple with the note saying what it did (empty when nothing merged)."""
+    """:func:`merge_coincident` of positions with file normals and colours (None or (N, 3));
+    then faces stored twice with opposite winding are kept once
+    (:func:`glshade.model.double_sided.fold_twins`), and where merging would still make a
+    zero normal (computed normals only) the file's own vertices are kept.
+
+    Returns (positions, faces, normals, colors, notes: what was done, two_sided: True when
+    twins were folded, so the mesh must be lit on both sides)."""
     n_before = len(positions)
+    file_positions, file_faces, file_colors = positions, faces, colors
     positions, faces, normals, colors = merge_coincident(positions, faces, normals, colors)
-    notes = ()
+    notes: list[str] = []
     if len(positions) < n_before:
-        notes = (f"merged {n_before} vertices into {len(positions)} (coincident vertices "
-                 "repeated per triangle)",)
-    return positions, faces, normals, colors, notes
+        notes.append(f"merged {n_before} vertices into {len(positions)} (coincident vertices "
+                     "repeated per triangle)")
+    keep, folded = fold_twins(faces)
+    if folded:
+        faces, file_faces = faces[keep], file_faces[keep]
+        notes.append(folded)
+    if normals is None and len(positions) < n_before:
+        faces, extra = unmerge_zero_normals(faces, file_faces,
+                                            vertex_normals(positions, faces),
+                                            vertex_normals(file_positions, file_faces),
+                                            len(positions))
+        if len(extra):
+            positions = np.concatenate([positions, file_positions[extra]])
+            if colors is not None:
+                colors = np.concatenate([colors, file_colors[extra]])
+            notes.append(f"kept {len(extra)} file vertices unmerged: merged, the faces "
+                         "around them face opposite ways and their normals would cancel")
+    return positions, faces, normals, colors, tuple(notes), bool(folded)
 
 
 def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: float,

@@ -108,7 +108,7 @@ def face_culling(scene: Scene, mesh, mode: str) -> tuple[str, str]:
         return mode, ""
     if not mesh.is_closed:
         return "none", f"mesh {mesh.closed_note}"
-    if scene.two_sided:
+    if scene.two_sided or mesh.two_sided:
         return "none", "two-sided lighting shows back faces"
     cam = scene.camera
     forward = np.asarray(cam.target) - np.asarray(cam.eye)

@@ -106,7 +106,7 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         ranged=any(x.range is not None for x in local),
         specular=any(m.specular) and any(any(x.intensity) for x in lights) and not table,
         emissive=any(m.emissive),
-        two_sided=scene.two_sided,
+        two_sided=scene.two_sided or mesh.two_sided,
         shininess_zero=m.shininess == 0.0 and not cook_torrance and not table,
         vertex_colors=mesh.has_vertex_colors,
         brdf_table=table,
