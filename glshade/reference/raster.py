@@ -232,13 +232,39 @@ def clear_depth(depth: str = "standard") -> float:
 
 
 def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
-                  depth: str = "standard") -> np.ndarray:
-    """Indices of the fragments that win the depth test of the camera's ``depth`` mode.
+                  depth: str = "standard") -> tuple[np.ndarray, np.ndarray]:
+    """(indices of the fragments that win the depth test of the camera's ``depth`` mode,
+    (W,) indices of each winner's runner-up where the two lie within :data:`TIE_STEPS`
+    stored depth steps of each other, else -1).
 
     Fragments are drawn in ``order`` (ascending); at equal stored depth the first drawn wins
-    (both ``less`` and ``greater`` are strict).
+    (both ``less`` and ``greater`` are strict).  A runner-up that close is a *depth tie*: GL
+    computes window z in float32 with its own plane equation, not bit for bit as here, so it
+    may store the two a step differently and keep the other one.
     """
-    idx = np.lexsort((order, depth_key(z_window, depth), pixel))
+    key = depth_key(z_window, depth)
+    idx = np.lexsort((order, key, pixel))
     first = np.ones(len(idx), dtype=bool)
     first[1:] = pixel[idx[1:]] != pixel[idx[:-1]]
-    return idx[first]
+    winners = np.nonzero(first)[0]
+    runner = np.full(len(winners), -1)
+    has_second = winners + 1 < len(idx)
+    has_second[has_second] = ~first[winners[has_second] + 1]
+    a, b = idx[winners[has_second]], idx[winners[has_second] + 1]
+    close = key[b] - key[a] <= TIE_STEPS * depth_unit(z_window[a], depth)
+    runner[np.nonzero(has_second)[0][close]] = b[close]
+    return idx[first], runner
+
+
+#: stored depth steps within which two fragments tie (GL may keep either): one step of the
+#: depth buffer's own quantisation (24-bit unit or float32 ulp) either way of GL's float32
+#: window z, which the reference does not reproduce bit for bit
+TIE_STEPS = 3
+
+
+def depth_unit(z_window: np.ndarray, depth: str = "standard") -> np.ndarray:
+    """One stored depth step at window depth ``z_window``, in :func:`depth_key` units: 1
+    (24-bit units) or the float32 spacing at the value (reversed-Z)."""
+    if depth == "reversed":
+        return np.spacing(np.clip(z_window, 0.0, 1.0).astype(np.float32)).astype(np.float64)
+    return np.ones(np.shape(z_window))

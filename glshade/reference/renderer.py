@@ -8,6 +8,7 @@ everything for *shading* is float64.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -17,7 +18,7 @@ from glshade.lighting import safe_normalize, shade
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import light_subset, material_terms
-from glshade.plan.draws import plan_draws
+from glshade.plan.draws import DepthWarning, plan_draws
 from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
 from glshade.model.validate import check_size
 from glshade.model.scene import SHADING_CHOICES, Scene
@@ -58,8 +59,9 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
         owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
         offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
         order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
-        winners = resolve_depth(np.concatenate([f.z for f in frags]),
-                                np.concatenate([f.pixel for f in frags]), order, mode)
+        all_pixels = np.concatenate([f.pixel for f in frags])
+        winners, runner = resolve_depth(np.concatenate([f.z for f in frags]), all_pixels,
+                                        order, mode)
         starts = np.cumsum([0] + [len(f.pixel) for f in frags])
         for i, (draw, f) in enumerate(zip(plan.draws, frags)):
             mine = winners[owner[winners] == i] - starts[i]
@@ -69,6 +71,9 @@ def render_reference(scene: Scene, shading: str = "phong", size=(512, 512), *,
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
         near_edge |= _near_misses_in_front(frags, zbuf, mode)
+        tied = runner >= 0
+        near_edge[all_pixels[winners[tied]]] = True
+        warn_depth_ties(plan, scene.camera, owner[winners[tied]], owner[runner[tied]])
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=shading, backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
@@ -91,6 +96,26 @@ def _faces(draw) -> np.ndarray:
 def _mesh_faces(draw, frags):
     """``frags`` with face indices into the whole mesh (they index the draw's part)."""
     return frags if draw.faces is None else replace(frags, face=draw.faces[frags.face])
+
+
+def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None:
+    """One DepthWarning naming the meshes (draw indices ``first`` and ``second`` per tied
+    pixel) whose nearest fragments lie within a depth step of each other, with the fixes."""
+    if len(first) == 0:
+        return
+    names = [d.mesh.name for d in plan.draws]
+    pairs, counts = np.unique(np.sort(np.stack([first, second], 1), axis=1), axis=0,
+                              return_counts=True)
+    top = np.argsort(-counts, kind="stable")[:3]
+    said = ", ".join(f"{names[a]!r} with itself" if a == b else f"{names[a]!r} and {names[b]!r}"
+                     for a, b in pairs[top])
+    more = f" (and {len(pairs) - 3} more pairs)" if len(pairs) > 3 else ""
+    fix = "bring the far plane nearer or raise near" + (
+        "" if camera.depth == "reversed" else ", or use Camera(depth=\"reversed\")")
+    warnings.warn(f"z-fighting: {len(first):,} pixels where {said}{more} lie within one depth "
+                  f"step of each other (GL may keep either; the reference marks them "
+                  f"ambiguous): remove duplicate or coincident faces, {fix}", DepthWarning,
+                  stacklevel=3)
 
 
 def _near_misses_in_front(fragment_sets, zbuf, mode: str) -> np.ndarray:
