@@ -71,3 +71,15 @@ def _bad_index(token: bytes, seen: int, total: int) -> str | None:
         return (f"refers to vertex {k} ({-k} back) but only {seen} vertices come before "
                 "it")
     return None
+
+
+def check_gltf(data: bytes, name: str) -> str | None:
+    """Why the bytes of ``name`` cannot be a ``.gltf`` (JSON text starting with ``{``; a web
+    page saved under the name is the usual case), or None."""
+    head = data.lstrip(b"\xef\xbb\xbf \t\r\n")[:1]
+    if head == b"{":
+        return None
+    start = data.lstrip()[:24].decode("utf-8", "replace")
+    return (f"{name}: not glTF JSON (it starts with {start!r}); a .gltf is a JSON file "
+            "starting with '{' (a binary glTF is a .glb)")
+

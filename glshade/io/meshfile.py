@@ -5,7 +5,8 @@ import io
 import warnings
 from pathlib import Path
 
-from glshade.io.meshcheck import check_stl, obj_face_problem
+from glshade.io.confined import FolderResolver
+from glshade.io.meshcheck import check_gltf, check_stl, obj_face_problem
 from glshade.model.errors import SceneError
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, MeshWarning
@@ -14,7 +15,8 @@ from glshade.model.mesh import Mesh, MeshWarning
 def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
 
-    Only the named file is read: materials, textures or other files it refers to are not.
+    Files it refers to are read from its own folder only (a ``.gltf``'s buffers; nothing
+    outside it, no textures).
     Vertices repeated per triangle (STL) are merged, so normals smooth; ``crease_angle=30``
     (degrees) computes normals that stay split at sharper edges. Other keyword arguments go
     to :meth:`Mesh.from_trimesh` (``vertex_colors``, ``model_matrix``, ``name``)."""
@@ -55,13 +57,16 @@ def similar_files(path: Path, limit: int = 3) -> str:
 
 
 def read_trimesh(path: Path):
-    """The ``trimesh.Trimesh`` in the file at ``path``, parsed from its bytes with a resolver
-    that refuses every file it refers to (an OBJ's mtllib, textures); warns if it asked."""
+    """The ``trimesh.Trimesh`` in the file at ``path``, parsed from its bytes; the files it
+    refers to (a glTF's buffers, an OBJ's mtllib) are read from its own folder only
+    (:class:`glshade.io.confined.FolderResolver`); each refusal warns in one line (or is the
+    error, when the mesh could not be read without it), and unread textures warn once."""
     import trimesh
 
-    resolver = _RefuseAll()
+    resolver = FolderResolver(path.parent, path.name)
     data, ext = path.read_bytes(), path.suffix.lower()[1:]
-    problem = check_stl(data, path.name) if ext == "stl" else None
+    problem = check_stl(data, path.name) if ext == "stl" else \
+        check_gltf(data, path.name) if ext == "gltf" else None
     if problem:
         raise SceneError(problem)
     try:
@@ -70,12 +75,16 @@ def read_trimesh(path: Path):
         if isinstance(tm, trimesh.Scene):
             tm = tm.to_mesh() if tm.geometry else None
     except Exception as exc:  # trimesh raises many types; name the file and the cause
+        if resolver.refused:   # a buffer it needed was refused: that is the reason
+            raise SceneError(resolver.refused[0].removeprefix(path.name + ": ")) from None
         raise SceneError(_read_error(exc, data, path.name, ext)) from None
     if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
         raise SceneError(f"{path.name} contains no triangles")
-    if resolver.asked:
-        warnings.warn(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
-                      "reads only the mesh file it is given)", MeshWarning, stacklevel=3)
+    for line in resolver.refused:
+        warnings.warn(line, MeshWarning, stacklevel=3)
+    if resolver.images:
+        warnings.warn(f"{path.name}: refers to {', '.join(resolver.images)}; not read "
+                      "(glshade does not draw textures)", MeshWarning, stacklevel=3)
     return tm
 
 
@@ -88,25 +97,3 @@ def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:
         return (f"{name} is not readable as .{ext} text (not UTF-8); check that the file "
                 f"is complete and really is a .{ext}")
     return f"trimesh could not read {name} ({type(exc).__name__}: {exc})"
-
-
-class _RefuseAll:
-    """A trimesh resolver that reads nothing and remembers what was asked for."""
-
-    def __init__(self):
-        self.asked = []
-
-    def get(self, name):
-        self.asked.append(str(name))
-        raise OSError(f"glshade does not read files a mesh refers to ({name})")
-
-    __getitem__ = get
-
-    def namespaced(self, namespace):
-        return self
-
-    def keys(self):
-        return []
-
-    def write(self, name, data):
-        raise OSError("read-only")

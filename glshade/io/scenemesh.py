@@ -23,7 +23,7 @@ from glshade.io.brdffile import load_brdf_table
 from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.plan.transforms import translation
 
-MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")
+MESH_FORMATS = ("obj", "ply", "stl", "off", "glb", "gltf")
 NORMALS = ("file", "smooth", "faceted")
 NORMALS_KEYS = ("smooth", "crease_angle")      # normals = { smooth = true, crease_angle = 30 }
 COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")

@@ -80,7 +80,13 @@ def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: floa
     ``cross``: (F, 3) face cross products (v1 - v0) x (v2 - v0), twice the area-weighted normal.
     Returns (corner_vertex (M,) indices into the input vertices, faces (F, 3) into the M new
     vertices, normals (M, 3) unit or zero).
+    Zero-area faces take no part in the pairing (their corners get the vertex's plain
+    area-weighted normal): a file with thousands of degenerate faces around one vertex would
+    otherwise pair every corner with every face there (degree squared rows).
     """
+    live = np.any(cross != 0, axis=1)
+    if not live.all():
+        return _creased_skipping_degenerate(positions, faces, crease_angle, cross, live)
     unit = safe_normalize(cross)
     corner_vertex = faces.reshape(-1)                        # (3F,) vertex of each corner
     corner_face = np.repeat(np.arange(len(faces)), 3)        # (3F,) its face
@@ -104,6 +110,23 @@ def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: floa
     first, inverse = unique_rows(np.concatenate([corner_vertex[:, None].astype(np.float64),
                                                  normals + 0.0], axis=1))
     return corner_vertex[first], inverse.reshape(faces.shape), normals[first]
+
+
+def _creased_skipping_degenerate(positions, faces, crease_angle, cross, live):
+    """:func:`creased_normals` of the ``live`` (non-zero-area) faces; the other faces' corners
+    become vertices of their own with the plain area-weighted normal of the live faces."""
+    index, out = np.zeros(0, np.int64), np.empty_like(faces)
+    normals = np.zeros((0, 3))
+    if live.any():
+        index, out[live], normals = creased_normals(positions, faces[live], crease_angle,
+                                                    cross[live])
+    dead = np.unique(faces[~live])
+    acc = np.zeros((len(positions), 3))
+    for k in range(3):
+        np.add.at(acc, faces[live, k], cross[live])
+    out[~live] = len(index) + np.searchsorted(dead, faces[~live])
+    return (np.concatenate([index, dead]), out,
+            np.concatenate([normals, safe_normalize(acc[dead])]))
 
 
 def unique_rows(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,74 @@
+"""The files a mesh file refers to (a glTF's external buffers, an OBJ's MTL), read only from
+the mesh file's own folder.
+
+A reference is refused, with a reason, when it is a URL, an absolute path, climbs out with
+``..``, resolves (through a symlink) outside the folder, is no regular file, or is larger than
+:data:`MAX_REFERENCED_BYTES`.  Images are never opened (textures are not drawn).  glTF URIs
+are percent-decoded first (``my%20buffer.bin``).
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from urllib.parse import unquote
+
+#: bytes one referenced file may have (a glTF buffer, an MTL file)
+MAX_REFERENCED_BYTES = 1 << 30
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".bmp", ".tga", ".tif", ".tiff", ".webp",
+                  ".ktx", ".ktx2", ".dds", ".exr", ".hdr")
+
+
+def reference_problem(folder: Path, name: str) -> str:
+    """Why the file ``name`` a mesh in ``folder`` refers to may not be read, or ""."""
+    text = unquote(str(name))
+    if re.match(r"^[A-Za-z][A-Za-z0-9+.-]*://", text):
+        return "a URL (only files in the mesh file's folder are read)"
+    if text.startswith(("/", "\\")) or re.match(r"^[A-Za-z]:", text):
+        return "an absolute path (only files in the mesh file's folder are read)"
+    if ".." in re.split(r"[\\/]", text):
+        return "it climbs out of the mesh file's folder ('..')"
+    root = folder.resolve()
+    target = (folder / text).resolve()
+    if not target.is_relative_to(root):
+        return f"a link to {target}, outside the mesh file's folder"
+    if not target.is_file():
+        return "no such file in the mesh file's folder"
+    if target.stat().st_size > MAX_REFERENCED_BYTES:
+        return f"larger than {MAX_REFERENCED_BYTES >> 20} MiB"
+    return ""
+
+
+class FolderResolver:
+    """A trimesh resolver that reads referenced files from one folder only, and remembers
+    what it read (``read``), what it refused and why (``refused``: one line each, naming the
+    mesh file and the reference) and which images it left unread (``images``)."""
+
+    def __init__(self, folder: Path, mesh_name: str):
+        self.folder, self.mesh_name = Path(folder), mesh_name
+        self.read: list[Path] = []
+        self.refused: list[str] = []
+        self.images: list[str] = []
+
+    def get(self, name) -> bytes:
+        name = str(name)
+        if Path(unquote(name)).suffix.lower() in IMAGE_SUFFIXES:
+            self.images.append(name)
+            raise OSError(f"glshade does not read textures ({name})")
+        problem = reference_problem(self.folder, name)
+        if problem:
+            self.refused.append(f"{self.mesh_name}: refers to {name}; not read ({problem})")
+            raise OSError(problem)
+        path = (self.folder / unquote(name)).resolve()
+        self.read.append(path)
+        return path.read_bytes()
+
+    __getitem__ = get
+
+    def namespaced(self, namespace):
+        return self
+
+    def keys(self):
+        return []
+
+    def write(self, name, data):
+        raise OSError("read-only")
