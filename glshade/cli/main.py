@@ -47,6 +47,9 @@ def _studio(p: argparse.ArgumentParser) -> None:
                    help="for a mesh file: compute normals that stay split at edges sharper "
                         "than DEG degrees (default: the file's normals, else 60; 180 smooths "
                         "every edge)")
+    p.add_argument("--no-file-materials", dest="file_materials", action="store_false",
+                   help="for a mesh file: ignore its own materials (OBJ + MTL, glTF) and use "
+                        "the preset")
 
 
 def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
@@ -235,7 +238,7 @@ def _compare(args) -> int:
 
     module = compare_models if args.models else compare
     sf = load_input(args.scene or module.DEFAULT_SCENE, args.size, args.preset,
-                    args.shininess, args.crease_angle)
+                    args.shininess, args.crease_angle, args.file_materials)
     out = check_output(args.output, sf.inputs, (".png",), "-o")
     if args.repeats < 1:
         raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")

@@ -79,7 +79,7 @@ def png_bits(bits: int | None, outs) -> int:
 def run(args) -> int:
     """The ``render`` command (see ``glshade render --help``)."""
     sf = load_input(args.scene, args.size, args.preset, args.shininess,
-                    args.crease_angle)
+                    args.crease_angle, args.file_materials)
     size = args.size or sf.size or (512, 512)
     check_limits(limits_from(args), sf, size, bool(args.size), args.samples)
     args.shading = args.shading or sf.shading or "phong"

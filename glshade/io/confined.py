@@ -48,6 +48,7 @@ class FolderResolver:
         self.read: list[Path] = []
         self.refused: list[str] = []
         self.images: list[str] = []
+        self.blobs: dict[str, bytes] = {}
 
     def get(self, name) -> bytes:
         name = str(name)
@@ -60,7 +61,8 @@ class FolderResolver:
             raise OSError(problem)
         path = (self.folder / unquote(name)).resolve()
         self.read.append(path)
-        return path.read_bytes()
+        self.blobs[name] = path.read_bytes()
+        return self.blobs[name]
 
     __getitem__ = get
 

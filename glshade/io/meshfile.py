@@ -4,6 +4,7 @@ from __future__ import annotations
 import io
 import warnings
 from pathlib import Path
+from typing import Any
 
 from glshade.io.confined import FolderResolver
 from glshade.io.meshcheck import check_gltf, check_stl, obj_face_problem
@@ -32,6 +33,38 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
         return Mesh.from_trimesh(tm, material=material, **kwargs)
     except SceneError as exc:  # NaN coordinates, faces past the vertices: say which file
         raise SceneError(f"{path}: {exc}") from None
+
+
+def load_meshes(path, material: Material | None = None, *, file_materials: bool = True,
+                default: Material | None = None, **kwargs) -> list[Mesh]:
+    """The mesh file at ``path`` as one :class:`Mesh` per material group (per-draw materials),
+    each with the Material its file material maps to (OBJ + MTL, glTF:
+    :mod:`glshade.io.filematerials`) and named ``stem:material``; a group whose file names no
+    material, or a file without materials, gets ``default`` (None: ``Material()``).
+
+    ``material`` given, or ``file_materials=False``, or a file without materials: one Mesh,
+    as :func:`load_mesh`.  Other keyword arguments as for :func:`load_mesh`."""
+    path = Path(path)
+    if material is not None or not file_materials:
+        return [load_mesh(path, material, **kwargs)]
+    if not path.is_file():
+        raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
+    try:
+        parts = read_parts(path)
+    except SceneError as exc:
+        raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
+    if not any(m is not None for _, m in parts):
+        return [load_mesh(path, default, **kwargs)]
+    stem = kwargs.pop("name", None) or path.stem
+    meshes = []
+    for tm, mat in parts:
+        group = getattr(getattr(tm.visual, "material", None), "name", None) or "default"
+        try:
+            meshes.append(Mesh.from_trimesh(tm, material=mat or default or Material(),
+                                            name=f"{stem}:{group}", **kwargs))
+        except SceneError as exc:
+            raise SceneError(f"{path}: {exc}") from None
+    return meshes
 
 
 def similar_files(path: Path, limit: int = 3) -> str:
@@ -63,6 +96,35 @@ def read_trimesh(path: Path):
     error, when the mesh could not be read without it), and unread textures warn once."""
     import trimesh
 
+    tm, _ = _read(path)
+    if isinstance(tm, trimesh.Scene):
+        tm = tm.to_mesh()
+    return tm
+
+
+def read_parts(path: Path) -> list[tuple[Any, Material | None]]:
+    """The file's triangle meshes (``trimesh.Trimesh``, in world placement), one per material
+    group, each with the glshade Material its file material maps to (None where the file
+    names none): :mod:`glshade.io.filematerials`."""
+    import trimesh
+
+    tm, materials = _read(path)
+    if isinstance(tm, trimesh.Trimesh):
+        name = getattr(getattr(tm.visual, "material", None), "name", None)
+        return [(tm, materials.get(name) if isinstance(name, str) else None)]
+    parts: list[tuple[Any, Material | None]] = []
+    for part in tm.dump(concatenate=False):
+        if isinstance(part, trimesh.Trimesh) and len(part.faces):
+            name = getattr(getattr(part.visual, "material", None), "name", None)
+            parts.append((part, materials.get(name) if isinstance(name, str) else None))
+    return parts
+
+
+def _read(path: Path):
+    """(a trimesh.Trimesh or a Scene with geometry, {material name: Material} of the file's
+    own materials) -- see :func:`read_trimesh`."""
+    import trimesh
+
     resolver = FolderResolver(path.parent, path.name)
     data, ext = path.read_bytes(), path.suffix.lower()[1:]
     problem = check_stl(data, path.name) if ext == "stl" else \
@@ -71,21 +133,40 @@ def read_trimesh(path: Path):
         raise SceneError(problem)
     try:
         # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
-        tm = trimesh.load(io.BytesIO(data), file_type=ext, process=False, resolver=resolver)
-        if isinstance(tm, trimesh.Scene):
-            tm = tm.to_mesh() if tm.geometry else None
+        tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
+                               resolver=resolver)  # type: ignore[arg-type]  # duck-typed
     except Exception as exc:  # trimesh raises many types; name the file and the cause
         if resolver.refused:   # a buffer it needed was refused: that is the reason
             raise SceneError(resolver.refused[0].removeprefix(path.name + ": ")) from None
         raise SceneError(_read_error(exc, data, path.name, ext)) from None
-    if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
+    if isinstance(tm, trimesh.Scene) and not tm.geometry:
+        tm = None
+    if not isinstance(tm, (trimesh.Trimesh, trimesh.Scene)) or \
+            (isinstance(tm, trimesh.Trimesh) and len(tm.faces) == 0):
         raise SceneError(f"{path.name} contains no triangles")
     for line in resolver.refused:
-        warnings.warn(line, MeshWarning, stacklevel=3)
+        warnings.warn(line, MeshWarning, stacklevel=4)
     if resolver.images:
         warnings.warn(f"{path.name}: refers to {', '.join(resolver.images)}; not read "
-                      "(glshade does not draw textures)", MeshWarning, stacklevel=3)
-    return tm
+                      "(glshade does not draw textures)", MeshWarning, stacklevel=4)
+    return tm, _file_materials(path.name, ext, data, resolver)
+
+
+def _file_materials(name: str, ext: str, data: bytes, resolver) -> dict[str, Material]:
+    """{name: Material} of the MTL files the OBJ read, or of the glTF's materials; notes
+    about what could not be used warn, one line each."""
+    from glshade.io.filematerials import gltf_document, gltf_materials, parse_mtl
+
+    if ext in ("gltf", "glb"):
+        return gltf_materials(gltf_document(data, ext))
+    out: dict[str, Material] = {}
+    for ref, blob in resolver.blobs.items():
+        if ref.lower().endswith(".mtl"):
+            found, notes = parse_mtl(blob.decode("utf-8", "replace"), ref)
+            out.update(found)
+            for line in notes:
+                warnings.warn(f"{name}: {line}", MeshWarning, stacklevel=5)
+    return out
 
 
 def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:

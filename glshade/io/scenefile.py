@@ -145,7 +145,9 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
     items = root.tables("meshes")
     if not items:
         raise fail("meshes", "the scene has no meshes; add at least one [[meshes]] table")
-    built = [build(t, path.parent) for t in items]
+    # a mesh file with materials of its own builds one mesh per material group
+    built = [(m, p) for item, p in (build(t, path.parent) for t in items)
+             for m in (item if isinstance(item, list) else [item])]
     lights = [_light(t) for t in root.tables("lights")]
     file_size = _size(root)
     camera = scene_camera(root, [m for m, _ in built], size or file_size)

@@ -16,7 +16,7 @@ import numpy as np
 from glshade.model import presets, primitives
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
-from glshade.io.meshfile import read_trimesh, similar_files
+from glshade.io.meshfile import read_parts, read_trimesh, similar_files
 from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
 from glshade.model.material import FRESNELS, MASKINGS, Material
 from glshade.io.brdffile import load_brdf_table
@@ -52,7 +52,7 @@ def mesh_keys(data: dict) -> tuple[str, ...]:
     """The keys a ``[[meshes]]`` table ``data`` may have: a mesh file's, a known primitive's
     or, before it is clear which (neither, both, a mistyped primitive), any mesh key -- so a
     typo (``flie``) is named before the file-or-primitive check."""
-    file_keys = COMMON_KEYS + ("file", "vertex_colors")
+    file_keys = COMMON_KEYS + ("file", "vertex_colors", "file_materials")
     kind = data.get("primitive")
     if "file" in data and "primitive" not in data:
         return file_keys
@@ -62,8 +62,10 @@ def mesh_keys(data: dict) -> tuple[str, ...]:
     return file_keys + ("primitive",) + tuple(params)
 
 
-def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
-    """The Mesh of table ``t`` and the mesh file it read (None for a primitive)."""
+def build_mesh(t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
+    """The Mesh of table ``t`` and the mesh file it read (None for a primitive); a list of
+    meshes, one per material group, for a mesh file with materials of its own (OBJ + MTL,
+    glTF) when the table names no ``material`` and ``file_materials`` is not false."""
     t.only(mesh_keys(t.data))
     if t.has("file") == t.has("primitive"):
         raise fail(t.path, "needs exactly one of file (a mesh file: "
@@ -83,6 +85,16 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
         with prefixed(t.path), _renamed("model_matrix", model_key):
             if t.has("file"):
                 path = _mesh_path(t, base)
+                use_file = t.boolean("file_materials", True) and not t.has("material")
+                parts = _read_parts(path, t.field("file")) if use_file else []
+                if any(m is not None for _, m in parts):
+                    meshes = [Mesh.from_trimesh(
+                        tm, mat or material, vertex_colors=t.boolean("vertex_colors", True),
+                        model_matrix=model,
+                        name=f"{name or path.stem}:{_group(tm)}") for tm, mat in parts]
+                    with prefixed(t.path):
+                        return [_with_normals(m, normals, crease, t.field("normals"))
+                                for m in meshes], path
                 mesh = Mesh.from_trimesh(_read_trimesh(path, t.field("file")), material,
                                          vertex_colors=t.boolean("vertex_colors", True),
                                          model_matrix=model, name=name or path.stem)
@@ -119,6 +131,19 @@ def _mesh_path(t: Table, base: Path) -> Path:
     if not path.is_file():
         raise fail(field, f"no such file: {path}{similar_files(path)}")
     return path
+
+
+def _read_parts(path: Path, field: str):
+    """:func:`glshade.io.meshfile.read_parts`; errors name the field."""
+    try:
+        return read_parts(path)
+    except SceneError as exc:
+        raise fail(field, str(exc)) from None
+
+
+def _group(tm) -> str:
+    """The material group name trimesh gave a part."""
+    return getattr(getattr(tm.visual, "material", None), "name", None) or "default"
 
 
 def _read_trimesh(path: Path, field: str):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from glshade.io.meshfile import load_mesh
+from glshade.io.meshfile import load_meshes
 from glshade.io.scenefile import SceneFile, load_scene
 from glshade.io.scenemesh import MESH_FORMATS
 from glshade.model import presets
@@ -34,38 +34,46 @@ FILL = ((0.9, 0.1, 0.5), 0.3)
 
 
 def load_input(path, size=None, preset: str | None = None, shininess: float | None = None,
-               crease_angle: float | None = None) -> SceneFile:
-    """A scene file, or a mesh file in :func:`studio_scene`; ``preset``, ``shininess`` and
-    ``crease_angle`` apply to mesh files only. ``size`` (W, H) or None: the image a fitted
-    camera frames (None: a scene file's own size, else square)."""
+               crease_angle: float | None = None, file_materials: bool = True) -> SceneFile:
+    """A scene file, or a mesh file in :func:`studio_scene`; ``preset``, ``shininess``,
+    ``crease_angle`` and ``file_materials`` apply to mesh files only. ``size`` (W, H) or
+    None: the image a fitted camera frames (None: a scene file's own size, else square)."""
     path = Path(path)
     if path.suffix.lower() in SCENE_SUFFIXES:
-        if (preset, shininess, crease_angle) != (None, None, None):
-            raise SceneError(f"{path}: --preset, --shininess and --crease-angle apply to a mesh "
-                             "file; a scene file names its own materials and normals")
+        if (preset, shininess, crease_angle, file_materials) != (None, None, None, True):
+            raise SceneError(f"{path}: --preset, --shininess, --crease-angle and "
+                             "--no-file-materials apply to a mesh file; a scene file names "
+                             "its own materials and normals")
         return load_scene(path, size)
     if path.suffix.lower().lstrip(".") not in MESH_FORMATS:
         raise SceneError(f"{path}: unsupported file extension {path.suffix or '(none)'!r}; use "
                          f"a scene file (.toml, .json) or a mesh file "
                          f"({', '.join('.' + f for f in MESH_FORMATS)})")
-    return studio_scene(path, size, preset, shininess, crease_angle)
+    return studio_scene(path, size, preset, shininess, crease_angle, file_materials)
 
 
 def studio_scene(path, size=None, preset: str | None = None, shininess: float | None = None,
-                 crease_angle: float | None = None) -> SceneFile:
+                 crease_angle: float | None = None, file_materials: bool = True) -> SceneFile:
     """The mesh file at ``path`` with a fitted camera, a key and a fill light (directional,
-    so any scale works) and material ``preset`` (default "plastic"), ``shininess`` overriding."""
+    so any scale works), and the file's own materials (OBJ + MTL, glTF; one mesh per
+    material group) where it has them and ``file_materials`` is on; otherwise, or for the
+    groups without one, material ``preset`` (default "plastic").  ``preset`` or ``shininess``
+    given: that material everywhere (``shininess`` overriding the preset's)."""
     path = Path(path)
     name = v.choice(preset or STUDIO_PRESET, "--preset", tuple(presets.PRESETS))
     overrides = {}
     if shininess is not None:
         overrides["shininess"] = v.finite_float(shininess, "--shininess", minimum=0.0)
-    mesh = load_mesh(path, material=presets.preset(name, **overrides), crease_angle=crease_angle)
-    if crease_angle is None and mesh.normals_source != "given":  # keep a box a box
-        mesh = replace(mesh, normals=None, crease_angle=STUDIO_CREASE_ANGLE)
+    chosen = presets.preset(name, **overrides)
+    forced = chosen if (preset, shininess) != (None, None) else None
+    meshes = load_meshes(path, forced, default=chosen, file_materials=file_materials,
+                         crease_angle=crease_angle)
+    if crease_angle is None:   # keep a box a box
+        meshes = [m if m.normals_source == "given" else
+                  replace(m, normals=None, crease_angle=STUDIO_CREASE_ANGLE) for m in meshes]
     aspect = 1.0 if size is None else size[0] / size[1]
-    camera = Camera.fit([mesh], direction=STUDIO_DIRECTION, aspect=aspect)
-    scene = Scene(meshes=[mesh], camera=camera, lights=studio_lights(camera),
+    camera = Camera.fit(meshes, direction=STUDIO_DIRECTION, aspect=aspect)
+    scene = Scene(meshes=meshes, camera=camera, lights=studio_lights(camera),
                   ambient=(0.15, 0.15, 0.15))
     return SceneFile(scene=scene, path=path, inputs=(path.resolve(),), size=None)
 

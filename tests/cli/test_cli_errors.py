@@ -17,7 +17,7 @@ COLOURS = "gold, brass, copper, bronze, silver, chrome, red, green, blue, cyan, 
           "grey, black"
 ICO_KEYS = "material, matrix, name, normals, primitive, radius, rotate, scale, subdivisions, " \
            "translate"
-ANY_MESH_KEYS = "divisions, file, major_radius, major_sections, material, matrix, minor_radius, " \
+ANY_MESH_KEYS = "divisions, file, file_materials, major_radius, major_sections, material, matrix, minor_radius, " \
     "minor_sections, name, normals, primitive, radius, rings, rotate, scale, segments, size, " \
     "subdivisions, translate, vertex_colors"
 
@@ -54,7 +54,7 @@ SCENE_CASES = [
     ("meshes-not-array", "s.toml", 'meshes = 3\n',
      ": meshes: expected an array of tables, got integer"),
     ("file-and-primitive", "s.toml", MESH_OK + 'file = "a.obj"\n',
-     ": meshes[0]: needs exactly one of file (a mesh file: .obj, .ply, .stl, .off, .glb) or "
+     ": meshes[0]: needs exactly one of file (a mesh file: .obj, .ply, .stl, .off, .glb, .gltf) or "
      "primitive (icosphere, uv_sphere, torus, cube, plane)"),
     ("primitive-typo", "s.toml", '[[meshes]]\nprimitive = "icosphear"\n',
      ": meshes[0].primitive: 'icosphear' is not one of icosphere, uv_sphere, torus, cube, plane;"
@@ -66,7 +66,7 @@ SCENE_CASES = [
     ("primitive-wrong-key", "s.toml", MESH_OK + 'segments = 8\n',
      f": meshes[0].segments: unknown key; allowed: {ICO_KEYS}"),
     ("mesh-format", "s.toml", '[[meshes]]\nfile = "model.fbx"\n',
-     ": meshes[0].file: unsupported mesh format '.fbx'; use one of .obj, .ply, .stl, .off, .glb"),
+     ": meshes[0].file: unsupported mesh format '.fbx'; use one of .obj, .ply, .stl, .off, .glb, .gltf"),
     ("mesh-missing", "s.toml", '[[meshes]]\nfile = "missing.obj"\n',
      ": meshes[0].file: no such file: {dir}/missing.obj"),
     ("mesh-missing-near", "s.toml", '[[meshes]]\nfile = "tr.obj"\n',
@@ -125,7 +125,7 @@ SCENE_CASES = [
      ": size: width and height must be whole numbers in 1..16384, got [0, 10]"),
     ("scene-extension", "s.yaml", 'meshes: []\n',
      ": unsupported file extension '.yaml'; use a scene file (.toml, .json) or a mesh file "
-     "(.obj, .ply, .stl, .off, .glb)"),
+     "(.obj, .ply, .stl, .off, .glb, .gltf)"),
     ("mesh-key-typo", "s.toml", '[[meshes]]\nflie = "cube.obj"\n',
      ": meshes[0].flie: unknown key (did you mean 'file'?); allowed: " + ANY_MESH_KEYS),
     ("light-key-typo-before-kind", "s.toml", MESH_OK + '[[lights]]\nkidn = "point"\n',

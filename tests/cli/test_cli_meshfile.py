@@ -71,7 +71,7 @@ def test_mesh_file_errors(student_files, tmp_path, capsys):
             (["render", str(student_files / "part.stl"), "--shininess", "-1"], "--shininess"),
             (["render", str(tmp_path / "missing.stl")], "no such mesh file"),
             (["compare", str(ASSETS / "torus.toml"), "--preset", "gold"],
-             "--preset, --shininess and --crease-angle apply to a mesh file")):
+             "--preset, --shininess, --crease-angle and --no-file-materials apply to a mesh file")):
         assert main(argv + SMALL + ["-o", str(tmp_path / "e.png")]) == 2, argv
         err = capsys.readouterr().err.strip()
         assert err.startswith("glshade: error:") and message in err and "\n" not in err, err

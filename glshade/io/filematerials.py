@@ -1,0 +1,134 @@
+"""Materials stored in mesh files, mapped onto glshade's :class:`Material` (the mapping is
+documented in docs/assets.md).
+
+* **OBJ + MTL**: ``Ka``, ``Kd``, ``Ks``, ``Ke`` (RGB, display-referred like the classic material
+  tables: decoded from sRGB to linear), ``Ns`` (the Phong exponent), ``d`` (opacity: glshade
+  draws opaque surfaces, so d < 1 is noted and ignored), ``illum`` 0 (colour = Kd, unlit),
+  1 (ambient + diffuse), 2 (+ specular; 3 to 10 are drawn as 2).
+* **glTF 2.0**: ``pbrMetallicRoughness`` (``baseColorFactor``, ``metallicFactor``,
+  ``roughnessFactor``: linear already) and ``emissiveFactor``, mapped onto the Phong model:
+  kd = base (1 - metallic), ks = 0.04 (1 - metallic) + base metallic, ns = 2 / alpha^2 - 2 with
+  alpha = roughness^2 (the Blinn-Phong exponent of the same highlight width), ka = kd.
+"""
+from __future__ import annotations
+
+import json
+import struct
+
+import numpy as np
+
+from glshade.model.material import Material
+from glshade.model.mesh import srgb_to_linear
+
+#: the largest Phong exponent a file's Ns or a glTF roughness maps to
+MAX_SHININESS = 1000.0
+_MTL_COLOURS = {"ka": "ambient", "kd": "diffuse", "ks": "specular", "ke": "emissive"}
+
+
+def parse_mtl(text: str, name: str) -> tuple[dict[str, Material], list[str]]:
+    """({material name: Material}, notes) of the MTL file ``name``'s text; a line glshade
+    cannot use (a spectral or CIE XYZ colour, a bad number) is one note naming the file and
+    line, and is skipped."""
+    found: dict[str, dict] = {}
+    notes: list[str] = []
+    current = None
+    for number, raw in enumerate(text.splitlines(), 1):
+        words = raw.split("#", 1)[0].split()
+        if not words:
+            continue
+        key, args = words[0].lower(), words[1:]
+        if key == "newmtl":
+            current = found.setdefault(" ".join(args), {})
+            continue
+        if current is None or key not in (*_MTL_COLOURS, "ns", "d", "tr", "illum"):
+            continue
+        try:
+            current[key] = _mtl_value(key, args)
+        except ValueError as exc:
+            notes.append(f"{name}:{number}: {words[0]} {' '.join(args)!r} skipped ({exc})")
+    materials = {}
+    for mname, fields in found.items():
+        materials[mname], note = _mtl_material(fields)
+        if note:
+            notes.append(f"{name}: material {mname!r}: {note}")
+    return materials, notes
+
+
+def _mtl_value(key: str, args: list[str]):
+    if key in _MTL_COLOURS:
+        if args and args[0].lower() in ("spectral", "xyz"):
+            raise ValueError(f"{args[0]} colours are not read; give RGB")
+        values = [float(a) for a in args[:3]]
+        if len(values) not in (1, 3) or not all(np.isfinite(values)):
+            raise ValueError("expected 1 or 3 finite numbers")
+        return tuple(min(max(x, 0.0), 1.0) for x in values * (3 // len(values)))
+    value = float(args[0]) if args else float("nan")
+    if not np.isfinite(value):
+        raise ValueError("expected a finite number")
+    return int(value) if key == "illum" else value
+
+
+def _mtl_material(f: dict) -> tuple[Material, str]:
+    """One MTL material's fields as a Material, and a note about what was ignored."""
+    lin = {k: tuple(srgb_to_linear(np.asarray(f[k]))) for k in _MTL_COLOURS if k in f}
+    kd = lin.get("kd", (0.8, 0.8, 0.8))
+    ka = lin.get("ka", (0.0, 0.0, 0.0))
+    ks = lin.get("ks", (0.0, 0.0, 0.0))
+    ke = lin.get("ke", (0.0, 0.0, 0.0))
+    ns = min(max(f.get("ns", 32.0), 0.0), MAX_SHININESS)
+    illum = f.get("illum", 2)
+    opacity = f.get("d", 1.0 - f.get("tr", 0.0))
+    note = f"opacity d {opacity:g} ignored (glshade draws opaque surfaces)" \
+        if opacity < 1.0 else ""
+    black = (0.0, 0.0, 0.0)
+    if illum == 0:     # a constant colour: Kd, unlit
+        return Material(ambient=black, diffuse=black, specular=black, emissive=kd), note
+    if illum == 1:
+        ks = (0.0, 0.0, 0.0)
+    return Material(ambient=ka, diffuse=kd, specular=ks, emissive=ke, shininess=ns), note
+
+
+def gltf_document(data: bytes, ext: str) -> dict:
+    """The JSON document of a ``.gltf`` (its bytes) or ``.glb`` (its first chunk)."""
+    if ext == "glb":
+        if len(data) < 20 or data[:4] != b"glTF":
+            return {}
+        length, kind = struct.unpack_from("<II", data, 12)
+        if kind != 0x4E4F534A:
+            return {}
+        data = data[20:20 + length]
+    try:
+        doc = json.loads(data.decode("utf-8-sig"))
+    except (ValueError, UnicodeDecodeError):
+        return {}
+    return doc if isinstance(doc, dict) else {}
+
+
+def gltf_materials(doc: dict) -> dict[str, Material]:
+    """{material name: Material} of a glTF document's named materials (trimesh names each
+    primitive's material by it)."""
+    out = {}
+    for m in doc.get("materials", []) if isinstance(doc.get("materials"), list) else []:
+        if isinstance(m, dict) and isinstance(m.get("name"), str):
+            try:
+                out[m["name"]] = pbr_material(m)
+            except (TypeError, ValueError):
+                continue
+    return out
+
+
+def pbr_material(m: dict) -> Material:
+    """A glTF material (metallic-roughness) on the Phong model (module docstring)."""
+    pbr = m.get("pbrMetallicRoughness", {}) or {}
+    base = np.clip(np.asarray(pbr.get("baseColorFactor", [1, 1, 1, 1]), float)[:3], 0, 1)
+    metal = float(np.clip(pbr.get("metallicFactor", 1.0), 0.0, 1.0))
+    rough = float(np.clip(pbr.get("roughnessFactor", 1.0), 0.0, 1.0))
+    emissive = np.clip(np.asarray(m.get("emissiveFactor", [0, 0, 0]), float)[:3], 0, None)
+    strength = (m.get("extensions") or {}).get("KHR_materials_emissive_strength", {})
+    emissive = emissive * float(strength.get("emissiveStrength", 1.0))
+    kd = base * (1.0 - metal)
+    ks = 0.04 * (1.0 - metal) + base * metal
+    alpha = max(rough * rough, 1e-3)
+    ns = float(min(max(2.0 / alpha ** 2 - 2.0, 0.0), MAX_SHININESS))
+    return Material(ambient=tuple(kd), diffuse=tuple(kd), specular=tuple(ks),
+                    emissive=tuple(emissive), shininess=ns)
