@@ -143,7 +143,7 @@ def _read(path: Path):
         tm = None
     if not isinstance(tm, (trimesh.Trimesh, trimesh.Scene)) or \
             (isinstance(tm, trimesh.Trimesh) and len(tm.faces) == 0):
-        raise SceneError(f"{path.name} contains no triangles")
+        raise SceneError(f"{path.name}: contains no triangles")
     for line in resolver.refused:
         warnings.warn(line, MeshWarning, stacklevel=4)
     if resolver.images:

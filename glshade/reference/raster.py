@@ -256,9 +256,11 @@ def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
     return idx[first], runner
 
 
-#: stored depth steps within which two fragments tie (GL may keep either): one step of the
-#: depth buffer's own quantisation (24-bit unit or float32 ulp) either way of GL's float32
-#: window z, which the reference does not reproduce bit for bit
+#: stored depth steps (24-bit units, or float32 ulps under reversed-Z) within which two
+#: fragments tie (GL may keep either): the reference does not reproduce llvmpipe's float32 z
+#: plane equation bit for bit, and on steep depth slopes GL's stored depth was measured more
+#: than 2 steps from the reference's; 3 removed every mismatch (tests/reference/
+#: test_depth_ties.py, docs/assets.md)
 TIE_STEPS = 3
 
 

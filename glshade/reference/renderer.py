@@ -19,7 +19,8 @@ from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
 from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.draws import DepthWarning, plan_draws
-from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
+from glshade.reference.raster import (TIE_STEPS, clear_depth, depth_key, rasterize,
+                                      resolve_depth)
 from glshade.model.validate import check_size
 from glshade.model.scene import SHADING_CHOICES, Scene
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
@@ -100,7 +101,7 @@ def _mesh_faces(draw, frags):
 
 def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None:
     """One DepthWarning naming the meshes (draw indices ``first`` and ``second`` per tied
-    pixel) whose nearest fragments lie within a depth step of each other, with the fixes."""
+    pixel) whose nearest fragments lie within TIE_STEPS depth steps, with the fixes."""
     if len(first) == 0:
         return
     names = [d.mesh.name for d in plan.draws]
@@ -112,9 +113,9 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None
     more = f" (and {len(pairs) - 3} more pairs)" if len(pairs) > 3 else ""
     fix = "bring the far plane nearer or raise near" + (
         "" if camera.depth == "reversed" else ", or use Camera(depth=\"reversed\")")
-    warnings.warn(f"z-fighting: {len(first):,} pixels where {said}{more} lie within one depth "
-                  f"step of each other (GL may keep either; the reference marks them "
-                  f"ambiguous): remove duplicate or coincident faces, {fix}", DepthWarning,
+    warnings.warn(f"z-fighting: {len(first):,} pixels where {said}{more} lie within "
+                  f"{TIE_STEPS} depth steps of each other (GL may keep either; the reference "
+                  f"marks them ambiguous): remove duplicate or coincident faces, {fix}", DepthWarning,
                   stacklevel=3)
 
 

@@ -74,7 +74,7 @@ SCENE_CASES = [
     ("brdf-file-near", "s.toml", MESH_OK + 'material = { brdf = "velvt.npz" }\n',
      ": meshes[0].material.brdf: no such file: {dir}/velvt.npz; did you mean 'velvet.npz'?"),
     ("mesh-no-triangles", "s.toml", '[[meshes]]\nfile = "points.obj"\n',
-     ": meshes[0].file: points.obj contains no triangles"),
+     ": meshes[0].file: points.obj: contains no triangles"),
     ("normals-file-missing", "s.toml", '[[meshes]]\nfile = "tri.obj"\nnormals = "file"\n',
      ": meshes[0].normals: 'file' but tri has no vertex normals; use smooth or faceted"),
     ("normals-typo", "s.toml", MESH_OK + 'normals = "smoth"\n',
