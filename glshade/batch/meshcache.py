@@ -75,9 +75,11 @@ class MeshCache:
         self._geometry: OrderedDict = OrderedDict()
         self._dressed: OrderedDict = OrderedDict()
 
-    def build(self, t: Table, base: Path) -> tuple[Mesh, Path | None]:
+    def build(self, t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
         data = dict(t.data)
         material = data.pop("material", None)
+        if material is not None and "file" in data:   # it replaces the file's own materials:
+            data["file_materials"] = False             # one mesh to dress
         digest = None
         if isinstance(data.get("file"), str) and (Path(base) / data["file"]).is_file():
             digest = file_digest(Path(base) / data["file"])

@@ -10,6 +10,7 @@ import trimesh
 
 import glshade as gs
 from glshade.io.filematerials import parse_mtl, pbr_material
+from glshade.model import presets
 from glshade.io.meshfile import load_meshes
 from glshade.io.studio import load_input
 from glshade.model.errors import SceneError
@@ -115,3 +116,15 @@ def test_gltf_metallic_roughness_maps_onto_phong(tmp_path):
     assert m.shininess == pytest.approx(2 / 0.25 ** 2 - 2)     # alpha = roughness^2
     assert np.allclose(m.emissive, [0, 0, 0.2])
     assert pbr_material({}).shininess == 0.0                   # glTF defaults: rough metal
+
+
+def test_the_batch_mesh_cache_keeps_file_materials_or_dresses_one_mesh(two):
+    from glshade.batch.meshcache import MeshCache
+    from glshade.io.schema import Table
+
+    cache = MeshCache()
+    groups, _ = cache.build(Table({"file": "two.obj"}, "meshes[0]"), two.parent)
+    assert sorted(m.name for m in groups) == ["two:blue", "two:red"]
+    gold, _ = cache.build(Table({"file": "two.obj", "material": "gold"}, "meshes[0]"),
+                          two.parent)
+    assert isinstance(gold, gs.Mesh) and gold.material == presets.preset("gold")
