@@ -117,6 +117,14 @@ def gltf_materials(doc: dict) -> dict[str, Material]:
     return out
 
 
+def gltf_double_sided(doc: dict) -> set[str]:
+    """Names of a glTF document's materials with ``doubleSided: true`` (glTF: back faces are
+    drawn and lit with the normal flipped; glshade's ``Mesh.two_sided``)."""
+    items = doc.get("materials", [])
+    return {m["name"] for m in items if isinstance(items, list) and isinstance(m, dict)
+            and isinstance(m.get("name"), str) and m.get("doubleSided") is True}
+
+
 def pbr_material(m: dict) -> Material:
     """A glTF material (metallic-roughness) on the Phong model (module docstring)."""
     pbr = m.get("pbrMetallicRoughness", {}) or {}

@@ -53,18 +53,29 @@ def load_meshes(path, material: Material | None = None, *, file_materials: bool 
         parts = read_parts(path)
     except SceneError as exc:
         raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
-    if not any(m is not None for _, m in parts):
+    if not any(m is not None for _, m, _ in parts):
         return [load_mesh(path, default, **kwargs)]
     stem = kwargs.pop("name", None) or path.stem
     meshes = []
-    for tm, mat in parts:
+    for tm, mat, double in parts:
         group = getattr(getattr(tm.visual, "material", None), "name", None) or "default"
         try:
-            meshes.append(Mesh.from_trimesh(tm, material=mat or default or Material(),
-                                            name=f"{stem}:{group}", **kwargs))
+            mesh = Mesh.from_trimesh(tm, material=mat or default or Material(),
+                                     name=f"{stem}:{group}", **kwargs)
         except SceneError as exc:
             raise SceneError(f"{path}: {exc}") from None
+        meshes.append(lit_on_both_sides(mesh) if double else mesh)
     return meshes
+
+
+def lit_on_both_sides(mesh: Mesh) -> Mesh:
+    """``mesh`` with ``two_sided=True``: the same validated arrays and normals (a copy, so a
+    new identity; no re-validation, which would take its normals for given ones)."""
+    import copy
+
+    out = copy.copy(mesh)
+    object.__setattr__(out, "two_sided", True)
+    return out
 
 
 def similar_files(path: Path, limit: int = 3) -> str:
@@ -96,33 +107,33 @@ def read_trimesh(path: Path):
     error, when the mesh could not be read without it), and unread textures warn once."""
     import trimesh
 
-    tm, _ = _read(path)
+    tm, _, _ = _read(path)
     if isinstance(tm, trimesh.Scene):
         tm = tm.to_mesh()
     return tm
 
 
-def read_parts(path: Path) -> list[tuple[Any, Material | None]]:
+def read_parts(path: Path) -> list[tuple[Any, Material | None, bool]]:
     """The file's triangle meshes (``trimesh.Trimesh``, in world placement), one per material
     group, each with the glshade Material its file material maps to (None where the file
-    names none): :mod:`glshade.io.filematerials`."""
+    names none: :mod:`glshade.io.filematerials`) and whether that material is double-sided
+    (glTF ``doubleSided``)."""
     import trimesh
 
-    tm, materials = _read(path)
-    if isinstance(tm, trimesh.Trimesh):
-        name = getattr(getattr(tm.visual, "material", None), "name", None)
-        return [(tm, materials.get(name) if isinstance(name, str) else None)]
-    parts: list[tuple[Any, Material | None]] = []
-    for part in tm.dump(concatenate=False):
-        if isinstance(part, trimesh.Trimesh) and len(part.faces):
-            name = getattr(getattr(part.visual, "material", None), "name", None)
-            parts.append((part, materials.get(name) if isinstance(name, str) else None))
+    tm, materials, double = _read(path)
+    pieces = [tm] if isinstance(tm, trimesh.Trimesh) else \
+        [p for p in tm.dump(concatenate=False) if isinstance(p, trimesh.Trimesh) and len(p.faces)]
+    parts: list[tuple[Any, Material | None, bool]] = []
+    for part in pieces:
+        name = getattr(getattr(part.visual, "material", None), "name", None)
+        named = isinstance(name, str)
+        parts.append((part, materials.get(name) if named else None, named and name in double))
     return parts
 
 
 def _read(path: Path):
     """(a trimesh.Trimesh or a Scene with geometry, {material name: Material} of the file's
-    own materials) -- see :func:`read_trimesh`."""
+    own materials, the names of its double-sided materials) -- see :func:`read_trimesh`."""
     import trimesh
 
     resolver = FolderResolver(path.parent, path.name)
@@ -149,7 +160,12 @@ def _read(path: Path):
     if resolver.images:
         warnings.warn(f"{path.name}: refers to {', '.join(resolver.images)}; not read "
                       "(glshade does not draw textures)", MeshWarning, stacklevel=4)
-    return tm, _file_materials(path.name, ext, data, resolver)
+    double: set[str] = set()
+    if ext in ("gltf", "glb"):
+        from glshade.io.filematerials import gltf_document, gltf_double_sided
+
+        double = gltf_double_sided(gltf_document(data, ext))
+    return tm, _file_materials(path.name, ext, data, resolver), double
 
 
 def _file_materials(name: str, ext: str, data: bytes, resolver) -> dict[str, Material]:

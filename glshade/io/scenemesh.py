@@ -1,8 +1,9 @@
 """One ``[[meshes]]`` table of a scene file -> a :class:`Mesh`: geometry (a mesh file or a
 generated primitive), transform, material (presets) and the normals choice.
 
-Mesh files are read as bytes and parsed by trimesh with a resolver that refuses every other
-file, so a mesh cannot make glshade read its material library, textures or external buffers.
+Mesh files are read as bytes and parsed by trimesh; the files a mesh refers to (its MTL, a
+.gltf's buffers) are read from its own folder only (glshade.io.confined), never textures.  A
+file with materials of its own builds one mesh per material group (docs/assets.md).
 """
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ import numpy as np
 from glshade.model import presets, primitives
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
-from glshade.io.meshfile import read_parts, read_trimesh, similar_files
+from glshade.io.meshfile import (lit_on_both_sides, read_parts, read_trimesh,
+                                 similar_files)
 from glshade.model.mesh import Mesh, MeshWarning  # noqa: F401
 from glshade.model.material import FRESNELS, MASKINGS, Material
 from glshade.io.brdffile import load_brdf_table
@@ -87,11 +89,12 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
                 path = _mesh_path(t, base)
                 use_file = t.boolean("file_materials", True) and not t.has("material")
                 parts = _read_parts(path, t.field("file")) if use_file else []
-                if any(m is not None for _, m in parts):
-                    meshes = [Mesh.from_trimesh(
+                if any(m is not None for _, m, _ in parts):
+                    meshes = [_double(Mesh.from_trimesh(
                         tm, mat or material, vertex_colors=t.boolean("vertex_colors", True),
                         model_matrix=model,
-                        name=f"{name or path.stem}:{_group(tm)}") for tm, mat in parts]
+                        name=f"{name or path.stem}:{_group(tm)}"), double)
+                        for tm, mat, double in parts]
                     with prefixed(t.path):
                         return [_with_normals(m, normals, crease, t.field("normals"))
                                 for m in meshes], path
@@ -139,6 +142,11 @@ def _read_parts(path: Path, field: str):
         return read_parts(path)
     except SceneError as exc:
         raise fail(field, str(exc)) from None
+
+
+def _double(mesh: Mesh, double: bool) -> Mesh:
+    """``mesh`` lit on both sides where its file material is double-sided (glTF)."""
+    return lit_on_both_sides(mesh) if double else mesh
 
 
 def _group(tm) -> str:

@@ -10,9 +10,9 @@ import trimesh
 
 import glshade as gs
 from glshade.io.filematerials import parse_mtl, pbr_material
-from glshade.model import presets
 from glshade.io.meshfile import load_meshes
 from glshade.io.studio import load_input
+from glshade.model import presets
 from glshade.model.errors import SceneError
 from glshade.model.mesh import srgb_to_linear
 
@@ -128,3 +128,20 @@ def test_the_batch_mesh_cache_keeps_file_materials_or_dresses_one_mesh(two):
     gold, _ = cache.build(Table({"file": "two.obj", "material": "gold"}, "meshes[0]"),
                           two.parent)
     assert isinstance(gold, gs.Mesh) and gold.material == presets.preset("gold")
+
+
+def test_a_double_sided_gltf_material_lights_both_sides(tmp_path):
+    tm = trimesh.creation.box()
+    files = trimesh.exchange.gltf.export_gltf(trimesh.Scene(tm), embed_buffers=True)
+    doc = json.loads(files["model.gltf"])
+    doc["materials"] = [{"name": "cloth", "doubleSided": True}, {"name": "card"}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    (tmp_path / "a.gltf").write_text(json.dumps(doc))
+    doc["meshes"][0]["primitives"][0]["material"] = 1
+    (tmp_path / "b.gltf").write_text(json.dumps(doc))
+    assert [m.two_sided for m in load_meshes(tmp_path / "a.gltf")] == [True]
+    assert [m.two_sided for m in load_meshes(tmp_path / "b.gltf")] == [False]
+    (tmp_path / "s.toml").write_text('[[meshes]]\nfile = "a.gltf"\n')
+    assert gs.load_scene(tmp_path / "s.toml").scene.meshes[0].two_sided
+    studio = load_input(tmp_path / "a.gltf").scene.meshes[0]    # creased, still two-sided
+    assert studio.two_sided and studio.normals_source.startswith("area-weighted, crease")
