@@ -25,6 +25,7 @@ from glshade.io.outputs import (
     check_output,
     size_type,
 )
+from glshade.io.schema import printable
 from glshade.model.errors import GlshadeError, RenderWarning
 from glshade.model.mesh import MeshWarning
 from glshade.model.scene import SHADING_CHOICES
@@ -53,6 +54,9 @@ def _studio(p: argparse.ArgumentParser) -> None:
                    help="for a mesh file: compute normals that stay split at edges sharper "
                         "than DEG degrees (default: the file's normals, else 60; 180 smooths "
                         "every edge)")
+    p.add_argument("--no-file-materials", dest="file_materials", action="store_false",
+                   help="for a mesh file: ignore its own materials (OBJ + MTL, glTF) and use "
+                        "the preset")
 
 
 def _common(p: argparse.ArgumentParser, gl: bool = True) -> None:
@@ -97,8 +101,8 @@ def _run_module(module: str, argv) -> int:
 def _add_render(sub) -> None:
     r = sub.add_parser("render", help="render a scene file to PNG / .npy (or a turntable GIF)")
     r.add_argument("scene", metavar="SCENE_OR_MESH",
-                   help="scene file (.toml or .json), or a mesh file (.obj .ply .stl .off .glb) "
-                        "shown in the default studio (fitted camera, key and fill light)")
+                   help="scene file (.toml or .json), or a mesh file (.obj .ply .stl .off .glb "
+                        ".gltf) shown in the default studio (fitted camera, key and fill light)")
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
@@ -253,7 +257,7 @@ def _compare(args) -> int:
 
     module = compare_models if args.models else compare
     sf = load_input(args.scene or module.DEFAULT_SCENE, args.size, args.preset,
-                    args.shininess, args.crease_angle)
+                    args.shininess, args.crease_angle, args.file_materials)
     out = check_output(args.output, sf.inputs, (".png",), "-o")
     if args.repeats < 1:
         raise UsageError(f"--repeats: expected at least 1, got {args.repeats}")
@@ -342,14 +346,21 @@ def main(argv=None) -> int:
 
 def _message(exc: Exception) -> str:
     if isinstance(exc, OSError) and not isinstance(exc, GlshadeError) and exc.filename:
-        return f"{exc.filename}: {exc.strerror or exc}"
-    return str(exc)
+        return _one_line(f"{exc.filename}: {exc.strerror or exc}")
+    return _one_line(str(exc))
+
+
+def _one_line(text: str) -> str:
+    """``text`` with non-printable characters escaped (schema.printable), line breaks kept:
+    a control character from a file must not split an error's line (a header line and
+    indented lines are the only multi-line messages)."""
+    return "\n".join(printable(line) for line in text.split("\n"))
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
     from tqdm import tqdm  # tqdm.write: a progress bar (turntable, batch) moves below the line
 
-    tqdm.write(f"glshade: warning: {message}", file=sys.stderr)
+    tqdm.write(f"glshade: warning: {_one_line(str(message))}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@ import io
 from pathlib import Path
 from typing import Any
 
-from glshade.io.meshcheck import check_stl, obj_face_problem
+from glshade.io.confined import FolderResolver
+from glshade.io.meshcheck import check_gltf, check_stl, obj_face_problem
 from glshade.model.errors import SceneError, warn_at_caller
 from glshade.model.material import Material
 from glshade.model.mesh import Mesh, MeshWarning
@@ -14,8 +15,9 @@ from glshade.model.mesh import Mesh, MeshWarning
 def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
 
-    Only the named file is read: materials, textures or other files it refers to are not.
-    Vertices repeated per triangle (STL) are merged, so normals smooth.
+    Files it refers to are read from its own folder only (a ``.gltf``'s buffers, an OBJ's MTL
+    files; nothing outside it, no textures).  Vertices repeated per triangle (STL) are merged,
+    so normals smooth.
 
     Parameters
     ----------
@@ -52,6 +54,49 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
         raise SceneError(f"{path}: {exc}") from None
 
 
+def load_meshes(path, material: Material | None = None, *, file_materials: bool = True,
+                default: Material | None = None, **kwargs) -> list[Mesh]:
+    """The mesh file at ``path`` as one :class:`Mesh` per material group (per-draw materials),
+    each with the Material its file material maps to (OBJ + MTL, glTF:
+    :mod:`glshade.io.filematerials`) and named ``stem:material``; a group whose file names no
+    material, or a file without materials, gets ``default`` (None: ``Material()``).
+
+    ``material`` given, or ``file_materials=False``, or a file without materials: one Mesh,
+    as :func:`load_mesh`.  Other keyword arguments as for :func:`load_mesh`."""
+    path = Path(path)
+    if material is not None or not file_materials:
+        return [load_mesh(path, material, **kwargs)]
+    if not path.is_file():
+        raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
+    try:
+        parts = read_parts(path)
+    except SceneError as exc:
+        raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
+    if not any(m is not None for _, m, _ in parts):
+        return [load_mesh(path, default, **kwargs)]
+    stem = kwargs.pop("name", None) or path.stem
+    meshes = []
+    for tm, mat, double in parts:
+        group = getattr(getattr(tm.visual, "material", None), "name", None) or "default"
+        try:
+            mesh = Mesh.from_trimesh(tm, material=mat or default or Material(),
+                                     name=f"{stem}:{group}", **kwargs)
+        except SceneError as exc:
+            raise SceneError(f"{path}: {exc}") from None
+        meshes.append(lit_on_both_sides(mesh) if double else mesh)
+    return meshes
+
+
+def lit_on_both_sides(mesh: Mesh) -> Mesh:
+    """``mesh`` with ``two_sided=True``: the same validated arrays and normals (a copy, so a
+    new identity; no re-validation, which would take its normals for given ones)."""
+    import copy
+
+    out = copy.copy(mesh)
+    object.__setattr__(out, "two_sided", True)
+    return out
+
+
 def similar_files(path: Path, limit: int = 3) -> str:
     """``"; did you mean 'ball.stl'?"`` naming up to ``limit`` files in ``path``'s folder
     whose stems are closest to its stem (difflib; ``ball.obj`` finds ``ball.stl``), or ""
@@ -75,29 +120,88 @@ def similar_files(path: Path, limit: int = 3) -> str:
 
 
 def read_trimesh(path: Path):
-    """The ``trimesh.Trimesh`` in the file at ``path``, parsed from its bytes with a resolver
-    that refuses every file it refers to (an OBJ's mtllib, textures); warns if it asked."""
+    """The ``trimesh.Trimesh`` in the file at ``path``, parsed from its bytes; the files it
+    refers to (a glTF's buffers, an OBJ's mtllib) are read from its own folder only
+    (:class:`glshade.io.confined.FolderResolver`); each refusal warns in one line (or is the
+    error, when the mesh could not be read without it), and unread textures warn once."""
     import trimesh
 
-    resolver = _RefuseAll()
+    tm, _, _ = _read(path)
+    if isinstance(tm, trimesh.Scene):
+        tm = tm.to_mesh()
+    return tm
+
+
+def read_parts(path: Path) -> list[tuple[Any, Material | None, bool]]:
+    """The file's triangle meshes (``trimesh.Trimesh``, in world placement), one per material
+    group, each with the glshade Material its file material maps to (None where the file
+    names none: :mod:`glshade.io.filematerials`) and whether that material is double-sided
+    (glTF ``doubleSided``)."""
+    import trimesh
+
+    tm, materials, double = _read(path)
+    pieces = [tm] if isinstance(tm, trimesh.Trimesh) else \
+        [p for p in tm.dump(concatenate=False) if isinstance(p, trimesh.Trimesh) and len(p.faces)]
+    parts: list[tuple[Any, Material | None, bool]] = []
+    for part in pieces:
+        name = getattr(getattr(part.visual, "material", None), "name", None)
+        named = isinstance(name, str)
+        parts.append((part, materials.get(name) if named else None, named and name in double))
+    return parts
+
+
+def _read(path: Path):
+    """(a trimesh.Trimesh or a Scene with geometry, {material name: Material} of the file's
+    own materials, the names of its double-sided materials) -- see :func:`read_trimesh`."""
+    import trimesh
+
+    resolver = FolderResolver(path.parent, path.name)
     data, ext = path.read_bytes(), path.suffix.lower()[1:]
-    problem = check_stl(data, path.name) if ext == "stl" else None
+    problem = check_stl(data, path.name) if ext == "stl" else \
+        check_gltf(data, path.name) if ext == "gltf" else None
     if problem:
         raise SceneError(problem)
     try:
         # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
         tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
                                resolver=resolver)  # type: ignore[arg-type]  # duck-typed resolver
-        if isinstance(tm, trimesh.Scene):
-            tm = tm.to_mesh() if tm.geometry else None
     except Exception as exc:  # trimesh raises many types; name the file and the cause
+        if resolver.refused:   # a buffer it needed was refused: that is the reason
+            raise SceneError(resolver.refused[0].removeprefix(path.name + ": ")) from None
         raise SceneError(_read_error(exc, data, path.name, ext)) from None
-    if not isinstance(tm, trimesh.Trimesh) or len(tm.faces) == 0:
-        raise SceneError(f"{path.name} contains no triangles")
-    if resolver.asked:
-        warn_at_caller(f"{path.name}: refers to {', '.join(resolver.asked)}; not read (glshade "
-                       "reads only the mesh file it is given)", MeshWarning)
-    return tm
+    if isinstance(tm, trimesh.Scene) and not tm.geometry:
+        tm = None
+    if not isinstance(tm, (trimesh.Trimesh, trimesh.Scene)) or \
+            (isinstance(tm, trimesh.Trimesh) and len(tm.faces) == 0):
+        raise SceneError(f"{path.name}: contains no triangles")
+    for line in resolver.refused:
+        warn_at_caller(line, MeshWarning)
+    if resolver.images:
+        warn_at_caller(f"{path.name}: refers to {', '.join(resolver.images)}; not read "
+                       "(glshade does not draw textures)", MeshWarning)
+    double: set[str] = set()
+    if ext in ("gltf", "glb"):
+        from glshade.io.filematerials import gltf_document, gltf_double_sided
+
+        double = gltf_double_sided(gltf_document(data, ext))
+    return tm, _file_materials(path.name, ext, data, resolver), double
+
+
+def _file_materials(name: str, ext: str, data: bytes, resolver) -> dict[str, Material]:
+    """{name: Material} of the MTL files the OBJ read, or of the glTF's materials; notes
+    about what could not be used warn, one line each."""
+    from glshade.io.filematerials import gltf_document, gltf_materials, parse_mtl
+
+    if ext in ("gltf", "glb"):
+        return gltf_materials(gltf_document(data, ext))
+    out: dict[str, Material] = {}
+    for ref, blob in resolver.blobs.items():
+        if ref.lower().endswith(".mtl"):
+            found, notes = parse_mtl(blob.decode("utf-8", "replace"), ref)
+            out.update(found)
+            for line in notes:
+                warn_at_caller(f"{name}: {line}", MeshWarning)
+    return out
 
 
 def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:
@@ -109,25 +213,3 @@ def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:
         return (f"{name} is not readable as .{ext} text (not UTF-8); check that the file "
                 f"is complete and really is a .{ext}")
     return f"trimesh could not read {name} ({type(exc).__name__}: {exc})"
-
-
-class _RefuseAll:
-    """A trimesh resolver that reads nothing and remembers what was asked for."""
-
-    def __init__(self):
-        self.asked = []
-
-    def get(self, name):
-        self.asked.append(str(name))
-        raise OSError(f"glshade does not read files a mesh refers to ({name})")
-
-    __getitem__ = get
-
-    def namespaced(self, namespace):
-        return self
-
-    def keys(self):
-        return []
-
-    def write(self, name, data):
-        raise OSError("read-only")

@@ -1,8 +1,9 @@
 """One ``[[meshes]]`` table of a scene file -> a :class:`Mesh`: geometry (a mesh file or a
 generated primitive), transform, material (presets) and the normals choice.
 
-Mesh files are read as bytes and parsed by trimesh with a resolver that refuses every other
-file, so a mesh cannot make glshade read its material library, textures or external buffers.
+Mesh files are read as bytes and parsed by trimesh; the files a mesh refers to (its MTL, a
+.gltf's buffers) are read from its own folder only (glshade.io.confined), never textures.  A
+file with materials of its own builds one mesh per material group (docs/assets.md).
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from glshade.io.brdffile import load_brdf_table
-from glshade.io.meshfile import read_trimesh, similar_files
+from glshade.io.meshfile import lit_on_both_sides, read_parts, read_trimesh, similar_files
 from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.model import presets, primitives
 from glshade.model import validate as v
@@ -25,7 +26,7 @@ from glshade.model.material import FRESNELS, MASKINGS, Material
 from glshade.model.mesh import Mesh, MeshWarning
 from glshade.plan.transforms import translation
 
-MESH_FORMATS = ("obj", "ply", "stl", "off", "glb")
+MESH_FORMATS = ("obj", "ply", "stl", "off", "glb", "gltf")
 NORMALS = ("file", "smooth", "faceted")
 NORMALS_KEYS = ("smooth", "crease_angle")      # normals = { smooth = true, crease_angle = 30 }
 COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")
@@ -54,7 +55,7 @@ def mesh_keys(data: dict) -> tuple[str, ...]:
     """The keys a ``[[meshes]]`` table ``data`` may have: a mesh file's, a known primitive's
     or, before it is clear which (neither, both, a mistyped primitive), any mesh key -- so a
     typo (``flie``) is named before the file-or-primitive check."""
-    file_keys = COMMON_KEYS + ("file", "vertex_colors")
+    file_keys = COMMON_KEYS + ("file", "vertex_colors", "file_materials")
     kind = data.get("primitive")
     if "file" in data and "primitive" not in data:
         return file_keys
@@ -64,8 +65,10 @@ def mesh_keys(data: dict) -> tuple[str, ...]:
     return file_keys + ("primitive",) + tuple(params)
 
 
-def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
-    """The Mesh of table ``t`` and the mesh file it read (None for a primitive)."""
+def build_mesh(t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
+    """The Mesh of table ``t`` and the mesh file it read (None for a primitive); a list of
+    meshes, one per material group, for a mesh file with materials of its own (OBJ + MTL,
+    glTF) when the table names no ``material`` and ``file_materials`` is not false."""
     t.only(mesh_keys(t.data))
     if t.has("file") == t.has("primitive"):
         raise fail(t.path, "needs exactly one of file (a mesh file: "
@@ -85,6 +88,17 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh, Path | None]:
         with prefixed(t.path), _renamed("model_matrix", model_key):
             if t.has("file"):
                 path = _mesh_path(t, base)
+                use_file = t.boolean("file_materials", True) and not t.has("material")
+                parts = _read_parts(path, t.field("file")) if use_file else []
+                if any(m is not None for _, m, _ in parts):
+                    meshes = [_double(Mesh.from_trimesh(
+                        tm, mat or material, vertex_colors=t.boolean("vertex_colors", True),
+                        model_matrix=model,
+                        name=f"{name or path.stem}:{_group(tm)}"), double)
+                        for tm, mat, double in parts]
+                    with prefixed(t.path):
+                        return [_with_normals(m, normals, crease, t.field("normals"))
+                                for m in meshes], path
                 mesh = Mesh.from_trimesh(_read_trimesh(path, t.field("file")), material,
                                          vertex_colors=t.boolean("vertex_colors", True),
                                          model_matrix=model, name=name or path.stem)
@@ -121,6 +135,24 @@ def _mesh_path(t: Table, base: Path) -> Path:
     if not path.is_file():
         raise fail(field, f"no such file: {path}{similar_files(path)}")
     return path
+
+
+def _read_parts(path: Path, field: str):
+    """:func:`glshade.io.meshfile.read_parts`; errors name the field."""
+    try:
+        return read_parts(path)
+    except SceneError as exc:
+        raise fail(field, str(exc)) from None
+
+
+def _double(mesh: Mesh, double: bool) -> Mesh:
+    """``mesh`` lit on both sides where its file material is double-sided (glTF)."""
+    return lit_on_both_sides(mesh) if double else mesh
+
+
+def _group(tm) -> str:
+    """The material group name trimesh gave a part."""
+    return getattr(getattr(tm.visual, "material", None), "name", None) or "default"
 
 
 def _read_trimesh(path: Path, field: str):
@@ -167,15 +199,14 @@ def _with_normals(mesh: Mesh, choice: str | None, crease: float | None, field: s
             raise fail(field, f"'file' but {mesh.name} has no vertex normals; "
                               "use smooth or faceted")
         return mesh
+    keep: dict[str, Any] = dict(material=mesh.material, model_matrix=mesh.model_matrix,
+                                name=mesh.name, notes=mesh.notes, two_sided=mesh.two_sided)
     if choice == "smooth":
-        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease,
-                    material=mesh.material, model_matrix=mesh.model_matrix, name=mesh.name,
-                    notes=mesh.notes)
+        return Mesh(mesh.positions, mesh.faces, None, mesh.colors, crease_angle=crease, **keep)
     corners = mesh.faces.reshape(-1)
     colors = None if mesh.colors is None else mesh.colors[corners]
     return Mesh(mesh.positions[corners], np.arange(len(corners)).reshape(-1, 3),
-                np.repeat(mesh.face_normals, 3, axis=0), colors, material=mesh.material,
-                model_matrix=mesh.model_matrix, name=mesh.name, notes=mesh.notes)
+                np.repeat(mesh.face_normals, 3, axis=0), colors, **keep)
 
 
 def _model_matrix(t: Table) -> tuple[np.ndarray, str]:

@@ -131,6 +131,10 @@ class Mesh:
         (``Material(brdf=AnisotropicBrdfTable)``); :meth:`with_tangents` derives them from a
         fixed axis.  Zero tangents, tangents parallel to their normal, NaN and a wrong shape
         are SceneErrors naming ``tangents``.
+    two_sided : bool
+        Light this mesh's back faces with the normal flipped toward the viewer (as
+        ``Scene.two_sided`` does for every mesh); set by loading when a file stored each face
+        twice with opposite winding (:mod:`glshade.model.double_sided`; ``notes`` says so).
 
     Attributes
     ----------
@@ -156,6 +160,7 @@ class Mesh:
     crease_angle: float | None = None
     notes: tuple[str, ...] = ()
     tangents: np.ndarray | None = None
+    two_sided: bool = False
     normals_source: str = field(default="given", init=False)
     vertex_source: np.ndarray | None = field(default=None, init=False)
 
@@ -163,19 +168,24 @@ class Mesh:
                  normals: ArrayLike | None = None, colors: ArrayLike | None = None,
                  material: Material | None = None, model_matrix: ArrayLike | None = None,
                  name: str = "mesh", crease_angle: float | None = None,
-                 notes: Sequence[str] = (), tangents: ArrayLike | None = None):
+                 notes: Sequence[str] = (), tangents: ArrayLike | None = None,
+                 two_sided: bool = False):
         material = Material() if material is None else material
         if not isinstance(material, Material):
             raise SceneError(f"material: expected a glshade.Material, got "
                              f"{type(material).__name__}")
+        if not isinstance(two_sided, bool):
+            raise SceneError(f"two_sided: expected True or False, got {two_sided!r}")
         arrays = validate_mesh(positions, faces, normals, colors, model_matrix, crease_angle,
                                notes, tangents)
-        self._store(arrays, material, name)
+        self._store(arrays, material, name, two_sided)
         _warn_degenerate(self)
 
-    def _store(self, arrays: MeshArrays, material: Material, name: str) -> None:
+    def _store(self, arrays: MeshArrays, material: Material, name: str,
+               two_sided: bool) -> None:
         """Set every field once, as a frozen dataclass's own ``__init__`` does."""
-        values = {**arrays._asdict(), "material": material, "name": name}
+        values = {**arrays._asdict(), "material": material, "name": name,
+                  "two_sided": two_sided}
         for f in fields(self):
             object.__setattr__(self, f.name, values[f.name])
 
@@ -191,7 +201,7 @@ class Mesh:
         t = tangents_from_axis(self.normals, axis, self._used_vertices)
         t.setflags(write=False)
         out = object.__new__(type(self))
-        out._store(self.arrays._replace(tangents=t), self.material, self.name)
+        out._store(self.arrays._replace(tangents=t), self.material, self.name, self.two_sided)
         return out
 
     def with_material(self, material: Material) -> Mesh:
@@ -211,7 +221,7 @@ class Mesh:
             raise SceneError(f"material: expected a glshade.Material, got "
                              f"{type(material).__name__}")
         out = object.__new__(type(self))
-        out._store(self.arrays, material, self.name)
+        out._store(self.arrays, material, self.name, self.two_sided)
         return out
 
     def replace(self, **changes: Any) -> Mesh:
@@ -264,19 +274,20 @@ class Mesh:
         faces = np.asarray(tm.faces, dtype=np.int64)
         if positions.ndim == 2 and faces.ndim == 2 and len(faces) and faces.min() >= 0 \
                 and faces.max() < len(positions) and np.isfinite(positions).all():
-            positions, faces, normals, colors, notes = merged_with_note(positions, faces,
-                                                                        normals, colors)
+            positions, faces, normals, colors, notes, two_sided = merged_with_note(
+                positions, faces, normals, colors)
         else:  # let validation report what is wrong
-            notes = ()
+            notes, two_sided = (), False
         return cls(positions, faces, normals=normals, colors=colors,
                    material=material or Material(), model_matrix=model_matrix,
                    name=name or (tm.metadata.get("name") or "mesh"),
-                   crease_angle=crease_angle, notes=notes)
+                   crease_angle=crease_angle, notes=notes, two_sided=two_sided)
 
     def __repr__(self) -> str:
         lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
         colours = ", vertex colours" if self.colors is not None else ""
         colours += ", tangents" if self.tangents is not None else ""
+        colours += ", two-sided" if self.two_sided else ""
         moved = "" if np.array_equal(self.model_matrix, np.eye(4)) else ", model_matrix set"
         lines = [f"Mesh({self.name!r}: {len(self.positions):,} vertices, "
                  f"{self.triangle_count:,} faces, normals {self.normals_source}{colours}, "

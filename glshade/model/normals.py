@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from glshade.lighting import safe_normalize
+from glshade.model.double_sided import fold_twins, unmerge_zero_normals, vertex_normals
 
 
 def merge_coincident(positions: np.ndarray, faces: np.ndarray, *attributes):
@@ -37,15 +38,36 @@ def merge_coincident(positions: np.ndarray, faces: np.ndarray, *attributes):
 
 
 def merged_with_note(positions, faces, normals, colors):
-    """:func:`merge_coincident` of positions with file normals and colours (None or (N, 3)),
-    plus a tuple with the note saying what it did (empty when nothing merged)."""
+    """:func:`merge_coincident` of positions with file normals and colours (None or (N, 3));
+    then faces stored twice with opposite winding are kept once
+    (:func:`glshade.model.double_sided.fold_twins`), and where merging would still make a
+    zero normal (computed normals only) the file's own vertices are kept.
+
+    Returns (positions, faces, normals, colors, notes: what was done, two_sided: True when
+    twins were folded, so the mesh must be lit on both sides)."""
     n_before = len(positions)
+    file_positions, file_faces, file_colors = positions, faces, colors
     positions, faces, normals, colors = merge_coincident(positions, faces, normals, colors)
-    notes: tuple[str, ...] = ()
+    notes: list[str] = []
     if len(positions) < n_before:
-        notes = (f"merged {n_before} vertices into {len(positions)} (coincident vertices "
-                 "repeated per triangle)",)
-    return positions, faces, normals, colors, notes
+        notes.append(f"merged {n_before} vertices into {len(positions)} (coincident vertices "
+                     "repeated per triangle)")
+    keep, folded = fold_twins(faces)
+    if folded:
+        faces, file_faces = faces[keep], file_faces[keep]
+        notes.append(folded)
+    if normals is None and len(positions) < n_before:
+        faces, extra = unmerge_zero_normals(faces, file_faces,
+                                            vertex_normals(positions, faces),
+                                            vertex_normals(file_positions, file_faces),
+                                            len(positions))
+        if len(extra):
+            positions = np.concatenate([positions, file_positions[extra]])
+            if colors is not None:
+                colors = np.concatenate([colors, file_colors[extra]])
+            notes.append(f"kept {len(extra)} file vertices unmerged: merged, the faces "
+                         "around them face opposite ways and their normals would cancel")
+    return positions, faces, normals, colors, tuple(notes), bool(folded)
 
 
 def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: float,
@@ -58,7 +80,13 @@ def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: floa
     ``cross``: (F, 3) face cross products (v1 - v0) x (v2 - v0), twice the area-weighted normal.
     Returns (corner_vertex (M,) indices into the input vertices, faces (F, 3) into the M new
     vertices, normals (M, 3) unit or zero).
+    Zero-area faces take no part in the pairing (their corners get the vertex's plain
+    area-weighted normal): a file with thousands of degenerate faces around one vertex would
+    otherwise pair every corner with every face there (degree squared rows).
     """
+    live = np.any(cross != 0, axis=1)
+    if not live.all():
+        return _creased_skipping_degenerate(positions, faces, crease_angle, cross, live)
     unit = safe_normalize(cross)
     corner_vertex = faces.reshape(-1)                        # (3F,) vertex of each corner
     corner_face = np.repeat(np.arange(len(faces)), 3)        # (3F,) its face
@@ -82,6 +110,23 @@ def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: floa
     first, inverse = unique_rows(np.concatenate([corner_vertex[:, None].astype(np.float64),
                                                  normals + 0.0], axis=1))
     return corner_vertex[first], inverse.reshape(faces.shape), normals[first]
+
+
+def _creased_skipping_degenerate(positions, faces, crease_angle, cross, live):
+    """:func:`creased_normals` of the ``live`` (non-zero-area) faces; the other faces' corners
+    become vertices of their own with the plain area-weighted normal of the live faces."""
+    index, out = np.zeros(0, np.int64), np.empty_like(faces)
+    normals = np.zeros((0, 3))
+    if live.any():
+        index, out[live], normals = creased_normals(positions, faces[live], crease_angle,
+                                                    cross[live])
+    dead = np.unique(faces[~live])
+    acc = np.zeros((len(positions), 3))
+    for k in range(3):
+        np.add.at(acc, faces[live, k], cross[live])
+    out[~live] = len(index) + np.searchsorted(dead, faces[~live])
+    return (np.concatenate([index, dead]), out,
+            np.concatenate([normals, safe_normalize(acc[dead])]))
 
 
 def unique_rows(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -14,15 +14,16 @@ import numpy as np
 
 from glshade.frame import Frame
 from glshade.lighting import Surface, safe_normalize, shade
+from glshade.model.errors import warn_at_caller
 from glshade.model.scene import Scene
 from glshade.model.validate import check_size
 from glshade.plan.culling import LIGHT_THRESHOLD_LEVELS
 from glshade.plan.diagnose import warn_empty
-from glshade.plan.draws import plan_draws
+from glshade.plan.draws import DepthWarning, plan_draws
 from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
-from glshade.reference.raster import clear_depth, depth_key, rasterize, resolve_depth
+from glshade.reference.raster import TIE_STEPS, clear_depth, depth_key, rasterize, resolve_depth
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
@@ -99,8 +100,9 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
         owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
         offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
         order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
-        winners = resolve_depth(np.concatenate([f.z for f in frags]),
-                                np.concatenate([f.pixel for f in frags]), order, mode)
+        all_pixels = np.concatenate([f.pixel for f in frags])
+        winners, runner = resolve_depth(np.concatenate([f.z for f in frags]), all_pixels,
+                                        order, mode)
         starts = np.cumsum([0] + [len(f.pixel) for f in frags])
         for i, (draw, f) in enumerate(zip(plan.draws, frags, strict=True)):
             mine = winners[owner[winners] == i] - starts[i]
@@ -110,6 +112,9 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
         near_edge |= _near_misses_in_front(frags, zbuf, mode)
+        tied = runner >= 0
+        near_edge[all_pixels[winners[tied]]] = True
+        warn_depth_ties(plan, scene.camera, owner[winners[tied]], owner[runner[tied]])
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=options.shading,
                   backend="reference",
@@ -133,6 +138,26 @@ def _faces(draw) -> np.ndarray:
 def _mesh_faces(draw, frags):
     """``frags`` with face indices into the whole mesh (they index the draw's part)."""
     return frags if draw.faces is None else replace(frags, face=draw.faces[frags.face])
+
+
+def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None:
+    """One DepthWarning naming the meshes (draw indices ``first`` and ``second`` per tied
+    pixel) whose nearest fragments lie within TIE_STEPS depth steps, with the fixes."""
+    if len(first) == 0:
+        return
+    names = [d.mesh.name for d in plan.draws]
+    pairs, counts = np.unique(np.sort(np.stack([first, second], 1), axis=1), axis=0,
+                              return_counts=True)
+    top = np.argsort(-counts, kind="stable")[:3]
+    said = ", ".join(f"{names[a]!r} with itself" if a == b else f"{names[a]!r} and {names[b]!r}"
+                     for a, b in pairs[top])
+    more = f" (and {len(pairs) - 3} more pairs)" if len(pairs) > 3 else ""
+    fix = "bring the far plane nearer or raise near" + (
+        "" if camera.depth == "reversed" else ", or use Camera(depth=\"reversed\")")
+    warn_at_caller(f"z-fighting: {len(first):,} pixels where {said}{more} lie within "
+                   f"{TIE_STEPS} depth steps of each other (GL may keep either; the reference "
+                   f"marks them ambiguous): remove duplicate or coincident faces, {fix}",
+                   DepthWarning)
 
 
 def _near_misses_in_front(fragment_sets, zbuf, mode: str) -> np.ndarray:
