@@ -40,7 +40,7 @@ def test_dask_local_cluster_of_two_workers_end_to_end(tmp_path):
     local = write_manifest(tmp_path / "local.jsonl",
                            orbit_jobs(10, size=(64, 48), folder="l")[:3])
     assert run_batch(local, progress=False).done == 3
-    for a, b in zip(load_manifest(local), load_manifest(m), strict=True):
+    for a, b in zip(load_manifest(local), load_manifest(m), strict=False):  # local: first 3
         assert Path(a.output).read_bytes() == Path(b.output).read_bytes()
         assert batch_store.read_sidecar(a.output)["sha256"] == \
             batch_store.read_sidecar(b.output)["sha256"]
