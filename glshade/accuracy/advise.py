@@ -21,6 +21,7 @@ from glshade.accuracy.sweep import GLTimer, time_frames
 from glshade.accuracy.ladder import ladder
 from glshade.accuracy.exact import render_exact
 from glshade.model.mesh import MeshWarning
+from glshade.model.validate import check_size
 from glshade.gl.renderer import Renderer
 from glshade.io.outputs import size_type
 
@@ -90,7 +91,7 @@ def advise(scene, max_error: float = 1.0, size=(512, 512), *, shadings=SHADINGS,
            frames: int = 5, max_triangles: int = 400_000) -> Advice:
     """Pick the shading and tessellation that keep the largest interior error within
     ``max_error`` levels at ``size`` (width, height) at the lowest measured ms/frame."""
-    size = tuple(int(s) for s in size)
+    size = check_size(size)            # (W, H), or N for N x N
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshWarning)
         ladders = [ladder(m, max_triangles) for m in scene.meshes]
@@ -186,9 +187,9 @@ def main(argv=None) -> int:
     ap.add_argument("--max-triangles", type=int, default=400_000,
                     help="finest tessellation tried, per mesh")
     args = ap.parse_args(argv)
-    from glshade.io.scenefile import load_scene   # the CLI's scene files; imported only when used
+    from glshade.io.studio import load_input   # a scene or mesh file; imported only when used
 
-    loaded = load_scene(args.scene)
+    loaded = load_input(args.scene, args.size)
     scene = getattr(loaded, "scene", loaded)
     size = args.size or getattr(loaded, "size", None) or (512, 512)
     result = advise(scene, args.max_error, size, frames=args.frames,

@@ -213,8 +213,11 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         # a task on a worker that dies is not retried on the next one: it is quarantined
         with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
                 _sigint_ignored_by_children():
+            # no dashboard; the scheduler's HTTP server on a free port (not 8787, which
+            # another cluster may hold: Dask then warns and moves)
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
+                                               scheduler_kwargs={"dashboard_address": ":0"},
                                                silence_logs=logging.ERROR)
     client = _client(distributed, cluster if cluster is not None else scheduler, scheduler)
     try:

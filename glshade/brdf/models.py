@@ -28,7 +28,6 @@ from __future__ import annotations
 import numpy as np
 
 from glshade.brdf.analytic import smith_G1
-from glshade.model.material import check_brdf_parameter
 from glshade.model.validate import did_you_mean
 
 INV_PI = 1.0 / np.pi
@@ -238,7 +237,12 @@ def evaluate(model, wi, wo, normal=None, **params):
     if unknown:
         raise ValueError(f"{model}: unknown parameter(s) {', '.join(sorted(unknown))}; "
                          f"known: {', '.join(defaults)}")
-    params = {k: check_brdf_parameter(k, x) for k, x in params.items()}  # as Material does
+    # Material's rule; imported here so that importing glshade.brdf (which loads this module)
+    # does not start with glshade.model.material (tests/package/test_architecture.py injects
+    # a layer violation into model/validate.py, and the contracts must still run)
+    from glshade.model.material import check_brdf_parameter
+
+    params = {k: check_brdf_parameter(k, x) for k, x in params.items()}
     return func(wi, wo, normal=normal, **{**defaults, **params})
 
 

@@ -281,11 +281,10 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     with warnings.catch_warnings():
-        warnings.simplefilter("once")   # each warning printed once, however often raised
-        if getattr(args, "strict", False):
-            warnings.simplefilter("error", RenderWarning)
-            warnings.simplefilter("error", MeshWarning)
-        warnings.showwarning = _show_warning
+        for category in (RenderWarning, MeshWarning):   # each printed once, however often
+            warnings.simplefilter("error" if getattr(args, "strict", False) else "once",
+                                  category)
+        warnings.showwarning = _warning_printer(warnings.showwarning)
         try:
             return args.run(args)
         except (RenderWarning, MeshWarning) as exc:   # only with --strict
@@ -316,10 +315,17 @@ def _message(exc: Exception) -> str:
     return str(exc)
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    from tqdm import tqdm  # tqdm.write: a progress bar (turntable, batch) moves below the line
+def _warning_printer(default):
+    """``showwarning`` that prints glshade's own warnings as one ``glshade: warning:`` line
+    (on a line of its own, below a progress bar), and other libraries' as ``default`` does."""
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        if not issubclass(category, (RenderWarning, MeshWarning)):
+            default(message, category, filename, lineno, file, line)
+            return
+        from tqdm import tqdm  # tqdm.write: a progress bar (turntable, batch) moves down
 
-    tqdm.write(f"glshade: warning: {message}", file=sys.stderr)
+        tqdm.write(f"glshade: warning: {message}", file=sys.stderr)
+    return show
 
 
 if __name__ == "__main__":

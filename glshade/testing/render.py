@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from glshade.model.errors import EGLError
+from glshade.model.validate import check_size
 
 DEFAULT_SIZE = (256, 256)
 DTYPES = ("auto", "float32", "uint8")
@@ -49,11 +50,13 @@ class SnapshotRenderer:
 
     def render(self, scene, shading: str = "phong", size=None, dtype: str | None = None,
                **options):
-        """A Frame of ``scene`` (a :class:`glshade.Scene` or a scene file path)."""
+        """A Frame of ``scene`` (a :class:`glshade.Scene`, a scene file path, or a mesh file
+        path in the default studio, as ``gs.render``); size (W, H) or N for N x N."""
+        size = None if size is None else check_size(size)
         if isinstance(scene, (str, Path)):
-            from glshade.io.scenefile import load_scene
+            from glshade.io.studio import load_input
 
-            loaded = load_scene(scene)
+            loaded = load_input(scene, size)
             scene, size = loaded.scene, size or loaded.size
         size = tuple(size or self.default_size)
         return render_frame(self._renderer(size), scene, shading, dtype or self.default_dtype,

@@ -5,6 +5,7 @@ import html
 
 from glshade.model.errors import GlshadeError
 from glshade.model.scene import Scene
+from glshade.model.validate import check_size
 from glshade.view.page import DEFAULT_SIZE, build_html
 
 CHROME_PX = (40, 330)   # page furniture around the panels: margins, captions, readouts, controls
@@ -38,5 +39,6 @@ def view(scene: Scene, size=DEFAULT_SIZE, title: str = "glshade view"):
                             "SCENE --export view.html` and open the file") from None
     if not isinstance(scene, Scene):
         raise NotebookError(f"gs.view: expected a glshade.Scene, got {type(scene).__name__}")
+    size = check_size(size)                # (W, H), or N for N x N
     width = max(3 * int(size[0]) + 24 + CHROME_PX[0], 700)
     return HTML(iframe_html(build_html(scene, size, title), width, int(size[1]) + CHROME_PX[1]))

@@ -32,14 +32,14 @@ def test_simulate_writes_a_reproducible_file(tmp_path, capsys):
 @pytest.mark.parametrize("args, words", [
     (["simulate", "v-grooves", "-o", "x.txt"], "must be a .npz"),
     (["simulate", "v-grooves", "--param", "q=1", "-o", "x.npz"], "unknown parameter 'q'"),
-    (["simulate", "v-grooves", "--param", "m=-1", "-o", "x.npz"], "m: rms slope"),
+    (["simulate", "v-grooves", "--param", "m=-1", "-o", "x.npz"], "m: must be >= 0.001"),
     (["plot", "no-such-thing"], "neither a model"),
 ])
 def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys, monkeypatch, args, words):
     monkeypatch.chdir(tmp_path)
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
-    assert words in err and err.startswith("glshade brdf:") and "\n" not in err
+    assert words in err and err.startswith("glshade: error: ") and "\n" not in err
     assert not (tmp_path / "x.npz").exists()
 
 

@@ -83,3 +83,17 @@ def test_a_scene_without_a_camera_is_framed_as_a_scene_file_without_one(tmp_path
     fixed = gs.Scene(meshes=[gs.torus()], camera=gs.Camera())
     assert not fixed.camera_fitted and fixed.framed((64, 36)) is fixed
     assert gs.Scene().camera == gs.Camera()           # nothing to frame: the default camera
+
+
+def test_the_other_entry_points_take_n_and_mesh_files(part):
+    """The pytest plugin's renderer, gs.advise and gs.view take size=N (and the plugin a mesh
+    file, as gs.render does)."""
+    from glshade.testing.render import SnapshotRenderer
+
+    snap = SnapshotRenderer("reference", default_size=(8, 8))
+    frame = snap.render(part, size=24)
+    assert frame.size == (24, 24)
+    assert np.array_equal(frame.color, gs.render(part, size=24, backend="reference").color)
+    scene = gs.Scene(meshes=[gs.icosphere(1)], lights=[gs.DirectionalLight()])
+    assert gs.advise(scene, size=16, shadings=("gouraud",), frames=1).shading == "gouraud"
+    assert "iframe" in gs.view(scene, size=40).data        # a notebook's (IPython's) HTML
