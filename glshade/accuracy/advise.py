@@ -16,6 +16,7 @@ import warnings
 from dataclasses import dataclass, field
 
 from glshade.accuracy import metrics as bm
+from glshade.io.argparser import Parser
 from glshade.plan import gouraud_rule as rule
 from glshade.accuracy.sweep import GLTimer, time_frames
 from glshade.accuracy.ladder import ladder
@@ -177,7 +178,7 @@ def _measurer(renderer, scene, index, surface, shading, size):
 
 def main(argv=None) -> int:
     """``glshade advise SCENE [--max-error E] [--size WxH]``; prints the advice."""
-    ap = argparse.ArgumentParser(prog="glshade advise", description=__doc__,
+    ap = Parser(prog="glshade advise", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene", help="scene file (.toml / .json), read by glshade.io.scenefile")
     ap.add_argument("--max-error", type=float, default=1.0, help="budget in 8-bit levels")

@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 from glshade.accuracy.sweep import Grid, Options, retime_interleaved, run_grid
+from glshade.io.argparser import Parser
 
 FULL_MESHES = {"icosphere": tuple(range(8)), "uv_sphere": (8, 16, 32, 64, 128, 256),
                "torus": (6, 12, 24, 48, 96, 192), "ellipsoid": (1, 2, 3, 4, 5, 6)}
@@ -58,7 +59,7 @@ def grids_for(args) -> list[Grid]:
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="glshade bench accuracy", description=__doc__,
+    ap = Parser(prog="glshade bench accuracy", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", choices=("quick", "full"), default="full")
     ap.add_argument("--out", default="docs/bench", help="output folder (default docs/bench)")

@@ -7,13 +7,13 @@ tile's list), medians of warm frames, interleaved, and each one's ratio to its 1
 """
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import time
 
 import numpy as np
 
+from glshade.io.argparser import Parser
 from glshade.model.camera import Camera
 from glshade.model.lights import PointLight
 from glshade.model.material import Material
@@ -157,7 +157,7 @@ def table(rows: list[dict]) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="glshade bench many-lights", description=__doc__)
+    parser = Parser(prog="glshade bench many-lights", description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[512, 1024])
     parser.add_argument("--lights", type=int, nargs="+", default=list(LIGHT_COUNTS))
     parser.add_argument("--shadings", nargs="+", default=["phong", "gouraud"],

@@ -2,12 +2,12 @@
 :mod:`glshade.bench.writer`) and an optional plot."""
 from __future__ import annotations
 
-import argparse
 import math
 
 from glshade.bench import speed as bench
 from glshade.bench.writer import Report, machine_header
 from glshade.frame import pil_png
+from glshade.io.argparser import Parser
 
 
 def _growth(points) -> str:
@@ -125,7 +125,7 @@ def _scaling(rep: Report, args, frames: int) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="glshade bench speed", description=bench.__doc__)
+    ap = Parser(prog="glshade bench speed", description=bench.__doc__)
     ap.add_argument("--quick", action="store_true", help="small sweeps (about a minute)")
     ap.add_argument("--frames", type=int, default=30, help="frames per median")
     ap.add_argument("-o", "--output", help="also write the Markdown report here, with the "

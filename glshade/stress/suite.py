@@ -8,7 +8,6 @@ origin, at unit scale) are compared with that too.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import warnings
 from dataclasses import dataclass, field, replace
@@ -16,6 +15,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from glshade.diff import diff
+from glshade.io.argparser import Parser
 from glshade.model.mesh import Mesh
 from glshade.model.primitives import icosphere, plane
 from glshade.reference.renderer import render_reference
@@ -268,7 +268,7 @@ def markdown(rows) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="glshade stress", description=__doc__)
+    ap = Parser(prog="glshade stress", description=__doc__)
     ap.add_argument("cases", nargs="*", help="only cases whose name contains one of these words")
     args = ap.parse_args(argv)
     with Renderer(size=SIZE) as r:

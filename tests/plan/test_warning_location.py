@@ -94,6 +94,10 @@ def _brdf(*argv):
     ["brdf", "plot", "cook-torrance", "--param", "m=0"],
     ["brdf", "simulate", "v-grooves", "--param", "m=0", "-o", "x.npz"],
     ["batch", "nosuch.jsonl"],
+    ["advise"],                                         # the tools with parsers of their own
+    ["stress", "--frob"],
+    ["bench", "speed", "--frob"],
+    ["bench", "many-lights", "--frob"],
 ])
 def test_one_error_prefix_for_every_command(argv, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
