@@ -331,16 +331,23 @@ def _dask_loop(client, distributed, queue, window: int, config, collect) -> None
         submit(job)
     try:
         for future in completed:
-            _, job, alone = by_key.pop(future.key)
+            # the entry stays until its result is collected: a Ctrl-C while the result is
+            # fetched leaves it to _finish_in_flight, so the summary misses no output
+            _, job, alone = by_key[future.key]
             try:
-                collect(future.result())
+                result = future.result()
             except distributed.KilledWorker:  # it was on workers that died: run it alone
+                del by_key[future.key]
                 if not alone:
                     submit(job, alone=True)
                     continue
                 _give_up(job, "Dask: the workers running it alone died too", collect)
             except Exception as exc:  # the job is lost, not the run
+                del by_key[future.key]
                 _give_up(job, f"Dask: {type(exc).__name__}: {exc}", collect)
+            else:
+                del by_key[future.key]
+                collect(result)
             nxt = next(queue, None)
             if nxt is not None:
                 submit(nxt)
