@@ -20,9 +20,11 @@ from glshade.accuracy.exact import render_exact
 from glshade.accuracy.ladder import ladder
 from glshade.accuracy.sweep import GLTimer, time_frames
 from glshade.gl.renderer import Renderer
+from glshade.io.argparser import Parser
 from glshade.io.outputs import size_type
 from glshade.model.mesh import MeshWarning
 from glshade.model.scene import Scene
+from glshade.model.validate import check_size
 from glshade.plan import gouraud_rule as rule
 
 SHADINGS = ("phong", "gouraud", "flat")
@@ -100,8 +102,8 @@ def advise(scene, max_error: float = 1.0, size=(512, 512), *, shadings=SHADINGS,
         The scene; each mesh is re-tessellated along its ladder (glshade.accuracy.ladder).
     max_error : float
         The budget: largest interior error, in 8-bit levels (float).
-    size : (width, height)
-        Image size in pixels.
+    size : (width, height) or int
+        Image size in pixels (N means N x N).
     shadings : sequence of str
         The shadings tried (default ``("phong", "gouraud", "flat")``).
     frames : int
@@ -116,7 +118,7 @@ def advise(scene, max_error: float = 1.0, size=(512, 512), *, shadings=SHADINGS,
         tessellations) to render; ``choices`` holds every shading considered; ``str(advice)``
         explains the pick.
     """
-    size = tuple(int(s) for s in size)
+    size = check_size(size)            # (W, H), or N for N x N
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MeshWarning)
         ladders = [ladder(m, max_triangles) for m in scene.meshes]
@@ -202,7 +204,7 @@ def _measurer(renderer, scene, index, surface, shading, size):
 
 def main(argv=None) -> int:
     """``glshade advise SCENE [--max-error E] [--size WxH]``; prints the advice."""
-    ap = argparse.ArgumentParser(prog="glshade advise", description=__doc__,
+    ap = Parser(prog="glshade advise", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene", help="scene file (.toml / .json), read by glshade.io.scenefile")
     ap.add_argument("--max-error", type=float, default=1.0, help="budget in 8-bit levels")
@@ -212,9 +214,9 @@ def main(argv=None) -> int:
     ap.add_argument("--max-triangles", type=int, default=400_000,
                     help="finest tessellation tried, per mesh")
     args = ap.parse_args(argv)
-    from glshade.io.scenefile import load_scene  # the CLI's scene files; imported only when used
+    from glshade.io.studio import load_input  # a scene or mesh file; imported only when used
 
-    loaded = load_scene(args.scene)
+    loaded = load_input(args.scene, args.size)
     scene = getattr(loaded, "scene", loaded)
     size = args.size or getattr(loaded, "size", None) or (512, 512)
     result = advise(scene, args.max_error, size, frames=args.frames,

@@ -39,7 +39,7 @@ def test_bad_arguments_exit_2_with_one_line(tmp_path, capsys, monkeypatch, args,
     monkeypatch.chdir(tmp_path)
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
-    assert words in err and err.startswith("glshade: error:") and "\n" not in err
+    assert words in err and err.startswith("glshade: error: ") and "\n" not in err
     assert not (tmp_path / "x.npz").exists()
 
 
