@@ -88,6 +88,8 @@ def round_trips(tmp_path_factory):
 
 @pytest.mark.parametrize("source", list(SOURCES))
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])
+# the bound's carrier is lit by ambient alone
+@pytest.mark.filterwarnings("ignore:the scene has no lights")
 def test_round_trip_renders_within_the_quantisation_bound(round_trips, source, shading):
     material, model, f = SOURCES[source]
     analytic = scene_with(material, model)

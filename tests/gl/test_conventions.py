@@ -8,6 +8,9 @@ import pytest
 import glshade as gs
 from glshade.plan.transforms import translation
 
+# emissive-only scenes on purpose (silhouettes, coverage, depth order): unlit by design
+pytestmark = pytest.mark.filterwarnings("ignore:the scene has no lights")
+
 
 def _blob_scene(offset):
     cube = gs.cube(0.4, material=gs.Material(emissive=(1, 1, 1), ambient=0, diffuse=0,

@@ -9,6 +9,9 @@ import glshade as gs
 from glshade.plan.draws import DepthWarning
 from glshade.plan.transforms import depth_step, translation
 
+# emissive-only scenes on purpose (silhouettes, coverage, depth order): unlit by design
+pytestmark = pytest.mark.filterwarnings("ignore:the scene has no lights")
+
 
 def two_planes(z, gap, near, far):
     """A red plane at distance z and a green one `gap` nearer the camera, both facing it."""

@@ -83,10 +83,13 @@ def check(renderer, p):
     import warnings
 
     with warnings.catch_warnings():
+        # a random scene may be degenerate, unlit or aim a light past its mesh: the warnings
+        # say so, and what this test judges is that both backends draw the same image
         warnings.simplefilter("ignore", gs.MeshWarning)
+        warnings.simplefilter("ignore", gs.RenderWarning)
         scene = build(p)
-    gl = renderer.render(scene, p["shading"])
-    ref = gs.render_reference(scene, p["shading"], SIZE)
+        gl = renderer.render(scene, p["shading"])
+        ref = gs.render_reference(scene, p["shading"], SIZE)
     assert np.isfinite(gl.color).all() and np.isfinite(ref.color).all()
     # the float bound (docs/float-error.md): 3e-5 for varying interpolation and the float32
     # terms, plus ns times the float32 error of pow's base near its peak; with it, a pixel 1
