@@ -115,7 +115,7 @@ def _srgb8_table() -> np.ndarray:
     """(0x3F81,) uint32 over the high halves of floats in [0, 1]; every bucket of 65536 floats
     spans less than one sRGB level (checked), so one threshold per bucket is exact."""
     high = np.arange(0x3F81, dtype=np.uint32) << 16
-    level = lambda low: _quantize_formula(  # noqa: E731
+    level = lambda low: _quantize_formula(
         (high | low).view(np.float32), True, 8).astype(np.uint32)
     first, last = level(np.uint32(0)), level(np.uint32(0xFFFF))
     last[-1] = first[-1]                 # 0x3F80FFFF lies beyond 1.0 (clamped away first)

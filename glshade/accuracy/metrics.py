@@ -72,7 +72,7 @@ def compare(frame, truth, flip: bool = False) -> tuple[dict, np.ndarray]:
 def flip_available() -> str | None:
     """None if ``flip_evaluator`` imports, else the reason it does not."""
     try:
-        import flip_evaluator  # noqa: F401
+        import flip_evaluator  # noqa: F401  # importing is the check
     except Exception as exc:  # ImportError or a broken native extension
         return f"{type(exc).__name__}: {exc}"
     return None

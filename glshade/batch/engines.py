@@ -330,7 +330,7 @@ def _memory_problems(worker: dict, available, jobs) -> list[str]:
     if need <= MEMORY_FRACTION * have:
         return []
     w, h = largest.size
-    mb = lambda n: f"{n / 1e6:,.0f} MB"  # noqa: E731 -- close figures: no GB rounding
+    mb = lambda n: f"{n / 1e6:,.0f} MB"
     return [f"line {largest.line}: {threads} thread(s) x {w}x{h} images need {mb(need)} "
             f"(colour + depth + readback) but glshade may use {mb(MEMORY_FRACTION * have)} "
             f"there ({MEMORY_FRACTION:.0%} of {mb(have)}, the lesser of its memory limit and "

@@ -55,7 +55,7 @@ def _scene(folder: Path, camera: dict):
 
     base = load_scene(folder / "sphere.toml").scene
     return base.replace(camera=dataclasses.replace(
-        base.camera, **{k: tuple(v) for k, v in camera.items()}))  # type: ignore[arg-type]
+        base.camera, **{k: tuple(v) for k, v in camera.items()}))  # type: ignore[arg-type]  # Vec3Like in
 
 
 def _run_raw(folder: Path, views, size: int, out: Path) -> None:
@@ -65,7 +65,7 @@ def _run_raw(folder: Path, views, size: int, out: Path) -> None:
 
     from glshade.bench.raw import RawPhong
 
-    ctx = moderngl.create_standalone_context(backend="egl")  # type: ignore[arg-type]
+    ctx = moderngl.create_standalone_context(backend="egl")  # type: ignore[arg-type]  # stub: dict
     raw = None
     for view in views:
         scene = _scene(folder, view["camera"])

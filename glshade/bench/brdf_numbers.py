@@ -125,7 +125,7 @@ def frame_cost(size=512, frames=30, subdivisions=5):
     from glshade.model.scene import Scene
 
     ct = Material(diffuse=0.3, specular=0.7, roughness=0.3)
-    f = lambda wi, wo: models.cook_torrance(wi, wo, kd=0.3, ks=0.7, m=0.3)  # noqa: E731
+    f = lambda wi, wo: models.cook_torrance(wi, wo, kd=0.3, ks=0.7, m=0.3)
     big, small = table_from_function(f), table_from_function(f, (32, 32, 64))
     aniso = aniso_table_from_function(f, 32)
     mesh = icosphere(subdivisions, material=ct)

@@ -88,16 +88,16 @@ def _zlib_like(module: str, level: int, kind: str = "Sub") -> Callable:
     fn: Deflate
     if module == "zlib":
         import zlib
-        fn = lambda d: zlib.compress(d, level)  # noqa: E731
+        fn = lambda d: zlib.compress(d, level)
     elif module == "zlib-ng":
         from zlib_ng import zlib_ng
-        fn = lambda d: zlib_ng.compress(d, level)  # noqa: E731
+        fn = lambda d: zlib_ng.compress(d, level)
     elif module == "isal":
         from isal import isal_zlib
-        fn = lambda d: isal_zlib.compress(d, level)  # noqa: E731
+        fn = lambda d: isal_zlib.compress(d, level)
     else:
         import deflate
-        fn = lambda d: bytes(deflate.zlib_compress(d, level))  # noqa: E731
+        fn = lambda d: bytes(deflate.zlib_compress(d, level))
     return lambda p: container(p, kind, fn)
 
 
@@ -200,7 +200,7 @@ def images(sizes) -> dict[tuple[int, str], list[np.ndarray]]:
     for size in sizes:
         views = sphere(gold.camera, 2, seed=0)
         scenes = [gold.replace(camera=dataclasses.replace(
-            gold.camera, **{k: tuple(v) for k, v in view.items()}))  # type: ignore[arg-type]
+            gold.camera, **{k: tuple(v) for k, v in view.items()}))  # type: ignore[arg-type]  # Vec3Like in
             for view in views]
         scenes.append(load_scene(compare, size=(size, size)).scene)
         with Renderer((size, size)) as r:

@@ -34,7 +34,7 @@ class RawPhong:
         self.ctx, self.size = ctx, size
         self.prog = ctx.program(vertex_shader=VERT, fragment_shader=FRAG)
         self.set_view(scene)
-        f4 = lambda a: np.ascontiguousarray(a, np.float32).tobytes()  # noqa: E731
+        f4 = lambda a: np.ascontiguousarray(a, np.float32).tobytes()
         self.vbo = [ctx.buffer(f4(mesh.positions - mesh.origin)), ctx.buffer(f4(mesh.normals))]
         self.ibo = ctx.buffer(np.ascontiguousarray(mesh.faces, np.int32).tobytes())
         self.vao = ctx.vertex_array(self.prog, [(self.vbo[0], "3f", "in_position"),

@@ -246,7 +246,7 @@ def markdown_tables(order=128, pairs=100_000, progress=False):
     rows = 2 * len(parameter_sets()) + 4 * 8 + len(RULE_OF_THUMB) * 4
     with tqdm(total=rows, desc="brdf table", unit="row", file=sys.stderr,
               disable=not progress, leave=False) as bar:
-        tick = lambda: bar.update(1)  # noqa: E731
+        tick = lambda: bar.update(1)
         return "\n\n".join([
             f"Reciprocity ({pairs} random pairs uniform on the hemisphere, random normals; "
             f"models: {models}):", reciprocity_table(pairs, tick),

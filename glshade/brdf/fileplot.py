@@ -42,8 +42,8 @@ def curves(path):
     path = Path(path)
     if path.suffix.lower() == ".binary":
         table = M.read_merl(path)
-        grey = lambda wi, wo: M.evaluate(table, wi, wo).mean(-1)  # noqa: E731
-        albedo = lambda th: np.array([M.directional_albedo(table, np.radians(t)).mean()  # noqa
+        grey = lambda wi, wo: M.evaluate(table, wi, wo).mean(-1)
+        albedo = lambda th: np.array([M.directional_albedo(table, np.radians(t)).mean()
                                       for t in th])
         return f"MERL table {path.name}", [("table (nearest bin)", grey, "-")], albedo
     r = GonioResult.load(path)
@@ -62,7 +62,7 @@ def curves(path):
         out.append((f"Lambertian, same albedo {rho:.3f}",
                     lambda wi, wo: np.where((wi[..., 2] > 0) & (wo[..., 2] > 0), rho / np.pi,
                                             0.0), ":"))
-    albedo = lambda th: r.directional_albedo(np.cos(np.radians(th)))  # noqa: E731
+    albedo = lambda th: r.directional_albedo(np.cos(np.radians(th)))
     params = ", ".join(f"{k}={v}" for k, v in r.params.items() if k != "max_bounces")
     title = f"simulated {r.geometry} ({params}); {r.rays} rays, max se {r.max_se():.1e}"
     return title, out, albedo

@@ -266,7 +266,7 @@ def simulate(geometry, L=8, rays=200_000, seed=0, isotropic=None, batches=32, ch
     if progress is True:
         from tqdm import tqdm
         bar = tqdm(total=rays, unit="ray", desc=geometry.name)
-        report = lambda done, total: bar.update(done - bar.n)   # noqa: E731
+        report = lambda done, total: bar.update(done - bar.n)
     elif callable(progress):
         report = progress
     else:

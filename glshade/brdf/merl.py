@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.io.merlfile import (  # noqa
+from glshade.io.merlfile import (  # noqa: F401  # re-exported: the MERL API lives here
     DIMS,
     FILE_BYTES,
     HEADER_BYTES,

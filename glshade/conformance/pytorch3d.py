@@ -192,7 +192,7 @@ def markdown_table(results) -> str:
 
 def summary(results) -> str:
     """One sentence: the worst value of every column over ``results``."""
-    worst = lambda name: max(getattr(r, name) for r in results)  # noqa: E731
+    worst = lambda name: max(getattr(r, name) for r in results)
     return (f"Worst over {len(results)} images: coverage mismatches {worst('mismatches')}, "
             f"near-edge coverage px {worst('near_edge')}, interior max "
             f"{worst('interior_max')} (exact >= "

@@ -120,7 +120,7 @@ def preset(name: str, colour=None, **overrides) -> Material:
 
 def listing() -> str:
     """The text ``glshade presets`` prints: kinds, named presets with their terms, colours."""
-    fmt = lambda t: "(" + ", ".join(f"{x:.3f}" for x in t) + ")"  # noqa: E731
+    fmt = lambda t: "(" + ", ".join(f"{x:.3f}" for x in t) + ")"
     lines = ["kinds (c = the colour, linear RGB):"]
     for kind, (fa, fd, spec, ns, default) in KINDS.items():
         ks = "c" if spec == "colour" else f"{spec:g}"

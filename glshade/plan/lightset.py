@@ -33,7 +33,7 @@ class MaterialTerms:
 
 
 def material_terms(material: Material, ambient) -> MaterialTerms:
-    arr = lambda x: np.asarray(x, dtype=np.float64)  # noqa: E731
+    arr = lambda x: np.asarray(x, dtype=np.float64)
     table = None if material.brdf is None else material.brdf.values
     return MaterialTerms(arr(material.emissive), arr(material.ambient), arr(material.diffuse),
                          arr(material.specular), float(material.shininess), arr(ambient),

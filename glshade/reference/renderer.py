@@ -204,7 +204,7 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     mesh, tr, key, lights = draw.mesh, draw.transform, draw.key, draw.lights
     material = material_terms(mesh.material, scene.ambient)
     local = mesh.positions - mesh.origin
-    to_world = lambda p: p @ tr.model_rel[:3, :3].T + tr.model_rel[:3, 3]  # noqa: E731
+    to_world = lambda p: p @ tr.model_rel[:3, :3].T + tr.model_rel[:3, 3]
     faces = mesh.faces[frags.face[sel]]
     bary = frags.bary[sel][..., None]
     front = frags.front[sel]

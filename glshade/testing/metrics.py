@@ -26,7 +26,7 @@ def parse_metrics(text: str) -> tuple[str, ...]:
             raise ValueError(f"glshade metrics: {name!r} is not one of {', '.join(METRICS)}")
     if "flip" in names:
         try:
-            import flip_evaluator  # noqa: F401
+            import flip_evaluator  # noqa: F401  # importing is the check
         except Exception as exc:    # ImportError or a broken native extension
             raise ValueError(f"glshade metrics: flip needs flip-evaluator (pip install "
                              f"flip-evaluator): {type(exc).__name__}: {exc}") from None

@@ -14,7 +14,7 @@ from glshade.batch.runner import run_batch
 
 def _require_dask():
     try:
-        import distributed  # noqa: F401
+        import distributed  # noqa: F401  # importing is the check
     except ImportError as exc:
         pytest.fail(f"Dask distributed is not installed ({exc}); the Dask engine tests need "
                     "it: pip install 'glshade[dask]' (it is in the test extra, so "

@@ -117,6 +117,6 @@ def test_readme_brushed_metal_example_has_no_zebra_stripes(tmp_path, monkeypatch
     raw_mat = gs.Material(ambient=0.08, brdf=ns["brushed"].anisotropic_table(window="none"))
     mesh = dataclasses.replace(scene.meshes[0], material=raw_mat)
     raw = gs.render(scene.replace(meshes=[mesh]), "phong", size=(256, 256))
-    grey = lambda f: f.color.mean(axis=-1) * f.mask          # noqa: E731
+    grey = lambda f: f.color.mean(axis=-1) * f.mask
     assert bright_runs(grey(frame)) == 1                    # one streak
     assert bright_runs(grey(raw)) >= 4                      # zebra: measured 7

@@ -35,3 +35,23 @@ def test_all_lists_the_lazily_loaded_names_and_each_resolves():
     assert lazy == set(glshade.__all__) - {"__version__"}
     for name in glshade.__all__:
         assert getattr(glshade, name) is not None, name
+
+
+def test_every_suppression_names_its_code_and_carries_its_reason():
+    """``# type: ignore[code]  # why`` and ``# noqa: CODE  # why`` (or ``(why)`` / ``-- why``):
+    a bare suppression hides what it suppresses and why."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    suppression = re.compile(r"#\s*(type:\s*ignore|noqa)\b(.*)$")
+    reasoned = re.compile(r"^(\[[a-z-]+(, *[a-z-]+)*\]|: *[A-Z]+[0-9]+(, *[A-Z]+[0-9]+)*)"
+                          r"\s*(#|\(|--)\s*\S")
+    bare = []
+    for folder in ("glshade", "tests", "scripts"):
+        for path in sorted((root / folder).rglob("*.py")):
+            for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+                m = suppression.search(line)
+                if m and '"' not in line[m.start():] and not reasoned.match(m.group(2).strip()):
+                    bare.append(f"{path.relative_to(root)}:{n}: {line.strip()[:90]}")
+    assert not bare, "suppressions without a code or a reason:\n" + "\n".join(bare)

@@ -59,7 +59,7 @@ def test_each_warning_points_at_the_line_that_called_glshade(name, tmp_path):
 def test_the_line_number_is_the_callers():
     with warnings.catch_warnings(record=True) as got:
         warnings.simplefilter("always")
-        gs.render(UNLIT, size=8, backend="reference"); line = _line()  # noqa: E702
+        gs.render(UNLIT, size=8, backend="reference"); line = _line()  # noqa: E702  # one line: its number is the test
     assert [w.lineno for w in got] == [line]
 
 
