@@ -88,13 +88,9 @@ def load_meshes(path, material: Material | None = None, *, file_materials: bool 
 
 
 def lit_on_both_sides(mesh: Mesh) -> Mesh:
-    """``mesh`` with ``two_sided=True``: the same validated arrays and normals (a copy, so a
-    new identity; no re-validation, which would take its normals for given ones)."""
-    import copy
-
-    out = copy.copy(mesh)
-    object.__setattr__(out, "two_sided", True)
-    return out
+    """``mesh`` with ``two_sided=True``: the same validated arrays and normals (a new mesh;
+    no re-validation, which would take its normals for given ones)."""
+    return mesh.with_material(two_sided=True)
 
 
 def similar_files(path: Path, limit: int = 3) -> str:

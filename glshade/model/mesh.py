@@ -204,24 +204,32 @@ class Mesh:
         out._store(self.arrays._replace(tangents=t), self.material, self.name, self.two_sided)
         return out
 
-    def with_material(self, material: Material) -> Mesh:
-        """This mesh with ``material``: the same validated arrays, bit for bit (nothing is
-        recomputed), as a new mesh (a new identity: renderers upload it again).
+    def with_material(self, material: Material | None = None, *,
+                      two_sided: bool | None = None) -> Mesh:
+        """This mesh with another ``material`` and/or ``two_sided``: the same validated
+        arrays, bit for bit (nothing is recomputed, so computed normals stay computed), as a
+        new mesh (a new identity: renderers upload it again).
 
         Parameters
         ----------
-        material : Material
-            The new material.
+        material : Material or None
+            The new material; None keeps this mesh's.
+        two_sided : bool or None
+            Light back faces with the flipped normal; None keeps this mesh's.
 
         Returns
         -------
         Mesh
         """
+        material = self.material if material is None else material
         if not isinstance(material, Material):
             raise SceneError(f"material: expected a glshade.Material, got "
                              f"{type(material).__name__}")
+        two_sided = self.two_sided if two_sided is None else two_sided
+        if not isinstance(two_sided, bool):
+            raise SceneError(f"two_sided: expected True or False, got {two_sided!r}")
         out = object.__new__(type(self))
-        out._store(self.arrays, material, self.name, self.two_sided)
+        out._store(self.arrays, material, self.name, two_sided)
         return out
 
     def replace(self, **changes: Any) -> Mesh:
