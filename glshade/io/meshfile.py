@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import io
+import re
 from pathlib import Path
 from typing import Any
 
@@ -170,6 +171,8 @@ def _read(path: Path):
     if not isinstance(tm, (trimesh.Trimesh, trimesh.Scene)) or \
             (isinstance(tm, trimesh.Trimesh) and len(tm.faces) == 0):
         raise SceneError(f"{path.name}: contains no triangles")
+    if isinstance(tm, trimesh.Trimesh):   # a Scene's parts come without the file's normals
+        tm.metadata["file_normals"] = file_has_normals(data, ext)
     for line in resolver.refused:
         warn_at_caller(line, MeshWarning)
     if resolver.images:
@@ -181,6 +184,22 @@ def _read(path: Path):
 
         double = gltf_double_sided(gltf_document(data, ext))
     return tm, _file_materials(path.name, ext, data, resolver), double
+
+
+_OBJ_FACE_WITH_NORMALS = re.compile(rb"^[ \t]*f[ \t]+[^\s/]*/[^\s/]*/-?\d", re.M)
+_PLY_NORMAL_PROPERTY = re.compile(rb"^property[ \t]+\w+[ \t]+nx[ \t]*\r?$", re.M)
+
+
+def file_has_normals(data: bytes, ext: str) -> bool:
+    """Whether a mesh file's bytes give vertex normals that trimesh keeps on a single mesh:
+    an OBJ whose faces reference ``vn`` normals (``f a/b/n`` or ``f a//n``), a PLY whose vertex
+    element has an ``nx`` property; STL and OFF carry none (and a Scene's parts lose them)."""
+    if ext == "obj":
+        return bool(_OBJ_FACE_WITH_NORMALS.search(data))
+    if ext == "ply":
+        header = data[:data.find(b"end_header")] if b"end_header" in data else b""
+        return bool(_PLY_NORMAL_PROPERTY.search(header))
+    return False
 
 
 def _file_materials(name: str, ext: str, data: bytes, resolver) -> dict[str, Material]:

@@ -253,17 +253,37 @@ class Mesh:
         return used_vertices(self.faces, len(self.positions))
 
     @classmethod
-    def from_trimesh(cls, tm, material: Material | None = None, *, vertex_colors: bool = True,
-                     model_matrix=None, name: str | None = None,
-                     crease_angle: float | None = None) -> Mesh:
-        """Wrap a ``trimesh.Trimesh``; its vertex normals are used when the file supplied them
-        (unless ``crease_angle`` asks for computed, creased ones).
+    def from_trimesh(cls, tm: Any, material: Material | None = None, *,
+                     vertex_colors: bool = True, model_matrix: ArrayLike | None = None,
+                     name: str | None = None, crease_angle: float | None = None,
+                     file_normals: bool | None = None) -> Mesh:
+        """Wrap a ``trimesh.Trimesh`` (a ``trimesh.Scene`` is concatenated first).
 
         Vertices that repeat bitwise (position, file normal and colour: STL and other files
         that store each triangle separately) are merged first, so computed normals smooth
-        across faces; ``notes`` says how many. Vertex colours stored as 8-bit (PLY, OBJ, GLB
-        COLOR_0 as uint8) are taken as sRGB and decoded to linear; pass ``vertex_colors=False``
-        to ignore them.
+        across faces; ``notes`` says how many.
+
+        Parameters
+        ----------
+        tm : trimesh.Trimesh or trimesh.Scene
+            The mesh.
+        material : Material or None
+            None: ``Material()``.
+        vertex_colors : bool
+            Use the mesh's vertex colours: stored as 8-bit (PLY, OBJ, GLB COLOR_0 as uint8),
+            they are taken as sRGB and decoded to linear.  False ignores them.
+        model_matrix, name, crease_angle :
+            As for :class:`Mesh`; ``name`` defaults to ``tm.metadata["name"]``, else "mesh".
+        file_normals : bool or None
+            Use ``tm.vertex_normals`` as given normals (unless ``crease_angle`` asks for
+            computed, creased ones).  trimesh computes vertex normals on access, so whether a
+            mesh's normals came from its file cannot be read off it: glshade's loaders
+            (:func:`glshade.load_mesh`) record it in ``tm.metadata["file_normals"]``, which
+            None (the default) reads; a Trimesh without that entry gets computed normals.
+
+        Returns
+        -------
+        Mesh
         """
         import trimesh
 
@@ -271,8 +291,10 @@ class Mesh:
             tm = tm.to_mesh()
         if not isinstance(tm, trimesh.Trimesh):
             raise SceneError(f"mesh: expected a trimesh.Trimesh, got {type(tm).__name__}")
+        if file_normals is None:
+            file_normals = bool(tm.metadata.get("file_normals", False))
         normals = None
-        if "vertex_normals" in tm._cache.cache and crease_angle is None:
+        if file_normals and crease_angle is None:
             normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # the file had them
         colors = None
         visual = getattr(tm, "visual", None)

@@ -2,7 +2,6 @@
 material group, overridden by a scene file's material, turned off by an option
 (glshade.io.filematerials, docs/assets.md)."""
 import json
-import warnings
 
 import numpy as np
 import pytest
@@ -15,6 +14,9 @@ from glshade.io.studio import load_input
 from glshade.model import presets
 from glshade.model.errors import SceneError
 from glshade.model.mesh import srgb_to_linear
+
+# the MTL below carries two notes on purpose (a spectral Kd, an opacity); each load warns them
+pytestmark = pytest.mark.filterwarnings("ignore:two.obj. two.mtl")
 
 MTL = """# two materials
 newmtl red
@@ -66,9 +68,7 @@ def two(tmp_path):
 
 
 def test_material_groups_become_meshes_and_render_in_their_colours(two, renderer):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", gs.MeshWarning)   # the MTL's own notes aside
-        warnings.filterwarnings("ignore", "two.obj: two.mtl", gs.MeshWarning)
+    with pytest.warns(gs.MeshWarning, match="two.mtl:18: Kd 'spectral curve.spd' skipped"):
         meshes = load_meshes(two)
     assert sorted(m.name for m in meshes) == ["two:blue", "two:red"]
     scene = load_input(two).scene

@@ -81,7 +81,7 @@ def test_file_normals_split_on_purpose_stay_split(tmp_path):
     corners = box.faces.reshape(-1)
     soup = trimesh.Trimesh(box.vertices[corners], np.arange(36).reshape(-1, 3), process=False,
                            vertex_normals=np.repeat(box.face_normals, 3, axis=0))
-    m = gs.Mesh.from_trimesh(soup)
+    m = gs.Mesh.from_trimesh(soup, file_normals=True)     # the caller knows they are given
     assert len(m.positions) == 24 and m.normals_source == "given"   # 36 -> one per face corner
     assert np.allclose(m.normals[m.faces[:, 0]], box.face_normals)
 
@@ -139,3 +139,23 @@ def test_studio_keeps_a_box_a_box(tmp_path):
     _ = tm.vertex_normals  # computed on access, so the PLY stores normals
     tm.export(given, vertex_normal=True)
     assert studio_scene(given).scene.meshes[0].normals_source == "given"
+
+
+def test_file_normals_are_read_off_the_file_not_off_trimesh_internals(tmp_path):
+    """Whether a file gave normals is decided from its bytes (an OBJ's faces referencing vn,
+    a PLY's nx property) and recorded in the Trimesh's public metadata."""
+    from glshade.io.meshfile import file_has_normals
+
+    square = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+    with_vn = square + "vn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n"
+    without = square + "vn 0 0 1\nf 1 2 3\nf 1 3 4\n"       # vn present, not referenced
+    assert file_has_normals(with_vn.encode(), "obj")
+    assert not file_has_normals(without.encode(), "obj")
+    assert not file_has_normals(b"solid x\nendsolid x\n", "stl")
+    for text, source in ((with_vn, "given"), (without, "area-weighted")):
+        (tmp_path / "sq.obj").write_text(text)
+        assert gs.load_mesh(tmp_path / "sq.obj").normals_source == source
+    tm = trimesh.creation.box()
+    _ = tm.vertex_normals   # computed by trimesh: not the file's
+    assert gs.Mesh.from_trimesh(tm).normals_source == "area-weighted"
+    assert gs.Mesh.from_trimesh(tm, file_normals=True).normals_source == "given"
