@@ -141,7 +141,11 @@ def check_command(args) -> int:
                         **parse_params(args.param))
     print(report)
     if out is not None:
-        print(f"  lobe plot -> {write_plot(report, out)}")
+        try:
+            print(f"  lobe plot -> {write_plot(report, out)}")
+        except ImportError:   # the verdict stands; only the picture needs matplotlib
+            print("  lobe plot not drawn: matplotlib is not installed (pip install matplotlib, "
+                  "or --no-plot)")
     if report.passed:
         return 0
     print("FAIL: " + " | ".join(report.failures()))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from glshade.model.errors import RenderWarning, warn_at_caller
 from glshade.study.sweep import LEVELS, SHININESS, SIZE, Row, Study
 
 __all__ = ["LEVELS", "SHININESS", "SIZE", "Row", "Study", "study"]
@@ -42,7 +43,10 @@ def study(source, out=None, *, levels=LEVELS, shininess=SHININESS, subdivision="
         from glshade.study.output import write_plots, write_tables
 
         write_tables(result, out)
-        write_plots(result, out, name)
+        try:
+            write_plots(result, out, name)
+        except ImportError as exc:   # the core install has no matplotlib: tables and images
+            warn_at_caller(f"plots not drawn: {exc}", RenderWarning)   # are written anyway
     return result
 
 

@@ -110,7 +110,7 @@ def slider_meshes(mesh) -> dict[tuple[bool, bool], object]:
             for ns_zero in (False, True):
                 mat = replace(m, specular=ks if spec else (0.0, 0.0, 0.0),
                               shininess=0.0 if ns_zero else (m.shininess or SLIDER_NS))
-                out[spec, ns_zero] = replace(mesh, material=mat)
+                out[spec, ns_zero] = mesh.with_material(mat)   # the same arrays
     return out
 
 
