@@ -8,6 +8,7 @@ import pytest
 
 import glshade as gs
 from glshade.accuracy.sweep import SURFACES, material, sweep_scene
+from glshade.plan.draws import DepthWarning
 
 
 def interior(frame):
@@ -153,6 +154,8 @@ def test_several_meshes_and_one_mesh_listed_twice(renderer):
     scene = scene.replace(meshes=[m, other, m])
     gl = renderer.render(scene, "adaptive")
     assert len(gl.split) == 3 and gl.split[0] == gl.split[2] != gl.split[1]
-    gs.assert_close(gl, gs.render_reference(scene, "adaptive", renderer.size),
-                    max_float_error=3e-5 + 1e-7 * 32)
+    # the one mesh drawn twice lies on itself: the reference marks the tie and says so
+    with pytest.warns(DepthWarning, match="z-fighting: .* 'icosphere4' and 'icosphere4'"):
+        ref = gs.render_reference(scene, "adaptive", renderer.size)
+    gs.assert_close(gl, ref, max_float_error=helpers.float_bound(32))
     assert np.abs(gl.color - renderer.render(scene, "phong").color).max() <= 1.0 / 255
