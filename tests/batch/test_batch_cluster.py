@@ -167,6 +167,9 @@ def test_a_worker_killed_with_sigkill_mid_batch(cluster, tmp_path):
     proc = _batch(m, cluster.address)
     try:
         assert wait_for_sidecars(tmp_path / "out", 10, proc, timeout=120) < n
+        # the precondition of the test: the worker about to die has finished work of its own
+        # (the scheduler may start it late, so ten outputs alone do not guarantee that)
+        assert _wait_for_worker(tmp_path / "out", "dask-1", proc, timeout=60) < n
         os.kill(cluster.workers["1"].pid, signal.SIGKILL)
         killed_at = len(list((tmp_path / "out").glob("*.job.json")))
     finally:
@@ -181,6 +184,21 @@ def test_a_worker_killed_with_sigkill_mid_batch(cluster, tmp_path):
     assert 0 < by.count("dask-1") < n and by.count("dask-0") > 0  # killed after it worked
     print(f"SIGKILL of 1 of 2 dask workers after {killed_at} of {n} jobs: all {n} done in "
           f"{seconds:.1f} s")
+
+
+def _wait_for_worker(folder: Path, worker: str, proc, timeout: float) -> int:
+    """Poll until a sidecar in ``folder`` names ``worker``; the sidecars so far."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and proc.poll() is None:
+        cars = list(folder.glob("*.job.json"))
+        for car in cars:
+            try:
+                if json.loads(car.read_text()).get("worker") == worker:
+                    return len(cars)
+            except (OSError, ValueError):   # being written: read it on the next pass
+                continue
+        time.sleep(0.05)
+    raise AssertionError(f"{worker} finished no job in {timeout} s (or the batch ended)")
 
 
 def test_no_scheduler_at_the_address(tmp_path):
