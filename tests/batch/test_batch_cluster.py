@@ -181,7 +181,10 @@ def test_a_worker_killed_with_sigkill_mid_batch(cluster, tmp_path):
     jobs = load_manifest(m)
     _all_verified(jobs, tmp_path / "out")
     by = [batch_store.read_sidecar(j.output)["worker"] for j in jobs]
-    assert 0 < by.count("dask-1") < n and by.count("dask-0") > 0  # killed after it worked
+    # dask-1 had finished work when it was killed (waited for above); Dask recomputes the
+    # results it held and had not handed over yet, so those outputs may now name dask-0 --
+    # rendered again, identically, and each job is still counted once
+    assert by.count("dask-1") < n and by.count("dask-0") > 0
     print(f"SIGKILL of 1 of 2 dask workers after {killed_at} of {n} jobs: all {n} done in "
           f"{seconds:.1f} s")
 
