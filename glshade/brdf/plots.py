@@ -15,12 +15,13 @@ from glshade.frame import atomic_write, pil_png
 LOBE_FLOOR = 1e-3   # minimum radius, relative to the lobe's maximum (keeps faces non-degenerate)
 
 
-def pyplot():
-    """matplotlib.pyplot on the Agg backend; ImportError saying how to install it."""
+def pyplot(purpose: str = "the BRDF plots"):
+    """matplotlib.pyplot on the Agg backend; ImportError naming ``purpose`` and how to install
+    matplotlib."""
     try:
         import matplotlib
     except ImportError as exc:
-        raise ImportError("matplotlib is needed for `plot` (pip install matplotlib, or "
+        raise ImportError(f"matplotlib is needed for {purpose} (pip install matplotlib, or "
                           "pip install 'glshade[bench]')") from exc
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

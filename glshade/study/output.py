@@ -15,6 +15,7 @@ import json
 from dataclasses import asdict, fields
 from pathlib import Path
 
+from glshade.brdf.plots import pyplot
 from glshade.frame import atomic_write
 from glshade.study.sweep import Row, Study
 
@@ -59,7 +60,7 @@ def configurations(rows: list[Row]) -> list[tuple[str, float, float, float]]:
 
 def write_plots(study: Study, folder: Path, title: str) -> list[Path]:
     """The two plots of the module docstring, atomically; ImportError without matplotlib."""
-    plt = _pyplot()
+    plt = pyplot("the study's plots (its tables and pictures are written without it)")
     ns_values = sorted({r.shininess for r in study.rows})
     colours = plt.get_cmap("viridis")
     colour = {ns: colours(i / max(len(ns_values) - 1, 1) * 0.85) for i, ns in
@@ -109,14 +110,3 @@ def _save(fig, path: Path, plt) -> Path:
     atomic_write(path, lambda f: fig.savefig(f, format="png"))
     plt.close(fig)
     return path
-
-
-def _pyplot():
-    try:
-        import matplotlib
-    except ImportError as exc:
-        raise ImportError("matplotlib draws the study's plots: pip install matplotlib (the "
-                          "tables and pictures are written without it)") from exc
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
