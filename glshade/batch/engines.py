@@ -248,10 +248,19 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         window = PER_WORKER * max(len(client.scheduler_info()["workers"]), workers)
         _dask_loop(client, distributed, iter(jobs), window, config, collect)
     finally:
-        client.close()
+        _close(client)
         if cluster is not None:
-            cluster.close()
+            _close(cluster)
     return 0
+
+
+def _close(closable) -> None:
+    """``closable.close()``; distributed's sync() raises UnboundLocalError when a Ctrl-C
+    cancelled the call it waits on, which must not replace the interrupt being handled."""
+    try:
+        closable.close()
+    except UnboundLocalError:
+        pass
 
 
 @contextlib.contextmanager
@@ -383,11 +392,16 @@ def _finish_in_flight(distributed, by_key: dict, collect) -> None:
     Ctrl-C stops waiting; the tasks left are cancelled (their outputs, if any get written,
     verify on the next run and are skipped)."""
     futures = [entry[0] for entry in by_key.values()]
+    # distributed's sync() raises UnboundLocalError when the interrupt cancelled the call it
+    # waits on: that too only ends the wait (what was written verifies on the next run)
     try:
         distributed.wait(futures)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, UnboundLocalError):
         pass
     for future, _, _ in list(by_key.values()):
         if future.status == "finished":
-            collect(future.result())
+            try:
+                collect(future.result())
+            except (KeyboardInterrupt, UnboundLocalError):
+                break
     distributed.default_client().cancel([f for f in futures if f.status != "finished"])
