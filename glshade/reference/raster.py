@@ -1,8 +1,9 @@
 """A vectorised NumPy triangle rasterizer that follows llvmpipe's rules (docs/design.md).
 
-* window coordinates in float32 as GL computes them: ndc = clip.xyz / clip.w, then
-  x_win = ndc.x * W/2 + W/2 (and likewise y, z_win = ndc.z * 0.5 + 0.5; with reversed-Z's
-  glClipControl ZERO_TO_ONE, z_win = ndc.z);
+* window coordinates in float32 as llvmpipe computes them (:mod:`glshade.reference.zplane`):
+  oow = 1 / clip.w, ndc = clip.xyz * oow, then x_win = fma(ndc.x, W/2, W/2) (and likewise
+  y, z_win = fma(ndc.z, 0.5, 0.5); with reversed-Z's glClipControl ZERO_TO_ONE, z_win =
+  ndc.z);
 * vertices snapped to 1/256 px (round to nearest), integer edge functions at pixel centres;
 * a centre exactly on an edge is covered if the edge is a *left* edge or a horizontal *bottom*
   edge in GL window coordinates (y up);
@@ -11,7 +12,12 @@
   the image; a "bottom" edge in window coordinates is a top edge in the image;
 * triangles clipped against the near and far planes in clip space (-w <= z <= w, or
   0 <= z <= w with ZERO_TO_ONE); perspective-correct barycentrics from the unsnapped window
-  coordinates; depth linear in screen space;
+  coordinates;
+* depth from llvmpipe's float32 plane equation, bit for bit (:mod:`~glshade.reference.zplane`)
+  for every triangle that GL draws unclipped (all three vertices inside the clip volume:
+  llvmpipe clips against x and y too, it has no guard band); a triangle GL clips gets new
+  vertices from Mesa's clipper, which is not reproduced, so its depth may differ from GL's by
+  a few stored steps (``Fragments.exact`` is False);
 * the depth test: standard depth stores 24-bit units and passes ``less``; reversed-Z stores
   float32 and passes ``greater``.  Either way, at equal stored depth the first drawn wins.
 
@@ -24,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from glshade.reference import zplane
+
 SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
 _CHUNK_CANDIDATES = 1 << 21
@@ -35,7 +43,9 @@ class Fragments:
 
     pixel: (K,) int64 row-major index (row 0 = top).  face: (K,) int64 original face index.
     bary: (K, 3) float64 perspective-correct barycentrics of the original face's vertices.
-    z: (K,) float64 window depth in [0, 1].  front: (K,) bool, counter-clockwise in the image.
+    z: (K,) float64 window depth (a float32 value: llvmpipe's plane equation at the pixel).
+    exact: (K,) bool, ``z`` is GL's bit for bit (the triangle is not clipped by GL).
+    front: (K,) bool, counter-clockwise in the image.
     near_edge: (K,) bool, the centre lies within 1/256 px of one of the triangle's edges.
     miss_pixel, miss_z: (M,) samples just *outside* a triangle (within 1/256 px of an edge).
     Where a centre is that close to an edge, a vertex snapped one 1/256 step differently (GL's
@@ -46,6 +56,7 @@ class Fragments:
     face: np.ndarray
     bary: np.ndarray
     z: np.ndarray
+    exact: np.ndarray
     front: np.ndarray
     near_edge: np.ndarray
     miss_pixel: np.ndarray
@@ -59,31 +70,41 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
     ``depth`` is the camera's depth mode ("reversed": ZERO_TO_ONE clip volume and window z)."""
     # 1. Clip against the near and far planes (new triangles keep weights to their face).
     zero_to_one = depth == "reversed"
+    gl_clips = clipped_by_gl(clip[faces], zero_to_one)
     tri_clip, weights, face_id = clip_triangles(clip[faces], zero_to_one)
     width, height = size
-    # 2. Window coordinates in float32, as GL computes them.
+    # 2. Window coordinates in float32, as llvmpipe computes them.
     win = window_coordinates(tri_clip, width, height, zero_to_one)
+    exact = ~gl_clips[face_id]
     # 3. Rasterise in chunks of about _CHUNK_CANDIDATES candidate pixels (bounded memory).
-    parts = [_raster_chunk(win, tri_clip[..., 3], weights, face_id, sl, width, height, cull)
+    parts = [_raster_chunk(win, tri_clip[..., 3], weights, face_id, exact, sl, width, height,
+                           cull)
              for sl in _chunks(win, width, height)]
     # 4. Concatenate the chunks' fragments (an empty set when nothing is left).
     if not parts:
         empty = np.zeros(0, np.int64)
         return Fragments(empty, empty, np.zeros((0, 3)), np.zeros(0), np.zeros(0, bool),
-                         np.zeros(0, bool), empty, np.zeros(0))
+                         np.zeros(0, bool), np.zeros(0, bool), empty, np.zeros(0))
     return Fragments(*(np.concatenate(arrays) for arrays in zip(*parts, strict=True)))
 
 
 def window_coordinates(tri_clip: np.ndarray, width: int, height: int,
                        zero_to_one: bool = False) -> np.ndarray:
-    """(T, 3, 3) float32 window (x, y, z) from (T, 3, 4) clip coordinates, as GL does it
-    (``zero_to_one``: glClipControl's ZERO_TO_ONE depth mode, z_win = ndc.z)."""
-    c = tri_clip.astype(np.float32)
-    ndc = c[..., :3] / c[..., 3:4]
-    z_scale = 1.0 if zero_to_one else 0.5
-    scale = np.array([width / 2, height / 2, z_scale], dtype=np.float32)
-    offset = np.array([width / 2, height / 2, 1.0 - z_scale], dtype=np.float32)
-    return ndc * scale + offset
+    """(T, 3, 3) float32 window (x, y, z) from (T, 3, 4) clip coordinates, as llvmpipe does
+    it (``zero_to_one``: glClipControl's ZERO_TO_ONE depth mode, z_win = ndc.z); see
+    :func:`glshade.reference.zplane.window_from_clip`."""
+    return zplane.window_from_clip(tri_clip, width, height, zero_to_one)
+
+
+def clipped_by_gl(tri: np.ndarray, zero_to_one: bool = False) -> np.ndarray:
+    """(F,) bool: triangles (F, 3, 4) in clip coordinates that GL's clipper cuts, those with
+    a vertex outside -w <= x, y <= w, -w <= z <= w (0 <= z <= w if ``zero_to_one``).
+    llvmpipe has no guard band, so x and y count as well as near and far (measured:
+    scripts/llvmpipe_depth_probe.py)."""
+    x, y, z, w = (tri[..., i] for i in range(4))
+    low = 0.0 if zero_to_one else -1.0
+    out = (np.abs(x) > w) | (np.abs(y) > w) | (z > w) | (z < low * w)
+    return out.any(axis=1)
 
 
 def clip_triangles(tri: np.ndarray, zero_to_one: bool = False):
@@ -160,10 +181,14 @@ def _chunks(win, width, height):
         start = end
 
 
-def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
+def _raster_chunk(win, clip_w, weights, face_id, exact, sl, width, height, cull):
     """The fields of :class:`Fragments` (in order) for the triangles ``sl`` of ``win``."""
-    # 1. This chunk's triangles; vertices snapped to 1/256 px.
-    win, clip_w, weights, face_id = win[sl], clip_w[sl], weights[sl], face_id[sl]
+    # 1. This chunk's triangles; their depth planes (llvmpipe's set-up, from the vertices in
+    #    their drawn order); vertices snapped to 1/256 px.
+    win, clip_w, weights, face_id, exact = win[sl], clip_w[sl], weights[sl], face_id[sl], \
+        exact[sl]
+    planes = zplane.plane(win)
+    exact = exact & np.isfinite(planes).all(axis=0)
     fixed = np.rint(win[..., :2] * np.float32(SUBPIXEL)).astype(np.int64)
     X, Y = fixed[..., 0], fixed[..., 1]
     # 2. Winding from the snapped signed area: facing, then one winding for all.
@@ -203,22 +228,31 @@ def _raster_chunk(win, clip_w, weights, face_id, sl, width, height, cull):
     close = np.abs(dist).min(axis=1) < 1.0
     miss = ~inside & close & (dist > -1.0).all(axis=1)
     pixel_all = py * width + px
-    z_miss = _depth(win, tri[miss], px[miss], py[miss])
-    # 7. Covered samples: perspective-correct barycentrics of the original face, screen-linear z.
+    z_miss = _depth(planes, win, exact, tri[miss], px[miss], py[miss])
+    # 7. Covered samples: perspective-correct barycentrics of the original face, llvmpipe's z.
     tri, px, py, close = tri[inside], px[inside], py[inside], close[inside]
     bary_screen = _screen_barycentrics(win[tri].astype(np.float64), px + 0.5, py + 0.5)
     q = bary_screen / clip_w[tri].astype(np.float64)
     b = q / q.sum(axis=1, keepdims=True)
     bary = np.einsum("ki,kij->kj", b, weights[tri])
-    z = np.sum(bary_screen * win[tri, :, 2].astype(np.float64), axis=1)
+    z = _depth(planes, win, exact, tri, px, py)
     pixel = py * width + px
-    return pixel, face_id[tri], bary, z, front[tri], close, pixel_all[miss], z_miss
+    return (pixel, face_id[tri], bary, z, exact[tri], front[tri], close, pixel_all[miss],
+            z_miss)
 
 
-def _depth(win, tri, px, py):
-    """Window depth at pixel centres, linear in screen space."""
-    lam = _screen_barycentrics(win[tri].astype(np.float64), px + 0.5, py + 0.5)
-    return np.sum(lam * win[tri, :, 2].astype(np.float64), axis=1)
+def _depth(planes, win, exact, tri, px, py) -> np.ndarray:
+    """(K,) float64 window depth of triangles ``tri`` at pixels (px, py): llvmpipe's float32
+    plane equation where the triangle is ``exact`` (GL draws it unclipped), else the float64
+    screen-linear depth (GL's clipper makes new vertices; this is nearer the true value than
+    a float32 plane through the far-away unclipped ones)."""
+    a0, dzdx, dzdy = (p[tri] for p in planes)
+    z = np.empty(len(tri))
+    e = exact[tri]
+    z[e] = zplane.interpolate(a0[e], dzdx[e], dzdy[e], px[e], py[e])
+    lam = _screen_barycentrics(win[tri[~e]].astype(np.float64), px[~e] + 0.5, py[~e] + 0.5)
+    z[~e] = np.sum(lam * win[tri[~e], :, 2].astype(np.float64), axis=1)
+    return z
 
 
 def _screen_barycentrics(w, px, py):
@@ -233,16 +267,24 @@ def _screen_barycentrics(w, px, py):
 
 
 def depth_units(z_window: np.ndarray) -> np.ndarray:
-    """Window depth quantised as a 24-bit depth buffer stores it."""
-    return np.rint(np.clip(z_window, 0.0, 1.0) * float((1 << 24) - 1))
+    """Window depth quantised as llvmpipe's 24-bit depth buffer stores it (float32 multiply
+    by 2^24 - 1, round to nearest even: :func:`glshade.reference.zplane.unorm24`)."""
+    return zplane.unorm24(z_window)
 
 
-def depth_key(z_window: np.ndarray, depth: str = "standard") -> np.ndarray:
+def depth_key(z_window: np.ndarray, depth: str = "standard",
+              exact: np.ndarray | None = None) -> np.ndarray:
     """The stored depth as a key where the smaller one passes the depth test: 24-bit units
-    (standard, ``less``) or minus the float32 value (reversed-Z, ``greater``)."""
+    (standard, ``less``) or minus the float32 value (reversed-Z, ``greater``).  ``exact``
+    (bool, like ``z_window``; None: all) marks llvmpipe's float32 z, stored as llvmpipe does
+    (:func:`depth_units`); the others (float64 depth of triangles GL clips) are rounded once,
+    to the nearest 24-bit unit."""
     if depth == "reversed":
         return -np.clip(z_window, 0.0, 1.0).astype(np.float32).astype(np.float64)
-    return depth_units(z_window)
+    if exact is None:
+        return depth_units(z_window)
+    return np.where(exact, depth_units(z_window),
+                    np.rint(np.clip(z_window, 0.0, 1.0) * float(zplane.UNORM24_MAX)))
 
 
 def clear_depth(depth: str = "standard") -> float:
@@ -251,17 +293,38 @@ def clear_depth(depth: str = "standard") -> float:
 
 
 def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
-                  depth: str = "standard") -> tuple[np.ndarray, np.ndarray]:
-    """(indices of the fragments that win the depth test of the camera's ``depth`` mode,
-    (W,) indices of each winner's runner-up where the two lie within :data:`TIE_STEPS`
-    stored depth steps of each other, else -1).
+                  depth: str = "standard", exact: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Resolve the depth test of the camera's ``depth`` mode over fragments (K,).
 
     Fragments are drawn in ``order`` (ascending); at equal stored depth the first drawn wins
-    (both ``less`` and ``greater`` are strict).  A runner-up that close is a *depth tie*: GL
-    computes window z in float32 with its own plane equation, not bit for bit as here, so it
-    may store the two a step differently and keep the other one.
+    (both ``less`` and ``greater`` are strict), as in GL.
+
+    Parameters
+    ----------
+    z_window : (K,) numpy.ndarray of float
+        Window depth of each fragment (llvmpipe's float32 value where ``exact``).
+    pixel, order : (K,) numpy.ndarray of int
+        Row-major pixel index and draw order of each fragment.
+    depth : {"standard", "reversed"}
+        The camera's depth mode.
+    exact : (K,) numpy.ndarray of bool or None
+        Whether each fragment's stored depth is GL's bit for bit (None: all are).
+
+    Returns
+    -------
+    winners : (W,) numpy.ndarray of int
+        Indices of the fragments that pass, one per covered pixel.
+    runner : (W,) numpy.ndarray of int
+        Each winner's runner-up where the two lie within :data:`TIE_STEPS` stored depth steps
+        of each other (z-fighting), else -1.
+    ambiguous : (W,) numpy.ndarray of bool
+        Winners whose close runner-up (above) is not exact, or that are not exact themselves:
+        GL clipped the triangle and may store its depth a few steps differently, so it may
+        keep the other fragment.  Between exact fragments the reference keeps GL's.
     """
-    key = depth_key(z_window, depth)
+    exact = np.ones(len(z_window), dtype=bool) if exact is None else np.asarray(exact, bool)
+    key = depth_key(z_window, depth, exact)
     idx = np.lexsort((order, key, pixel))
     first = np.ones(len(idx), dtype=bool)
     first[1:] = pixel[idx[1:]] != pixel[idx[:-1]]
@@ -272,14 +335,17 @@ def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
     a, b = idx[winners[has_second]], idx[winners[has_second] + 1]
     close = key[b] - key[a] <= TIE_STEPS * depth_unit(z_window[a], depth)
     runner[np.nonzero(has_second)[0][close]] = b[close]
-    return idx[first], runner
+    ambiguous = np.zeros(len(winners), dtype=bool)
+    ambiguous[np.nonzero(has_second)[0][close]] = ~(exact[a] & exact[b])[close]
+    return idx[first], runner, ambiguous
 
 
 #: stored depth steps (24-bit units, or float32 ulps under reversed-Z) within which two
-#: fragments tie (GL may keep either): the reference does not reproduce llvmpipe's float32 z
-#: plane equation bit for bit, and on steep depth slopes GL's stored depth was measured more
-#: than 2 steps from the reference's; 3 removed every mismatch (tests/reference/
-#: test_depth_ties.py, docs/assets.md)
+#: fragments z-fight (the DepthWarning), and within which a fragment of a triangle that GL
+#: clips may be stored the other way round by GL (ambiguous): Mesa's clipper makes new
+#: vertices the reference does not reproduce; their planes were measured up to 2 steps from
+#: GL's on steep depth slopes, 3 removed every mismatch (tests/reference/test_depth_ties.py).
+#: Unclipped triangles are reproduced bit for bit: no band at all.
 TIE_STEPS = 3
 
 

@@ -24,17 +24,17 @@ from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
 from glshade.reference.raster import TIE_STEPS, clear_depth, depth_key, rasterize, resolve_depth
+from glshade.reference.zplane import clip_from_local
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
 def clip_coordinates(mesh, transform) -> np.ndarray:
-    """(V, 4) clip coordinates of the mesh vertices as the GL vertex stage produces them:
-    float32 matrix times float32 mesh-local positions, rounded to float32 (y flipped as the
-    GL backend draws, see transforms.FRAMEBUFFER_FLIP)."""
-    local = (mesh.positions - mesh.origin).astype(np.float32).astype(np.float64)
-    mvp = (FRAMEBUFFER_FLIP @ transform.mvp).astype(np.float32).astype(np.float64)
-    homogeneous = np.hstack([local, np.ones((len(local), 1))])
-    return (homogeneous @ mvp.T).astype(np.float32).astype(np.float64)
+    """(V, 4) clip coordinates of the mesh vertices as the GL vertex stage produces them, bit
+    for bit: float32 ``u_mvp * vec4(p, 1.0)`` evaluated column by column, every product and
+    sum rounded (:func:`glshade.reference.zplane.clip_from_local`), with y flipped as the GL
+    backend draws (transforms.FRAMEBUFFER_FLIP)."""
+    local = (mesh.positions - mesh.origin).astype(np.float32)
+    return clip_from_local(local, FRAMEBUFFER_FLIP @ transform.mvp).astype(np.float64)
 
 
 def render_reference(scene: Scene, shading: ShadingChoice = "phong",
@@ -101,8 +101,9 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
         offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
         order = np.concatenate([f.face + offsets[i] for i, f in enumerate(frags)])
         all_pixels = np.concatenate([f.pixel for f in frags])
-        winners, runner = resolve_depth(np.concatenate([f.z for f in frags]), all_pixels,
-                                        order, mode)
+        winners, runner, inexact = resolve_depth(
+            np.concatenate([f.z for f in frags]), all_pixels, order, mode,
+            np.concatenate([f.exact for f in frags]))
         starts = np.cumsum([0] + [len(f.pixel) for f in frags])
         for i, (draw, f) in enumerate(zip(plan.draws, frags, strict=True)):
             mine = winners[owner[winners] == i] - starts[i]
@@ -112,9 +113,10 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
         near_edge |= _near_misses_in_front(frags, zbuf, mode)
+        near_edge[all_pixels[winners[inexact]]] = True
         tied = runner >= 0
-        near_edge[all_pixels[winners[tied]]] = True
-        warn_depth_ties(plan, scene.camera, owner[winners[tied]], owner[runner[tied]])
+        warn_depth_ties(plan, scene.camera, owner[winners[tied]], owner[runner[tied]],
+                        int(inexact.sum()))
     frame = Frame(color=color.reshape(height, width, 3).astype(np.float32),
                   mask=mask.reshape(height, width), shading=options.shading,
                   backend="reference",
@@ -140,9 +142,11 @@ def _mesh_faces(draw, frags):
     return frags if draw.faces is None else replace(frags, face=draw.faces[frags.face])
 
 
-def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None:
+def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray,
+                    ambiguous: int = 0) -> None:
     """One DepthWarning naming the meshes (draw indices ``first`` and ``second`` per tied
-    pixel) whose nearest fragments lie within TIE_STEPS depth steps, with the fixes."""
+    pixel) whose nearest fragments lie within TIE_STEPS depth steps (z-fighting), with the
+    fixes; ``ambiguous`` of those pixels are marked so (GL clipped a triangle there)."""
     if len(first) == 0:
         return
     names = [d.mesh.name for d in plan.draws]
@@ -154,10 +158,12 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray) -> None
     more = f" (and {len(pairs) - 3} more pairs)" if len(pairs) > 3 else ""
     fix = "bring the far plane nearer or raise near" + (
         "" if camera.depth == "reversed" else ", or use Camera(depth=\"reversed\")")
+    marked = (f"; {ambiguous:,} of them, on triangles GL clips, are marked ambiguous"
+              if ambiguous else "")
     warn_at_caller(f"z-fighting: {len(first):,} pixels where {said}{more} lie within "
-                   f"{TIE_STEPS} depth steps of each other (GL may keep either; the reference "
-                   f"marks them ambiguous): remove duplicate or coincident faces, {fix}",
-                   DepthWarning)
+                   f"{TIE_STEPS} depth steps of each other (the nearer one shows by a "
+                   f"rounding of GL's float32 depth, and flips with any change of view{marked})"
+                   f": remove duplicate or coincident faces, {fix}", DepthWarning)
 
 
 def _near_misses_in_front(fragment_sets, zbuf, mode: str) -> np.ndarray:

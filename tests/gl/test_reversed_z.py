@@ -32,11 +32,13 @@ def tilt(degrees: float) -> np.ndarray:
     return m
 
 
-def two_planes(cam: gs.Camera, z: float, gap: float, degrees: float = 10.0) -> gs.Scene:
+def two_planes(cam: gs.Camera, z: float, gap: float, degrees: float = 10.0,
+               size: float = 0.3) -> gs.Scene:
     """A red plane through (0, 0, -z) and a green one ``gap`` nearer the eye along the view
-    axis, parallel, both tilted by ``degrees`` about x so their depth varies over the image."""
+    axis, parallel, both tilted by ``degrees`` about x so their depth varies over the image;
+    ``size`` 0.3 (times z) fills the 10 degree view, 0.15 lies inside it (GL clips neither)."""
     def plane(color, d):
-        return gs.plane(0.3 * z, material=gs.Material(emissive=color, ambient=0, diffuse=0,
+        return gs.plane(size * z, material=gs.Material(emissive=color, ambient=0, diffuse=0,
                                                      specular=0),
                         model_matrix=translation((0, 0, -d)) @ tilt(degrees))
     return gs.Scene(meshes=[plane((1, 0, 0), z), plane((0, 1, 0), z - gap)], camera=cam)
@@ -110,11 +112,16 @@ def test_depth_step_matches_the_measured_step(small, depth, z):
     degrees = math.degrees(math.atan(200 * step / (2 * z * math.tan(math.radians(5.0)))))
     wins = {"gl": [], "reference": []}
     for k in GRID:
-        scene = two_planes(cam, z, k * step, degrees)
+        scene = two_planes(cam, z, k * step, degrees, size=0.15)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            for frame in (small.render(scene, "flat"), gs.render_reference(scene, "flat", SIZE)):
-                wins[frame.backend].append(front_wins(frame))
+            gl, ref = small.render(scene, "flat"), gs.render_reference(scene, "flat", SIZE)
+        for frame in (gl, ref):
+            wins[frame.backend].append(front_wins(frame))
+        # the planes lie inside the view (GL clips nothing): the reference stores GL's depth
+        # bit for bit, so the same plane wins at every pixel, however close they are
+        both = gl.mask & ref.mask & ~ref.ambiguous
+        assert np.array_equal(gl.color[both], ref.color[both]), (k, depth, z)
     for backend, fractions in wins.items():
         unresolved = [k for k, f in zip(GRID, fractions, strict=True) if f < 1.0]
         measured = min((g for g in GRID if g > max(unresolved, default=0)), default=None)

@@ -1,10 +1,12 @@
 """Depth ties: coincident and near-coincident surfaces resolve identically in GL and the
-reference, or, where GL's float32 window z could store them the other way round (within
-raster.TIE_STEPS depth steps), the pixels are ambiguous and a DepthWarning names the meshes.
+reference, pixel for pixel, because the reference computes and stores window depth as
+llvmpipe does (glshade.reference.zplane).  Only where GL clips a triangle (its clipper's new
+vertices are not reproduced) are fragments within raster.TIE_STEPS depth steps ambiguous.
+Close surfaces z-fight either way: a DepthWarning names the meshes.
 
 Two quads, red and green, ``k`` depth steps apart (green nearer), in both depth modes, both
-projections, facing the camera or tilted (a steep depth slope: GL's plane equation errs by
-more than one step there), with the same or the opposite winding."""
+projections, facing the camera or tilted (a steep depth slope), with the same or the opposite
+winding."""
 import warnings
 
 import numpy as np
@@ -53,29 +55,86 @@ def small(make_renderer):
     return make_renderer(SIZE)
 
 
+def same_winner(gl, ref):
+    """Pixels both cover (coverage-ambiguous edges aside) where the two show different
+    colours: a different surface won (the quads' colours are exact: ambient 1, no light)."""
+    both = gl.mask & ref.mask & ~ref.ambiguous
+    return int((gl.color[both] != ref.color[both]).any(axis=1).sum())
+
+
 @pytest.mark.parametrize("projection", ["perspective", "orthographic"])
 @pytest.mark.parametrize("flip", [False, True], ids=["same-winding", "opposite-winding"])
 @pytest.mark.parametrize("tilt", [0.0, 0.7, 1.1])
 @pytest.mark.parametrize("k", [0, 1, 1.5, 2, 4])
 @pytest.mark.parametrize("depth", ["standard", "reversed"])
-def test_layers_resolve_identically_or_are_ambiguous(small, depth, k, tilt, flip, projection):
+def test_layers_resolve_identically(small, depth, k, tilt, flip, projection):
     gl, ref, ties = render_both(small, layers(k, depth, tilt, flip, projection))
     report = gs.assert_close(gl, ref)
     assert report.ambiguous == int(ref.ambiguous.sum())
-    if k == 0:   # coincident: a tie everywhere they overlap, and the warning says who
-        assert ref.ambiguous.sum() > 0.8 * ref.mask.sum()
+    assert same_winner(gl, ref) == 0
+    # nothing is clipped: only pixels within 1/256 px of an edge are ambiguous, no depth tie
+    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum(), int(ref.ambiguous.sum())
+    if k == 0:   # coincident: they z-fight, and the warning says who
         assert len(ties) == 1 and "'red' and 'green'" in ties[0], ties
         assert "reversed" in ties[0] if depth == "standard" else "far plane" in ties[0]
+        assert "marked ambiguous" not in ties[0]
     if k == 4 and tilt == 0.0:   # well apart: the nearer (green) wins, no tie, no warning
-        assert ties == [] and ref.ambiguous.sum() < 0.05 * ref.mask.sum()
+        assert ties == []
         inside = gl.mask & ~ref.ambiguous
         assert np.all(gl.color[inside] == np.float32([0, 1, 0]))
 
 
 @pytest.mark.parametrize("depth", ["standard", "reversed"])
+def test_clipped_layers_are_ambiguous_where_they_tie(small, depth):
+    """Quads larger than the view: GL clips them (llvmpipe has no guard band) and its clipper's
+    vertices are not reproduced, so coincident ones are ambiguous where they tie, and the
+    warning says so; GL still matches everywhere else."""
+    scene = layers(0, depth, 0.7)
+    scene = scene.replace(meshes=[gs.Mesh(m.positions * [3, 3, 1], m.faces, material=m.material,
+                                          model_matrix=m.model_matrix, name=m.name)
+                                  for m in scene.meshes])
+    gl, ref, ties = render_both(small, scene)
+    gs.assert_close(gl, ref)
+    assert ref.mask.mean() > 0.9               # the quads overflow the view
+    assert ref.ambiguous.sum() > 0.8 * ref.mask.sum()
+    assert len(ties) == 1 and "marked ambiguous" in ties[0], ties
+
+
+@pytest.mark.parametrize("depth", ["standard", "reversed"])
+def test_crossing_planes_tie_along_their_crossing_and_resolve_as_gl(small, depth):
+    """The scanned-bunny case: two surfaces meeting at a shallow angle, so along their
+    crossing the two nearest fragments lie within a depth step and rounding alone decides
+    which shows (the backends kept different ones there).  Now GL and the reference agree at
+    every such pixel, and none is excluded as ambiguous."""
+    cam = gs.Camera(eye=(0, 0, 4), target=(0, 0, 0), near=0.5, far=50, depth=depth, fov_y=50)
+
+    def quad(angle, colour, name):
+        m = np.eye(4)
+        c, s = np.cos(angle), np.sin(angle)
+        m[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+        return gs.Mesh(QUAD * 0.9, FACES, material=gs.Material(ambient=colour, diffuse=0,
+                                                               specular=0),
+                       model_matrix=m, name=name)
+
+    angle = depth_step(cam, 4.0) / 0.3   # within 3 steps of each other for |x| < 0.45
+    scene = gs.Scene(meshes=[quad(angle, (1, 0, 0), "red"), quad(-angle, (0, 1, 0), "green")],
+                     lights=[], camera=cam, ambient=1.0)
+    gl, ref, ties = render_both(small, scene)
+    gs.assert_close(gl, ref)
+    assert len(ties) == 1 and "'red' and 'green'" in ties[0], ties
+    tied = int(ties[0].split("z-fighting: ")[1].split(" pixels")[0].replace(",", ""))
+    assert tied >= 30, ties                    # a real band of near-ties along the crossing
+    assert same_winner(gl, ref) == 0
+    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum()
+    shown = gl.color[gl.mask & ~ref.ambiguous]
+    assert (shown[:, 0] == 1).sum() > 100 and (shown[:, 1] == 1).sum() > 100   # both show
+
+
+@pytest.mark.parametrize("depth", ["standard", "reversed"])
 def test_a_double_sided_sheet_kept_as_stored_is_a_tie_with_itself(small, depth):
     """Mesh() as given (no file merging, so no folding): every face and its flipped twin in
-    one mesh tie; the warning names the mesh with itself and GL still matches."""
+    one mesh tie; the warning names the mesh with itself and GL matches it pixel for pixel,
+    with no pixel left ambiguous by depth."""
     pos, faces = sheet()
     with warnings.catch_warnings():   # the twins' area-weighted normals cancel: it says so
         warnings.simplefilter("ignore", gs.MeshWarning)
@@ -86,4 +145,4 @@ def test_a_double_sided_sheet_kept_as_stored_is_a_tie_with_itself(small, depth):
     gl, ref, ties = render_both(small, scene)
     gs.assert_close(gl, ref)
     assert len(ties) == 1 and "'sheet' with itself" in ties[0], ties
-    assert ref.ambiguous.sum() > 0.8 * ref.mask.sum()
+    assert ref.ambiguous.sum() < 0.1 * ref.mask.sum()
