@@ -1,11 +1,15 @@
 """Meshes built once per process: a cache standing in for :func:`glshade.io.scenemesh.build_mesh`.
 
 ``glshade batch`` renders thousands of jobs that share a few meshes.  Geometry (mesh file or
-generated primitive, transform, normals) is keyed by the mesh table without its material, the
-folder it resolves against and the SHA-256 of the mesh file's bytes, so a file edited between
-two jobs is read again and an unchanged one never is.  A material is then put on a shallow
-copy of the cached geometry (arrays shared, nothing recomputed); each (geometry, material)
-pair is kept too, so a renderer's GPU buffers, cached per Mesh object, stay uploaded.
+generated primitive, transform, normals, file materials) is keyed by the mesh table without its
+material, the folder it resolves against and the mesh file's fingerprint
+(:func:`mesh_fingerprint`: the SHA-256 of its bytes and of every file its loader read -- an
+OBJ's MTL, a glTF's buffers, textures -- as glshade.io.confined records them), so a file or a
+file it refers to edited between two jobs is read again and an unchanged one never is; the job
+hash holds the same fingerprint, so such an edit re-renders the job.  A material is then put
+on a shallow copy of the cached geometry (arrays shared, nothing recomputed); each
+(geometry, material) pair is kept too, so a renderer's GPU buffers, cached per Mesh object,
+stay uploaded.
 """
 from __future__ import annotations
 
@@ -13,14 +17,19 @@ import functools
 import hashlib
 import json
 import os
+import warnings
 from collections import OrderedDict
 from pathlib import Path
+from typing import Any
 
+from glshade.io.confined import recording_reads
 from glshade.io.scenemesh import build_mesh, material_from_table
 from glshade.io.schema import Table
 from glshade.model.mesh import Mesh
 
 _DIGESTS: dict[tuple, str] = {}
+#: (absolute mesh file path, SHA-256 of its bytes) -> the files its loader read besides it
+_REFERENCED: dict[tuple[str, str], tuple[str, ...]] = {}
 
 
 def canonical(value) -> str:
@@ -49,14 +58,53 @@ def _resolved(folder) -> str:
     return str(Path(folder).resolve())
 
 
+def referenced_files(path) -> tuple[str, ...]:
+    """Absolute paths of the files the loader of mesh file ``path`` reads besides it (an MTL,
+    a glTF's buffers, textures), sorted: as recorded when this process built it, else found
+    by reading it now (a file that does not load refers to nothing)."""
+    key = (os.path.abspath(path), file_digest(path))
+    if key not in _REFERENCED:
+        from glshade.io.meshfile import read_parts
+        from glshade.model.errors import SceneError
+
+        with recording_reads() as opened, warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # the build reports them, once
+            try:
+                read_parts(Path(path))
+            except SceneError:
+                pass
+        _remember(path, key[1], opened)
+    return _REFERENCED[key]
+
+
+def _remember(path, digest: str, opened) -> None:
+    _REFERENCED[(os.path.abspath(path), digest)] = tuple(sorted({str(p) for p in opened}))
+
+
+def mesh_fingerprint(path) -> str:
+    """SHA-256 (hex) of mesh file ``path`` and every file its loader reads
+    (:func:`referenced_files`, each named relative to the mesh's folder; a missing one counts
+    as missing); a file that refers to nothing keeps the SHA-256 of its own bytes."""
+    digest = file_digest(path)
+    refs = referenced_files(path)
+    if not refs:
+        return digest
+    h = hashlib.sha256(digest.encode())
+    folder = os.path.dirname(os.path.abspath(path))
+    for ref in refs:
+        state = file_digest(ref) if os.path.isfile(ref) else "missing"
+        h.update(f"\0{os.path.relpath(ref, folder)}\0{state}".encode())
+    return h.hexdigest()
+
+
 def mesh_digests(scene: dict, base: Path) -> tuple:
-    """Per entry of ``scene["meshes"]``: the SHA-256 of its mesh file, or None (a primitive,
-    or a file that is not there -- validation reports that)."""
+    """Per entry of ``scene["meshes"]``: the :func:`mesh_fingerprint` of its mesh file, or
+    None (a primitive, or a file that is not there -- validation reports that)."""
     out = []
     for item in scene.get("meshes", []) if isinstance(scene, dict) else []:
         rel = item.get("file") if isinstance(item, dict) else None
         path = Path(base) / rel if isinstance(rel, str) and rel else None
-        out.append(file_digest(path) if path is not None and path.is_file() else None)
+        out.append(mesh_fingerprint(path) if path is not None and path.is_file() else None)
     return tuple(out)
 
 
@@ -79,13 +127,22 @@ class MeshCache:
         material = data.pop("material", None)
         if material is not None and "file" in data:   # it replaces the file's own materials:
             data["file_materials"] = False             # one mesh to dress
-        digest = None
+        file = None
         if isinstance(data.get("file"), str) and (Path(base) / data["file"]).is_file():
-            digest = file_digest(Path(base) / data["file"])
-        key = (_resolved(base), canonical(data), digest)
-        geometry = self._get(self._geometry, key)
+            file = Path(base) / data["file"]
+        # a file this process has not built yet is built (recording what it reads) before
+        # its fingerprint is taken: one parse, not two
+        known = file is None or (os.path.abspath(file), file_digest(file)) in _REFERENCED
+        key = (_resolved(base), canonical(data), mesh_fingerprint(file) if known and file
+               else None)
+        geometry: Any = self._get(self._geometry, key) if known else None
         if geometry is None:
-            geometry = build_mesh(Table(data, t.path), base)
+            digest = file_digest(file) if file is not None else ""
+            with recording_reads() as opened:
+                geometry = build_mesh(Table(data, t.path), base)
+            if file is not None:
+                _remember(file, digest, opened)
+                key = (_resolved(base), canonical(data), mesh_fingerprint(file))
             self.loads += 1
             self._put(self._geometry, key, geometry)
         dressed_key = (key, canonical(material))

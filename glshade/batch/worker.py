@@ -266,17 +266,19 @@ def _frame_dtype(job) -> dict:
 
 
 def _build(job, state: _State):
-    """The job's Scene, meshes from the worker's cache; refuses mesh files that changed
-    since the manifest was read (their hash is part of the job hash)."""
+    """The job's Scene, meshes from the worker's cache; refuses mesh files (or the files they
+    refer to) that changed since the manifest was read (their fingerprint is part of the job
+    hash).  Built first, so the fingerprint knows what the loader read."""
     from glshade.io.scenefile import build_scene
     from glshade.model.errors import SceneError
 
     _debug_crash(job)
+    scene = build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build,
+                        size=tuple(job.size)).scene
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
-    return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build,
-                       size=tuple(job.size)).scene
+    return scene
 
 
 def _debug_crash(job) -> None:

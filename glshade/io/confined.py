@@ -8,7 +8,10 @@ are percent-decoded first (``my%20buffer.bin``).
 """
 from __future__ import annotations
 
+import contextlib
 import re
+from collections.abc import Iterator
+from contextvars import ContextVar
 from pathlib import Path
 from urllib.parse import unquote
 
@@ -16,6 +19,31 @@ from urllib.parse import unquote
 MAX_REFERENCED_BYTES = 1 << 30
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".bmp", ".tga", ".tif", ".tiff", ".webp",
                   ".ktx", ".ktx2", ".dds", ".exr", ".hdr")
+
+
+_RECORDERS: ContextVar[tuple[list[Path], ...]] = ContextVar("glshade_confined_reads",
+                                                           default=())
+
+
+@contextlib.contextmanager
+def recording_reads() -> Iterator[list[Path]]:
+    """Collect, in a list, the resolved path of every file a mesh loader reads besides the
+    mesh file itself (an MTL, a glTF buffer, a texture) while the block runs (this thread
+    or task only; blocks nest).  The batch mesh cache fingerprints them (glshade.batch.
+    meshcache): a loader that opens a referenced file must report it with
+    :func:`note_read`."""
+    opened: list[Path] = []
+    token = _RECORDERS.set(_RECORDERS.get() + (opened,))
+    try:
+        yield opened
+    finally:
+        _RECORDERS.reset(token)
+
+
+def note_read(path: Path) -> None:
+    """Record that a loader read the referenced file ``path`` (see :func:`recording_reads`)."""
+    for opened in _RECORDERS.get():
+        opened.append(Path(path))
 
 
 def reference_problem(folder: Path, name: str) -> str:
@@ -61,6 +89,7 @@ class FolderResolver:
             raise OSError(problem)
         path = (self.folder / unquote(name)).resolve()
         self.read.append(path)
+        note_read(path)
         self.blobs[name] = path.read_bytes()
         return self.blobs[name]
 
