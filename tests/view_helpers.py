@@ -155,7 +155,8 @@ def scene_from_state(scene, st):
             positions, faces, normals, colors = mesh.positions, mesh.faces, mesh.normals, \
                 mesh.colors
         meshes.append(gs.Mesh(positions, faces, normals, colors=colors, material=mat,
-                              model_matrix=mesh.model_matrix, name=mesh.name))
+                              model_matrix=mesh.model_matrix, name=mesh.name,
+                              two_sided=mesh.two_sided))
     lights = []
     for L in st["lights"]:
         if L["kind"] == "directional":

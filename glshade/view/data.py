@@ -164,7 +164,8 @@ def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) ->
     assert matrix is not None  # Mesh fills it in (the identity by default)
     return {"name": mesh.name, "model": [float(x) for x in matrix.reshape(-1)],
             "material": material(mesh.material), "geometry": own, "icosphere": ico_ids,
-            "ico_level": ico[0] if ico else None, "variants": variants(scene, mesh, shaders),
+            "ico_level": ico[0] if ico else None, "two_sided": mesh.two_sided,
+            "variants": variants(scene, mesh, shaders),
             "cull_auto": face_culling(scene, mesh, "auto")[0]}
 
 

@@ -158,7 +158,7 @@ function lightBlock(ls, eye) {
   return out;
 }
 function cullMode(mesh, geo, cam) {   // plan.culling.face_culling("auto")
-  if (!geo.g.closed || DATA.two_sided) return "none";
+  if (!geo.g.closed || DATA.two_sided || mesh.two_sided) return "none";
   geo.spheres = geo.spheres || new Map();
   if (!geo.spheres.has(mesh)) geo.spheres.set(mesh, boundingSphere(mesh.model, geo));
   const [centre, radius] = geo.spheres.get(mesh);

@@ -214,7 +214,8 @@ window.glshadeView = {
   state() { return JSON.parse(JSON.stringify(Object.assign({}, S, {
     camera: camera(), lights: lights(camera()),
     materials: DATA.meshes.map((m) => material(m.material)),
-    geometries: DATA.meshes.map((m) => geometryId(m)) }))); },
+    geometries: DATA.meshes.map((m) => geometryId(m)),
+    culls: plan("phong").map((d) => d.cull) }))); },
   readouts() { return last.readouts; },
   frames() { return last.frames; },
   render() { syncUi(); render(); return last.readouts; },
