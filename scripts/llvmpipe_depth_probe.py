@@ -55,7 +55,9 @@ def models(win, reversed_z):
             if reversed_z:
                 out[name] = z.astype(np.float64)
             else:
-                out[name + " round"] = zplane.unorm24(z)
+                out[name + " round"] = zplane.unorm24(z)   # ties to even
+                scaled = np.clip(z, 0, 1).astype(np.float32) * np.float32(16777215)
+                out[name + " round-half-up"] = np.floor(scaled.astype(np.float64) + 0.5)
                 out[name + " trunc"] = np.floor(np.clip(z, 0, 1).astype(np.float32)
                                                 * np.float32(16777215)).astype(np.float64)
     lam = _barycentric(win.astype(np.float64), px.ravel() + 0.5, py.ravel() + 0.5)
