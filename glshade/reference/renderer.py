@@ -161,8 +161,8 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray,
     marked = (f"; {ambiguous:,} of them, on triangles GL clips, are marked ambiguous"
               if ambiguous else "")
     warn_at_caller(f"z-fighting: {len(first):,} pixels where {said}{more} lie within "
-                   f"{TIE_STEPS} depth steps of each other (the nearer one shows by a "
-                   f"rounding of GL's float32 depth, and flips with any change of view{marked})"
+                   f"{TIE_STEPS} depth steps of each other (which one shows is decided by "
+                   f"the rounding of float32 depth and flips with the view{marked})"
                    f": remove duplicate or coincident faces, {fix}", DepthWarning)
 
 
