@@ -3,8 +3,11 @@
 Random triangles are drawn one at a time with a pass-through vertex shader (``gl_Position`` is
 the vertex attribute, so the vertex stage does no arithmetic), into a 24-bit and a float32
 depth buffer, and every covered pixel's stored depth is compared with candidate models of
-llvmpipe's arithmetic (:mod:`glshade.reference.zplane` holds the one that matches).  A model
-that reproduces every stored value is printed with 0 mismatches.
+llvmpipe's arithmetic (:mod:`glshade.reference.zplane` holds the one that matches; the plane
+models assume the triangle is not clipped) and with what the reference rasterizer stores
+(Mesa's clipper reproduced, :mod:`glshade.reference.clipper`; coverage counts too).  A model
+that reproduces every stored value is printed with 0 mismatches.  ``--extent 1.6`` puts
+vertices outside the view, so GL clips most triangles.
 
 Usage: ``python scripts/llvmpipe_depth_probe.py [--triangles N] [--seed S]``
 """
@@ -17,7 +20,7 @@ import numpy as np
 from glshade.gl.clip_control import depth_test
 from glshade.gl.context import GLContext
 from glshade.gl.target import RenderTarget
-from glshade.reference import zplane
+from glshade.reference import raster, zplane
 
 VERT = "#version 330 core\nin vec4 in_clip;\nvoid main() { gl_Position = in_clip; }\n"
 FRAG = "#version 330 core\nout vec4 f;\nvoid main() { f = vec4(1.0); }\n"
@@ -67,6 +70,18 @@ def models(win, reversed_z):
     return {k: v.reshape(SIZE, SIZE) for k, v in out.items()}
 
 
+def reference_stored(clip, reversed_z, clear):
+    """(H, W) what glshade.reference.raster stores for one triangle (``clear`` where it
+    covers nothing)."""
+    depth = "reversed" if reversed_z else "standard"
+    frags = raster.rasterize(clip.astype(np.float64), np.array([[0, 1, 2]]), (SIZE, SIZE),
+                             "none", depth)
+    out = np.full(SIZE * SIZE, clear)
+    z = frags.z
+    out[frags.pixel] = np.clip(z, 0, 1) if reversed_z else raster.depth_units(z)
+    return out.reshape(SIZE, SIZE)
+
+
 def _barycentric(w, px, py):
     x, y = w[:, 0], w[:, 1]
     area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0])
@@ -100,7 +115,8 @@ def main() -> None:
             for _ in range(args.triangles):
                 # window-space triangle, at random depths and w; clip = ndc * w
                 ndc = rng.uniform(-args.extent, args.extent, (3, 3))
-                ndc[:, 2] = rng.uniform(0.0 if reversed_z else -1.0, 1.0, 3)
+                e = args.extent   # beyond 1: past the near and far planes too
+                ndc[:, 2] = rng.uniform(1.0 - e if reversed_z else -e, e, 3)
                 if rng.random() < 0.3:   # nearly coincident depths: the ties that matter
                     ndc[:, 2] = ndc[0, 2] + rng.normal(0, 1e-5, 3)
                 w = rng.uniform(0.3, 5.0, (3, 1))
@@ -112,6 +128,10 @@ def main() -> None:
                                               reversed_z)[0]
                 for name, z in models(win, reversed_z).items():
                     mism[name] = mism.get(name, 0) + int((z[covered] != stored[covered]).sum())
+                # the reference rasterizer: Mesa's clipper reproduced too (coverage as well)
+                ref = reference_stored(clip, reversed_z, clear)
+                name = "glshade.reference.raster (clipper too; + coverage mismatches)"
+                mism[name] = mism.get(name, 0) + int((ref != stored).sum())
                 # the same through a u_mvp vertex stage (glshade's mesh.vert arithmetic)
                 mvp = np.eye(4) + rng.normal(0, 0.3, (4, 4))
                 mvp[3] = [0.05, -0.03, 0.4, 2.0] + rng.normal(0, 0.02, 4)

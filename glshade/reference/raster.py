@@ -10,14 +10,11 @@
 * glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so window row y is image row y
   (row 0 = top) and front faces are *clockwise* in window coordinates -- counter-clockwise in
   the image; a "bottom" edge in window coordinates is a top edge in the image;
-* triangles clipped against the near and far planes in clip space (-w <= z <= w, or
-  0 <= z <= w with ZERO_TO_ONE); perspective-correct barycentrics from the unsnapped window
-  coordinates;
+* perspective-correct barycentrics from the unsnapped window coordinates;
+* triangles clipped as Mesa's clipper does for llvmpipe (:mod:`~glshade.reference.clipper`:
+  all six planes, no guard band, float32, emitted as a fan);
 * depth from llvmpipe's float32 plane equation, bit for bit (:mod:`~glshade.reference.zplane`)
-  for every triangle that GL draws unclipped (all three vertices inside the clip volume:
-  llvmpipe clips against x and y too, it has no guard band); a triangle GL clips gets new
-  vertices from Mesa's clipper, which is not reproduced, so its depth may differ from GL's by
-  a few stored steps (``Fragments.exact`` is False);
+  (``Fragments.exact`` is False only where a degenerate triangle has no finite plane);
 * the depth test: standard depth stores 24-bit units and passes ``less``; reversed-Z stores
   float32 and passes ``greater``.  Either way, at equal stored depth the first drawn wins.
 
@@ -30,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glshade.reference import zplane
+from glshade.reference import clipper, zplane
 
 SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
@@ -44,7 +41,7 @@ class Fragments:
     pixel: (K,) int64 row-major index (row 0 = top).  face: (K,) int64 original face index.
     bary: (K, 3) float64 perspective-correct barycentrics of the original face's vertices.
     z: (K,) float64 window depth (a float32 value: llvmpipe's plane equation at the pixel).
-    exact: (K,) bool, ``z`` is GL's bit for bit (the triangle is not clipped by GL).
+    exact: (K,) bool, ``z`` is GL's bit for bit (False only without a finite depth plane).
     front: (K,) bool, counter-clockwise in the image.
     near_edge: (K,) bool, the centre lies within 1/256 px of one of the triangle's edges.
     miss_pixel, miss_z: (M,) samples just *outside* a triangle (within 1/256 px of an edge).
@@ -68,14 +65,12 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
     """Fragments of triangles ``faces`` (F, 3) over vertices with clip coordinates (V, 4);
     ``cull`` "back" / "front" drops clockwise / counter-clockwise triangles as GL does;
     ``depth`` is the camera's depth mode ("reversed": ZERO_TO_ONE clip volume and window z)."""
-    # 1. Clip against the near and far planes (new triangles keep weights to their face).
+    # 1. Clip as Mesa's clipper does (new triangles keep weights to their face); window
+    #    coordinates in float32, as llvmpipe computes them.
     zero_to_one = depth == "reversed"
-    gl_clips = clipped_by_gl(clip[faces], zero_to_one)
-    tri_clip, weights, face_id = clip_triangles(clip[faces], zero_to_one)
     width, height = size
-    # 2. Window coordinates in float32, as llvmpipe computes them.
-    win = window_coordinates(tri_clip, width, height, zero_to_one)
-    exact = ~gl_clips[face_id]
+    tri_clip, win, weights, face_id = clip_triangles(clip[faces], (width, height), zero_to_one)
+    exact = np.ones(len(face_id), dtype=bool)   # but for degenerate planes (below)
     # 3. Rasterise in chunks of about _CHUNK_CANDIDATES candidate pixels (bounded memory).
     parts = [_raster_chunk(win, tri_clip[..., 3], weights, face_id, exact, sl, width, height,
                            cull)
@@ -96,68 +91,26 @@ def window_coordinates(tri_clip: np.ndarray, width: int, height: int,
     return zplane.window_from_clip(tri_clip, width, height, zero_to_one)
 
 
-def clipped_by_gl(tri: np.ndarray, zero_to_one: bool = False) -> np.ndarray:
-    """(F,) bool: triangles (F, 3, 4) in clip coordinates that GL's clipper cuts, those with
-    a vertex outside -w <= x, y <= w, -w <= z <= w (0 <= z <= w if ``zero_to_one``).
-    llvmpipe has no guard band, so x and y count as well as near and far (measured:
-    scripts/llvmpipe_depth_probe.py)."""
-    x, y, z, w = (tri[..., i] for i in range(4))
-    low = 0.0 if zero_to_one else -1.0
-    out = (np.abs(x) > w) | (np.abs(y) > w) | (z > w) | (z < low * w)
-    return out.any(axis=1)
+def clip_triangles(tri: np.ndarray, size: tuple[int, int], zero_to_one: bool = False):
+    """Clip (F, 3, 4) triangles in clip coordinates as Mesa's clipper does for llvmpipe
+    (:mod:`glshade.reference.clipper`: every plane of the view volume, no guard band).
 
-
-def clip_triangles(tri: np.ndarray, zero_to_one: bool = False):
-    """Clip (F, 3, 4) triangles against the planes z >= -w (z >= 0 if ``zero_to_one``) and
-    z <= w: near and far, or far and near under reversed-Z.
-
-    Returns (T, 3, 4) clip coordinates, (T, 3, 3) barycentric weights of each new vertex with
-    respect to its original face, and (T,) original face indices.  Winding is preserved.
+    Returns (T, 3, 4) clip coordinates (float64 holding float32 values), (T, 3, 3) float32
+    window coordinates (the vertex stage's for kept vertices, the clipper's for new ones),
+    (T, 3, 3) barycentric weights of each vertex with respect to its original face and (T,)
+    original face indices.  Unclipped triangles come first, in order; vertex order is GL's.
     """
-    weights = np.broadcast_to(np.eye(3), (len(tri), 3, 3)).copy()
-    face = np.arange(len(tri))
-    low = 0.0 if zero_to_one else 1.0
-    for w_sign, z_sign in ((low, 1.0), (1.0, -1.0)):  # low * w + z >= 0; w - z >= 0
-        dist = w_sign * tri[..., 3] + z_sign * tri[..., 2]
-        tri, weights, face = _clip_plane(tri, weights, face, dist)
-    return tri, weights, face
-
-
-def _clip_plane(tri, weights, face, dist):
-    inside = dist >= 0
-    n_in = inside.sum(axis=1)
-    keep = n_in == 3
-    out_t, out_w, out_f = [tri[keep]], [weights[keep]], [face[keep]]
-    for count in (1, 2):
-        sel = np.nonzero(n_in == count)[0]
-        if len(sel) == 0:
-            continue
-        # rotate so the odd one out (the single inside or single outside vertex) comes first
-        odd = np.argmax(inside[sel] if count == 1 else ~inside[sel], axis=1)
-        order = (odd[:, None] + np.arange(3)) % 3
-        t = np.take_along_axis(tri[sel], order[..., None], axis=1)
-        w = np.take_along_axis(weights[sel], order[..., None], axis=1)
-        d = np.take_along_axis(dist[sel], order, axis=1)
-
-        (p01, w01), (p20, w20) = _edge_cut(t, w, d, 0, 1), _edge_cut(t, w, d, 0, 2)
-        if count == 1:   # a inside: (a, ab, ac)
-            out_t.append(np.stack([t[:, 0], p01, p20], 1))
-            out_w.append(np.stack([w[:, 0], w01, w20], 1))
-            out_f.append(face[sel])
-        else:            # a outside: (ab, b, c) and (ab, c, ca)
-            out_t += [np.stack([p01, t[:, 1], t[:, 2]], 1), np.stack([p01, t[:, 2], p20], 1)]
-            out_w += [np.stack([w01, w[:, 1], w[:, 2]], 1), np.stack([w01, w[:, 2], w20], 1)]
-            out_f += [face[sel], face[sel]]
-    return np.concatenate(out_t), np.concatenate(out_w), np.concatenate(out_f)
-
-
-def _edge_cut(t: np.ndarray, w: np.ndarray, d: np.ndarray, i: int,
-              j: int) -> tuple[np.ndarray, np.ndarray]:
-    """Where edge i -> j of each clipped triangle meets the plane: the point (K, 4) and its
-    barycentric weights (K, 3), from the corners ``t``, weights ``w`` and plane distances
-    ``d`` (K, 3)."""
-    s = (d[:, i] / (d[:, i] - d[:, j]))[:, None]
-    return t[:, i] + s * (t[:, j] - t[:, i]), w[:, i] + s * (w[:, j] - w[:, i])
+    width, height = size
+    masks, gone = clipper.clip_masks(tri, zero_to_one)
+    keep = np.nonzero(masks == 0)[0]
+    parts = [(tri[keep], window_coordinates(tri[keep], width, height, zero_to_one),
+              np.broadcast_to(np.eye(3), (len(keep), 3, 3)), keep)]
+    for f in np.nonzero((masks != 0) & ~gone)[0]:   # one by one: they straddle the volume
+        c = tri[f].astype(np.float32)
+        w = window_coordinates(c[None], width, height, zero_to_one)[0]
+        for ct, wt, bt in clipper.clip_triangle(c, w, int(masks[f]), size, zero_to_one):
+            parts.append((ct[None].astype(np.float64), wt[None], bt[None], np.array([f])))
+    return tuple(np.concatenate(arrays) for arrays in zip(*parts, strict=True))
 
 
 def _pixel_ranges(fixed_min, fixed_max, limit):
@@ -298,7 +251,8 @@ def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
     """Resolve the depth test of the camera's ``depth`` mode over fragments (K,).
 
     Fragments are drawn in ``order`` (ascending); at equal stored depth the first drawn wins
-    (both ``less`` and ``greater`` are strict), as in GL.
+    (both ``less`` and ``greater`` are strict), as in GL, and a fragment whose stored depth
+    equals the cleared value (the far plane) is not drawn.
 
     Parameters
     ----------
@@ -319,9 +273,9 @@ def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
         Each winner's runner-up where the two lie within :data:`TIE_STEPS` stored depth steps
         of each other (z-fighting), else -1.
     ambiguous : (W,) numpy.ndarray of bool
-        Winners whose close runner-up (above) is not exact, or that are not exact themselves:
-        GL clipped the triangle and may store its depth a few steps differently, so it may
-        keep the other fragment.  Between exact fragments the reference keeps GL's.
+        Winners whose close runner-up (above) is not exact, or that are not exact themselves
+        (a degenerate triangle's depth is only estimated), so GL may keep the other fragment.
+        Between exact fragments the reference keeps GL's.
     """
     exact = np.ones(len(z_window), dtype=bool) if exact is None else np.asarray(exact, bool)
     key = depth_key(z_window, depth, exact)
@@ -337,15 +291,15 @@ def resolve_depth(z_window: np.ndarray, pixel: np.ndarray, order: np.ndarray,
     runner[np.nonzero(has_second)[0][close]] = b[close]
     ambiguous = np.zeros(len(winners), dtype=bool)
     ambiguous[np.nonzero(has_second)[0][close]] = ~(exact[a] & exact[b])[close]
-    return idx[first], runner, ambiguous
+    # a fragment no nearer than the cleared buffer (at the far plane) fails the test too
+    drawn = key[idx[first]] < depth_key(np.array([clear_depth(depth)]), depth)[0]
+    return idx[first][drawn], runner[drawn], ambiguous[drawn]
 
 
 #: stored depth steps (24-bit units, or float32 ulps under reversed-Z) within which two
-#: fragments z-fight (the DepthWarning), and within which a fragment of a triangle that GL
-#: clips may be stored the other way round by GL (ambiguous): Mesa's clipper makes new
-#: vertices the reference does not reproduce; their planes were measured up to 2 steps from
-#: GL's on steep depth slopes, 3 removed every mismatch (tests/reference/test_depth_ties.py).
-#: Unclipped triangles are reproduced bit for bit: no band at all.
+#: fragments z-fight (the DepthWarning: which one shows is decided by float32 rounding), and
+#: within which an inexact fragment (no finite depth plane) leaves a pixel ambiguous.  Exact
+#: fragments -- every other one -- resolve as in GL whatever their separation.
 TIE_STEPS = 3
 
 

@@ -146,7 +146,7 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray,
                     ambiguous: int = 0) -> None:
     """One DepthWarning naming the meshes (draw indices ``first`` and ``second`` per tied
     pixel) whose nearest fragments lie within TIE_STEPS depth steps (z-fighting), with the
-    fixes; ``ambiguous`` of those pixels are marked so (GL clipped a triangle there)."""
+    fixes; ``ambiguous`` of those pixels are marked so (a fragment without exact depth)."""
     if len(first) == 0:
         return
     names = [d.mesh.name for d in plan.draws]
@@ -158,7 +158,7 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray,
     more = f" (and {len(pairs) - 3} more pairs)" if len(pairs) > 3 else ""
     fix = "bring the far plane nearer or raise near" + (
         "" if camera.depth == "reversed" else ", or use Camera(depth=\"reversed\")")
-    marked = (f"; {ambiguous:,} of them, on triangles GL clips, are marked ambiguous"
+    marked = (f"; {ambiguous:,} of them, with no exact depth, are marked ambiguous"
               if ambiguous else "")
     warn_at_caller(f"z-fighting: {len(first):,} pixels where {said}{more} lie within "
                    f"{TIE_STEPS} depth steps of each other (which one shows is decided by "

@@ -1,16 +1,18 @@
-"""The facts glshade.reference.zplane states about llvmpipe's depth, checked against GL's own
-depth buffer: random triangles inside the view (GL clips none), drawn one at a time through
-glshade's vertex arithmetic (``u_mvp * vec4(p, 1.0)``), store exactly the 24-bit units and
-float32 values zplane computes at every covered pixel; the plausible alternatives do not.
+"""The facts glshade.reference.zplane and glshade.reference.clipper state about llvmpipe's
+depth, checked against GL's own depth buffer: random triangles inside the view, drawn one at a
+time through glshade's vertex arithmetic (``u_mvp * vec4(p, 1.0)``), store exactly the 24-bit
+units and float32 values zplane computes at every covered pixel, and the plausible
+alternatives do not; triangles GL clips store what the reference rasterizer computes.
 (scripts/llvmpipe_depth_probe.py is the longer version, with every variant it rules out.)"""
 import numpy as np
 import pytest
 
 from glshade.gl.clip_control import depth_test
 from glshade.gl.target import RenderTarget
-from glshade.reference import zplane
+from glshade.reference import raster, zplane
 
 SIZE = 32
+PASS = "#version 330 core\nin vec4 in_clip;\nvoid main() { gl_Position = in_clip; }\n"
 VERT = ("#version 330 core\nuniform mat4 u_mvp;\nin vec3 in_position;\n"
         "void main() { gl_Position = u_mvp * vec4(in_position, 1.0); }\n")
 FRAG = "#version 330 core\nout vec4 f;\nvoid main() { f = vec4(1.0); }\n"
@@ -84,6 +86,51 @@ def measure(ctx, reversed_z):
             obj.release()
         target.release()
     return counts, covered
+
+
+@pytest.mark.parametrize("depth", ["standard", "reversed"])
+def test_clipped_triangles_store_what_the_reference_stores(make_renderer, depth):
+    """Triangles reaching past every plane of the view volume: GL clips them (Mesa's clipper,
+    no guard band) and stores, pixel for pixel, the coverage and depth the reference
+    rasterizer computes with glshade.reference.clipper."""
+    renderer = make_renderer((SIZE, SIZE))
+    reversed_z = depth == "reversed"
+    clear = 0.0 if reversed_z else float(zplane.UNORM24_MAX)
+    rng = np.random.default_rng(5)
+    covered = clipped = mismatched = 0
+    with renderer.lock, renderer.ctx as ctx:
+        prog = ctx.program(vertex_shader=PASS, fragment_shader=FRAG)
+        target = RenderTarget(ctx, (SIZE, SIZE), 1, "f4", depth)
+        vbo = ctx.buffer(reserve=48)
+        vao = ctx.vertex_array(prog, [(vbo, "4f", "in_clip")])
+        try:
+            for _ in range(60):
+                ndc = rng.uniform(-1.6, 1.6, (3, 3))
+                ndc[:, 2] = rng.uniform(-0.4 if reversed_z else -1.4, 1.4, 3)
+                w = rng.uniform(0.3, 5.0, (3, 1))
+                clip = np.hstack([ndc * w, w]).astype(np.float32)
+                vbo.write(clip.tobytes())
+                target.begin((0, 0, 0))
+                with depth_test(ctx, reversed_z):
+                    vao.render()
+                ctx.finish()
+                stored = target.read_depth().astype(np.float64)
+                if not reversed_z:
+                    stored = np.rint(stored * zplane.UNORM24_MAX)
+                frags = raster.rasterize(clip.astype(np.float64), np.array([[0, 1, 2]]),
+                                         (SIZE, SIZE), "none", depth)
+                want = np.full(SIZE * SIZE, clear)
+                want[frags.pixel] = np.clip(frags.z, 0, 1) if reversed_z else \
+                    raster.depth_units(frags.z)
+                covered += int((stored != clear).sum())
+                clipped += int(np.abs(ndc).max() > 1)
+                mismatched += int((want.reshape(SIZE, SIZE) != stored).sum())
+        finally:
+            for obj in (vao, vbo, prog):
+                obj.release()
+            target.release()
+    assert clipped > 40 and covered > 5000, (clipped, covered)
+    assert mismatched == 0, (mismatched, covered)
 
 
 def test_unorm24_rounds_to_nearest_even():

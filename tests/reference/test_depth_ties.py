@@ -1,8 +1,8 @@
 """Depth ties: coincident and near-coincident surfaces resolve identically in GL and the
-reference, pixel for pixel, because the reference computes and stores window depth as
-llvmpipe does (glshade.reference.zplane).  Only where GL clips a triangle (its clipper's new
-vertices are not reproduced) are fragments within raster.TIE_STEPS depth steps ambiguous.
-Close surfaces z-fight either way: a DepthWarning names the meshes.
+reference, pixel for pixel, because the reference clips triangles as Mesa does and computes
+and stores window depth as llvmpipe does (glshade.reference.clipper, glshade.reference.zplane):
+no pixel is ambiguous by depth.  Surfaces within raster.TIE_STEPS depth steps of each other
+z-fight (which one shows is decided by float32 rounding): a DepthWarning names the meshes.
 
 Two quads, red and green, ``k`` depth steps apart (green nearer), in both depth modes, both
 projections, facing the camera or tilted (a steep depth slope), with the same or the opposite
@@ -84,20 +84,25 @@ def test_layers_resolve_identically(small, depth, k, tilt, flip, projection):
         assert np.all(gl.color[inside] == np.float32([0, 1, 0]))
 
 
+@pytest.mark.parametrize("tilt", [0.0, 0.7])
+@pytest.mark.parametrize("k", [0, 1, 2])
 @pytest.mark.parametrize("depth", ["standard", "reversed"])
-def test_clipped_layers_are_ambiguous_where_they_tie(small, depth):
-    """Quads larger than the view: GL clips them (llvmpipe has no guard band) and its clipper's
-    vertices are not reproduced, so coincident ones are ambiguous where they tie, and the
-    warning says so; GL still matches everywhere else."""
-    scene = layers(0, depth, 0.7)
+def test_clipped_layers_resolve_identically(small, depth, k, tilt):
+    """Quads larger than the view: GL clips them at the sides (llvmpipe has no guard band);
+    the reference clips them as Mesa's clipper does, so the same surface shows at every pixel
+    and none is ambiguous by depth."""
+    scene = layers(k, depth, tilt)
     scene = scene.replace(meshes=[gs.Mesh(m.positions * [3, 3, 1], m.faces, material=m.material,
                                           model_matrix=m.model_matrix, name=m.name)
                                   for m in scene.meshes])
     gl, ref, ties = render_both(small, scene)
     gs.assert_close(gl, ref)
     assert ref.mask.mean() > 0.9               # the quads overflow the view
-    assert ref.ambiguous.sum() > 0.8 * ref.mask.sum()
-    assert len(ties) == 1 and "marked ambiguous" in ties[0], ties
+    assert same_winner(gl, ref) == 0
+    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum(), int(ref.ambiguous.sum())
+    if k == 0:
+        assert len(ties) == 1 and "'red' and 'green'" in ties[0], ties
+        assert "marked ambiguous" not in ties[0]
 
 
 @pytest.mark.parametrize("depth", ["standard", "reversed"])
