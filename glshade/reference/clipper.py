@@ -81,8 +81,9 @@ def clip_triangle(clip: np.ndarray, win: np.ndarray, mask: int, size: tuple[int,
 
     def interp(t, out, inn):
         c = (out[0] + F32(t) * (inn[0] - out[0])).astype(F32)
-        oow = F32(F32(1.0) / c[3])
-        w = ((c[:3] * oow).astype(F32) * scale).astype(F32) + trans
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):   # w = 0: a
+            oow = F32(F32(1.0) / c[3])        # corner the next planes cut away, or dropped
+            w = ((c[:3] * oow).astype(F32) * scale).astype(F32) + trans
         return c, w.astype(F32), out[2] + float(t) * (inn[2] - out[2])
 
     while mask and len(poly) >= 3:
@@ -120,6 +121,7 @@ def clip_triangle(clip: np.ndarray, win: np.ndarray, mask: int, size: tuple[int,
     fan = []
     for i in range(2, len(poly)):
         vs = (poly[i - 1], poly[i], poly[0])
-        fan.append((np.stack([v[0] for v in vs]), np.stack([v[1] for v in vs]),
-                    np.stack([v[2] for v in vs])))
+        win_t = np.stack([v[1] for v in vs])
+        if np.isfinite(win_t).all():   # a vertex at w = 0 has no window position: nothing drawn
+            fan.append((np.stack([v[0] for v in vs]), win_t, np.stack([v[2] for v in vs])))
     return fan

@@ -77,12 +77,13 @@ def window_from_clip(clip: np.ndarray, width: int, height: int,
     viewport stage computes them: ``oow = 1 / w``, ``ndc = c * oow``, ``fma(ndc, scale,
     translate)`` (``zero_to_one``: glClipControl's ZERO_TO_ONE, z scale 1 and offset 0)."""
     c = np.asarray(clip).astype(F32)
-    oow = (F32(1.0) / c[..., 3:4]).astype(F32)
-    ndc = (c[..., :3] * oow).astype(F32)
     z_scale = 1.0 if zero_to_one else 0.5
     scale = np.array([width / 2, height / 2, z_scale], dtype=F32)
     offset = np.array([width / 2, height / 2, 1.0 - z_scale], dtype=F32)
-    return fma32(ndc, scale, offset)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):   # w = 0: clipped
+        oow = (F32(1.0) / c[..., 3:4]).astype(F32)
+        ndc = (c[..., :3] * oow).astype(F32)
+        return fma32(ndc, scale, offset)
 
 
 def setup_order(win: np.ndarray) -> np.ndarray:
@@ -106,16 +107,17 @@ def plane(win: np.ndarray, order: str = "llvmpipe") -> tuple[np.ndarray, np.ndar
         w = np.take_along_axis(w, setup_order(w)[..., None], axis=1)
     (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = (w[:, i].T for i in range(3))
     half = F32(0.5)
-    x0c, y0c = x0 - half, y0 - half
-    dx01, dy01 = x0 - x1, y0 - y1
-    dx20, dy20 = x2 - x0, y2 - y0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    # a degenerate triangle (zero area) gives a non-finite plane: callers check
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x0c, y0c = x0 - half, y0 - half
+        dx01, dy01 = x0 - x1, y0 - y1
+        dx20, dy20 = x2 - x0, y2 - y0
         ooa = F32(1.0) / (dx01 * dy20 - dy01 * dx20)
-    dx20o, dy20o, dx01o, dy01o = dx20 * ooa, dy20 * ooa, dx01 * ooa, dy01 * ooa
-    da01, da20 = z0 - z1, z2 - z0
-    dzdx = da01 * dy20o - da20 * dy01o
-    dzdy = da20 * dx01o - da01 * dx20o
-    a0 = z0 - (dzdx * x0c + dzdy * y0c)
+        dx20o, dy20o, dx01o, dy01o = dx20 * ooa, dy20 * ooa, dx01 * ooa, dy01 * ooa
+        da01, da20 = z0 - z1, z2 - z0
+        dzdx = da01 * dy20o - da20 * dy01o
+        dzdy = da20 * dx01o - da01 * dx20o
+        a0 = z0 - (dzdx * x0c + dzdy * y0c)
     return a0.astype(F32), dzdx.astype(F32), dzdy.astype(F32)
 
 
