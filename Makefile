@@ -16,7 +16,7 @@ SOURCES := pyproject.toml $(shell find glshade -name '*.py') $(wildcard glshade/
            $(wildcard shaders/*)
 PYTEST_ARGS ?=
 
-.PHONY: demo test bench fuzz system clean
+.PHONY: demo test docs bench fuzz system clean
 
 system:
 	@sh scripts/setup-system.sh $(PYTHON)
@@ -46,10 +46,25 @@ demo: $(CORE_STAMP)
 # lint (ruff), types (mypy), the import walls (pyproject.toml [tool.importlinter],
 # docs/architecture.md), then pytest; each is configured in pyproject.toml
 test: system $(STAMP)
-	$(VBIN)/ruff check glshade tests scripts
+	$(VBIN)/ruff check glshade tests scripts docs/tutorials
 	$(VBIN)/mypy
 	$(VBIN)/lint-imports --no-cache
 	GLSHADE_EXPECT_INSTALLED=1 $(VBIN)/pytest $(PYTEST_ARGS)
+
+# the documentation site (docs/README.md): the docs extra (mkdocs, Material, mkdocstrings) on
+# top of the test venv, the tutorials' scripts for their figures, then mkdocs build --strict
+# into build/site (a warning, broken link or anchor, or missing page fails it)
+DOCS_STAMP := $(VENV)/.glshade-docs
+$(DOCS_STAMP): $(STAMP)
+	$(VBIN)/python -m pip install --quiet ".[docs]"
+	$(VBIN)/python -m pip install --quiet --no-deps --force-reinstall .
+	touch $(DOCS_STAMP)
+
+docs: system $(DOCS_STAMP)
+	rm -rf build/docs-figures
+	$(VBIN)/python docs/tutorials/run.py --figures build/docs-figures/tutorials/figures
+	NO_MKDOCS_2_WARNING=1 $(VBIN)/mkdocs build --strict --clean
+	@echo "the site is in build/site/: open build/site/index.html"
 
 # the fuzzers of tests/fuzz/ (scene files, mesh files, manifests; the mesh and manifest fuzzers
 # run twice as many) and the GL-vs-reference property test, FUZZ_EXAMPLES random examples each

@@ -71,7 +71,7 @@ def sh_lm(k):
 
 
 def pmm_reduced(z, L):
-    """p[l][m] = P_l^m(z) / sin^m(theta) for 0 <= m <= l <= L, each (...,) (list of lists).
+    """``p[l][m] = P_l^m(z) / sin^m(theta)`` for 0 <= m <= l <= L, each (...,) (list of lists).
 
     Recurrences (normalised, no Condon-Shortley phase):
       p_mm     = sqrt(1/(4 pi) prod_{k=1}^m (2k+1)/(2k))

@@ -11,7 +11,8 @@ from glshade.model.brdf_aniso import node_directions
 
 @pytest.fixture(scope="module")
 def brushed():
-    """The README's brushed metal, L = 12 (fewer rays: the ringing is truncation, not noise)."""
+    """The documented brushed metal (docs/explanation/brdf.md), L = 12 (fewer rays: the
+    ringing is truncation, not noise)."""
     return gonio.simulate(micro.BrushedMetal(depth=0.25), L=12, rays=60_000, seed=0)
 
 
@@ -85,10 +86,12 @@ def test_tables_are_the_baked_function(brushed):
     assert not np.array_equal(iso.to_brdf_table().values, iso.to_brdf_table("none").values)
 
 
-def readme_example():
-    """The README's brushed-metal Python block (the one that calls BrushedMetal)."""
+def documented_example():
+    """The brushed-metal Python block of docs/explanation/brdf.md (the one that calls
+    BrushedMetal)."""
     from pathlib import Path
-    text = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    text = (Path(__file__).resolve().parents[2] / "docs" / "explanation" / "brdf.md").read_text(
+        encoding="utf-8")
     blocks = [b.split("```", 1)[0] for b in text.split("```python\n")[1:]]
     (block,) = [b for b in blocks if "micro.BrushedMetal(depth=0.25)" in b]
     return block
@@ -101,16 +104,16 @@ def bright_runs(image, floor=0.05):
     return int(np.count_nonzero(np.diff((col > floor).astype(int)) == 1))
 
 
-def test_readme_brushed_metal_example_has_no_zebra_stripes(tmp_path, monkeypatch):
-    """The README example runs as written (fewer rays), writes its PNG, and its highlight is
+def test_documented_brushed_metal_example_has_no_zebra_stripes(tmp_path, monkeypatch):
+    """The documented example runs as written (fewer rays), writes its PNG, and its highlight is
     one streak: the raw series (window="none") draws bright and dark bands about it."""
     import dataclasses
 
     import glshade as gs
     monkeypatch.chdir(tmp_path)
-    code = readme_example().replace("rays=200_000", "rays=40_000")
+    code = documented_example().replace("rays=200_000", "rays=40_000")
     ns = {}
-    exec(compile(code, "README.md", "exec"), ns)
+    exec(compile(code, "docs/explanation/brdf.md", "exec"), ns)
     assert (tmp_path / "brushed-metal.png").stat().st_size > 5_000
     frame, scene = ns["frame"], ns["scene"]
     assert np.isfinite(frame.color).all() and frame.color.max() > 1.0

@@ -1,5 +1,5 @@
 """Scene files (no GL): TOML and JSON give the same scene, the examples in assets/ load,
-transforms / normals / presets mean what the README says, and a scene file reads nothing
+transforms / normals / presets mean what docs/scene-files.md says, and a scene file reads nothing
 but the files it names."""
 import json
 import math
@@ -210,14 +210,9 @@ def test_rotation_degrees_match_math():
     np.testing.assert_allclose(r @ [1, 0, 0, 0], [0, 1, 0, 0], atol=1e-15)
 
 
-def _readme_section(title: str) -> str:
-    text = (ASSETS.parent / "README.md").read_text()
-    return text.split(f"## {title}\n", 1)[1].split("\n## ", 1)[0]
-
-
-def test_readme_scene_file_examples_load(tmp_path):
-    """The complete TOML example and the inline JSON of the README's "Scene files"."""
-    section = _readme_section("Scene files")
+def test_documented_scene_file_examples_load(tmp_path):
+    """The complete TOML example and the inline JSON of docs/scene-files.md."""
+    section = (ASSETS.parent / "docs" / "scene-files.md").read_text()
     toml_text = section.split("```toml\n", 1)[1].split("```", 1)[0]
     (tmp_path / "knot.obj").write_bytes((ASSETS / "knot.obj").read_bytes())
     sf = load_scene(write(tmp_path, "example.toml", toml_text))

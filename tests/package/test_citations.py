@@ -17,8 +17,9 @@ PATH = re.compile(r"(?<![\w/.-])(?:docs|tests|glshade|scripts|shaders|assets)/[A
 NOT_IN_THE_REPOSITORY = {
     "tests/regressions/last-failure.json": "written by a failing property test, then renamed",
     "tests/regressions/fuzz/last-failure-KIND.json": "a pattern: KIND is the fuzzer's name",
-    "tests/test_torus.py": "the README's example of a user's own test file",
-    "tests/test_render_meshes.py": "the README's example of a user's own test file",
+    "tests/test_torus.py": "docs/pytest-plugin.md's example of a user's own test file",
+    "tests/test_render_meshes.py": "PyTorch3D's script that made its reference images "
+                                   "(tests/data/pytorch3d/README.md)",
     "tests/__baselines__/test_torus/test_torus.png": "the baseline that example writes",
 }
 UNOPENABLE = re.compile(r"DESIGN(?:\.md| section| §)|(?<![A-Za-z])research/|turn\d-notes|"

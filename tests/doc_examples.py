@@ -1,0 +1,144 @@
+"""The runnable examples of README.md and docs/: fenced ``python`` and ``sh`` blocks.
+
+A page's ``python`` blocks run in order in one namespace (as a reader pastes them into one
+session) and its ``sh`` blocks line by line, in a scratch folder holding a copy of
+``assets/``, with the venv's ``glshade`` first on PATH.  A block that cannot run here says why
+in an HTML comment just above it (``<!-- not run: needs two machines -->``); ``text``,
+``console`` and ``json`` blocks are transcripts and data, never run.  A shell line whose
+comment says ``exit N`` must exit N; every other line must exit 0.  A ``python`` block that
+defines ``test_`` functions is a test file of the reader's: it is saved next to a copy of
+``assets/torus.toml`` (the scene such examples use) and run by pytest twice, with
+``--glshade-update`` (writing its baselines) and without (comparing with them).
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RUN = ("python", "sh")
+_FENCE = re.compile(r"^```(\S*)")
+_NOT_RUN = re.compile(r"<!--\s*not run:\s*(.+?)\s*-->")
+_EXIT = re.compile(r"#.*\bexit (\d+)\b")
+# generated reports (make bench writes them): their blocks are records, not examples
+GENERATED = ("docs/bench/", "docs/brdf/")
+
+
+@dataclass
+class Block:
+    path: str
+    line: int          # 1-based line of the opening fence
+    lang: str
+    code: str
+    not_run: str | None
+
+
+def blocks(path: Path) -> list[Block]:
+    """Every fenced block of ``path`` (a Markdown file)."""
+    out: list[Block] = []
+    lines = path.read_text(encoding="utf-8").split("\n")
+    i = 0
+    while i < len(lines):
+        m = _FENCE.match(lines[i])
+        if not m:
+            i += 1
+            continue
+        start, lang = i, m.group(1).split("{")[0].lower()
+        j = i + 1
+        while j < len(lines) and not lines[j].startswith("```"):
+            j += 1
+        before = next((ln for ln in reversed(lines[:start]) if ln.strip()), "")
+        skip = _NOT_RUN.search(before)
+        out.append(Block(str(path.relative_to(ROOT)), start + 1, lang, "\n".join(lines[i + 1:j])
+                         + "\n", skip.group(1) if skip else None))
+        i = j + 1
+    return out
+
+
+def runnable(path: Path) -> list[Block]:
+    return [b for b in blocks(path) if b.lang in RUN and b.not_run is None]
+
+
+def pages() -> list[Path]:
+    """README.md and every page under docs/ but the generated reports."""
+    found = [ROOT / "README.md"] + sorted((ROOT / "docs").rglob("*.md"))
+    return [p for p in found if not str(p.relative_to(ROOT)).startswith(GENERATED)]
+
+
+def scratch(tmp: Path) -> Path:
+    """A folder with a copy of assets/, where examples run."""
+    shutil.copytree(ROOT / "assets", tmp / "assets")
+    return tmp
+
+
+def environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def shell_commands(code: str) -> list[str]:
+    """The commands of a shell block: one per line, backslash continuations joined."""
+    out, cur = [], ""
+    for line in code.split("\n"):
+        if line.rstrip().endswith("\\"):
+            cur += line.rstrip()[:-1] + " "
+            continue
+        cur += line
+        if cur.strip() and not cur.strip().startswith("#"):
+            out.append(cur)
+        cur = ""
+    return out
+
+
+def run_sh(block: Block, cwd: Path, timeout: float = 120) -> None:
+    for command in shell_commands(block.code):
+        m = _EXIT.search(command)
+        want = int(m.group(1)) if m else 0
+        done = subprocess.run(command, shell=True, cwd=cwd, env=environment(),
+                              capture_output=True, text=True, timeout=timeout)
+        assert done.returncode == want, (
+            f"{block.path}:{block.line}: `{command.strip()}` exited {done.returncode}, "
+            f"not {want}\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
+
+
+def is_test_file(block: Block) -> bool:
+    return block.lang == "python" and re.search(r"^def test_", block.code, re.M) is not None
+
+
+def run_pytest(block: Block, cwd: Path, timeout: float = 300) -> None:
+    folder = cwd / f"tests_line{block.line}"
+    folder.mkdir()
+    shutil.copy(ROOT / "assets" / "torus.toml", folder / "torus.toml")
+    (folder / "test_example.py").write_text(block.code)
+    for extra in (["--glshade-update"], []):
+        done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                               *extra, folder.name], cwd=cwd, env=environment(),
+                              capture_output=True, text=True, timeout=timeout)
+        assert done.returncode == 0, (f"{block.path}:{block.line}: pytest {' '.join(extra)} "
+                                      f"exited {done.returncode}\n{done.stdout[-3000:]}")
+
+
+def run_python(block: Block, namespace: dict, cwd: Path) -> None:
+    old = Path.cwd()
+    os.chdir(cwd)
+    try:
+        exec(compile(block.code, f"{block.path}:{block.line}", "exec"), namespace)
+    finally:
+        os.chdir(old)
+
+
+def substituted(block: Block, substitutions: dict) -> Block:
+    """``block`` with the test's size-reducing replacements for it applied; each must match
+    (a stale replacement fails rather than silently running the full-size example)."""
+    code = block.code
+    for old, new in substitutions.get(block.path, ()):
+        if old in code:
+            code = code.replace(old, new)
+    return Block(block.path, block.line, block.lang, code, block.not_run)
