@@ -14,7 +14,7 @@ def main() -> None:
     """The tutorial; Dask starts its workers by importing this script again, so the work is
     done only under ``if __name__ == "__main__"``."""
     figures, small = tutorial_args.parse(__doc__)
-    VIEWS, SIZE = (6, 64) if small else (24, 160)
+    VIEWS, SIZE = (6, 64) if small else (18, 128)
 
     # --8<-- [start:manifest]
     import glshade as gs
@@ -48,7 +48,8 @@ def main() -> None:
     print(sidecar["status"], sidecar["sha256"][:12], sidecar["worker"])
     images = [np.asarray(Image.open(f"views/torus_{i:03d}{kind}.png").convert("RGB"))
               for kind in ("", "_gold") for i in range(VIEWS)]
-    rows = [np.concatenate(images[r * VIEWS:(r + 1) * VIEWS], axis=1) for r in range(2)]
+    columns = 6                            # plastic rows above, gold rows below
+    rows = [np.concatenate(images[i:i + columns], axis=1) for i in range(0, len(images), columns)]
     Image.fromarray(np.concatenate(rows, axis=0)).save(figures / "dask-contact-sheet.png")
     # --8<-- [end:sheet]
 
