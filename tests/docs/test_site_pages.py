@@ -97,3 +97,10 @@ def test_every_page_is_in_the_navigation():
     generated = {"reference/cli.md", "reference/scene-keys.md", "reference/pytest-options.md",
                  *api_pages.pages()}
     assert not listed - pages - generated, f"nav entries with no page: {listed - pages}"
+
+
+def test_no_page_links_to_what_the_site_leaves_out():
+    linking = [p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").rglob("*.md")
+               if re.search(r"\]\([^)]*README-section\.md", p.read_text(encoding="utf-8"))
+               and p.name != "README.md"]
+    assert not linking, f"pages linking to the fragments the site excludes: {linking}"
