@@ -13,8 +13,11 @@ baselines is the pixel-diff tutorial's part).
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -62,7 +65,11 @@ def blocks(path: Path) -> list[Block]:
 
 
 def runnable(path: Path) -> list[Block]:
-    return [b for b in blocks(path) if b.lang in RUN and b.not_run is None]
+    """The blocks of ``path`` that run: ``python`` and ``sh`` ones not marked "not run" and
+    not a tutorial's ``--8<--`` include of its script (tests/docs/test_tutorials.py runs
+    those scripts whole)."""
+    return [b for b in blocks(path) if b.lang in RUN and b.not_run is None
+            and not all(line.startswith("--8<--") for line in b.code.split("\n") if line)]
 
 
 def pages() -> list[Path]:
@@ -98,15 +105,51 @@ def shell_commands(code: str) -> list[str]:
     return out
 
 
+# glshade commands that run in this process (as ``glshade.cli.main.main(argv)``: no interpreter
+# start per line); batch starts worker processes and view a server, so they get a shell
+IN_PROCESS_EXCEPT = ("batch", "view")
+
+
+def _in_process(command: str) -> list[str] | None:
+    """The arguments of a plain ``glshade ...`` line (no pipes or redirections), else None."""
+    if re.search(r"[|&;<>$`]", command.split("#", 1)[0]):
+        return None
+    words = shlex.split(command, comments=True)
+    if len(words) >= 2 and words[0] == "glshade" and words[1] not in IN_PROCESS_EXCEPT:
+        return words[1:]
+    return None
+
+
+def _run_glshade(argv: list[str], cwd: Path) -> tuple[int, str]:
+    from glshade.cli.main import main
+
+    out = io.StringIO()
+    old = Path.cwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+            try:
+                code = main(argv)
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else 1
+    finally:
+        os.chdir(old)
+    return int(code or 0), out.getvalue()
+
+
 def run_sh(block: Block, cwd: Path, timeout: float = 120) -> None:
     for command in shell_commands(block.code):
         m = _EXIT.search(command)
         want = int(m.group(1)) if m else 0
-        done = subprocess.run(command, shell=True, cwd=cwd, env=environment(),
-                              capture_output=True, text=True, timeout=timeout)
-        assert done.returncode == want, (
-            f"{block.path}:{block.line}: `{command.strip()}` exited {done.returncode}, "
-            f"not {want}\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
+        argv = _in_process(command)
+        if argv is not None:
+            code, output = _run_glshade(argv, cwd)
+        else:
+            done = subprocess.run(command, shell=True, cwd=cwd, env=environment(),
+                                  capture_output=True, text=True, timeout=timeout)
+            code, output = done.returncode, done.stdout[-2000:] + "\n" + done.stderr[-2000:]
+        assert code == want, (f"{block.path}:{block.line}: `{command.strip()}` exited {code}, "
+                              f"not {want}\n{output[-4000:]}")
 
 
 def is_test_file(block: Block) -> bool:
