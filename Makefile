@@ -64,6 +64,7 @@ docs: system $(DOCS_STAMP)
 	rm -rf build/docs-figures
 	$(VBIN)/python docs/tutorials/run.py --figures build/docs-figures/tutorials/figures
 	NO_MKDOCS_2_WARNING=1 $(VBIN)/mkdocs build --strict --clean
+	$(VBIN)/python scripts/docsite/check_site.py build/site
 	@echo "the site is in build/site/: open build/site/index.html"
 
 # the fuzzers of tests/fuzz/ (scene files, mesh files, manifests; the mesh and manifest fuzzers

@@ -68,7 +68,12 @@ def package_page(package: str) -> str:
     lines = [f"# `{package}`", "", SUBPACKAGES[package][0].upper() + SUBPACKAGES[package][1:]
              + ".", ""]
     for module in modules(package):
-        lines += [f"::: {module}", "    options:", "      show_submodules: false", ""]
+        lines += [f"::: {module}", "    options:", "      show_submodules: false"]
+        exported = getattr(importlib.import_module(module), "__all__", None)
+        if exported is not None:     # every exported name, constants without docstrings too
+            lines += ["      show_if_no_docstring: true",
+                      "      members: [" + ", ".join(exported) + "]"]
+        lines.append("")
     return "\n".join(lines)
 
 

@@ -8,6 +8,7 @@
 * The tutorials' figures come from the tutorials' own scripts (``make docs`` runs
   ``docs/tutorials/run.py`` into ``build/docs-figures`` first); a page whose figure was not
   made links to a missing file, which ``mkdocs build --strict`` refuses.
+* Sphinx roles in docstrings (``:func:`x```) show as plain code.
 * A link from a page to a repository file outside ``docs/`` (``../../glshade/lighting.py``)
   is served as a copy of that file under ``_repo/``, so it works in the built site; a link to
   a file that does not exist is left alone for mkdocs to report.
@@ -89,3 +90,11 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
         return f"{m.group(1)}{Path(rel).as_posix()}{m.group(3)}"
 
     return _LINK.sub(rewrite, markdown)
+
+
+_ROLE = re.compile(r":(?:mod|func|class|meth|attr|data|obj|exc):(<code>)~?")
+
+
+def on_page_content(html: str, page, config, files) -> str:
+    """Docstrings cite names Sphinx-style (``:func:`read_merl```); show them as code."""
+    return _ROLE.sub(r"\1", html)
