@@ -161,9 +161,11 @@ def run_pytest(block: Block, cwd: Path, timeout: float = 300) -> None:
     folder.mkdir()
     shutil.copy(ROOT / "assets" / "torus.toml", folder / "torus.toml")
     (folder / "test_example.py").write_text(block.code)
+    # glshade's plugin alone: the test venv's other plugins (hypothesis: 1-3 s) add only time
+    env = dict(environment(), PYTEST_DISABLE_PLUGIN_AUTOLOAD="1")
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                           "--glshade-update", folder.name], cwd=cwd, env=environment(),
-                          capture_output=True, text=True, timeout=timeout)
+                           "-p", "glshade.testing.plugin", "--glshade-update", folder.name],
+                          cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, (f"{block.path}:{block.line}: pytest --glshade-update exited "
                                   f"{done.returncode}\n{done.stdout[-3000:]}")
     assert list(folder.rglob("__baselines__/*/*.png")), "the example wrote no baseline"

@@ -1,4 +1,5 @@
 """Tutorial: pixel-diff tests in CI (docs/tutorials/pixel-diff-ci.md)."""
+import os
 import shutil
 import subprocess
 import sys
@@ -11,9 +12,13 @@ ASSETS = Path(__file__).resolve().parents[2] / "assets"
 
 
 def pytest(*args: str) -> int:
-    """Run pytest in project/ as CI would, printing its report; returns its exit status."""
+    """Run pytest in project/ as CI would, printing its report; returns its exit status.
+    Only glshade's plugin is loaded: the project needs no other, and the other plugins of
+    glshade's own test environment (hypothesis, xdist, ...) would only add start-up time."""
+    env = dict(os.environ, PYTEST_DISABLE_PLUGIN_AUTOLOAD="1")
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                           *args], cwd="project", capture_output=True, text=True)
+                           "-p", "glshade.testing.plugin", *args], cwd="project", env=env,
+                          capture_output=True, text=True)
     print(done.stdout[-1500:], done.stderr[-500:], sep="")
     return done.returncode
 
