@@ -141,9 +141,11 @@ class CoverageFromAlpha:
 
 
 class DepthFromWindow:
-    """Depth not converted yet: GL window depth (H, W) float32 and ``to_eye`` (window depth ->
-    eye distance, float64), applied on first access of ``frame.depth`` (uncovered: +inf).
-    A frame asked for depth pays only the readback until someone reads it."""
+    """Depth not converted yet: the depth buffer's readback ``window`` (H, W) -- float32
+    window depth, or the 24-bit buffer's uint32 GL_UNSIGNED_INT readback -- and ``to_eye``
+    (that readback -> eye distance, float64), applied on first access of ``frame.depth``
+    (uncovered: +inf).  A frame asked for depth pays only the readback until someone reads
+    it."""
 
     def __init__(self, window: np.ndarray, to_eye: Callable[[np.ndarray], np.ndarray]):
         self.window, self.to_eye = window, to_eye

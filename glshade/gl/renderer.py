@@ -26,7 +26,7 @@ from glshade.gl.programs import (
     uniform_values,
     write_uniforms,
 )
-from glshade.gl.target import RenderTarget, target_format
+from glshade.gl.target import RenderTarget, target_format, window_depth_from_native
 from glshade.gl.upload import MeshBuffers, face_orders
 from glshade.model.camera import DEPTH_MODES
 from glshade.model.errors import ClosedError, SceneError
@@ -68,6 +68,12 @@ class _CachedFrame(NamedTuple):
     plan_key: tuple[Any, ...]
     plan: DrawPlan
     prepared: tuple[PreparedDraw, ...]
+
+
+def _eye_depth(native: np.ndarray, camera) -> np.ndarray:
+    """Eye depth (H, W) float64 from the depth buffer's native readback (converted on first
+    use of ``frame.depth``: the readback is all a frame asked for depth pays)."""
+    return view_depth_from_window(window_depth_from_native(native), camera)
 
 
 def check_samples(samples, max_samples: int) -> int:
@@ -360,8 +366,8 @@ class Renderer:
                       light_lists=plan.light_lists)
         t2 = time.perf_counter()
         if options.depth:  # read now (the next frame overwrites it), convert on first use
-            frame.depth = DepthFromWindow(target.read_depth(),
-                                          partial(view_depth_from_window, camera=scene.camera))
+            frame.depth = DepthFromWindow(target.read_depth_native(),
+                                          partial(_eye_depth, camera=scene.camera))
         frame.timings = {"draw_ms": 1e3 * (t1 - t0), "readback_ms": 1e3 * (t2 - t1),
                          "depth_ms": 1e3 * (time.perf_counter() - t2)}
         return frame

@@ -92,10 +92,21 @@ class RenderTarget:
 
     def read_depth(self) -> np.ndarray:
         """(H, W) float32 window depth in [0, 1], row 0 = top, in a new array."""
+        return window_depth_from_native(self.read_depth_native())
+
+    def read_depth_native(self) -> np.ndarray:
+        """(H, W) depth as the buffer stores it, row 0 = top, in a new array: uint32 for the
+        24-bit buffer (GL_UNSIGNED_INT: z24 in the top 24 bits; llvmpipe reads it in about
+        half the time of GL_FLOAT, which converts every pixel), float32 window depth for
+        reversed-Z.  :func:`window_depth_from_native` gives the float32 window depth."""
         w, h = self.size
-        z = np.empty((h, w), dtype=np.float32)
-        self.fbo.read_into(z, components=1, attachment=-1, dtype="f4")
-        return z
+        if self.depth == "reversed":
+            z = np.empty((h, w), dtype=np.float32)
+            self.fbo.read_into(z, components=1, attachment=-1, dtype="f4")
+            return z
+        raw = np.empty((h, w), dtype=np.uint32)
+        self.fbo.read_into(raw, components=1, attachment=-1, dtype="u4")
+        return raw
 
     def depth_formats(self) -> tuple[int, ...]:
         """GL's internal format of the depth texture (and of the MSAA depth renderbuffer)."""
@@ -122,3 +133,21 @@ def target_format(dtype: str, srgb: bool) -> str:
     if not check_frame_dtype(dtype, srgb):
         return "f4"
     return "srgb8" if srgb else "u1"
+
+
+Z24_MAX = np.float32(0xFFFFFF)
+
+
+def window_depth_from_native(z: np.ndarray) -> np.ndarray:
+    """Float32 window depth (H, W) in [0, 1] from :meth:`RenderTarget.read_depth_native`.
+
+    A uint32 readback of the 24-bit buffer gives float32(z24) / float32(2^24 - 1), which is
+    what GL's own GL_FLOAT readback returns for every one of the 2^24 values (checked on
+    llvmpipe, tests/gl/test_depth_readback.py); float32 input is returned as is.
+    """
+    if z.dtype == np.float32:
+        return z
+    window = np.right_shift(z, 8).astype(np.float32)
+    window /= Z24_MAX
+    return window
+

@@ -147,6 +147,7 @@ def test_gl_unorm8_conversion_is_quantize_on_a_dense_sweep(renderer):
 
 def test_depth_is_read_with_the_frame_and_converted_on_first_access(renderer):
     from glshade.frame import DepthFromWindow
+    from glshade.gl.target import window_depth_from_native
     from glshade.plan.transforms import view_depth_from_window
 
     sc = scene()
@@ -154,7 +155,8 @@ def test_depth_is_read_with_the_frame_and_converted_on_first_access(renderer):
     pending = frame.__dict__["_depth"]
     assert isinstance(pending, DepthFromWindow)         # nothing converted yet
     renderer.render(sc.replace(camera=helpers.camera("orthographic")), depth=True)
-    want = np.where(frame.mask, view_depth_from_window(pending.window, sc.camera), np.inf)
+    window = window_depth_from_native(pending.window)    # the 24-bit buffer's uint32 readback
+    want = np.where(frame.mask, view_depth_from_window(window, sc.camera), np.inf)
     depth = frame.depth                                  # converts now, from its own readback
     assert depth.dtype == np.float32 and frame.depth is depth
     np.testing.assert_array_equal(depth, want.astype(np.float32))
