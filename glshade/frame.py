@@ -181,6 +181,31 @@ class _ResolvedOnRead(Generic[Given, Stored]):
         frame.__dict__[self.slot] = value
 
 
+def packed_rgb(color: np.ndarray) -> np.ndarray:
+    """(H, W, 3) C-contiguous levels of ``color`` ((H, W, 3)): itself if contiguous; the RGB
+    view of an (H, W, 4) readback (an 8-bit frame's colour) gathered with one ``np.take``
+    per frame (about 3x faster than NumPy's strided copy, measured at 512² and 1024²); any
+    other array copied.  The same values in every case."""
+    base = color.base
+    if color.flags.c_contiguous:
+        return color
+    h, w = color.shape[:2]
+    if not (isinstance(base, np.ndarray) and base.shape == (h, w, 4) and color.shape[2] == 3
+            and base.flags.c_contiguous and base.dtype == color.dtype
+            and color.strides == tuple(base.itemsize * k for k in (4 * w, 4, 1))
+            and color.__array_interface__["data"][0] == base.__array_interface__["data"][0]):
+        return np.ascontiguousarray(color)
+    rgb = np.take(base.reshape(h, 4 * w), _rgb_columns(w), axis=1)
+    return rgb.reshape(h, w, 3)
+
+
+@cache
+def _rgb_columns(w: int) -> np.ndarray:
+    """(3 W,) the byte columns of R, G, B in an RGBA row of ``w`` pixels."""
+    k = np.arange(3 * w, dtype=np.intp)
+    return (k // 3) * 4 + k % 3
+
+
 def _coverage(frame: Any, given: Any) -> np.ndarray:
     if isinstance(given, CoverageFromAlpha):
         return given.alpha > given.half
@@ -297,7 +322,7 @@ class Frame:
             have, want = ("sRGB", "linear") if self.srgb else ("linear", "sRGB")
             raise GlshadeError(f"srgb: this 8-bit frame holds {have} levels, {want} was asked "
                                f"for; render with srgb={srgb} (or dtype='float32')")
-        return np.ascontiguousarray(self.color)
+        return packed_rgb(self.color)
 
     def _levels(self, srgb: bool, bits: int) -> np.ndarray:
         if self.color.dtype == np.uint8 and bits != 8:

@@ -155,3 +155,36 @@ def test_glshade_render_takes_a_compression_option(tmp_path, capsys):
         main(["render", str(ASSETS / "torus.toml"), "-o", str(out), "--compression", "max"])
     assert "--compression: expected 'fast', 'small' or a level 0-9, got 'max'" in \
         capsys.readouterr().err
+
+
+def test_packed_rgb_gathers_the_rgb_of_an_rgba_readback_exactly():
+    """to_uint8 of an 8-bit frame packs the RGB view of its RGBA readback with one np.take;
+    the levels are NumPy's own strided copy's, for every way a view can reach it."""
+    from glshade.frame import packed_rgb
+
+    rng = np.random.default_rng(3)
+    for h, w in ((1, 1), (5, 7), (64, 48)):
+        rgba = rng.integers(0, 256, (h, w, 4), dtype=np.uint8)
+        views = [rgba[..., :3], rgba[::-1, :, :3], rgba[:, ::-1, :3], rgba[..., 1:],
+                 rgba[..., [2, 1, 0]], rgba[1:, 1:, :3], np.ascontiguousarray(rgba[..., :3]),
+                 rgba.astype(np.float32)[..., :3]]
+        for v in views:
+            got = packed_rgb(v)
+            assert got.flags.c_contiguous and got.shape == v.shape and got.dtype == v.dtype
+            np.testing.assert_array_equal(got, np.ascontiguousarray(v))
+        if h > 1:   # (1, 1, 3) counts as contiguous: returned as it is, as before
+            assert not np.shares_memory(packed_rgb(rgba[..., :3]), rgba)   # a copy
+    frame = Frame(color=rgba[..., :3], mask=np.ones((h, w), bool), shading="phong",
+                  backend="gl")
+    np.testing.assert_array_equal(frame.to_uint8(), rgba[..., :3])
+
+
+def test_8bit_render_saves_the_same_png_levels_through_the_packed_path(renderer, tmp_path):
+    sc = gs.Scene(meshes=[gs.icosphere(3)], lights=[gs.PointLight(position=(2, 2, 3))],
+                  camera=gs.Camera(eye=(0, 0, 3.2)))
+    for srgb in (False, True):
+        frame = renderer.render(sc, dtype="uint8", srgb=srgb)
+        assert not frame.color.flags.c_contiguous          # the RGB view of the readback
+        path = frame.save(tmp_path / f"s{srgb}.png", srgb=srgb)
+        with Image.open(path) as im:
+            np.testing.assert_array_equal(np.asarray(im), np.ascontiguousarray(frame.color))
