@@ -329,12 +329,20 @@ class Mesh:
     def origin(self) -> np.ndarray:
         """(3,) float64 object-space bounding-box centre; GPU positions are stored relative to
         it."""
-        return 0.5 * (self.positions.min(axis=0) + self.positions.max(axis=0))
+        lo, hi = self._bounds
+        return 0.5 * (lo + hi)
+
+    @cached_property
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """((3,), (3,)) float64 object-space minimum and maximum of the positions (one pass
+        each, shared by :attr:`origin` and :attr:`local_corners`)."""
+        return self.positions.min(axis=0), self.positions.max(axis=0)
 
     @cached_property
     def local_corners(self) -> np.ndarray:
         """(8, 3) corners of the bounding box in mesh-local coordinates (minus :attr:`origin`)."""
-        lo, hi = self.positions.min(axis=0) - self.origin, self.positions.max(axis=0) - self.origin
+        lo, hi = self._bounds
+        lo, hi = lo - self.origin, hi - self.origin
         return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
                          for z in (lo[2], hi[2])])
 
@@ -408,12 +416,13 @@ def used_vertices(faces: np.ndarray, n: int) -> np.ndarray:
 
 def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """(F, 3) float64 (v1 - v0) x (v2 - v0), written out per coordinate on contiguous
-    columns (np.cross, or the same on (F, 3) rows, is several times slower)."""
+    columns (np.cross, or the same on (F, 3) rows, is several times slower), gathered with
+    np.take (4x faster than fancy indexing: 11 vs 43 ms CPU for 327,680 faces)."""
     cols = np.ascontiguousarray(positions.T)
     corners = [np.ascontiguousarray(faces[:, k]) for k in range(3)]
-    p0 = [c[corners[0]] for c in cols]
-    a = [c[corners[1]] - o for c, o in zip(cols, p0, strict=True)]
-    b = [c[corners[2]] - o for c, o in zip(cols, p0, strict=True)]
+    p0 = [np.take(c, corners[0]) for c in cols]
+    a = [np.take(c, corners[1]) - o for c, o in zip(cols, p0, strict=True)]
+    b = [np.take(c, corners[2]) - o for c, o in zip(cols, p0, strict=True)]
     out = np.empty((len(faces), 3))
     for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
         np.subtract(a[j] * b[k], a[k] * b[j], out=out[:, i])
