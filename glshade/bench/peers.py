@@ -29,6 +29,7 @@ SYSTEMS: dict[str, tuple[str, dict[str, Any]]] = {
     "glshade 8-bit + depth readback": ("glshade", {"dtype": "uint8", "depth": True}),
     "glshade 8-bit + frame.depth": ("glshade", {"dtype": "uint8", "depth": True, "use": 1}),
     "glshade 8-bit 4x MSAA": ("glshade", {"dtype": "uint8", "samples": 4}),
+    "glshade 8-bit sRGB": ("glshade", {"dtype": "uint8", "srgb": True}),
     "raw moderngl RGBA8": ("raw", {"dtype": "f1"}),
     "raw moderngl RGBA32F": ("raw", {"dtype": "f4"}),
     "raw moderngl RGBA8 4x MSAA": ("raw", {"dtype": "f1", "samples": 4}),
@@ -218,6 +219,7 @@ RATIOS = [  # (label, numerator system, denominator system, target)
     ("frame.depth used / colour only", "glshade 8-bit + frame.depth", "glshade 8-bit", ""),
     ("glshade 4x MSAA / raw 4x MSAA", "glshade 8-bit 4x MSAA", "raw moderngl RGBA8 4x MSAA",
      "<= 1.25"),
+    ("sRGB write / linear 8-bit", "glshade 8-bit sRGB", "glshade 8-bit", ""),
 ]
 
 

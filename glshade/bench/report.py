@@ -84,6 +84,14 @@ def report(args) -> Report:
                   for size in ([256] if args.quick else [512, 1024])), [])
     rep.text("", *vertex_cache.lines(orders))
     rep.data("vertex cache", [vertex_cache.record(r) for r in orders])
+    from glshade.bench import frame_profile
+
+    profile_frames = 6 if args.quick else 40
+    prof = frame_profile.profile([256] if args.quick else [512, 1024], [3, 5], profile_frames)
+    rep.text("", *frame_profile.report_lines(prof, profile_frames))
+    rep.data("frame profile", [{**{k: v for k, v in r.items() if k != "ms"},
+                                **{f"{w} ms": r["ms"][w] for w in frame_profile.WORKLOADS}}
+                               for r in prof])
     from glshade.bench import peers
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],

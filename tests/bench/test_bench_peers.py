@@ -8,7 +8,8 @@ from glshade.bench.raw import RawPhong
 
 
 def test_peer_rows_come_from_separate_processes_and_make_a_report():
-    systems = ["glshade 8-bit", "raw moderngl RGBA8", "glshade 8-bit + frame.depth"]
+    systems = ["glshade 8-bit", "raw moderngl RGBA8", "glshade 8-bit + frame.depth",
+               "glshade 8-bit sRGB"]
     rows, skipped = peers.measure([3], [64], 2, systems=systems + ["no such system"])
     assert skipped == {"no such system": skipped["no such system"]}   # a failing child: a reason
     assert "invalid choice" in skipped["no such system"]
@@ -19,6 +20,7 @@ def test_peer_rows_come_from_separate_processes_and_make_a_report():
         assert 0 < r["cpu_ms"] < r["first_cpu_ms"]
     text = "\n".join(peers.report_lines(rows, skipped))
     assert "| glshade 8-bit / raw RGBA8 | <= 1.10 |" in text and "ratio (cpu_ms)" in text
+    assert "| sRGB write / linear 8-bit |  |" in text
     assert "1,280 @ 64²" in text and "skipped no such system" in text
 
 
