@@ -66,7 +66,7 @@ fuzz: system $(STAMP)
 # test extra), both into docs/bench/; then the BRDF report into docs/brdf/arbitrary.md.
 # The bench extra adds meshoptimizer (vertex-cache rows; compiled, so it may fail: then they
 # are skipped and the report says so); the plugin's per-test cost goes to docs/bench/plugin.md;
-# the PNG encoders to docs/bench/png.md; batch throughput, then glshade batch against
+# the PNG encoders to docs/bench/png.md; batch throughput, the CPU split per image, then glshade batch against
 # hand-written moderngl + Pillow, pyrender and PyVista end to end, to docs/bench/batch.md
 bench: system $(STAMP)
 	mkdir -p docs/bench
@@ -76,6 +76,7 @@ bench: system $(STAMP)
 	$(VBIN)/python -m glshade.bench.accuracy --preset full --out docs/bench
 	$(VBIN)/python -m glshade.bench.brdf_report --out docs/brdf
 	$(VBIN)/python -m glshade.batch.bench --jobs 240 --only local1,local2 -o docs/bench/batch.md
+	$(VBIN)/python -m glshade.bench.batch_split --jobs 60 -o docs/bench/batch.md
 	test -x $(PEERS_VENV)/bin/python || $(PYTHON) -m venv $(PEERS_VENV)
 	$(PEERS_VENV)/bin/python -m pip install --quiet . && $(PEERS_VENV)/bin/python -m pip install --quiet --no-deps --force-reinstall .
 	$(PEERS_VENV)/bin/python -m pip install --quiet zlib-ng fpng imagecodecs opencv-python-headless qoi || echo "bench: some PNG encoder candidates did not install; their rows are skipped"

@@ -35,14 +35,15 @@ WORKLOADS = ("raw", "glshade's program", "glshade 8-bit", "+ depth", "sRGB")
 
 
 class GlshadeProgramDraw:
-    """Clear + draw + RGBA8 readback of the draws ``renderer`` prepared for ``scene`` (its
-    programs, uniforms, light block and vertex arrays), issued directly."""
+    """Clear + draw + 8-bit readback of the draws ``renderer`` prepared for ``scene`` (its
+    programs, uniforms, light block and vertex arrays), issued directly; ``srgb``: into the
+    sRGB target, GL encoding on write."""
 
-    def __init__(self, renderer, scene):
-        renderer.render(scene, dtype="uint8")      # plan and prepare, as a first frame does
+    def __init__(self, renderer, scene, srgb: bool = False):
+        renderer.render(scene, dtype="uint8", srgb=srgb)   # plan and prepare, as a first frame
         self.renderer, self.scene = renderer, scene
         with renderer.lock, renderer.ctx:
-            self.target = renderer._target("u1")
+            self.target = renderer._target("srgb8" if srgb else "u1")
         self.prepared = renderer._last.prepared
 
     def frame(self) -> np.ndarray:
@@ -55,6 +56,7 @@ class GlshadeProgramDraw:
             ctx.front_face = "cw"
             with clip_control.depth_test(ctx, False):
                 r._draw_meshes(self.prepared)
+            self.target.finish()
             return self.target.read_color()
 
 
