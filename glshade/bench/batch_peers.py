@@ -39,16 +39,19 @@ TITLES = {"glshade": "glshade batch", "raw": "hand-written moderngl + Pillow",
           "pyrender": "pyrender + Pillow", "pyvista": "PyVista (VTK) screenshot"}
 
 
-def _views(manifest: Path) -> list[dict]:
-    """The camera of each manifest line, with its output's name."""
-    views = []
+def manifest_views(manifest: Path) -> list[dict]:
+    """The view of each manifest line: {"camera": its camera table, "name": its output's
+    file name}."""
+    out = []
     for line in manifest.read_text().splitlines():
         job = json.loads(line)
-        views.append({"camera": job["camera"], "name": Path(job["output"]).name})
-    return views
+        out.append({"camera": job["camera"], "name": Path(job["output"]).name})
+    return out
 
 
-def _scene(folder: Path, camera: dict):
+def view_scene(folder: Path, camera: dict):
+    """The bench's Scene (``folder``/sphere.toml) seen from ``camera`` (a manifest line's
+    camera table)."""
     import dataclasses
 
     from glshade.io.scenefile import load_scene
@@ -68,7 +71,7 @@ def _run_raw(folder: Path, views, size: int, out: Path) -> None:
     ctx = moderngl.create_standalone_context(backend="egl")  # type: ignore[arg-type]  # stub: dict
     raw = None
     for view in views:
-        scene = _scene(folder, view["camera"])
+        scene = view_scene(folder, view["camera"])
         if raw is None:
             raw = RawPhong(ctx, scene, (size, size), dtype="f1")
         else:
@@ -161,7 +164,7 @@ def run_peer(system: str, manifest: Path, size: int, workers: int, out: Path) ->
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if system == "glshade":  # its workers are the fork server's children, not ours
         cpu += sum(float(x) for x in re.findall(r"([\d.]+) s CPU", results[0][0]))
-    images = len(_views(manifest))
+    images = len(manifest_views(manifest))
     return {"system": system, "size": size, "wall": wall, "ips": images / wall,
             "cpu_ms": 1e3 * cpu / images, "summary": results[0][0].strip().splitlines()[:1]}
 
@@ -211,7 +214,7 @@ def report(rows: list[dict], jobs: int, workers: int) -> str:
 
 
 def _one(args) -> int:
-    views = _views(args.manifest)[args.index::args.of]
+    views = manifest_views(args.manifest)[args.index::args.of]
     RUNNERS[args.one](args.manifest.parent, views, args.size, args.out)
     return 0
 

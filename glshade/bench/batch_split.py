@@ -30,6 +30,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import cast
 
 GLSHADE_STAGES = ("scene", "render", "pack", "encode", "hash", "write", "sidecar")
 RAW_STAGES = ("render", "pack", "encode", "write")
@@ -56,25 +57,37 @@ class _Clock:
 
 
 def glshade_split(manifest: Path) -> dict[str, float]:
-    """CPU ms per stage of glshade's batch worker path over ``manifest``'s jobs (outputs and
-    sidecars where the manifest puts them)."""
-    from glshade.batch import output, store, worker
+    """CPU ms per stage of glshade's batch worker path over ``manifest``'s jobs (8-bit PNG;
+    outputs and sidecars where the manifest puts them): the worker's own steps -- the scene
+    built with a mesh cache, an 8-bit (sRGB) render, then :func:`glshade.batch.output.encode`'s
+    two steps, the hash, the atomic write and the sidecar."""
+    from glshade.batch import output, store
     from glshade.batch.manifest import load_manifest
+    from glshade.batch.meshcache import MeshCache
     from glshade.frame import colour_chunks
-    from glshade.png import encode_png
+    from glshade.gl.renderer import Renderer
+    from glshade.io.scenefile import build_scene
+    from glshade.png import DEFAULT_COMPRESSION, encode_png
+    from glshade.typing import ShadingChoice
 
-    config = worker.WorkerConfig()
-    state = worker._State(0, "split", config)
+    meshes = MeshCache()
+    renderers: dict[tuple, Renderer] = {}
     clock = _Clock(GLSHADE_STAGES)
     for i, job in enumerate(load_manifest(manifest)):
+        if job.bits != 8 or Path(job.output).suffix.lower() != ".png":
+            raise ValueError(f"{manifest}:{job.line}: the split times 8-bit PNG jobs only")
         clock.start()
-        scene = worker._build(job, state)
+        scene = build_scene(job.scene, Path(job.base) / "(job)", build=meshes.build,
+                            size=tuple(job.size)).scene
         clock.lap("scene")
-        frame = state.renderer(job.size).render(scene, job.shading, **worker._frame_dtype(job))
+        size = tuple(job.size)
+        r = renderers.get(size) or renderers.setdefault(size, Renderer(size=size))
+        frame = r.render(scene, cast(ShadingChoice, job.shading), dtype="uint8",
+                         srgb=bool(job.srgb))
         clock.lap("render")
         pixels = frame.to_uint8(bool(job.srgb))
         clock.lap("pack")
-        data = encode_png(pixels, colour_chunks(bool(job.srgb)), config.compression)
+        data = encode_png(pixels, colour_chunks(bool(job.srgb)), DEFAULT_COMPRESSION)
         clock.lap("encode")
         digest = output.digest(data)
         clock.lap("hash")
@@ -83,9 +96,9 @@ def glshade_split(manifest: Path) -> dict[str, float]:
         clock.lap("write")
         store.record_done(job, 0.0, "split", sha256=digest, size=len(data))
         clock.lap("sidecar")
-        if i == 0 and data != output.encode(frame, job, config.compression):
+        if i == 0 and data != output.encode(frame, job, DEFAULT_COMPRESSION):
             raise AssertionError("the split's encode differs from the batch worker's")
-    for r in state.renderers.values():
+    for r in renderers.values():
         r.close()
     return clock.means()
 
@@ -95,7 +108,7 @@ def raw_split(manifest: Path, out: Path) -> dict[str, float]:
     import moderngl
     from PIL import Image
 
-    from glshade.bench.batch_peers import _scene, _views
+    from glshade.bench.batch_peers import manifest_views, view_scene
     from glshade.bench.raw import RawPhong
 
     size = _size(manifest)
@@ -103,8 +116,8 @@ def raw_split(manifest: Path, out: Path) -> dict[str, float]:
     clock = _Clock(RAW_STAGES)
     raw = None
     out.mkdir(parents=True, exist_ok=True)
-    for view in _views(manifest):
-        scene = _scene(manifest.parent, view["camera"])
+    for view in manifest_views(manifest):
+        scene = view_scene(manifest.parent, view["camera"])
         clock.start()
         if raw is None:
             raw = RawPhong(ctx, scene, (size, size), dtype="f1")
@@ -128,15 +141,15 @@ def raw_split(manifest: Path, out: Path) -> dict[str, float]:
 def by_hand_render(manifest: Path) -> float:
     """CPU ms of drawing and reading back glshade's own prepared program by hand (sRGB
     target), per view of ``manifest``."""
-    from glshade.bench.batch_peers import _scene, _views
+    from glshade.bench.batch_peers import manifest_views, view_scene
     from glshade.bench.frame_profile import GlshadeProgramDraw
     from glshade.gl.renderer import Renderer
 
     size = _size(manifest)
     times = []
     with Renderer(size=(size, size)) as r:
-        for view in _views(manifest):
-            draw = GlshadeProgramDraw(r, _scene(manifest.parent, view["camera"]), srgb=True)
+        for view in manifest_views(manifest):
+            draw = GlshadeProgramDraw(r, view_scene(manifest.parent, view["camera"]), srgb=True)
             t = time.process_time()
             draw.frame()
             times.append(1e3 * (time.process_time() - t))
