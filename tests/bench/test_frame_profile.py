@@ -16,6 +16,9 @@ def test_the_hand_issued_draw_is_glshades_frame(make_renderer):
     frame = r.render(scene, dtype="uint8")
     np.testing.assert_array_equal(rgba[..., :3], frame.color)
     assert 0.1 < (rgba[..., 3] > 128).mean() < 0.9          # the sphere, not an empty frame
+    srgb = frame_profile.GlshadeProgramDraw(r, scene, srgb=True).frame()
+    np.testing.assert_array_equal(srgb[..., :3], r.render(scene, dtype="uint8", srgb=True).color)
+    assert (srgb[..., :3] != rgba[..., :3]).any()           # GL encoded this one on write
 
 
 def test_profile_rows_and_report(capsys):
