@@ -141,9 +141,11 @@ class CoverageFromAlpha:
 
 
 class DepthFromWindow:
-    """Depth not converted yet: GL window depth (H, W) float32 and ``to_eye`` (window depth ->
-    eye distance, float64), applied on first access of ``frame.depth`` (uncovered: +inf).
-    A frame asked for depth pays only the readback until someone reads it."""
+    """Depth not converted yet: the depth buffer's readback ``window`` (H, W) -- float32
+    window depth, or the 24-bit buffer's uint32 GL_UNSIGNED_INT readback -- and ``to_eye``
+    (that readback -> eye distance, float64), applied on first access of ``frame.depth``
+    (uncovered: +inf).  A frame asked for depth pays only the readback until someone reads
+    it."""
 
     def __init__(self, window: np.ndarray, to_eye: Callable[[np.ndarray], np.ndarray]):
         self.window, self.to_eye = window, to_eye
@@ -177,6 +179,31 @@ class _ResolvedOnRead(Generic[Given, Stored]):
 
     def __set__(self, frame: Any, value: Given) -> None:
         frame.__dict__[self.slot] = value
+
+
+def packed_rgb(color: np.ndarray) -> np.ndarray:
+    """(H, W, 3) C-contiguous levels of ``color`` ((H, W, 3)): itself if contiguous; the RGB
+    view of an (H, W, 4) readback (an 8-bit frame's colour) gathered with one ``np.take``
+    per frame (about 3x faster than NumPy's strided copy, measured at 512² and 1024²); any
+    other array copied.  The same values in every case."""
+    base = color.base
+    if color.flags.c_contiguous:
+        return color
+    h, w = color.shape[:2]
+    if not (isinstance(base, np.ndarray) and base.shape == (h, w, 4) and color.shape[2] == 3
+            and base.flags.c_contiguous and base.dtype == color.dtype
+            and color.strides == tuple(base.itemsize * k for k in (4 * w, 4, 1))
+            and color.__array_interface__["data"][0] == base.__array_interface__["data"][0]):
+        return np.ascontiguousarray(color)
+    rgb = np.take(base.reshape(h, 4 * w), _rgb_columns(w), axis=1)
+    return rgb.reshape(h, w, 3)
+
+
+@cache
+def _rgb_columns(w: int) -> np.ndarray:
+    """(3 W,) the byte columns of R, G, B in an RGBA row of ``w`` pixels."""
+    k = np.arange(3 * w, dtype=np.intp)
+    return (k // 3) * 4 + k % 3
 
 
 def _coverage(frame: Any, given: Any) -> np.ndarray:
@@ -295,7 +322,7 @@ class Frame:
             have, want = ("sRGB", "linear") if self.srgb else ("linear", "sRGB")
             raise GlshadeError(f"srgb: this 8-bit frame holds {have} levels, {want} was asked "
                                f"for; render with srgb={srgb} (or dtype='float32')")
-        return np.ascontiguousarray(self.color)
+        return packed_rgb(self.color)
 
     def _levels(self, srgb: bool, bits: int) -> np.ndarray:
         if self.color.dtype == np.uint8 and bits != 8:
