@@ -255,6 +255,33 @@ def light_term(surface, L, att, intensity, material, key):
     return np.asarray(att)[..., None] * intensity * term
 
 
+def shade_parts(surface, material, lights, key):
+    """(base, added), each (..., 3): the two parts of :func:`shade` that texture maps scale
+    differently.  ``added`` = the specular terms plus ke (shade with c = 0, so ka*c*Ia and
+    kd*c*... vanish exactly); ``base`` = shade - added (ambient and diffuse, which a diffuse
+    texel modulates; everything of a tabulated BRDF)."""
+    zero = np.zeros_like(np.asarray(surface.color, dtype=np.float64))
+    added = shade(surface._replace(color=zero), material, lights, key)
+    return shade(surface, material, lights, key) - added, added
+
+
+def textured_color(base, added, ke, t_d, t_s, t_e):
+    """t_d * base + t_s * (added - ke) + t_e * ke (..., 3) of :func:`shade_parts`' parts: the
+    diffuse texel t_d modulates ambient + diffuse, the specular texel t_s the specular
+    terms, the emissive texel t_e the emission ke (texels (..., 3), linear)."""
+    return t_d * base + t_s * (added - ke) + t_e * ke
+
+
+def perturbed_normal(N, T, texel):
+    """The unit normal (..., 3) of a tangent-space normal map's ``texel`` (..., 3) in [0, 1]
+    (n = 2 texel - 1) in the MikkTSpace frame at N (..., 3): T (..., 4) = the UV tangent
+    (xyz) and bitangent sign (w); B = w (N x T); safe_normalize(n.x T + n.y B + n.z N)."""
+    n = 2.0 * np.asarray(texel, dtype=np.float64) - 1.0
+    t = np.asarray(T, dtype=np.float64)
+    B = t[..., 3:4] * np.cross(N, t[..., :3])
+    return safe_normalize(n[..., 0:1] * t[..., :3] + n[..., 1:2] * B + n[..., 2:3] * N)
+
+
 # --- tabulated BRDFs (glshade.model.brdf_table.BrdfTable: MERL's half/difference layout) ----
 
 def safe_atan2(y, x):

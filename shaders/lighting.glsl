@@ -1,7 +1,9 @@
 // The Phong illumination model in GLSL: the twin of glshade/lighting.py.
 // Same function names, argument order and meaning; the variant prelude
 // (glshade/plan/variant.py, VariantKey.prelude) defines NUM_*_LIGHTS, ATTENUATED, RANGED, USE_SPECULAR, USE_EMISSIVE, SPECULAR_BLINN,
-// SPECULAR_COOK_TORRANCE, FRESNEL_SCHLICK, SHININESS_ZERO.
+// SPECULAR_COOK_TORRANCE, FRESNEL_SCHLICK, SHININESS_ZERO; texture maps add DIFFUSE_MAP,
+// SPECULAR_MAP, EMISSIVE_MAP, NORMAL_MAP, TEXTURED and SPLIT_LIGHTING (flat / Gouraud with a
+// colour map: shade_parts per vertex, textured_color per fragment).
 // Directions point away from the surface (L toward the light, V toward the eye); positions
 // are eye-relative world coordinates, so the eye is at the origin.
 //
@@ -298,6 +300,34 @@ vec3 shade(Surface s) {
 #endif
     return I;
 }
+
+#if SPLIT_LIGHTING || SPECULAR_MAP || EMISSIVE_MAP
+// The two parts of shade(s) that texture maps scale differently: added = the specular terms
+// plus ke (shade with c = 0, so ka*c*Ia and kd*c*... vanish exactly), base = the rest (ambient
+// and diffuse, which a diffuse texel modulates; everything of a tabulated BRDF).
+void shade_parts(Surface s, out vec3 base, out vec3 added) {
+    added = shade(Surface(s.position, s.normal, s.view, vec3(0.0), s.tangent));
+    base = shade(s) - added;
+}
+
+// The textured colour t_d * base + t_s * (added - ke) + t_e * ke of shade_parts' two parts:
+// the diffuse texel t_d modulates ambient + diffuse, the specular texel t_s the specular
+// terms, the emissive texel t_e the emission ke.
+vec3 textured_color(vec3 base, vec3 added, vec3 ke, vec3 t_d, vec3 t_s, vec3 t_e) {
+    return t_d * base + t_s * (added - ke) + t_e * ke;
+}
+#endif
+
+#if NORMAL_MAP
+// The normal of a tangent-space normal map's texel (RGB in [0, 1]: n = 2 texel - 1) in the
+// MikkTSpace frame of the fragment: T = the interpolated UV tangent (xyz) with bitangent sign
+// w, B = w * (N x T), result safe_normalize(n.x T + n.y B + n.z N).
+vec3 perturbed_normal(vec3 N, vec4 T, vec3 texel) {
+    vec3 n = 2.0 * texel - 1.0;
+    vec3 B = T.w * cross(N, T.xyz);
+    return safe_normalize(n.x * T.xyz + n.y * B + n.z * N);
+}
+#endif
 
 // --- tabulated BRDFs (glshade/model/brdf_table.py: MERL's half/difference layout) ----------
 

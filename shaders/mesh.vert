@@ -19,6 +19,14 @@ in vec3 in_color;
 #if BRDF_ANISO
 in vec3 in_tangent;             // mesh-local tangent (face mean for flat shading)
 #endif
+#if TEXTURED
+in vec2 in_uv;                  // texture coordinates (per corner for flat shading)
+out vec2 v_uv;
+#endif
+#if NORMAL_MAP
+in vec4 in_uv_tangent;          // UV tangent (xyz, mesh-local) and bitangent sign (w)
+out vec4 v_uv_tangent;
+#endif
 
 #if SHADING_PHONG
 out vec3 v_position;
@@ -32,9 +40,17 @@ out vec3 v_color;
 #elif SHADING_GOURAUD
 out vec3 v_front;
 out vec3 v_back;
+#if SPLIT_LIGHTING
+out vec3 v_front_added;         // shade_parts: the specular + emissive part
+out vec3 v_back_added;
+#endif
 #else
 flat out vec3 v_front;
 flat out vec3 v_back;
+#if SPLIT_LIGHTING
+flat out vec3 v_front_added;
+flat out vec3 v_back_added;
+#endif
 #endif
 
 void main() {
@@ -49,6 +65,12 @@ void main() {
     vec3 T = mat3(u_model_rel) * in_tangent;   // tangents move with the surface
 #else
     vec3 T = vec3(0.0);
+#endif
+#if TEXTURED
+    v_uv = in_uv;
+#endif
+#if NORMAL_MAP
+    v_uv_tangent = vec4(mat3(u_model_rel) * in_uv_tangent.xyz, in_uv_tangent.w);
 #endif
 #if SHADING_PHONG
     v_position = (u_model_rel * vec4(in_position, 1.0)).xyz;
@@ -66,11 +88,21 @@ void main() {
     vec3 P = (u_model_rel * vec4(in_position, 1.0)).xyz;
 #endif
     vec3 V = safe_normalize(-P);
+#if SPLIT_LIGHTING
+    shade_parts(Surface(P, N, V, c, T), v_front, v_front_added);
+#if TWO_SIDED
+    shade_parts(Surface(P, -N, V, c, T), v_back, v_back_added);
+#else
+    v_back = v_front;
+    v_back_added = v_front_added;
+#endif
+#else
     v_front = shade(Surface(P, N, V, c, T));
 #if TWO_SIDED
     v_back = shade(Surface(P, -N, V, c, T));
 #else
     v_back = v_front;
+#endif
 #endif
 #endif
 }

@@ -46,6 +46,7 @@ _SIGNATURES: dict[str, tuple[Any, ...]] = {  # name: argument types (all return 
     "glBindRenderbuffer": (_u, _u),
     "glRenderbufferStorageMultisample": (_u, _i, _u, _i, _i),
     "glGetRenderbufferParameteriv": (_u, _u, ctypes.POINTER(_i)),
+    "glTexParameteri": (_u, _u, _i),
 }
 
 

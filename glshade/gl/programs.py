@@ -8,6 +8,7 @@ import numpy as np
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT
 from glshade.gl.glsl import program_sources
 from glshade.gl.light_lists import LIGHT_LISTS_UNIT
+from glshade.gl.map_textures import MAP_UNITS
 from glshade.model.errors import ShaderError
 from glshade.plan.lightset import LightSet, MaterialTerms, light_block
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, MeshTransform
@@ -51,6 +52,10 @@ class ProgramCache:
         lists = program.get("u_light_lists", None)
         if lists is not None:
             lists.value = LIGHT_LISTS_UNIT
+        for name, unit in MAP_UNITS.items():
+            map_sampler = program.get(f"u_{name}", None)
+            if map_sampler is not None:
+                map_sampler.value = unit
         return program
 
     def __len__(self) -> int:

@@ -19,6 +19,7 @@ from glshade.gl import clip_control
 from glshade.gl.brdf_texture import BRDF_TEXTURE_UNIT, BrdfTextures
 from glshade.gl.context import GLContext
 from glshade.gl.light_lists import LightListTexture
+from glshade.gl.map_textures import MapTextures
 from glshade.gl.programs import (
     LightBuffer,
     ProgramCache,
@@ -59,6 +60,7 @@ class PreparedDraw(NamedTuple):
     cull: str                      # "none" | "back" | "front"
     vertex_array: Any              # moderngl.VertexArray over the mesh's cached buffers
     brdf_texture: Any | None       # the tabulated BRDF's texture, or None
+    maps: tuple = ()               # (texture unit, moderngl texture) of each material map
 
 
 class _CachedFrame(NamedTuple):
@@ -154,6 +156,7 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._light_buffer = LightBuffer(ctx)
         self._brdf_textures = BrdfTextures(ctx)
+        self._map_textures = MapTextures(ctx)
         self.light_lists = LightListTexture(ctx)
         self._last: _CachedFrame | None = None   # the previous frame's plan and draws
         self._targets: dict[tuple, RenderTarget] = {}  # per (colour format, depth mode)
@@ -280,8 +283,9 @@ class Renderer:
                                                         order)
             texture = self._brdf_textures.get(draw.mesh.material.brdf) \
                 if draw.key.brdf_table else None
+            maps = self._map_textures.bound(draw.mesh.material) if draw.key.textured else ()
             prepared.append(PreparedDraw(program, values, light_block(draw.lights).tobytes(),
-                                         draw.cull, vao, texture))
+                                         draw.cull, vao, texture, maps))
         return tuple(prepared)
 
     def _target(self, fmt: str, depth: str = "standard") -> RenderTarget:
@@ -373,6 +377,8 @@ class Renderer:
             write_uniforms(draw.program, draw.uniforms)
             if draw.brdf_texture is not None:
                 draw.brdf_texture.use(BRDF_TEXTURE_UNIT)
+            for unit, map_texture in draw.maps:
+                map_texture.use(unit)
             self._light_buffer.bind_bytes(draw.light_bytes)
             if draw.cull == "none":
                 ctx.disable(ctx.CULL_FACE)
@@ -409,6 +415,7 @@ class Renderer:
         return (len(self.programs) + self._light_buffer.object_count
                 + sum(t.object_count for t in self._targets.values())
                 + self._brdf_textures.object_count + self.light_lists.object_count
+                + self._map_textures.object_count
                 + sum(buffers.object_count for _, buffers in self._meshes.values()))
 
     @property
@@ -433,6 +440,7 @@ class Renderer:
                 self.programs.release()
                 self._light_buffer.release()
                 self._brdf_textures.release()
+                self._map_textures.release()
                 self.light_lists.release()
             for target in getattr(self, "_targets", {}).values():
                 target.release()

@@ -33,6 +33,19 @@ def _tangents(mesh: Mesh) -> np.ndarray:
     return mesh.tangents
 
 
+def _uvs(mesh: Mesh) -> np.ndarray:
+    """(N, 2) texture coordinates of a textured mesh (Scene made sure it has them)."""
+    assert mesh.uvs is not None
+    return mesh.uvs
+
+
+def _uv_tangents(mesh: Mesh) -> np.ndarray:
+    """(N, 4) UV tangents and bitangent signs of a normal-mapped mesh."""
+    from glshade.model.uv_tangents import uv_tangents
+
+    return uv_tangents(mesh)
+
+
 def _active(program, content):
     """Drop attributes the compiler removed (e.g. normals in an unlit, emissive-only draw)."""
     return [entry for entry in content if program.get(entry[2], None) is not None]
@@ -96,6 +109,9 @@ class MeshBuffers:
             if key.brdf_aniso:
                 content.append((self._buffer("flat_tan", lambda: _f4(np.repeat(
                     _tangents(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_tangent"))
+            if key.textured:
+                content.append((self._buffer("flat_uv", lambda: _f4(_uvs(m)[corners])), "2f",
+                                "in_uv"))
             return self._ctx.vertex_array(program, _active(program, content))
         content = [(self._buffer("pos", lambda: _f4(local)), "3f", "in_position"),
                    (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
@@ -103,6 +119,11 @@ class MeshBuffers:
             content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
         if key.brdf_aniso:
             content.append((self._buffer("tan", lambda: _f4(_tangents(m))), "3f", "in_tangent"))
+        if key.textured:
+            content.append((self._buffer("uv", lambda: _f4(_uvs(m))), "2f", "in_uv"))
+        if key.normal_map:
+            content.append((self._buffer("uv_tan", lambda: _f4(_uv_tangents(m))), "4f",
+                            "in_uv_tangent"))
         if index is None:
             index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
         return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,

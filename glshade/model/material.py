@@ -14,7 +14,20 @@ from glshade.model.brdf_table import BrdfTable
 from glshade.model.converted import Converted
 from glshade.model.errors import SceneError
 from glshade.model.reprs import num, vec
+from glshade.model.texture import Texture, texture
 from glshade.typing import ColorLike, SpecularModel, Vec3
+
+MAP_FIELDS = ("diffuse_map", "specular_map", "emissive_map", "normal_map")
+
+
+def _normal_map(value: object, field: str) -> Texture | None:
+    """A normal map: a linear Texture (or None); SceneError naming ``field`` otherwise."""
+    out = texture(value, field)
+    if out is not None and out.colorspace != "linear":
+        raise SceneError(f"{field}: a normal map holds vectors, not colours; give it "
+                         f"Texture(..., colorspace=\"linear\")")
+    return out
+
 
 SPECULAR_MODELS: tuple[SpecularModel, ...] = ("phong", "blinn", "cook-torrance")
 Fresnel = Literal["exact", "schlick"]
@@ -119,6 +132,19 @@ class Material:
         :class:`~glshade.model.brdf_aniso.AnisotropicBrdfTable` (e.g. a simulated anisotropic
         ``GonioResult.anisotropic_table()``) is measured against the mesh's tangents, which every
         mesh using it must have (``Mesh.tangents``).
+    diffuse_map, specular_map, emissive_map : Texture or None
+        Colour maps (sRGB texels decoded to linear), read at the mesh's texture coordinates
+        (``Mesh.uvs``, which every mesh using a map must have): the diffuse map's RGB
+        multiplies c (so ka and kd, like a vertex colour), the specular map's ks, the
+        emissive map's ke.  Flat and Gouraud shading light the vertices (or faces) and apply
+        the maps per fragment: ``I = t_d * (ka*c*Ia + sum kd*c*...) + t_s * (sum ks*S...) +
+        t_e * ke`` -- the texel modulates the interpolated diffuse + ambient light, and the
+        specular light is added after.
+    normal_map : Texture or None
+        A tangent-space normal map (``colorspace="linear"``; RGB = (x, y, z) * 0.5 + 0.5 in
+        the frame (T, B, N) of the mesh's UV tangents, MikkTSpace convention, OpenGL / glTF
+        green-up): per-fragment (Phong) lighting uses the perturbed normal; flat and Gouraud
+        lighting cannot see it (they light vertices or faces).
 
     Raises
     ------
@@ -137,8 +163,21 @@ class Material:
     masking: Converted[Masking, Masking] = Converted("v-cavity", v.one_of(MASKINGS))
     brdf: Converted[BrdfLike, BrdfTable | AnisotropicBrdfTable | None] = \
         Converted(None, _brdf_table)
+    diffuse_map: Converted[Texture | None, Texture | None] = Converted(None, texture)
+    specular_map: Converted[Texture | None, Texture | None] = Converted(None, texture)
+    emissive_map: Converted[Texture | None, Texture | None] = Converted(None, texture)
+    normal_map: Converted[Texture | None, Texture | None] = Converted(None, _normal_map)
+
+    @property
+    def maps(self) -> dict[str, Texture]:
+        """The texture maps this material has: field name -> Texture (an empty dict: none)."""
+        return {name: t for name in MAP_FIELDS if (t := getattr(self, name)) is not None}
 
     def __repr__(self) -> str:
+        maps = "".join(f", {k} {t.size[0]}x{t.size[1]}" for k, t in self.maps.items())
+        return self._repr_terms()[:-1] + maps + ")"
+
+    def _repr_terms(self) -> str:
         ke = f"ke {vec(self.emissive)}, " if any(self.emissive) else ""
         if self.brdf is not None:   # the table replaces kd, ks, ns and the Cook-Torrance terms
             name = getattr(self.brdf, "name", "")

@@ -2,7 +2,8 @@
 
 Shapes: positions (N, 3) float64 object space; faces (F, 3) int64, counter-clockwise = front;
 normals (N, 3) unit (or zero where undefined); colors (N, 3) linear RGB multiplying ka and kd;
-tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.tangents).
+tangents (N, 3) unit, the azimuth reference of anisotropic BRDFs (glshade.model.tangents);
+uvs (N, 2) texture coordinates (u, v), v = 0 at the bottom row of an image (GL / glTF / OBJ).
 """
 from __future__ import annotations
 
@@ -42,19 +43,21 @@ class MeshArrays(NamedTuple):
     normals_source: str
     vertex_source: np.ndarray | None = None   # (N,) the given vertex of each stored one, where
     #                                           the crease split duplicated vertices
+    uvs: np.ndarray | None = None             # (N, 2) texture coordinates
 
 
 def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | None = None,
                   colors: ArrayLike | None = None, model_matrix: ArrayLike | None = None,
                   crease_angle: float | None = None, notes: Sequence[str] = (),
-                  tangents: ArrayLike | None = None) -> MeshArrays:
+                  tangents: ArrayLike | None = None, uvs: ArrayLike | None = None) -> MeshArrays:
     """Check a mesh's inputs and return the arrays it stores (a pure function: the inputs are
     not modified).  SceneError names the field and what is allowed.
 
     Steps: positions (N, 3) finite; faces (F, 3) indices into them; the model matrix affine and
-    invertible; colours (N, 3) >= 0; then the normals -- given ones normalised, else
-    area-weighted, or with ``crease_angle`` split at creases (re-indexing positions, faces,
-    colours and tangents and noting the split) -- and last the tangents against the normals.
+    invertible; colours (N, 3) >= 0; texture coordinates (N, 2) finite; then the normals --
+    given ones normalised, else area-weighted, or with ``crease_angle`` split at creases
+    (re-indexing positions, faces, colours, tangents and uvs and noting the split) -- and
+    last the tangents against the normals.
     """
     pos = v.float_array(positions, "positions", (-1, 3))
     if len(pos) == 0:
@@ -66,6 +69,7 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
     col = None if colors is None else \
         v.float_array(colors, "colors", (len(pos), 3), nonnegative=True)
     tan = None if tangents is None else v.float_array(tangents, "tangents", (len(pos), 3))
+    uv = None if uvs is None else v.float_array(uvs, "uvs", (len(pos), 2))
     notes = tuple(str(n) for n in notes)
     source_index = None
     if crease_angle is not None:
@@ -80,6 +84,7 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
                       f"{angle:g}°",)
         pos, col, tan = pos[index], None if col is None else col[index], \
             None if tan is None else tan[index]
+        uv = None if uv is None else uv[index]
         crease_angle, source = angle, f"area-weighted, crease {angle:g}°"
     elif normals is None:
         nrm, source = _accumulate_normals(face_cross(pos, idx), idx, len(pos)), "area-weighted"
@@ -90,11 +95,11 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
         source = "given"
     if tan is not None:
         tan = checked_tangents(tan, nrm, used_vertices(idx, len(pos)))
-    for arr in (pos, idx, nrm, col, tan, source_index):
+    for arr in (pos, idx, nrm, col, tan, source_index, uv):
         if arr is not None:
             arr.setflags(write=False)
     return MeshArrays(pos, idx, nrm, col, matrix, crease_angle, notes, tan, source,
-                      source_index)
+                      source_index, uv)
 
 
 @v.known_arguments
@@ -135,6 +140,10 @@ class Mesh:
         Light this mesh's back faces with the normal flipped toward the viewer (as
         ``Scene.two_sided`` does for every mesh); set by loading when a file stored each face
         twice with opposite winding (:mod:`glshade.model.double_sided`; ``notes`` says so).
+    uvs : (N, 2) array_like or None
+        Texture coordinates (u, v) per vertex, finite (outside [0, 1] the texture's wrap mode
+        applies); v = 0 is the bottom row of the image.  Needed by a material with maps
+        (``Material.diffuse_map`` ...); :meth:`from_trimesh` reads a file's.
 
     Attributes
     ----------
@@ -161,6 +170,7 @@ class Mesh:
     notes: tuple[str, ...] = ()
     tangents: np.ndarray | None = None
     two_sided: bool = False
+    uvs: np.ndarray | None = None
     normals_source: str = field(default="given", init=False)
     vertex_source: np.ndarray | None = field(default=None, init=False)
 
@@ -169,7 +179,7 @@ class Mesh:
                  material: Material | None = None, model_matrix: ArrayLike | None = None,
                  name: str = "mesh", crease_angle: float | None = None,
                  notes: Sequence[str] = (), tangents: ArrayLike | None = None,
-                 two_sided: bool = False):
+                 two_sided: bool = False, uvs: ArrayLike | None = None):
         material = Material() if material is None else material
         if not isinstance(material, Material):
             raise SceneError(f"material: expected a glshade.Material, got "
@@ -177,7 +187,7 @@ class Mesh:
         if not isinstance(two_sided, bool):
             raise SceneError(f"two_sided: expected True or False, got {two_sided!r}")
         arrays = validate_mesh(positions, faces, normals, colors, model_matrix, crease_angle,
-                               notes, tangents)
+                               notes, tangents, uvs)
         self._store(arrays, material, name, two_sided)
         _warn_degenerate(self)
 
@@ -300,23 +310,25 @@ class Mesh:
         visual = getattr(tm, "visual", None)
         if vertex_colors and visual is not None and getattr(visual, "kind", None) == "vertex":
             colors = srgb_to_linear(np.asarray(visual.vertex_colors)[:, :3] / 255.0)
+        uvs = file_uvs(tm)
         positions = np.asarray(tm.vertices, dtype=np.float64)
         faces = np.asarray(tm.faces, dtype=np.int64)
         if positions.ndim == 2 and faces.ndim == 2 and len(faces) and faces.min() >= 0 \
                 and faces.max() < len(positions) and np.isfinite(positions).all():
-            positions, faces, normals, colors, notes, two_sided = merged_with_note(
-                positions, faces, normals, colors)
+            positions, faces, normals, colors, notes, two_sided, uvs = merged_with_note(
+                positions, faces, normals, colors, uvs)
         else:  # let validation report what is wrong
             notes, two_sided = (), False
         return cls(positions, faces, normals=normals, colors=colors,
                    material=material or Material(), model_matrix=model_matrix,
                    name=name or (tm.metadata.get("name") or "mesh"),
-                   crease_angle=crease_angle, notes=notes, two_sided=two_sided)
+                   crease_angle=crease_angle, notes=notes, two_sided=two_sided, uvs=uvs)
 
     def __repr__(self) -> str:
         lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
         colours = ", vertex colours" if self.colors is not None else ""
         colours += ", tangents" if self.tangents is not None else ""
+        colours += ", uvs" if self.uvs is not None else ""
         colours += ", two-sided" if self.two_sided else ""
         moved = "" if np.array_equal(self.model_matrix, np.eye(4)) else ", model_matrix set"
         lines = [f"Mesh({self.name!r}: {len(self.positions):,} vertices, "
@@ -397,6 +409,17 @@ class Mesh:
     @property
     def triangle_count(self) -> int:
         return len(self.faces)
+
+
+def file_uvs(tm: Any) -> np.ndarray | None:
+    """(N, 2) float64 texture coordinates of a trimesh (``visual.uv`` of a textured visual),
+    or None where it has none or they do not fit its vertices."""
+    visual = getattr(tm, "visual", None)
+    uv = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
+    if uv is None:
+        return None
+    uv = np.asarray(uv, dtype=np.float64)
+    return uv if uv.shape == (len(tm.vertices), 2) else None
 
 
 def used_vertices(faces: np.ndarray, n: int) -> np.ndarray:

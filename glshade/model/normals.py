@@ -37,17 +37,19 @@ def merge_coincident(positions: np.ndarray, faces: np.ndarray, *attributes):
                                                  for a in attributes)
 
 
-def merged_with_note(positions, faces, normals, colors):
-    """:func:`merge_coincident` of positions with file normals and colours (None or (N, 3));
+def merged_with_note(positions, faces, normals, colors, uvs=None):
+    """:func:`merge_coincident` of positions with file normals, colours (None or (N, 3)) and
+    texture coordinates (None or (N, 2));
     then faces stored twice with opposite winding are kept once
     (:func:`glshade.model.double_sided.fold_twins`), and where merging would still make a
     zero normal (computed normals only) the file's own vertices are kept.
 
     Returns (positions, faces, normals, colors, notes: what was done, two_sided: True when
-    twins were folded, so the mesh must be lit on both sides)."""
+    twins were folded, so the mesh must be lit on both sides, uvs)."""
     n_before = len(positions)
-    file_positions, file_faces, file_colors = positions, faces, colors
-    positions, faces, normals, colors = merge_coincident(positions, faces, normals, colors)
+    file_positions, file_faces, file_colors, file_uvs = positions, faces, colors, uvs
+    positions, faces, normals, colors, uvs = merge_coincident(positions, faces, normals, colors,
+                                                              uvs)
     notes: list[str] = []
     if len(positions) < n_before:
         notes.append(f"merged {n_before} vertices into {len(positions)} (coincident vertices "
@@ -65,9 +67,11 @@ def merged_with_note(positions, faces, normals, colors):
             positions = np.concatenate([positions, file_positions[extra]])
             if colors is not None:
                 colors = np.concatenate([colors, file_colors[extra]])
+            if uvs is not None:
+                uvs = np.concatenate([uvs, file_uvs[extra]])
             notes.append(f"kept {len(extra)} file vertices unmerged: merged, the faces "
                          "around them face opposite ways and their normals would cancel")
-    return positions, faces, normals, colors, tuple(notes), bool(folded)
+    return positions, faces, normals, colors, tuple(notes), bool(folded), uvs
 
 
 def creased_normals(positions: np.ndarray, faces: np.ndarray, crease_angle: float,

@@ -51,6 +51,11 @@ def _meshes(value: Mesh | Iterable[Mesh], field: str) -> tuple[Mesh, ...]:
             raise SceneError(f"{field}[{i}].tangents: {m.name!r} has an anisotropic BRDF, "
                              "which needs per-vertex tangents; pass Mesh(tangents=(N, 3) "
                              "array) or use mesh.with_tangents(axis=(1, 0, 0))")
+        if m.material.maps and m.uvs is None:
+            raise SceneError(f"{field}[{i}].uvs: {m.name!r} has a material with "
+                             f"{', '.join(m.material.maps)}, which needs texture coordinates; "
+                             "pass Mesh(uvs=(N, 2) array), load a file that has them, or "
+                             "drop the maps")
     return meshes
 
 

@@ -59,6 +59,14 @@ class VariantKey:
     tiled : bool
         The fragment stage sums only its screen tile's point and spot lights
         (glshade.plan.tiles; the light counts stay the block's sizes).
+    diffuse_map, specular_map, emissive_map : bool
+        The material's colour maps (``Material.diffuse_map`` ...), sampled per fragment at
+        the interpolated texture coordinates; flat and Gouraud then light in two parts
+        (``shade_parts``: the diffuse + ambient part the diffuse texel modulates, and the
+        specular + emissive part added after).
+    normal_map : bool
+        The material's normal map perturbs the per-fragment normal (Phong shading only; flat
+        and Gouraud cannot see it, so it is False for them).
     """
 
     shading: str
@@ -78,6 +86,22 @@ class VariantKey:
     masking: str = ""
     brdf_aniso: bool = False
     tiled: bool = False
+    diffuse_map: bool = False
+    specular_map: bool = False
+    emissive_map: bool = False
+    normal_map: bool = False
+
+    @property
+    def textured(self) -> bool:
+        """Some map is sampled: the mesh's texture coordinates are a vertex attribute."""
+        return self.diffuse_map or self.specular_map or self.emissive_map or self.normal_map
+
+    @property
+    def split_lighting(self) -> bool:
+        """Flat or Gouraud with a colour map: the vertex stage outputs the two parts of
+        ``shade_parts`` and the fragment stage combines them with the texels."""
+        return self.shading != "phong" and (self.diffuse_map or self.specular_map
+                                             or self.emissive_map)
 
     def prelude(self) -> str:
         """``#define`` lines inserted right after ``#version`` in every stage."""
@@ -100,6 +124,12 @@ class VariantKey:
             "MASKING_SMITH": int(self.masking == "smith"),
             "BRDF_ANISO": int(self.brdf_aniso),
             "TILED": int(self.tiled),
+            "DIFFUSE_MAP": int(self.diffuse_map),
+            "SPECULAR_MAP": int(self.specular_map),
+            "EMISSIVE_MAP": int(self.emissive_map),
+            "NORMAL_MAP": int(self.normal_map),
+            "TEXTURED": int(self.textured),
+            "SPLIT_LIGHTING": int(self.split_lighting),
         }
         return "".join(f"#define {name} {value}\n" for name, value in flags.items())
 
@@ -155,4 +185,8 @@ def variant_key(scene: Scene, mesh, shading: str, lights=None) -> VariantKey:
         brdf_table=table,
         masking=m.masking if cook_torrance else "",
         brdf_aniso=isinstance(m.brdf, AnisotropicBrdfTable),
+        diffuse_map=m.diffuse_map is not None,
+        specular_map=m.specular_map is not None and not table,
+        emissive_map=m.emissive_map is not None and any(m.emissive),
+        normal_map=m.normal_map is not None and shading == "phong",
     )

@@ -13,7 +13,14 @@ from dataclasses import replace
 import numpy as np
 
 from glshade.frame import Frame
-from glshade.lighting import Surface, safe_normalize, shade
+from glshade.lighting import (
+    Surface,
+    perturbed_normal,
+    safe_normalize,
+    shade,
+    shade_parts,
+    textured_color,
+)
 from glshade.model.errors import warn_at_caller
 from glshade.model.scene import Scene
 from glshade.model.validate import check_size
@@ -24,6 +31,7 @@ from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
 from glshade.reference.raster import TIE_STEPS, clear_depth, depth_key, rasterize, resolve_depth
+from glshade.reference.textures import TexelSamples, fragment_texels
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
@@ -107,7 +115,8 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
         for i, (draw, f) in enumerate(zip(plan.draws, frags, strict=True)):
             mine = winners[owner[winners] == i] - starts[i]
             px = f.pixel[mine]
-            color[px], risky = shade_fragments(scene, draw, _mesh_faces(draw, f), mine)
+            color[px], risky = shade_fragments(scene, draw, _mesh_faces(draw, f), mine,
+                                               (width, height))
             mask[px] = True
             zbuf[px] = f.z[mine]
             near_edge[px] = f.near_edge[mine] | risky
@@ -198,9 +207,22 @@ def unstable(P, N, V, lights, key, ns: float, eps: float) -> np.ndarray:
     return out
 
 
-def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
+def shade_fragments(scene, draw, frags, sel, size=None) -> tuple[np.ndarray, np.ndarray]:
     """(K, 3) colours of the selected fragments of one mesh draw, shaded as its key says, and
-    (K,) bool marking those whose shading is :func:`unstable`."""
+    (K,) bool marking those whose shading is :func:`unstable` (or whose nearest texel is
+    ambiguous); ``size`` (width, height) of the frame, needed by textured draws."""
+    texels = fragment_texels(draw, frags, sel, size) if draw.key.textured else None
+    if texels is not None:
+        color, risky = _shade_textured(scene, draw, frags, sel, texels)
+        return color, risky | texels.ambiguous
+    return _shade_plain(scene, draw, frags, sel)
+
+
+def _shade_plain(scene, draw, frags, sel, texels: TexelSamples | None = None,
+                 zero_colors: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`shade_fragments` of an untextured draw; with ``texels``, Phong's per-fragment
+    lighting uses them (diffuse map in c, normal map in N, specular / emissive maps through
+    shade_parts)."""
     mesh, tr, key, lights = draw.mesh, draw.transform, draw.key, draw.lights
     material = material_terms(mesh.material, scene.ambient)
     local = mesh.positions - mesh.origin
@@ -210,6 +232,8 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     front = frags.front[sel]
     ones = np.ones((len(mesh.positions), 3))
     colors = mesh.colors if key.vertex_colors and mesh.colors is not None else ones
+    if zero_colors:      # shade_parts' added part: c = 0
+        colors = np.zeros_like(ones)
     ns = material.ns
 
     lin = tr.model_rel[:3, :3]
@@ -237,10 +261,23 @@ def shade_fragments(scene, draw, frags, sel) -> tuple[np.ndarray, np.ndarray]:
     c = np.sum(colors[faces] * bary, axis=1)
     T = None if T_v is None else np.sum(T_v[faces] * bary, axis=1)
     V = safe_normalize(-P)
+    if texels is not None and texels.normal is not None:
+        N = perturbed_normal(N, texels.uv_tangent, texels.normal)
+    parts = texels.colors if texels is not None and (key.specular_map or key.emissive_map) \
+        else None
+    if texels is not None and parts is None:
+        c = c * texels.diffuse
     if draw.tiles is not None:
         color, risky = shade_tiled(P, N, V, c, material, draw, frags.pixel[sel], T)
+        if parts is not None:
+            added, _ = shade_tiled(P, N, V, 0.0 * c, material, draw, frags.pixel[sel], T)
+            color = textured_color(color - added, added, material.ke, *parts)
     else:
-        color = shade(Surface(P, N, V, c, T), material, lights, key)
+        if parts is not None:
+            base, added = shade_parts(Surface(P, N, V, c, T), material, lights, key)
+            color = textured_color(base, added, material.ke, *parts)
+        else:
+            color = shade(Surface(P, N, V, c, T), material, lights, key)
         risky = unstable(P, N, V, lights, key, ns, FRAGMENT_EPS)
     # an interpolated normal near zero (opposite vertex normals) has no stable direction
     return color, risky | (np.linalg.norm(n_lerp, axis=1) < 0.1)
@@ -296,3 +333,18 @@ def _two_sided_pick(P, N, c, material, lights, key, index, front, bary=None, T=N
         return values[index] if bary is None else np.sum(values[index] * bary, axis=1)
 
     return np.where(front[:, None], at(front_c), at(back_c))
+
+
+def _shade_textured(scene, draw, frags, sel, texels: TexelSamples):
+    """Colours and instability of a textured draw: Phong lights each fragment with the texels
+    (:func:`_shade_plain`); flat and Gouraud with a colour map light the faces or vertices in
+    the two parts of ``shade_parts`` and combine them per fragment with ``textured_color``."""
+    key = draw.key
+    if not key.split_lighting:
+        return _shade_plain(scene, draw, frags, sel, texels)
+    material = material_terms(draw.mesh.material, scene.ambient)
+    added_key = replace(key, specular_map=False, emissive_map=False, diffuse_map=False)
+    zero_draw = replace(draw, key=added_key)
+    full, risky = _shade_plain(scene, zero_draw, frags, sel)
+    added, _ = _shade_plain(scene, zero_draw, frags, sel, zero_colors=True)
+    return textured_color(full - added, added, material.ke, *texels.colors), risky

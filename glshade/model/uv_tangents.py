@@ -1,0 +1,70 @@
+"""Per-vertex tangent frames from texture coordinates, in the MikkTSpace convention the common
+tools bake tangent-space normal maps in: T along increasing u, B along increasing v
+(OpenGL / glTF "green up"), T made orthogonal to the vertex normal, and a sign w with
+B = w (N x T).
+
+Shapes: (N, 4) float64: unit tangent xyz (object space, like the normals) and w = +1 or -1.
+Faces add their UV-derivative tangent and bitangent to their corners, weighted by the corner
+angle (as MikkTSpace does); a vertex whose faces give no usable direction (degenerate UVs)
+gets any unit vector orthogonal to its normal, w = 1.
+"""
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def uv_tangents(mesh) -> np.ndarray:
+    """(N, 4) read-only tangent frames of ``mesh`` (which must have ``uvs``), cached per mesh."""
+    out = _CACHE.get(mesh)
+    if out is None:
+        out = tangent_frames(mesh.positions, mesh.faces, mesh.normals, mesh.uvs)
+        out.setflags(write=False)
+        _CACHE[mesh] = out
+    return out
+
+
+def tangent_frames(positions: np.ndarray, faces: np.ndarray, normals: np.ndarray,
+                   uvs: np.ndarray) -> np.ndarray:
+    """(N, 4) tangents and bitangent signs from (N, 3) positions, (F, 3) faces, (N, 3) unit
+    normals and (N, 2) texture coordinates (module docstring)."""
+    p, uv = positions[faces], uvs[faces]                       # (F, 3, 3), (F, 3, 2)
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    ok = np.abs(det) > 1e-20
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)[:, None]
+    t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv             # d P / d u
+    b = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv             # d P / d v
+    t, b = _unit(t), _unit(b)
+    acc_t = np.zeros_like(positions)
+    acc_b = np.zeros_like(positions)
+    for k in range(3):
+        a, c = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
+        cos = np.sum(_unit(a) * _unit(c), axis=1)
+        angle = np.arccos(np.clip(cos, -1.0, 1.0))[:, None]
+        np.add.at(acc_t, faces[:, k], angle * t)
+        np.add.at(acc_b, faces[:, k], angle * b)
+    n = normals
+    t = acc_t - np.sum(acc_t * n, axis=1, keepdims=True) * n     # Gram-Schmidt against N
+    length = np.linalg.norm(t, axis=1)
+    fallback = _any_orthogonal(n)
+    t = np.where(length[:, None] > 1e-12, t / np.where(length > 1e-12, length, 1.0)[:, None],
+                 fallback)
+    w = np.where(np.sum(np.cross(n, t) * acc_b, axis=1) < 0.0, -1.0, 1.0)
+    return np.concatenate([t, w[:, None]], axis=1)
+
+
+def _unit(x: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(x, axis=-1, keepdims=True)
+    return np.where(length > 0, x / np.where(length > 0, length, 1.0), 0.0)
+
+
+def _any_orthogonal(n: np.ndarray) -> np.ndarray:
+    """(N, 3) unit vectors orthogonal to the rows of ``n`` (x axis where n is zero)."""
+    axis = np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    t = axis - np.sum(axis * n, axis=1, keepdims=True) * n
+    return _unit(t)

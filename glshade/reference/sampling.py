@@ -1,0 +1,156 @@
+"""Texture sampling as llvmpipe does it, in NumPy (docs/design.md, "llvmpipe's texture
+sampling", gives the rules and the measurements behind them).
+
+* texel space: x = u * W (nearest: texel floor(x); bilinear: x - 1/2, the texels floor and
+  floor + 1 with weight frac), likewise y = v * H; row 0 of a level is the image's top, so
+  v = 0 is row H - 1;
+* wrap modes on texel indices: repeat (mod W), clamp to edge, mirrored repeat;
+* sRGB 8-bit texels are decoded to linear per texel, *before* filtering (SRGB8_ALPHA8), and
+  filtered in float (llvmpipe's SoA path), as are float texels and mirrored repeat;
+* linear 8-bit texels with repeat / clamp are filtered in 8-bit fixed point (llvmpipe's AoS
+  path): 8.8 texel coordinates round(u W 256) - 128, 8-bit weights, each lerp
+  a + (((b - a) w + 128) >> 8) -- the result is a multiple of 1/255;
+* trilinear: the level of detail from the 2x2 quad's coordinate differences (GL's
+  rho = max(|d(u,v)/dx|, |d(u,v)/dy|) in texels), the two nearest levels filtered
+  bilinearly and mixed by frac(lod).
+
+Shapes: uv (K, 2) float64, derivatives (K, 2) per screen axis, results (K, 3) linear.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from glshade.model.texture import Texture, srgb_decode
+
+#: a texel coordinate this close to a texel boundary (nearest) may fall either side in GL's
+#: float32 interpolation: such fragments are marked ambiguous
+TEXEL_EPS = 2e-3
+
+_SRGB_LUT = srgb_decode(np.arange(256) / 255.0)
+
+
+def _linear(level: np.ndarray, texture: Texture) -> np.ndarray:
+    """(H, W, 3) float64 linear values of a stored level."""
+    rgb = level[..., :3]
+    if texture.eight_bit:
+        return _SRGB_LUT[rgb] if texture.colorspace == "srgb" else rgb / 255.0
+    return rgb.astype(np.float64)
+
+
+def wrap_index(i: np.ndarray, n: int, mode: str) -> np.ndarray:
+    """Texel indices ``i`` (int64) wrapped into [0, n) by ``mode``."""
+    if mode == "repeat":
+        return np.mod(i, n)
+    if mode == "clamp":
+        return np.clip(i, 0, n - 1)
+    period = np.mod(i, 2 * n)                       # mirrored repeat
+    return np.where(period < n, period, 2 * n - 1 - period)
+
+
+def _nearest(values: np.ndarray, uv: np.ndarray, mode: str) -> tuple[np.ndarray, np.ndarray]:
+    h, w = values.shape[:2]
+    x, y = uv[:, 0] * w, uv[:, 1] * h
+    i = wrap_index(np.floor(x).astype(np.int64), w, mode)
+    j = wrap_index(np.floor(y).astype(np.int64), h, mode)
+    near = (np.abs(x - np.rint(x)) < TEXEL_EPS) | (np.abs(y - np.rint(y)) < TEXEL_EPS)
+    return values[h - 1 - j, i], near
+
+
+def _bilinear(values: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
+    h, w = values.shape[:2]
+    x, y = uv[:, 0] * w - 0.5, uv[:, 1] * h - 0.5
+    x0, y0 = np.floor(x), np.floor(y)
+    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+    i0, j0 = x0.astype(np.int64), y0.astype(np.int64)
+    i = [wrap_index(i0 + d, w, mode) for d in (0, 1)]
+    j = [h - 1 - wrap_index(j0 + d, h, mode) for d in (0, 1)]
+    top = values[j[0], i[0]] * (1 - fx) + values[j[0], i[1]] * fx
+    bottom = values[j[1], i[0]] * (1 - fx) + values[j[1], i[1]] * fx
+    return top * (1 - fy) + bottom * fy
+
+
+def _fixed_lerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """llvmpipe's 8-bit lerp: a + (((b - a) w + 128) >> 8), int64 texels, w in [0, 255]."""
+    return a + (((b - a) * w + 128) >> 8)
+
+
+def _bilinear_fixed(level: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
+    """(K, 3) int64 8-bit results of llvmpipe's fixed-point ("AoS") bilinear filter of a
+    uint8 (H, W, 4) level: texel coordinates round(u W 256) - 128 in 8.8 fixed point, the
+    integer part the texel, the low 8 bits the weight; lerp along x, then along y."""
+    h, w = level.shape[:2]
+    out = []
+    for n, c in ((w, uv[:, 0]), (h, uv[:, 1])):
+        fixed = np.rint(c * (n * 256.0)).astype(np.int64) - 128
+        out.append((fixed >> 8, (fixed & 255)[:, None]))
+    (i0, wx), (j0, wy) = out
+    i = [wrap_index(i0 + d, w, mode) for d in (0, 1)]
+    j = [h - 1 - wrap_index(j0 + d, h, mode) for d in (0, 1)]
+    t = level[..., :3].astype(np.int64)
+    top = _fixed_lerp(t[j[0], i[0]], t[j[0], i[1]], wx)
+    bottom = _fixed_lerp(t[j[1], i[0]], t[j[1], i[1]], wx)
+    return _fixed_lerp(top, bottom, wy)
+
+
+def fixed_point_path(texture: Texture) -> bool:
+    """llvmpipe filters this texture in 8-bit fixed point (its AoS path: 8-bit unorm texels,
+    no sRGB decode, repeat or clamp-to-edge wrapping); otherwise in float32 (SoA)."""
+    return texture.eight_bit and texture.colorspace == "linear" and texture.wrap != "mirror"
+
+
+def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """((K, 3) linear texels of ``texture`` at ``uv`` (K, 2), (K,) bool: fragments whose
+    nearest texel is ambiguous); ``lod`` (K,) the level of detail (trilinear only)."""
+    levels = texture.levels() if texture.filter == "trilinear" else texture.levels()[:1]
+    base = _linear(levels[0], texture)
+    if texture.filter == "nearest":
+        return _nearest(base, uv, texture.wrap)
+    fixed = fixed_point_path(texture)
+    if texture.filter == "bilinear" or lod is None:
+        if fixed:
+            return _bilinear_fixed(levels[0], uv, texture.wrap) / 255.0, np.zeros(len(uv), bool)
+        return _bilinear(base, uv, texture.wrap), np.zeros(len(uv), bool)
+    lod = np.clip(lod, 0.0, len(levels) - 1)
+    out = np.empty((len(uv), 3))
+    k0 = np.floor(lod).astype(np.int64)
+    frac = (lod - k0)[:, None]
+    for k in np.unique(k0):
+        sel = k0 == k
+        upper = min(k + 1, len(levels) - 1)
+        if fixed:
+            a = _bilinear_fixed(levels[k], uv[sel], texture.wrap)
+            b = _bilinear_fixed(levels[upper], uv[sel], texture.wrap)
+            w = np.rint(frac[sel] * 256.0).astype(np.int64).clip(0, 255)
+            out[sel] = _fixed_lerp(a, b, w) / 255.0
+            continue
+        a = _bilinear(_linear(levels[k], texture), uv[sel], texture.wrap)
+        b = _bilinear(_linear(levels[upper], texture), uv[sel], texture.wrap)
+        out[sel] = a * (1 - frac[sel]) + b * frac[sel]
+    return out, np.zeros(len(uv), bool)
+
+
+def level_of_detail(texture: Texture, du_dx: np.ndarray, du_dy: np.ndarray) -> np.ndarray:
+    """(K,) log2(rho) from the texture-coordinate differences along screen x and y (K, 2):
+    rho = max(|du_dx * (W, H)|, |du_dy * (W, H)|)."""
+    scale = np.array(texture.size, dtype=np.float64)
+    rho = np.maximum(np.linalg.norm(du_dx * scale, axis=1),
+                     np.linalg.norm(du_dy * scale, axis=1))
+    with np.errstate(divide="ignore"):
+        return np.log2(np.maximum(rho, 1e-30))
+
+
+def perspective_uv(clip: np.ndarray, uvs: np.ndarray, px: np.ndarray, py: np.ndarray,
+                   size: tuple[int, int]) -> np.ndarray:
+    """(K, 2) texture coordinates at pixel centres (px + 1/2, py + 1/2) (K,) of the planes of
+    triangles with clip coordinates ``clip`` (K, 3, 4) and corner coordinates ``uvs`` (K, 3,
+    2), perspective-correct (homogeneous barycentrics: also outside the triangle, as the quad
+    differences of the level of detail need)."""
+    width, height = size
+    nx = (px + 0.5) * (2.0 / width) - 1.0
+    ny = (py + 0.5) * (2.0 / height) - 1.0
+    m = np.stack([clip[..., 0], clip[..., 1], clip[..., 3]], axis=1)   # (K, 3 rows, 3 corners)
+    rhs = np.stack([nx, ny, np.ones_like(nx)], axis=1)
+    b = np.linalg.solve(m, rhs[..., None])[..., 0]
+    b = b / np.sum(b, axis=1, keepdims=True)
+    return np.einsum("ki,kij->kj", b, uvs)
