@@ -24,6 +24,7 @@ _LAZY = {
     "AnisotropicBrdfTable": "glshade.model.brdf_aniso",
     "Mesh": "glshade.model.mesh", "MeshWarning": "glshade.model.mesh",
     "Scene": "glshade.model.scene", "preset": "glshade.model.presets",
+    "Texture": "glshade.model.texture",
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
     "plane": "glshade.model.primitives", "torus": "glshade.model.primitives",
     "uv_sphere": "glshade.model.primitives",
@@ -43,9 +44,10 @@ __all__ = [
     "AnisotropicBrdfTable", "BrdfTable", "Camera", "ClipControlError", "ClosedError",
     "DiffReport", "DirectionalLight", "EGLError", "Frame", "GlshadeError", "Material", "Mesh",
     "MeshWarning", "PointLight", "RenderOptions", "RenderWarning", "Renderer", "Scene",
-    "SceneError", "ShaderError", "SpotLight", "Tolerance", "VariantKey", "__version__", "advise",
-    "assert_close", "cube", "diff", "icosphere", "load_mesh", "load_scene", "plane", "preset",
-    "quantize", "render", "render_reference", "torus", "uv_sphere", "variant_key", "view",
+    "SceneError", "ShaderError", "SpotLight", "Texture", "Tolerance", "VariantKey",
+    "__version__", "advise", "assert_close", "cube", "diff", "icosphere", "load_mesh",
+    "load_scene", "plane", "preset", "quantize", "render", "render_reference", "torus",
+    "uv_sphere", "variant_key", "view",
 ]
 # the lazily loaded names are exactly the public ones (tests/package/test_typing.py checks it)
 
@@ -88,6 +90,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.model.presets import preset
     from glshade.model.primitives import cube, icosphere, plane, torus, uv_sphere
     from glshade.model.scene import Scene
+    from glshade.model.texture import Texture
     from glshade.pixeldiff import DiffReport, assert_close
     from glshade.plan.options import RenderOptions
     from glshade.plan.variant import VariantKey, variant_key

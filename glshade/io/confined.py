@@ -3,8 +3,9 @@ the mesh file's own folder.
 
 A reference is refused, with a reason, when it is a URL, an absolute path, climbs out with
 ``..``, resolves (through a symlink) outside the folder, is no regular file, or is larger than
-:data:`MAX_REFERENCED_BYTES`.  Images are never opened (textures are not drawn).  glTF URIs
-are percent-decoded first (``my%20buffer.bin``).
+:data:`MAX_REFERENCED_BYTES`.  glTF URIs
+are percent-decoded first (``my%20buffer.bin``).  Texture images are read by glshade itself
+(:mod:`glshade.io.filetextures`: PNG / JPEG within a pixel budget), never through trimesh.
 """
 from __future__ import annotations
 
@@ -65,6 +66,18 @@ class FolderResolver:
         return self.blobs[name]
 
     __getitem__ = get
+
+    def read_file(self, name) -> bytes:
+        """The bytes of ``name`` in the folder (a texture image), under the same confinement;
+        SceneError naming the reference and the reason otherwise."""
+        from glshade.model.errors import SceneError
+
+        problem = reference_problem(self.folder, str(name))
+        if problem:
+            raise SceneError(f"{name}: not read ({problem})")
+        path = (self.folder / unquote(str(name))).resolve()
+        self.read.append(path)
+        return path.read_bytes()
 
     def namespaced(self, namespace):
         return self

@@ -20,6 +20,11 @@ import numpy as np
 from glshade.model.material import Material
 from glshade.model.mesh import srgb_to_linear
 
+#: MTL texture statements and the Material map each one fills (``map_Bump``: Blender and
+#: most exporters write tangent-space normal maps there; ``norm`` is the format's own)
+MTL_MAPS = {"map_kd": "diffuse_map", "map_ks": "specular_map", "map_ke": "emissive_map",
+            "norm": "normal_map", "map_bump": "normal_map", "bump": "normal_map"}
+
 #: the largest Phong exponent a file's Ns or a glTF roughness maps to
 MAX_SHININESS = 1000.0
 _MTL_COLOURS = {"ka": "ambient", "kd": "diffuse", "ks": "specular", "ke": "emissive"}
@@ -52,6 +57,24 @@ def parse_mtl(text: str, name: str) -> tuple[dict[str, Material], list[str]]:
         if note:
             notes.append(f"{name}: material {mname!r}: {note}")
     return materials, notes
+
+
+def mtl_maps(text: str) -> dict[str, dict[str, str]]:
+    """{material name: {Material map field: image file name}} of an MTL file's texture
+    statements (:data:`MTL_MAPS`; the file name is the statement's last word, after its
+    options such as ``-bm 1.0``)."""
+    out: dict[str, dict[str, str]] = {}
+    current = None
+    for raw in text.splitlines():
+        words = raw.split("#", 1)[0].split()
+        if not words:
+            continue
+        key = words[0].lower()
+        if key == "newmtl":
+            current = out.setdefault(" ".join(words[1:]), {})
+        elif current is not None and key in MTL_MAPS and len(words) > 1:
+            current.setdefault(MTL_MAPS[key], words[-1])
+    return {name: maps for name, maps in out.items() if maps}
 
 
 def _mtl_value(key: str, args: list[str]):

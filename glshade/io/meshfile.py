@@ -84,8 +84,21 @@ def load_meshes(path, material: Material | None = None, *, file_materials: bool 
                                      name=f"{stem}:{group}", **kwargs)
         except SceneError as exc:
             raise SceneError(f"{path}: {exc}") from None
+        if mesh.material.maps and mesh.uvs is None:
+            warn_at_caller(f"{path.name}: material {group!r} has {', '.join(mesh.material.maps)} "
+                           "but its faces have no texture coordinates; drawn untextured",
+                           MeshWarning)
+            mesh = mesh.with_material(without_maps(mesh.material))
         meshes.append(lit_on_both_sides(mesh) if double else mesh)
     return meshes
+
+
+def without_maps(material: Material) -> Material:
+    """``material`` with every texture map removed."""
+    from dataclasses import replace
+
+    none: dict[str, Any] = dict.fromkeys(material.maps)
+    return replace(material, **none)
 
 
 def lit_on_both_sides(mesh: Mesh) -> Mesh:
@@ -159,9 +172,12 @@ def _read(path: Path):
     if problem:
         raise SceneError(problem)
     try:
-        # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals
-        tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
-                               resolver=resolver)  # type: ignore[arg-type]  # duck-typed resolver
+        # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals;
+        # images embedded in a GLB are decoded by trimesh: PIL refuses those over the texture
+        # budget on their header (a decompression bomb), and glshade decodes its own copy
+        with _pixel_budget():
+            tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
+                                   resolver=resolver)  # type: ignore[arg-type]  # duck-typed
     except Exception as exc:  # trimesh raises many types; name the file and the cause
         if resolver.refused:   # a buffer it needed was refused: that is the reason
             raise SceneError(resolver.refused[0].removeprefix(path.name + ": ")) from None
@@ -175,15 +191,41 @@ def _read(path: Path):
         tm.metadata["file_normals"] = file_has_normals(data, ext)
     for line in resolver.refused:
         warn_at_caller(line, MeshWarning)
-    if resolver.images:
-        warn_at_caller(f"{path.name}: refers to {', '.join(resolver.images)}; not read "
-                       "(glshade does not draw textures)", MeshWarning)
     double: set[str] = set()
     if ext in ("gltf", "glb"):
         from glshade.io.filematerials import gltf_document, gltf_double_sided
 
         double = gltf_double_sided(gltf_document(data, ext))
-    return tm, _file_materials(path.name, ext, data, resolver), double
+    materials, used = _file_materials(path.name, ext, data, resolver)
+    unused = [name for name in resolver.images if name not in used]
+    if unused:
+        warn_at_caller(f"{path.name}: refers to {', '.join(unused)}; not read (no material "
+                       "map uses it)", MeshWarning)
+    return tm, materials, double
+
+
+def _pixel_budget():
+    """A context in which PIL refuses images over the texture pixel budget from their
+    header (DecompressionBombWarning raised as an error)."""
+    import contextlib
+    import warnings
+
+    from PIL import Image
+
+    from glshade.io.filetextures import MAX_TEXTURE_PIXELS
+
+    @contextlib.contextmanager
+    def budget():
+        before = Image.MAX_IMAGE_PIXELS
+        Image.MAX_IMAGE_PIXELS = MAX_TEXTURE_PIXELS
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", Image.DecompressionBombWarning)
+                yield
+        finally:
+            Image.MAX_IMAGE_PIXELS = before
+
+    return budget()
 
 
 _OBJ_FACE_WITH_NORMALS = re.compile(rb"^[ \t]*f[ \t]+[^\s/]*/[^\s/]*/-?\d", re.M)
@@ -202,21 +244,64 @@ def file_has_normals(data: bytes, ext: str) -> bool:
     return False
 
 
-def _file_materials(name: str, ext: str, data: bytes, resolver) -> dict[str, Material]:
-    """{name: Material} of the MTL files the OBJ read, or of the glTF's materials; notes
-    about what could not be used warn, one line each."""
-    from glshade.io.filematerials import gltf_document, gltf_materials, parse_mtl
+def _file_materials(name: str, ext: str, data: bytes, resolver
+                    ) -> tuple[dict[str, Material], set[str]]:
+    """({name: Material} of the MTL files the OBJ read, or of the glTF's materials, with
+    their texture maps; the image references used); notes about what could not be used
+    warn, one line each (a map that cannot be read is left out)."""
+    from glshade.io.filematerials import gltf_document, gltf_materials, mtl_maps, parse_mtl
+    from glshade.io.filetextures import (
+        decode_texture,
+        glb_binary,
+        gltf_image_bytes,
+        gltf_texture_refs,
+    )
 
+    used: set[str] = set()
     if ext in ("gltf", "glb"):
-        return gltf_materials(gltf_document(data, ext))
-    out: dict[str, Material] = {}
-    for ref, blob in resolver.blobs.items():
+        doc = gltf_document(data, ext)
+        out = gltf_materials(doc)
+        binary = glb_binary(data) if ext == "glb" else None
+        for mname, refs in gltf_texture_refs(doc).items():
+            maps = {}
+            for field, (index, colorspace, wrap, filt) in refs.items():
+                try:
+                    blob, ref = gltf_image_bytes(doc, index, binary, resolver.read_file)
+                    used.add(ref)
+                    maps[field] = decode_texture(blob, ref, colorspace, wrap=wrap, filter=filt)
+                except SceneError as exc:
+                    warn_at_caller(f"{name}: material {mname!r}: {field} not drawn ({exc})",
+                                   MeshWarning)
+            if mname in out and maps:
+                out[mname] = _with_maps(out[mname], maps)
+        return out, used
+    out = {}
+    for ref, blob in list(resolver.blobs.items()):
         if ref.lower().endswith(".mtl"):
-            found, notes = parse_mtl(blob.decode("utf-8", "replace"), ref)
+            text = blob.decode("utf-8", "replace")
+            found, notes = parse_mtl(text, ref)
+            for mname, names in mtl_maps(text).items():
+                maps = {}
+                for field, image in names.items():
+                    used.add(image)
+                    try:
+                        colorspace = "linear" if field == "normal_map" else "srgb"
+                        maps[field] = decode_texture(resolver.read_file(image), image,
+                                                     colorspace)
+                    except SceneError as exc:
+                        notes.append(f"{ref}: material {mname!r}: {field} not drawn ({exc})")
+                if mname in found and maps:
+                    found[mname] = _with_maps(found[mname], maps)
             out.update(found)
             for line in notes:
                 warn_at_caller(f"{name}: {line}", MeshWarning)
-    return out
+    return out, used
+
+
+def _with_maps(material: Material, maps: dict[str, Any]) -> Material:
+    from dataclasses import replace
+
+    return replace(material, **maps)
 
 
 def _read_error(exc: Exception, data: bytes, name: str, ext: str) -> str:

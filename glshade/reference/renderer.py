@@ -211,7 +211,9 @@ def shade_fragments(scene, draw, frags, sel, size=None) -> tuple[np.ndarray, np.
     """(K, 3) colours of the selected fragments of one mesh draw, shaded as its key says, and
     (K,) bool marking those whose shading is :func:`unstable` (or whose nearest texel is
     ambiguous); ``size`` (width, height) of the frame, needed by textured draws."""
-    texels = fragment_texels(draw, frags, sel, size) if draw.key.textured else None
+    texels = fragment_texels(draw, frags, sel, size,
+                             lambda: clip_coordinates(draw.mesh, draw.transform)) \
+        if draw.key.textured else None
     if texels is not None:
         color, risky = _shade_textured(scene, draw, frags, sel, texels)
         return color, risky | texels.ambiguous

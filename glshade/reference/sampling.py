@@ -10,9 +10,10 @@ sampling", gives the rules and the measurements behind them).
 * linear 8-bit texels with repeat / clamp are filtered in 8-bit fixed point (llvmpipe's AoS
   path): 8.8 texel coordinates round(u W 256) - 128, 8-bit weights, each lerp
   a + (((b - a) w + 128) >> 8) -- the result is a multiple of 1/255;
-* trilinear: the level of detail from the 2x2 quad's coordinate differences (GL's
-  rho = max(|d(u,v)/dx|, |d(u,v)/dy|) in texels), the two nearest levels filtered
-  bilinearly and mixed by frac(lod).
+* trilinear: the level of detail log2(rho) from the 2x2 quad's coordinate differences
+  (rho = the largest |component| of d(u W, v H)/dx and /dy), the two nearest levels filtered
+  bilinearly and mixed by frac(lod) -- not llvmpipe's bit for bit (its log2 and rho are
+  approximations), so trilinear has a looser, tested bound.
 
 Shapes: uv (K, 2) float64, derivatives (K, 2) per screen axis, results (K, 3) linear.
 """
@@ -131,11 +132,11 @@ def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
 
 
 def level_of_detail(texture: Texture, du_dx: np.ndarray, du_dy: np.ndarray) -> np.ndarray:
-    """(K,) log2(rho) from the texture-coordinate differences along screen x and y (K, 2):
-    rho = max(|du_dx * (W, H)|, |du_dy * (W, H)|)."""
+    """(K,) log2(rho) from the texture-coordinate differences along screen x and y (K, 2),
+    in texels: rho = the largest |component| of du_dx * (W, H) and du_dy * (W, H) (the cheap
+    form of GL's max of the two lengths; measured closer to llvmpipe than the lengths)."""
     scale = np.array(texture.size, dtype=np.float64)
-    rho = np.maximum(np.linalg.norm(du_dx * scale, axis=1),
-                     np.linalg.norm(du_dy * scale, axis=1))
+    rho = np.max(np.abs(np.concatenate([du_dx * scale, du_dy * scale], axis=1)), axis=1)
     with np.errstate(divide="ignore"):
         return np.log2(np.maximum(rho, 1e-30))
 

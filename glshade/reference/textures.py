@@ -5,6 +5,7 @@ normal-mapped draw.  Shapes: K selected fragments; colours (K, 3) linear.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,9 +34,11 @@ class TexelSamples:
         return self.diffuse, self.specular, self.emissive
 
 
-def fragment_texels(draw, frags, sel, size: tuple[int, int] | None) -> TexelSamples:
+def fragment_texels(draw, frags, sel, size: tuple[int, int] | None,
+                    clip_of: Callable[[], np.ndarray] | None = None) -> TexelSamples:
     """The texels of fragments ``sel`` of ``frags`` (faces indexing the whole mesh) of a
-    textured ``draw``, in a frame of ``size`` (width, height)."""
+    textured ``draw``, in a frame of ``size`` (width, height); ``clip_of()`` gives the mesh's
+    (V, 4) clip coordinates (trilinear maps' level of detail needs them)."""
     mesh, key = draw.mesh, draw.key
     faces = mesh.faces[frags.face[sel]]
     bary = frags.bary[sel][..., None]
@@ -51,7 +54,9 @@ def fragment_texels(draw, frags, sel, size: tuple[int, int] | None) -> TexelSamp
         lod = None
         if texture.filter == "trilinear":
             if not lod_inputs:
-                lod_inputs.update(quad_differences(draw, frags, sel, faces, size))
+                if clip_of is None or size is None:
+                    raise ValueError("a trilinear map needs the frame size and clip coordinates")
+                lod_inputs.update(quad_differences(draw, frags, sel, faces, size, clip_of()))
             lod = level_of_detail(texture, lod_inputs["dx"], lod_inputs["dy"])
         texels, near = sample(texture, uv, lod)
         ambiguous = ambiguous | near
@@ -72,15 +77,12 @@ def fragment_texels(draw, frags, sel, size: tuple[int, int] | None) -> TexelSamp
                         ones if emissive is None else emissive, normal, frame, ambiguous)
 
 
-def quad_differences(draw, frags, sel, faces, size) -> dict[str, np.ndarray]:
+def quad_differences(draw, frags, sel, faces, size, clip) -> dict[str, np.ndarray]:
     """{"dx", "dy"}: (K, 2) texture-coordinate differences across each fragment's 2x2 pixel
-    quad (its top-left pixel to the next one in x and in y), from the triangle's planes."""
-    from glshade.reference.renderer import clip_coordinates
-
-    if size is None:
-        raise ValueError("a trilinear map needs the frame size")
+    quad (its top-left pixel to the next one in x and in y), from the planes of the triangles
+    ``faces`` (K, 3) over vertices with clip coordinates ``clip`` (V, 4)."""
     width = size[0]
-    clip = clip_coordinates(draw.mesh, draw.transform)[faces]
+    clip = clip[faces]
     uvs = draw.mesh.uvs[faces]
     pixel = frags.pixel[sel]
     qx, qy = (pixel % width) & ~1, (pixel // width) & ~1

@@ -1,0 +1,73 @@
+"""GL (llvmpipe) against the reference on textured scenes: nearest and bilinear within the
+accuracy targets (interior max 1 level, coverage identical), trilinear within its stated
+bound (docs/design.md, llvmpipe's texture sampling)."""
+import numpy as np
+import pytest
+from texture_scenes import all_maps, differences, lit, sphere, texels, tilted_quad
+
+import glshade as gs
+
+SIZE = 96
+#: trilinear: llvmpipe's level of detail is not reproduced bit for bit (docs/design.md)
+TRILINEAR_MAX, TRILINEAR_OVER_1 = 8.0, 0.05
+
+
+@pytest.fixture(scope="module")
+def gl(make_renderer):
+    return make_renderer((SIZE, SIZE))
+
+
+@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_all_maps_on_a_sphere(gl, filter, shading):
+    scene = lit(sphere(all_maps(filter)))
+    ref = gs.render_reference(scene, shading, SIZE)
+    frame = gl.render(scene, shading)
+    assert np.array_equal(frame.mask, ref.mask)
+    d = differences(frame, ref)
+    assert ref.keys[0].diffuse_map and ref.keys[0].normal_map == (shading == "phong")
+    if filter == "trilinear":
+        assert d.max() <= TRILINEAR_MAX and (d > 1).mean() <= TRILINEAR_OVER_1
+    else:
+        assert d.max() <= 1.0
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
+@pytest.mark.parametrize("colorspace", ["srgb", "linear"])
+@pytest.mark.parametrize("filter", ["nearest", "bilinear"])
+def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
+    texture = gs.Texture(texels(5, 16), colorspace=colorspace, wrap=wrap, filter=filter)
+    scene = lit(tilted_quad(gs.Material(diffuse_map=texture, ambient=0.3)))
+    ref = gs.render_reference(scene, "phong", SIZE)
+    frame = gl.render(scene, "phong")
+    assert np.array_equal(frame.mask, ref.mask)
+    assert differences(frame, ref).max() <= 1.0
+
+
+def test_the_texture_shows(gl):
+    """A texture changes the image (and the reference follows it): the same scene without
+    the map differs by far more than a level."""
+    textured = lit(sphere(gs.Material(diffuse_map=gs.Texture(texels(1)))))
+    plain = lit(sphere(gs.Material()))
+    a, b = gl.render(textured, "phong"), gl.render(plain, "phong")
+    assert (np.abs(a.color - b.color) * 255).max() > 50
+
+
+def test_v_zero_is_the_bottom_row(gl):
+    """Texture coordinate v = 0 reads the image's bottom row (row H - 1), in both backends."""
+    image = np.zeros((2, 1, 3), np.uint8)
+    image[1] = 255                                  # bottom row white, top row black
+    texture = gs.Texture(image, filter="nearest")
+    pos = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float)
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    mesh = gs.Mesh(pos, [[0, 1, 2], [0, 2, 3]], uvs=uvs,
+                   material=gs.Material(diffuse_map=texture, ambient=1.0, diffuse=0.0,
+                                        specular=0.0))
+    cam = gs.Camera(eye=(0, 0, 2), target=(0, 0, 0), up=(0, 1, 0), projection="orthographic",
+                    height=2.0)
+    scene = gs.Scene(meshes=[mesh], ambient=1.0, camera=cam)   # the texel alone: ka c Ia
+    with pytest.warns(gs.RenderWarning, match="no lights"):
+        frames = (gl.render(scene, "phong"), gs.render_reference(scene, "phong", SIZE))
+    for frame in frames:
+        assert frame.color[SIZE - 4, SIZE // 2, 0] == pytest.approx(1.0, abs=1e-3)
+        assert frame.color[3, SIZE // 2, 0] == pytest.approx(0.0, abs=1e-3)
