@@ -84,6 +84,16 @@ def report(args) -> Report:
                   for size in ([256] if args.quick else [512, 1024])), [])
     rep.text("", *vertex_cache.lines(orders))
     rep.data("vertex cache", [vertex_cache.record(r) for r in orders])
+    from glshade.bench import textures
+
+    speed = sum((textures.measure_speed(size, 2 if args.quick else 5, 3 if args.quick else 10,
+                                        4 if args.quick else 6)
+                 for size in ([256] if args.quick else [512, 1024])), [])
+    accuracy = textures.measure_accuracy(64 if args.quick else 128)
+    rep.text("", *textures.lines(speed, accuracy))
+    rep.data("texture speed", [{k: float(v) if k == "ms" else v for k, v in r.items()
+                                if k != "rounds"} for r in speed])
+    rep.data("texture accuracy", accuracy)
     from glshade.bench import peers
 
     rows, skipped = peers.measure([3, 5] if args.quick else [3, 5, 7],
