@@ -82,8 +82,10 @@ void main() {
     vec3 base, added;
     shade_parts(Surface(v_position, N, V, v_color, v_tangent), base, added);
     f_color = vec4(textured_color(base, added, u_ke, T_DIFFUSE, T_SPECULAR, T_EMISSIVE), 1.0);
-#else   // a diffuse map alone multiplies c, as a vertex colour does: one shade()
+#elif DIFFUSE_MAP   // a diffuse map alone multiplies c, as a vertex colour does: one shade()
     f_color = vec4(shade(Surface(v_position, N, V, v_color * T_DIFFUSE, v_tangent)), 1.0);
+#else
+    f_color = vec4(shade(Surface(v_position, N, V, v_color, v_tangent)), 1.0);
 #endif
 #elif SPLIT_LIGHTING
     f_color = vec4(textured_color(gl_FrontFacing ? v_front : v_back,

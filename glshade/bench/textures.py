@@ -25,10 +25,11 @@ from glshade.model.material import Material
 from glshade.model.mesh import Mesh
 from glshade.model.primitives import icosphere
 from glshade.model.scene import Scene
-from glshade.model.texture import FILTERS, Texture
+from glshade.model.texture import FILTERS, Filter, Texture
 from glshade.reference.renderer import render_reference
+from glshade.typing import ShadingChoice
 
-SHADINGS = ("flat", "gouraud", "phong")
+SHADINGS: tuple[ShadingChoice, ...] = ("flat", "gouraud", "phong")
 
 
 def spherical_uvs(positions: np.ndarray) -> np.ndarray:
@@ -50,11 +51,12 @@ def speed_scenes(level: int, texels: int) -> dict[str, Scene]:
     image = random_texels(texels)
     light = [PointLight(position=(2, 2, 3), attenuation=(1, 0.05, 0.01))]
     out = {}
-    for name in ("untextured",) + FILTERS:
-        maps = {} if name == "untextured" else \
-            {"diffuse_map": Texture(image, filter=name, name=f"{texels}² random")}  # type: ignore[arg-type]
+    maps: list[tuple[str, Texture | None]] = [("untextured", None)]
+    maps += [(f, Texture(image, filter=f, name=f"{texels}² random")) for f in FILTERS]
+    for name, texture in maps:
         mesh = Mesh(base.positions, base.faces, normals=base.normals, uvs=uvs,
-                    material=Material(specular=0.4, shininess=32.0, **maps), name=name)
+                    material=Material(specular=0.4, shininess=32.0, diffuse_map=texture),
+                    name=name)
         out[name] = Scene(meshes=[mesh], lights=light, camera=Camera(eye=(0, 0, 3.2)))
     return out
 
@@ -64,7 +66,8 @@ def measure_speed(size: int, rounds: int, frames: int, level: int = 6,
     """One row per variant and shading: per-round medians, median ms, ratio to untextured."""
     scenes = speed_scenes(level, texels)
     rows = []
-    for shading in ("gouraud", "phong"):
+    shadings: tuple[ShadingChoice, ...] = ("gouraud", "phong")
+    for shading in shadings:
         renderers = {name: Renderer(size=(size, size)) for name in scenes}
         try:
             for name, scene in scenes.items():
@@ -90,7 +93,7 @@ def measure_speed(size: int, rounds: int, frames: int, level: int = 6,
     return rows
 
 
-def accuracy_scene(filter: str, sections: int = 24) -> Scene:
+def accuracy_scene(filter: Filter, sections: int = 24) -> Scene:
     """A UV sphere with every map (``filter``) and one point light."""
     from glshade.model.primitives import uv_sphere
 
@@ -102,10 +105,10 @@ def accuracy_scene(filter: str, sections: int = 24) -> Scene:
     normal = np.rint((n * 0.5 + 0.5) * 255).astype(np.uint8)
     f = filter
     material = Material(
-        diffuse_map=Texture(random_texels(32, 0), filter=f),  # type: ignore[arg-type]
-        specular_map=Texture(random_texels(32, 1), filter=f),  # type: ignore[arg-type]
-        emissive_map=Texture(random_texels(32, 2), filter=f),  # type: ignore[arg-type]
-        normal_map=Texture(normal, colorspace="linear", filter=f),  # type: ignore[arg-type]
+        diffuse_map=Texture(random_texels(32, 0), filter=f),
+        specular_map=Texture(random_texels(32, 1), filter=f),
+        emissive_map=Texture(random_texels(32, 2), filter=f),
+        normal_map=Texture(normal, colorspace="linear", filter=f),
         emissive=0.2, diffuse=0.6, ambient=0.1, specular=0.5, shininess=20.0)
     mesh = Mesh(sphere.positions, sphere.faces, normals=sphere.normals,
                 uvs=spherical_uvs(sphere.positions), material=material, name="sphere")
@@ -122,12 +125,13 @@ def measure_accuracy(size: int) -> list[dict]:
             for shading in SHADINGS:
                 ref = render_reference(scene, shading, size)
                 frame = gl.render(scene, shading)
-                inner = ref.mask & ~ref.ambiguous
+                ambiguous = np.zeros_like(ref.mask) if ref.ambiguous is None else ref.ambiguous
+                inner = ref.mask & ~ambiguous
                 d = (np.abs(frame.color - ref.color) * 255).max(axis=-1)[inner]
                 rows.append({"size": size, "filter": f, "shading": shading,
                              "max": float(d.max()), "over_1": float((d > 1).mean()),
                              "coverage": int((frame.mask != ref.mask).sum()),
-                             "ambiguous": int(ref.ambiguous.sum())})
+                             "ambiguous": int(ambiguous.sum())})
     return rows
 
 

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import io
 import warnings
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from glshade.model.errors import SceneError
-from glshade.model.texture import MAX_TEXTURE_SIDE, Texture
+from glshade.model.texture import MAX_TEXTURE_SIDE, ColorSpace, Filter, Texture, Wrap
 
 #: texels one texture image may have (checked on its header before decoding)
 MAX_TEXTURE_PIXELS = 16 * 1024 * 1024
@@ -89,8 +89,8 @@ def decode_texture(data: bytes, name: str, colorspace: str = "srgb", *, wrap: st
     except Exception as exc:   # PIL raises many types for corrupt files
         raise SceneError(f"{name}: a {kind} that cannot be decoded ({type(exc).__name__}: "
                          f"{exc})") from None
-    return Texture(texels, colorspace=colorspace, wrap=wrap, filter=filter,  # type: ignore[arg-type]
-                   name=name)
+    return Texture(texels, colorspace=cast(ColorSpace, colorspace), wrap=cast(Wrap, wrap),
+                   filter=cast(Filter, filter), name=name)
 
 
 #: glTF sampler enums -> glshade's wrap modes and filters

@@ -5,7 +5,7 @@ Colours are linear RGB triples; a scalar stands for a grey colour (``ambient=0.2
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 from typing import Literal, Protocol, TypeAlias
 
 from glshade.model import validate as v
@@ -163,6 +163,7 @@ class Material:
     masking: Converted[Masking, Masking] = Converted("v-cavity", v.one_of(MASKINGS))
     brdf: Converted[BrdfLike, BrdfTable | AnisotropicBrdfTable | None] = \
         Converted(None, _brdf_table)
+    _: KW_ONLY             # the maps are keyword-only
     diffuse_map: Converted[Texture | None, Texture | None] = Converted(None, texture)
     specular_map: Converted[Texture | None, Texture | None] = Converted(None, texture)
     emissive_map: Converted[Texture | None, Texture | None] = Converted(None, texture)

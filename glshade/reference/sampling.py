@@ -21,13 +21,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from glshade.model.texture import Texture, srgb_decode
+from glshade.model.texture import Texture
 
 #: a texel coordinate this close to a texel boundary (nearest) may fall either side in GL's
 #: float32 interpolation: such fragments are marked ambiguous
 TEXEL_EPS = 2e-3
 
-_SRGB_LUT = srgb_decode(np.arange(256) / 255.0)
+
+
+def llvmpipe_srgb_table() -> np.ndarray:
+    """(256,) float64 of the float32 values llvmpipe decodes 8-bit sRGB codes to: not the
+    exact IEC 61966-2-1 curve but Mesa's published approximation (gallivm, MIT licence):
+    s / (12.6 * 255) for codes s <= 15, else the cubic 0.0023 + 0.0030 (s/255) +
+    0.6935 (s/255)^2 + 0.3012 (s/255)^3, evaluated in float32 (within 0.35 of a level of
+    the exact decode)."""
+    f = np.float32
+    s = np.arange(256, dtype=np.float32)
+    c0, c1, c2, c3 = f(0.0023), f(0.0030 / 255.0), f(0.6935 / 255.0 ** 2), f(0.3012 / 255.0 ** 3)
+    poly = ((c3 * s + c2) * s + c1) * s + c0
+    linear = s * f(1.0 / (12.6 * 255.0))
+    return np.where(s <= 15, linear, poly).astype(np.float64)
+
+
+_SRGB_LUT = llvmpipe_srgb_table()
 
 
 def _linear(level: np.ndarray, texture: Texture) -> np.ndarray:

@@ -168,8 +168,29 @@ def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) ->
             "cull_auto": face_culling(scene, mesh, "auto")[0]}
 
 
+def untextured(scene: Scene) -> Scene:
+    """``scene`` with every material's texture maps removed (the page does not sample
+    textures yet), and one RenderWarning naming the meshes that had them."""
+    from glshade.model.errors import RenderWarning, warn_at_caller
+
+    textured = [m for m in scene.meshes if m.material.maps]
+    if not textured:
+        return scene
+    names = ", ".join(repr(m.name) for m in textured[:3]) + \
+        (f" and {len(textured) - 3} more" if len(textured) > 3 else "")
+    warn_at_caller(f"view: the browser viewer does not draw texture maps yet; {names} "
+                   "shown untextured (glshade render / compare draw them)", RenderWarning)
+    plain = []
+    for m in scene.meshes:
+        maps: dict[str, Any] = dict.fromkeys(m.material.maps)
+        plain.append(m.with_material(replace(m.material, **maps)) if maps else m)
+    return scene.replace(meshes=plain)
+
+
 def page_data(scene: Scene, size: tuple[int, int], title: str = "glshade view") -> dict:
-    """The JSON object the page embeds; ``size`` = (width, height) of each panel in pixels."""
+    """The JSON object the page embeds; ``size`` = (width, height) of each panel in pixels.
+    Texture maps are left out (:func:`untextured`)."""
+    scene = untextured(scene)
     geometries: dict[str, dict] = {}
     shaders = _Shaders()
     meshes = [mesh_entry(scene, i, geometries, shaders) for i in range(len(scene.meshes))]

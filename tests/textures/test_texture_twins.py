@@ -41,7 +41,14 @@ def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
     ref = gs.render_reference(scene, "phong", SIZE)
     frame = gl.render(scene, "phong")
     assert np.array_equal(frame.mask, ref.mask)
-    assert differences(frame, ref).max() <= 1.0
+    # sRGB: llvmpipe's approximate decode reproduced (the exact curve is 0.26 levels off);
+    # linear 8-bit: its fixed-point filter, where a coordinate on a rounding boundary of the
+    # 8.8 fixed point may take the neighbouring 1/256 weight (up to 1 level)
+    d = differences(frame, ref)
+    if colorspace == "srgb" or filter == "nearest":
+        assert d.max() <= 0.02
+    else:
+        assert d.max() <= 1.0 and (d > 0.02).mean() < 0.01
 
 
 def test_the_texture_shows(gl):
