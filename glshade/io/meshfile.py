@@ -84,13 +84,19 @@ def load_meshes(path, material: Material | None = None, *, file_materials: bool 
                                      name=f"{stem}:{group}", **kwargs)
         except SceneError as exc:
             raise SceneError(f"{path}: {exc}") from None
-        if mesh.material.maps and mesh.uvs is None:
-            warn_at_caller(f"{path.name}: material {group!r} has {', '.join(mesh.material.maps)} "
-                           "but its faces have no texture coordinates; drawn untextured",
-                           MeshWarning)
-            mesh = mesh.with_material(without_maps(mesh.material))
+        mesh = maps_need_uvs(mesh, path.name, group)
         meshes.append(lit_on_both_sides(mesh) if double else mesh)
     return meshes
+
+
+def maps_need_uvs(mesh: Mesh, file_name: str, group: str) -> Mesh:
+    """``mesh``, or, where its file material has texture maps but its faces no texture
+    coordinates (an OBJ without ``vt``), ``mesh`` untextured with one MeshWarning."""
+    if not mesh.material.maps or mesh.uvs is not None:
+        return mesh
+    warn_at_caller(f"{file_name}: material {group!r} has {', '.join(mesh.material.maps)} but "
+                   "its faces have no texture coordinates; drawn untextured", MeshWarning)
+    return mesh.with_material(without_maps(mesh.material))
 
 
 def without_maps(material: Material) -> Material:

@@ -17,7 +17,13 @@ from typing import Any
 import numpy as np
 
 from glshade.io.brdffile import load_brdf_table
-from glshade.io.meshfile import lit_on_both_sides, read_parts, read_trimesh, similar_files
+from glshade.io.meshfile import (
+    lit_on_both_sides,
+    maps_need_uvs,
+    read_parts,
+    read_trimesh,
+    similar_files,
+)
 from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.model import presets, primitives
 from glshade.model import validate as v
@@ -91,11 +97,11 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
                 use_file = t.boolean("file_materials", True) and not t.has("material")
                 parts = _read_parts(path, t.field("file")) if use_file else []
                 if any(m is not None for _, m, _ in parts):
-                    meshes = [_double(Mesh.from_trimesh(
+                    meshes = [_double(maps_need_uvs(Mesh.from_trimesh(
                         tm, mat or material, vertex_colors=t.boolean("vertex_colors", True),
                         model_matrix=model,
-                        name=f"{name or path.stem}:{_group(tm)}"), double)
-                        for tm, mat, double in parts]
+                        name=f"{name or path.stem}:{_group(tm)}"), path.name, _group(tm)),
+                        double) for tm, mat, double in parts]
                     with prefixed(t.path):
                         return [_with_normals(m, normals, crease, t.field("normals"))
                                 for m in meshes], path

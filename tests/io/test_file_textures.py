@@ -143,3 +143,16 @@ def test_gltf_samplers_choose_wrap_and_filter():
     refs = gltf_texture_refs(json.loads(json.dumps(doc)))
     assert refs == {"m": {"diffuse_map": (0, "srgb", "clamp", "nearest"),
                           "normal_map": (1, "linear", "repeat", "bilinear")}}
+
+
+def test_a_scene_file_draws_the_obj_texture_and_drops_uvless_maps(tmp_path):
+    textured_obj(tmp_path, image=png_bytes(TEXELS))
+    (tmp_path / "s.toml").write_text('[[meshes]]\nfile = "q.obj"\n\n[[lights]]\n'
+                                     'kind = "point"\nposition = [0, 0, 3]\n')
+    [mesh] = gs.load_scene(tmp_path / "s.toml").scene.meshes
+    assert mesh.material.diffuse_map is not None and mesh.uvs is not None
+    (tmp_path / "q.obj").write_text(QUAD_OBJ.replace("/1", "").replace("/2", "")
+                                    .replace("/3", "").replace("/4", ""))
+    with pytest.warns(gs.MeshWarning, match="no texture coordinates; drawn untextured"):
+        [plain] = gs.load_scene(tmp_path / "s.toml").scene.meshes
+    assert not plain.material.maps
