@@ -10,10 +10,10 @@ sampling", gives the rules and the measurements behind them).
 * linear 8-bit texels with repeat / clamp are filtered in 8-bit fixed point (llvmpipe's AoS
   path): 8.8 texel coordinates round(u W 256) - 128, 8-bit weights, each lerp
   a + (((b - a) w + 128) >> 8) -- the result is a multiple of 1/255;
-* trilinear: the level of detail log2(rho) from the 2x2 quad's coordinate differences
-  (rho = the largest |component| of d(u W, v H)/dx and /dy), the two nearest levels filtered
-  bilinearly and mixed by frac(lod) -- not llvmpipe's bit for bit (its log2 and rho are
-  approximations), so trilinear has a looser, tested bound.
+* trilinear: the level of detail from the 2x2 quad's coordinate differences (its top-left
+  pixel to the next in x and in y): lod = fast_log2(rho^2) / 2 with rho^2 the larger squared
+  length of d(u W, v H)/dx and /dy and llvmpipe's piecewise-linear log2; the two nearest
+  levels filtered bilinearly and mixed by frac(lod).
 
 Shapes: uv (K, 2) float64, derivatives (K, 2) per screen axis, results (K, 3) linear.
 """
@@ -138,7 +138,7 @@ def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
         if fixed:
             a = _bilinear_fixed(levels[k], uv[sel], texture.wrap)
             b = _bilinear_fixed(levels[upper], uv[sel], texture.wrap)
-            w = np.rint(frac[sel] * 256.0).astype(np.int64).clip(0, 255)
+            w = np.floor(frac[sel] * 256.0).astype(np.int64).clip(0, 255)   # 8-bit, truncated
             out[sel] = _fixed_lerp(a, b, w) / 255.0
             continue
         a = _bilinear(_linear(levels[k], texture), uv[sel], texture.wrap)
@@ -147,14 +147,20 @@ def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
     return out, np.zeros(len(uv), bool)
 
 
+def fast_log2(x: np.ndarray) -> np.ndarray:
+    """llvmpipe's piecewise-linear log2 of x > 0: exponent + mantissa - 1 for x = mantissa *
+    2^exponent, mantissa in [1, 2) (exact at powers of two, up to 0.086 low between)."""
+    mantissa, exponent = np.frexp(x)          # x = m 2^e with m in [0.5, 1)
+    return (exponent - 1) + (2.0 * mantissa - 1.0)
+
+
 def level_of_detail(texture: Texture, du_dx: np.ndarray, du_dy: np.ndarray) -> np.ndarray:
-    """(K,) log2(rho) from the texture-coordinate differences along screen x and y (K, 2),
-    in texels: rho = the largest |component| of du_dx * (W, H) and du_dy * (W, H) (the cheap
-    form of GL's max of the two lengths; measured closer to llvmpipe than the lengths)."""
+    """(K,) level of detail from the texture-coordinate differences along screen x and y
+    (K, 2), as llvmpipe computes it: rho^2 = the larger squared length of du_dx * (W, H)
+    and du_dy * (W, H) (GL's rho, squared), lod = fast_log2(rho^2) / 2."""
     scale = np.array(texture.size, dtype=np.float64)
-    rho = np.max(np.abs(np.concatenate([du_dx * scale, du_dy * scale], axis=1)), axis=1)
-    with np.errstate(divide="ignore"):
-        return np.log2(np.maximum(rho, 1e-30))
+    rho2 = np.maximum(np.sum((du_dx * scale) ** 2, axis=1), np.sum((du_dy * scale) ** 2, axis=1))
+    return 0.5 * fast_log2(np.maximum(rho2, 1e-60))
 
 
 def perspective_uv(clip: np.ndarray, uvs: np.ndarray, px: np.ndarray, py: np.ndarray,

@@ -13,6 +13,6 @@ def test_texture_bench_smoke():
     accuracy = textures.measure_accuracy(40)
     assert len(accuracy) == 9 and all(r["coverage"] == 0 for r in accuracy)
     for r in accuracy:
-        assert r["max"] <= (8.0 if r["filter"] == "trilinear" else 1.0), r
+        assert r["max"] <= 1.0, r
     text = "\n".join(textures.lines(speed, accuracy))
     assert "| 40² | trilinear | phong |" in text and "/ untextured" in text

@@ -1,6 +1,6 @@
-"""GL (llvmpipe) against the reference on textured scenes: nearest and bilinear within the
-accuracy targets (interior max 1 level, coverage identical), trilinear within its stated
-bound (docs/design.md, llvmpipe's texture sampling)."""
+"""GL (llvmpipe) against the reference on textured scenes: nearest, bilinear and trilinear
+within the accuracy targets (interior max 1 level, coverage identical; docs/design.md,
+llvmpipe's texture sampling)."""
 import numpy as np
 import pytest
 from texture_scenes import all_maps, differences, lit, sphere, texels, tilted_quad
@@ -8,8 +8,6 @@ from texture_scenes import all_maps, differences, lit, sphere, texels, tilted_qu
 import glshade as gs
 
 SIZE = 96
-#: trilinear: llvmpipe's level of detail is not reproduced bit for bit (docs/design.md)
-TRILINEAR_MAX, TRILINEAR_OVER_1 = 8.0, 0.05
 
 
 @pytest.fixture(scope="module")
@@ -26,17 +24,17 @@ def test_all_maps_on_a_sphere(gl, filter, shading):
     assert np.array_equal(frame.mask, ref.mask)
     d = differences(frame, ref)
     assert ref.keys[0].diffuse_map and ref.keys[0].normal_map == (shading == "phong")
-    if filter == "trilinear":
-        assert d.max() <= TRILINEAR_MAX and (d > 1).mean() <= TRILINEAR_OVER_1
-    else:
-        assert d.max() <= 1.0
+    # the residual is the normal map's 8-bit fixed-point weights at rounding boundaries,
+    # amplified by the highlight (0.41 levels measured); without it 0.001
+    assert d.max() <= (1.0 if shading == "phong" else 0.02)
 
 
 @pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
 @pytest.mark.parametrize("colorspace", ["srgb", "linear"])
-@pytest.mark.parametrize("filter", ["nearest", "bilinear"])
+@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
 def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
-    texture = gs.Texture(texels(5, 16), colorspace=colorspace, wrap=wrap, filter=filter)
+    side = 128 if filter == "trilinear" else 16     # minified: several mip levels in view
+    texture = gs.Texture(texels(5, side), colorspace=colorspace, wrap=wrap, filter=filter)
     scene = lit(tilted_quad(gs.Material(diffuse_map=texture, ambient=0.3)))
     ref = gs.render_reference(scene, "phong", SIZE)
     frame = gl.render(scene, "phong")
