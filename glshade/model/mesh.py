@@ -214,6 +214,21 @@ class Mesh:
         out._store(self.arrays._replace(tangents=t), self.material, self.name, self.two_sided)
         return out
 
+    def with_uv_tangents(self) -> Mesh:
+        """This mesh with ``tangents`` derived from its texture coordinates (the direction of
+        increasing u, orthogonal to each normal: :mod:`glshade.model.uv_tangents`, the frame
+        normal maps use), so an anisotropic BRDF's grooves follow the UV layout.  SceneError
+        naming ``uvs`` for a mesh without them."""
+        from glshade.model.uv_tangents import uv_tangents
+
+        if self.uvs is None:
+            raise SceneError("uvs: tangents from texture coordinates need Mesh(uvs=...)")
+        t = np.array(uv_tangents(self)[:, :3])
+        t.setflags(write=False)
+        out = object.__new__(type(self))
+        out._store(self.arrays._replace(tangents=t), self.material, self.name, self.two_sided)
+        return out
+
     def with_material(self, material: Material | None = None, *,
                       two_sided: bool | None = None) -> Mesh:
         """This mesh with another ``material`` and/or ``two_sided``: the same validated

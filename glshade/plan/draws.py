@@ -116,7 +116,10 @@ def adaptive_draws(scene: Scene, draw: MeshDraw, max_error: float) -> tuple[list
     Phong| over it within ``max_error`` levels.  ``draw`` is the mesh's Gouraud draw."""
     from glshade.plan.adaptive import needs_fragments
 
-    fragment = needs_fragments(draw, max_error)
+    if draw.mesh.material.normal_map is not None:   # only per-fragment lighting sees it
+        fragment = np.ones(len(draw.mesh.faces), dtype=bool)
+    else:
+        fragment = needs_fragments(draw, max_error)
     phong = replace(draw, key=replace(draw.key, shading="phong"))
     parts = [replace(d, faces=np.flatnonzero(mask)) for d, mask in
              ((draw, ~fragment), (phong, fragment)) if mask.any()]
@@ -139,6 +142,8 @@ def auto_shading(scene: Scene, mesh, lights, max_error: float) -> tuple[str, str
     predicts it within ``max_error`` levels of per-fragment lighting, Phong otherwise."""
     from glshade.plan.gouraud_rule import lighting_terms, required_edge_angle
 
+    if mesh.material.normal_map is not None and lights:
+        return "phong", "normal map: only per-fragment lighting sees it"
     if _constant_per_face(scene, mesh, lights):
         return "flat", "lighting is constant over each face (face normals, no specular or " \
                        "local lights, no vertex colours): flat is exact and cheapest"

@@ -91,7 +91,7 @@ def _fixed_lerp(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
     return a + (((b - a) * w + 128) >> 8)
 
 
-def _bilinear_fixed(level: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
+def bilinear_fixed(level: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
     """(K, 3) int64 8-bit results of llvmpipe's fixed-point ("AoS") bilinear filter of a
     uint8 (H, W, 4) level: texel coordinates round(u W 256) - 128 in 8.8 fixed point, the
     integer part the texel, the low 8 bits the weight; lerp along x, then along y."""
@@ -126,7 +126,7 @@ def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
     fixed = fixed_point_path(texture)
     if texture.filter == "bilinear" or lod is None:
         if fixed:
-            return _bilinear_fixed(levels[0], uv, texture.wrap) / 255.0, np.zeros(len(uv), bool)
+            return bilinear_fixed(levels[0], uv, texture.wrap) / 255.0, np.zeros(len(uv), bool)
         return _bilinear(base, uv, texture.wrap), np.zeros(len(uv), bool)
     lod = np.clip(lod, 0.0, len(levels) - 1)
     out = np.empty((len(uv), 3))
@@ -136,8 +136,8 @@ def sample(texture: Texture, uv: np.ndarray, lod: np.ndarray | None = None
         sel = k0 == k
         upper = min(k + 1, len(levels) - 1)
         if fixed:
-            a = _bilinear_fixed(levels[k], uv[sel], texture.wrap)
-            b = _bilinear_fixed(levels[upper], uv[sel], texture.wrap)
+            a = bilinear_fixed(levels[k], uv[sel], texture.wrap)
+            b = bilinear_fixed(levels[upper], uv[sel], texture.wrap)
             w = np.floor(frac[sel] * 256.0).astype(np.int64).clip(0, 255)   # 8-bit, truncated
             out[sel] = _fixed_lerp(a, b, w) / 255.0
             continue

@@ -7,7 +7,7 @@ import trimesh
 import glshade as gs
 from glshade.model.texture import srgb_decode, srgb_encode
 from glshade.model.uv_tangents import tangent_frames
-from glshade.reference.sampling import _bilinear_fixed, wrap_index
+from glshade.reference.sampling import bilinear_fixed, wrap_index
 
 
 def test_texture_validation():
@@ -79,6 +79,24 @@ def test_fixed_point_bilinear_rounds_like_llvmpipe():
     texel is 73, not 72.7's floor; 255 -> 0 gives 182."""
     level = np.array([[[0, 0, 0, 255], [255, 255, 255, 255]]], np.uint8)
     u = np.array([[(0.5 + 73 / 256) / 2, 0.5]])
-    assert _bilinear_fixed(level, u, "clamp")[0, 0] == 73
-    assert _bilinear_fixed(level[:, ::-1], u, "clamp")[0, 0] == 182
+    assert bilinear_fixed(level, u, "clamp")[0, 0] == 73
+    assert bilinear_fixed(level[:, ::-1], u, "clamp")[0, 0] == 182
     assert list(wrap_index(np.arange(-3, 5), 2, "mirror")) == [1, 1, 0, 0, 1, 1, 0, 0]
+
+
+def test_uv_tangents_feed_the_tangents_field_and_auto_picks_phong_for_normal_maps():
+    tm = trimesh.creation.uv_sphere(1.0, (12, 12))
+    v = tm.vertices
+    uv = np.stack([np.arctan2(v[:, 1], v[:, 0]), v[:, 2]], 1)
+    mesh = gs.Mesh(v, tm.faces, uvs=uv).with_uv_tangents()
+    assert mesh.tangents is not None
+    assert np.allclose(np.sum(mesh.tangents * mesh.normals, axis=1), 0, atol=1e-9)
+    with pytest.raises(gs.SceneError, match="uvs: tangents from texture coordinates"):
+        gs.Mesh(v, tm.faces).with_uv_tangents()
+    from glshade.plan.draws import auto_shading
+
+    normal = gs.Texture(np.full((2, 2, 3), (128, 128, 255), np.uint8), colorspace="linear")
+    bumpy = mesh.with_material(gs.Material(normal_map=normal))
+    scene = gs.Scene(meshes=[bumpy], lights=[gs.DirectionalLight()])
+    shading, why = auto_shading(scene, bumpy, scene.lights, 1.0)
+    assert shading == "phong" and "normal map" in why
