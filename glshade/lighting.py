@@ -259,10 +259,14 @@ def shade_parts(surface, material, lights, key):
     """(base, added), each (..., 3): the two parts of :func:`shade` that texture maps scale
     differently.  ``added`` = the specular terms plus ke (shade with c = 0, so ka*c*Ia and
     kd*c*... vanish exactly); ``base`` = shade - added (ambient and diffuse, which a diffuse
-    texel modulates; everything of a tabulated BRDF)."""
+    texel modulates; everything of a tabulated BRDF).  Without specular and emissive terms
+    (the key's) ``added`` is exactly 0 and is not computed."""
+    full = shade(surface, material, lights, key)
+    if not (key.specular or key.emissive):
+        return full, np.zeros_like(full)
     zero = np.zeros_like(np.asarray(surface.color, dtype=np.float64))
     added = shade(surface._replace(color=zero), material, lights, key)
-    return shade(surface, material, lights, key) - added, added
+    return full - added, added
 
 
 def textured_color(base, added, ke, t_d, t_s, t_e):

@@ -304,10 +304,16 @@ vec3 shade(Surface s) {
 #if SPLIT_LIGHTING || SPECULAR_MAP || EMISSIVE_MAP
 // The two parts of shade(s) that texture maps scale differently: added = the specular terms
 // plus ke (shade with c = 0, so ka*c*Ia and kd*c*... vanish exactly), base = the rest (ambient
-// and diffuse, which a diffuse texel modulates; everything of a tabulated BRDF).
+// and diffuse, which a diffuse texel modulates; everything of a tabulated BRDF).  Without
+// specular and emissive terms added is exactly 0 and is not computed.
 void shade_parts(Surface s, out vec3 base, out vec3 added) {
+#if USE_SPECULAR || USE_EMISSIVE
     added = shade(Surface(s.position, s.normal, s.view, vec3(0.0), s.tangent));
     base = shade(s) - added;
+#else
+    added = vec3(0.0);
+    base = shade(s);
+#endif
 }
 
 // The textured colour t_d * base + t_s * (added - ke) + t_e * ke of shade_parts' two parts:

@@ -345,8 +345,10 @@ def _shade_textured(scene, draw, frags, sel, texels: TexelSamples):
     if not key.split_lighting:
         return _shade_plain(scene, draw, frags, sel, texels)
     material = material_terms(draw.mesh.material, scene.ambient)
-    added_key = replace(key, specular_map=False, emissive_map=False, diffuse_map=False)
-    zero_draw = replace(draw, key=added_key)
-    full, risky = _shade_plain(scene, zero_draw, frags, sel)
-    added, _ = _shade_plain(scene, zero_draw, frags, sel, zero_colors=True)
+    plain = replace(draw, key=replace(key, specular_map=False, emissive_map=False,
+                                      diffuse_map=False))
+    full, risky = _shade_plain(scene, plain, frags, sel)
+    if not (key.specular or key.emissive):    # shade_parts: added is exactly 0
+        return textured_color(full, 0.0 * full, material.ke, *texels.colors), risky
+    added, _ = _shade_plain(scene, plain, frags, sel, zero_colors=True)
     return textured_color(full - added, added, material.ke, *texels.colors), risky

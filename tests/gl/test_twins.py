@@ -360,3 +360,63 @@ def test_shade_with_ranged_lights(renderer, model):
                               gs.VariantKey(**{**key.__dict__, "ranged": False}))
     assert np.abs(cpu - unranged).max() > 0.01, "the ranges must change the result"
     np.testing.assert_allclose(gpu, cpu, atol=2e-5 + 1e-7 * mesh.material.shininess, rtol=0)
+
+
+# --- texture-map twins: textured_color, perturbed_normal, shade_parts ----------------------
+def test_textured_color(renderer):
+    rng = np.random.default_rng(7)
+    base, added, td, ts = (f32(rng.uniform(0, 2, (N, 3))) for _ in range(4))
+    key = gs.VariantKey(shading="gouraud", diffuse_map=True)
+    material = gs.Material(emissive=(0.2, 0.1, 0.05),
+                           diffuse_map=gs.Texture(np.zeros((1, 1, 3), np.uint8)))
+    terms = material_terms(material, (0.1, 0.1, 0.1))
+    ke = terms.ke
+    te = f32(rng.uniform(0, 1, (N, 3)))
+    body = ("data_out[i] = vec4(textured_color(a.xyz, b.xyz, u_ke, c.xyz, d.xyz, "
+            "vec3(a.w, b.w, c.w)), 0.0)")
+    inputs = pack(np.c_[base, te[:, 0]], np.c_[added, te[:, 1]], np.c_[td, te[:, 2]], ts)
+    uniforms = {"u_ke": np.asarray(ke, np.float32)}
+    gpu = run_twin(renderer, body, inputs, key=key, uniforms=uniforms)[:, :3]
+    cpu = lighting.textured_color(base, added, f32(ke), td, ts, te)
+    assert np.allclose(gpu, cpu, rtol=1e-6, atol=1e-6)
+
+
+def test_perturbed_normal(renderer):
+    rng = np.random.default_rng(8)
+    n = unit(rng, N)
+    t = unit(rng, N)
+    t = f32(t - np.sum(t * n, 1, keepdims=True) * n)
+    sign = np.where(rng.uniform(size=N) < 0.5, -1.0, 1.0)
+    texel = f32(rng.uniform(0, 1, (N, 3)))
+    key = gs.VariantKey(shading="phong", normal_map=True)
+    body = "data_out[i] = vec4(perturbed_normal(a.xyz, b, c.xyz), 0.0)"
+    gpu = run_twin(renderer, body, pack(f32(n), np.c_[t, sign], texel), key=key)[:, :3]
+    cpu = lighting.perturbed_normal(f32(n), np.c_[t, sign], texel)
+    assert np.allclose(gpu, cpu, atol=2e-6)
+    flat = lighting.perturbed_normal(f32(n), np.c_[t, sign], np.full((N, 3), [0.5, 0.5, 1.0]))
+    assert np.allclose(flat, f32(n), atol=1e-6)      # (0.5, 0.5, 1) is the unperturbed normal
+
+
+def test_shade_parts_split_the_specular_and_emission_off(renderer):
+    rng = np.random.default_rng(9)
+    material = gs.Material(emissive=0.1, specular=0.5, shininess=16.0,
+                           diffuse_map=gs.Texture(np.zeros((1, 1, 3), np.uint8)))
+    scene = gs.Scene(meshes=[gs.icosphere(1)], lights=[gs.PointLight(position=(1, 2, 3))],
+                     camera=gs.Camera(eye=(0, 0, 4)))
+    key = gs.variant_key(scene, scene.meshes[0].with_material(material), "gouraud")
+    assert key.split_lighting and key.specular and key.emissive
+    p = f32(rng.uniform(-1, 1, (N, 3)))
+    n = f32(unit(rng, N))
+    v = f32(lighting.safe_normalize(-p + [0, 0, 4.0]))
+    c = f32(rng.uniform(0, 1, (N, 3)))
+    terms = material_terms(material, scene.ambient)
+    tr = mesh_transform(scene.meshes[0], scene.camera, 1.0)
+    uniforms = uniform_values(tr, terms)
+    lights = pack_lights(scene, scene.lights)
+    body = ("vec3 base, added; shade_parts(Surface(a.xyz, b.xyz, c.xyz, d.xyz, vec3(0.0)), "
+            "base, added); data_out[i] = vec4(base, added.x)")
+    gpu = run_twin(renderer, body, pack(p, n, v, c), key=key, uniforms=uniforms, lights=lights)
+    base, added = lighting.shade_parts(lighting.Surface(p, n, v, c), terms, lights, key)
+    assert np.allclose(gpu[:, :3], base, rtol=1e-4, atol=1e-5)
+    assert np.allclose(gpu[:, 3], added[:, 0], rtol=1e-4, atol=1e-5)
+    assert np.all(added >= terms.ke - 1e-12) and np.any(added > terms.ke + 1e-3)

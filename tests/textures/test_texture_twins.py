@@ -30,11 +30,14 @@ def test_all_maps_on_a_sphere(gl, filter, shading):
 
 
 @pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
-@pytest.mark.parametrize("colorspace", ["srgb", "linear"])
+@pytest.mark.parametrize("colorspace", ["srgb", "linear", "float"])
 @pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
 def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
     side = 128 if filter == "trilinear" else 16     # minified: several mip levels in view
-    texture = gs.Texture(texels(5, side), colorspace=colorspace, wrap=wrap, filter=filter)
+    image = texels(5, side)
+    if colorspace == "float":       # an RGBA32F texture: linear values, filtered in float
+        image, colorspace = image / 255.0 * 1.5, "linear"
+    texture = gs.Texture(image, colorspace=colorspace, wrap=wrap, filter=filter)
     scene = lit(tilted_quad(gs.Material(diffuse_map=texture, ambient=0.3)))
     ref = gs.render_reference(scene, "phong", SIZE)
     frame = gl.render(scene, "phong")
@@ -43,7 +46,7 @@ def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
     # linear 8-bit: its fixed-point filter, where a coordinate on a rounding boundary of the
     # 8.8 fixed point may take the neighbouring 1/256 weight (up to 1 level)
     d = differences(frame, ref)
-    if colorspace == "srgb" or filter == "nearest":
+    if colorspace == "srgb" or filter == "nearest" or not texture.eight_bit:
         assert d.max() <= 0.02
     else:
         assert d.max() <= 1.0 and (d > 0.02).mean() < 0.01
@@ -76,3 +79,16 @@ def test_v_zero_is_the_bottom_row(gl):
     for frame in frames:
         assert frame.color[SIZE - 4, SIZE // 2, 0] == pytest.approx(1.0, abs=1e-3)
         assert frame.color[3, SIZE // 2, 0] == pytest.approx(0.0, abs=1e-3)
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud"])
+def test_a_diffuse_map_without_specular_or_emission(gl, shading):
+    """shade_parts' added part is exactly 0 then, and neither twin computes it."""
+    material = gs.Material(diffuse_map=gs.Texture(texels(4)), specular=0.0)
+    scene = lit(sphere(material))
+    key = gs.variant_key(scene, scene.meshes[0], shading)
+    assert key.split_lighting and not key.specular and not key.emissive
+    ref = gs.render_reference(scene, shading, SIZE)
+    frame = gl.render(scene, shading)
+    assert np.array_equal(frame.mask, ref.mask)
+    assert differences(frame, ref).max() <= 0.02
