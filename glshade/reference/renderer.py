@@ -31,8 +31,8 @@ from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
 from glshade.reference.raster import TIE_STEPS, clear_depth, depth_key, rasterize, resolve_depth
-from glshade.reference.zplane import clip_from_local
 from glshade.reference.textures import TexelSamples, fragment_texels
+from glshade.reference.zplane import clip_from_local
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
 
