@@ -106,6 +106,7 @@ class FolderResolver:
             raise SceneError(f"{name}: not read ({problem})")
         path = (self.folder / unquote(str(name))).resolve()
         self.read.append(path)
+        note_read(path)
         return path.read_bytes()
 
     def namespaced(self, namespace):

@@ -61,3 +61,16 @@ def test_editing_the_mtl_re_renders_the_job(tmp_path):
     assert (edited.done, edited.skipped, edited.failed) == (1, 0, 0), edited
     blue = np.asarray(Image.open(out))[24, 24, :3].astype(int)
     assert red[0] > 3 * red[2] and blue[2] > 3 * blue[0], (red, blue)
+
+
+def test_the_fingerprint_covers_the_texture_images_of_the_mtl(tmp_path):
+    obj = card(tmp_path)
+    uv_obj = OBJ.replace("f 1 2 3\nf 1 3 4\n",
+                         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n")
+    obj.write_text(uv_obj)
+    (tmp_path / "paint.mtl").write_text(MTL.format(kd="1 1 1") + "map_Kd paint.png\n")
+    Image.new("RGB", (4, 4), (200, 20, 20)).save(tmp_path / "paint.png")
+    assert str((tmp_path / "paint.png").resolve()) in referenced_files(obj)
+    before = mesh_fingerprint(obj)
+    Image.new("RGB", (4, 4), (20, 20, 200)).save(tmp_path / "paint.png")
+    assert mesh_fingerprint(obj) != before        # only the image changed
