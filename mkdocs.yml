@@ -123,6 +123,7 @@ nav:
       - Accuracy sweep: bench/accuracy.md
       - Accuracy (GL vs reference): accuracy.md
       - Batch throughput: bench/batch.md
+      - Textures: bench/textures.md
       - Pytest plugin cost: bench/plugin.md
       - PNG encoders: bench/png.md
       - Adaptive shading: bench/adaptive.md
