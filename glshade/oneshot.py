@@ -28,8 +28,8 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
     scene : Scene or path
         A :class:`Scene`, a scene file (``.toml`` / ``.json``, read with
         :func:`glshade.load_scene`) or a mesh file (.obj, .stl, ...), shown in the same default
-        studio as ``glshade render part.stl`` (glshade.io.studio: fitted camera, key and fill
-        light, the "plastic" preset).
+        studio as ``glshade render part.stl`` (glshade.io.studio: fitted camera, key, fill
+        and head light, the "plastic" preset).
     shading : str
         ``"phong"``, ``"gouraud"``, ``"flat"``, ``"auto"`` or ``"adaptive"``.
     size : (width, height), N or None

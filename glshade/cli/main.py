@@ -102,7 +102,8 @@ def _add_render(sub) -> None:
     r = sub.add_parser("render", help="render a scene file to PNG / .npy (or a turntable GIF)")
     r.add_argument("scene", metavar="SCENE_OR_MESH",
                    help="scene file (.toml or .json), or a mesh file (.obj .ply .stl .off .glb "
-                        ".gltf) shown in the default studio (fitted camera, key and fill light)")
+                        ".gltf) shown in the default studio (fitted camera, key, fill and "
+                        "head light)")
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")

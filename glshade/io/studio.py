@@ -1,5 +1,5 @@
-"""A mesh file on its own becomes a scene: the default studio (fitted camera, key and fill
-light, a preset material), so ``glshade render part.stl`` needs no scene file.
+"""A mesh file on its own becomes a scene: the default studio (fitted camera, key, fill and
+head light, a preset material), so ``glshade render part.stl`` needs no scene file.
 
 :func:`load_input` is what the commands call: scene files (.toml, .json) load as they are,
 any mesh format :func:`glshade.load_mesh` reads gets the studio.
@@ -31,8 +31,17 @@ STUDIO_CREASE_ANGLE = 60.0
 #: eye -> target of the studio camera: a three-quarter view from the front, up and right
 STUDIO_DIRECTION = (-0.5, -0.4, -1.0)
 #: (right, up, toward the eye) of where each light comes from, in the camera's frame; intensity
-KEY = ((-0.6, 0.7, 0.8), 0.85)
-FILL = ((0.9, 0.1, 0.5), 0.3)
+#: (linear).  The key (upper left, in front) and the fill (right) light the form; the head
+#: light, just above and left of the camera, puts a metal's highlight on the side it faces
+#: (a metal preset is mostly specular: diffuse 0.4 of its colour).  Together they show a gold
+#: sphere with the table's colour: the brightest tenth of its pixels averages sRGB
+#: (188, 152, 56) against the table's (192, 155, 58) -- with the key 0.85 and fill 0.3 alone,
+#: and ambient 0.15, it averaged (136, 109, 38), a dim olive (tests/io/test_studio_colour.py).
+KEY = ((-0.6, 0.7, 0.8), 1.2)
+FILL = ((0.9, 0.1, 0.5), 0.45)
+HEAD = ((-0.1, 0.2, 1.0), 0.6)
+#: the studio's ambient light (linear, each channel)
+AMBIENT = 0.25
 
 
 def load_input(path, size=None, preset: str | None = None, shininess: float | None = None,
@@ -56,8 +65,8 @@ def load_input(path, size=None, preset: str | None = None, shininess: float | No
 
 def studio_scene(path, size=None, preset: str | None = None, shininess: float | None = None,
                  crease_angle: float | None = None, file_materials: bool = True) -> SceneFile:
-    """The mesh file at ``path`` with a fitted camera, a key and a fill light (directional,
-    so any scale works), and the file's own materials (OBJ + MTL, glTF; one mesh per
+    """The mesh file at ``path`` with a fitted camera, a key, a fill and a head light
+    (directional, so any scale works), and the file's own materials (OBJ + MTL, glTF; one mesh per
     material group) where it has them and ``file_materials`` is on; otherwise, or for the
     groups without one, material ``preset`` (default "plastic").  ``preset`` or ``shininess``
     given: that material everywhere (``shininess`` overriding the preset's)."""
@@ -76,19 +85,20 @@ def studio_scene(path, size=None, preset: str | None = None, shininess: float | 
     aspect = 1.0 if size is None else size[0] / size[1]
     camera = Camera.fit(meshes, direction=STUDIO_DIRECTION, aspect=aspect)
     scene = Scene(meshes=meshes, camera=camera, lights=studio_lights(camera),
-                  ambient=(0.15, 0.15, 0.15))
+                  ambient=(AMBIENT,) * 3)
     return SceneFile(scene=scene, path=path, inputs=(path.resolve(),), size=None)
 
 
 def studio_lights(camera: Camera) -> list[DirectionalLight]:
-    """The key (upper left, in front) and fill (right) lights, placed in ``camera``'s frame."""
+    """The key (upper left, in front), fill (right) and head (beside the camera) lights of
+    :data:`KEY`, :data:`FILL` and :data:`HEAD`, placed in ``camera``'s frame."""
     forward = np.subtract(camera.target, camera.eye)
     forward /= np.linalg.norm(forward)
     right = np.cross(forward, camera.up)
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
     lights = []
-    for (r, u, back), strength in (KEY, FILL):
+    for (r, u, back), strength in (KEY, FILL, HEAD):
         towards_light = r * right + u * up - back * forward
         lights.append(DirectionalLight(direction=tuple(-towards_light),
                                        intensity=(strength,) * 3))

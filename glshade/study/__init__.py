@@ -82,11 +82,11 @@ def as_scene(source, size):
 
 
 def studio(mesh, size):
-    """A Scene of ``mesh`` in the default studio (fitted camera, key and fill light)."""
-    from glshade.io.studio import STUDIO_DIRECTION, studio_lights
+    """A Scene of ``mesh`` in the default studio (fitted camera, key, fill and head light)."""
+    from glshade.io.studio import AMBIENT, STUDIO_DIRECTION, studio_lights
     from glshade.model.camera import Camera
     from glshade.model.scene import Scene
 
     camera = Camera.fit([mesh], direction=STUDIO_DIRECTION, aspect=size[0] / size[1])
     return Scene(meshes=[mesh], camera=camera, lights=studio_lights(camera),
-                 ambient=(0.15, 0.15, 0.15))
+                 ambient=(AMBIENT,) * 3)
