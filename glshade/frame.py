@@ -18,7 +18,7 @@ import numpy as np
 
 from glshade.model.errors import GlshadeError
 from glshade.model.reprs import num, shape
-from glshade.png import DEFAULT_COMPRESSION, check_compression, encode_png
+from glshade.png import DEFAULT_COMPRESSION, check_compression, coverage_chunk, encode_png
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
@@ -322,7 +322,9 @@ class Frame:
             PNG bits per channel (16 needs a float frame).
         alpha : bool
             Add the coverage as a 4th channel (full scale covered, 0 not: RGBA PNG, (H, W, 4)
-            .npy), so the file can serve as a baseline that carries its coverage.
+            .npy).  Without it a PNG is plain RGB (its background shows) and carries the
+            coverage in a private ``glCV`` chunk that viewers ignore and :func:`glshade.diff`
+            reads, so a diff of two saved frames counts the pixels a diff of the frames does.
         compression : {"fast", "small"} or int
             PNG compression: "fast" (default), "small" or a zlib level 0-9; the pixels are the
             same whichever (:mod:`glshade.png`, docs/png.md).
@@ -357,12 +359,14 @@ class Frame:
                 color = np.concatenate([color, self.mask[..., None].astype(np.float32)], -1)
             return atomic_write(path, lambda f: np.save(f, color))
         pixels = self._levels(srgb, bits)
+        chunks = colour_chunks(srgb)
         if alpha:
             cover = (self.mask * ((1 << bits) - 1)).astype(pixels.dtype)
             pixels = np.concatenate([pixels, cover[..., None]], axis=-1)
+        else:    # the coverage rides along where viewers ignore it (glshade diff reads it)
+            chunks.append(coverage_chunk(self.mask))
         compression = check_compression(compression)
-        return atomic_write(path, lambda f: _write_png(f, pixels, colour_chunks(srgb),
-                                                       compression))
+        return atomic_write(path, lambda f: _write_png(f, pixels, chunks, compression))
 
     def _repr_png_(self) -> bytes:
         """PNG bytes of :meth:`to_uint8` sRGB-encoded (an 8-bit frame: its own levels), with the

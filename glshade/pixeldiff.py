@@ -4,7 +4,10 @@ Error is measured in 8-bit levels (1/255 of full scale) after clamping and quant
 images as llvmpipe does; a pixel's error is its largest channel error.  The levels are linear
 or sRGB (see docs/colour.md): an 8-bit frame or a PNG whose colour chunks say so fixes them
 (two sides that say different things are refused), a float frame is quantised in whichever the
-other side holds, ``srgb=`` asks, and otherwise they are linear; the report's ``levels`` says
+other side holds, ``srgb=`` asks; two float sides are compared in sRGB levels, as they display
+(and as ``glshade compare`` measures), except GL against the NumPy reference (a Frame of
+``backend="reference"``), judged in linear levels as its accuracy targets are; stored levels
+that say nothing (an untagged PNG, an 8-bit array) are linear.  The report's ``levels`` says
 which, and how each side's encoding was known (an untagged PNG is *assumed* to match).
 
 Pixels covered by both images are ``covered``; they split into *interior* (every pixel within
@@ -12,11 +15,14 @@ Pixels covered by both images are ``covered``; they split into *interior* (every
 :class:`~glshade.tolerance.Tolerance` decides the verdict.
 
 Coverage: a Frame's mask; an image's alpha channel (RGBA PNG or (H, W, 4) array, alpha above
-half scale = covered); or a mask passed in.  An image without any (plain RGB) is judged on the
-other image's coverage, and its pixels outside that coverage are compared too, with the other
-image's background there (the report's ``background``): a change anywhere fails.  Only when
-neither has coverage does every pixel count as covered.  The report's ``coverage`` says which
-rule each side used.
+half scale = covered); the ``glCV`` chunk of a plain RGB PNG glshade saved (its Frame's mask,
+:func:`glshade.png.coverage_chunk`); or a mask passed in.  An image without any (plain RGB) is
+judged on the other image's coverage, and its pixels outside that coverage are compared too,
+with the other image's background there (the report's ``background``).  When both carry
+coverage and neither has alpha (Frames, plain RGB PNGs) their backgrounds are seen, so the
+pixels neither covers are compared too (``background`` again): a change anywhere fails.  An
+alpha channel or a mask given hides the background.  Only when neither has coverage does every
+pixel count as covered.  The report's ``coverage`` says which rule each side used.
 """
 from __future__ import annotations
 
@@ -27,7 +33,7 @@ import numpy as np
 
 from glshade.frame import Frame, quantize
 from glshade.io.heatmap import heat_rgb, heatmap_png
-from glshade.io.images import png_encoding, read_image
+from glshade.io.images import png_coverage, png_encoding, read_image
 from glshade.model.errors import GlshadeError
 from glshade.tolerance import Tolerance, ToleranceError
 
@@ -115,10 +121,12 @@ class DiffReport:
     encoding : str
         How each side's encoding was known (or assumed).
     background : Stats
-        Pixels outside the lent coverage, compared with the other image's background (see the
-        module docstring); empty when both images carry coverage.
-    background_of : {"a", "b", ""}
-        Whose background: the side with coverage.
+        Pixels outside the lent coverage, compared with the other image's background; or,
+        when both images carry coverage and neither has alpha (Frames, plain RGB PNGs with
+        glshade's coverage chunk), the pixels neither covers (see the module docstring);
+        empty when an alpha channel or a mask given hides the background.
+    background_of : {"a", "b", "both", ""}
+        Whose background: the side with coverage; "both": where neither covers.
     float_at_1 : numpy.ndarray of float or None
         Float ``|a - b|`` (largest channel) of the interior pixels exactly 1 level apart, when
         both images carry float colour: those within the float tolerance are rounding ties.
@@ -155,7 +163,7 @@ class DiffReport:
     # pixels outside the lent coverage, compared with the other image's background (see the
     # module docstring); empty when both images carry coverage
     background: Stats = Stats(0, 0, 0.0, 0.0, 0, 0, 0)
-    background_of: str = ""      # whose background: "a" or "b" (the side with coverage)
+    background_of: str = ""      # whose background: "a", "b" (the side with coverage), "both"
     # float |a - b| (largest channel) of the interior pixels exactly 1 level apart, when both
     # images carry float colour: those within the float tolerance are rounding ties
     float_at_1: np.ndarray | None = None
@@ -254,7 +262,10 @@ class DiffReport:
         if self.silhouette.max > tol.silhouette_max_levels:
             out.append(f"silhouette max {self.silhouette.max} > {tol.silhouette_max_levels} "
                        "levels")
-        if self.background.max > tol.max_levels:
+        if self.background.max > tol.max_levels and self.background_of == "both":
+            out.append(f"background max {self.background.max} > {tol.max_levels} levels "
+                       f"({self.background.above_0:,} px that neither image covers differ)")
+        elif self.background.max > tol.max_levels:
             other = "b" if self.background_of == "a" else "a"
             out.append(f"background max {self.background.max} > {tol.max_levels} levels "
                        f"({self.background.above_0:,} px of {other}, which has no coverage "
@@ -319,7 +330,9 @@ class DiffReport:
                  f"  both cover: {self.figure()}",
                  f"  interior:   {self.interior}",
                  f"  silhouette: {self.silhouette}"]
-        if self.background.pixels:
+        if self.background.pixels and self.background_of == "both":
+            lines.append(f"  background (neither covers): {self.background}")
+        elif self.background.pixels:
             lines.append(f"  background (outside {self.background_of}'s coverage, against "
                          f"its background): {self.background}")
         lines += [
@@ -359,6 +372,8 @@ class _Side:
     source: str
     linear_float: bool = True    # colour holds linear values (16-bit sRGB files do not)
     frame: bool = False          # a Frame (not a file or an array)
+    reference: bool = False      # a Frame of the NumPy reference backend
+    shows_ground: bool = True    # its uncovered pixels are visible (no alpha, no mask given)
 
     def quantised(self, encoding: str) -> np.ndarray:
         if self.levels is not None:
@@ -380,8 +395,9 @@ def _frame_side(x: Frame, mask) -> _Side:
     if x.color.dtype == np.uint8:     # an 8-bit frame: its levels only
         enc = "sRGB" if x.srgb else "linear"
         return _Side(x.to_uint8(x.srgb), None, m, rule, enc, f"an 8-bit {enc} frame",
-                     frame=True)
-    return _Side(None, x.color, m, rule, None, "a float frame", frame=True)
+                     frame=True, shows_ground=mask is None)
+    return _Side(None, x.color, m, rule, None, "a float frame", frame=True,
+                 reference=x.backend == "reference", shows_ground=mask is None)
 
 
 def _as_image(x, mask) -> _Side:
@@ -398,14 +414,18 @@ def _as_image(x, mask) -> _Side:
         m, rule = np.asarray(mask, bool), "the mask given"
     elif arr.shape[2] == 4:
         m, rule = arr[..., 3] > full / 2, "its alpha channel"
+    elif isinstance(x, (str, Path)) and (chunk := png_coverage(x)) is not None:
+        m, rule = chunk, "its coverage chunk (glCV, as glshade saved it)"
     rgb = arr[..., :3]
     enc, source = _file_encoding(x, arr)
+    shows = mask is None and arr.shape[2] == 3
     if arr.dtype.kind == "f":
-        return _Side(None, rgb, m, rule, None, source)
+        return _Side(None, rgb, m, rule, None, source, shows_ground=shows)
     if arr.dtype == np.uint8:
-        return _Side(rgb, None, m, rule, enc, source)
+        return _Side(rgb, None, m, rule, enc, source, shows_ground=shows)
     colour = rgb.astype(np.float64) / full      # 16-bit: float colour in its own encoding
-    return _Side(quantize(colour), colour, m, rule, enc, source, linear_float=enc != "sRGB")
+    return _Side(quantize(colour), colour, m, rule, enc, source, linear_float=enc != "sRGB",
+                 shows_ground=shows)
 
 
 def _file_encoding(x, arr) -> tuple[str | None, str]:
@@ -437,10 +457,21 @@ def _levels(sa: _Side, sb: _Side, srgb: bool | None) -> tuple[str, str]:
         raise EncodingMismatchError(f"srgb={srgb}: {n} holds {s.encoding} levels "
                                     f"({s.source}), which cannot be re-encoded; pass "
                                     f"srgb={not srgb} or leave srgb out")
-    chosen = asked or (declared[0][1].encoding or "linear" if declared else "linear")
+    floats = sa.levels is None and sb.levels is None
+    oracle = floats and (sa.reference or sb.reference)
+    if asked:
+        chosen, why = asked, f"srgb={srgb}"
+    elif declared:
+        chosen, why = declared[0][1].encoding or "linear", ""
+    elif oracle:
+        chosen, why = "linear", "GL against the NumPy reference: its accuracy targets' levels"
+    elif floats:
+        chosen, why = "sRGB", "two float images: compared as they display"
+    else:
+        chosen, why = "linear", ""
     # files and arrays only: a Frame's float and 8-bit paths give the same report
     said = [f"{n}: {s.describe(chosen)}" for n, s in (("a", sa), ("b", sb)) if not s.frame]
-    return chosen, "; ".join(said) or "frames"
+    return chosen, "; ".join(said + [why] if why else said) or "frames"
 
 
 def _masks(sa: _Side, sb: _Side, shape):
@@ -460,6 +491,9 @@ def _masks(sa: _Side, sb: _Side, shape):
         assert ma is not None
         return ma, ma, ~ma, "a", f"a: {ra}; b: a's, and a's background elsewhere (b is " \
                                  "plain RGB)"
+    if sa.shows_ground and sb.shows_ground:    # no alpha: the background is seen, so compared
+        return ma, mb, ~ma & ~mb, "both", f"a: {ra}; b: {rb}; where neither covers, their " \
+                                          "backgrounds (both shown: no alpha)"
     return ma, mb, none, "", f"a: {ra}; b: {rb}"
 
 
@@ -491,8 +525,9 @@ def diff(a, b, *, mask_a=None, mask_b=None, tolerance: Tolerance | None = None,
         What the report's :attr:`~DiffReport.passed` and :meth:`~DiffReport.verdict` judge by;
         its ``silhouette_width`` sets the band.  None: glshade's accuracy targets.
     srgb : bool or None
-        Compare sRGB (True) or linear (False) levels; None: as the images say, else linear (see
-        the module docstring).
+        Compare sRGB (True) or linear (False) levels; None: as the images say; two float
+        images in sRGB (as ``glshade compare``), GL against the reference in linear, untagged
+        levels linear (see the module docstring).
     **fields
         :class:`Tolerance` fields replacing those of ``tolerance``.
 

@@ -96,6 +96,22 @@ def chunk(tag: bytes, data: bytes) -> bytes:
             + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
 
 
+#: tag of glshade's coverage chunk: ancillary, private, and unsafe to copy (the last letter's
+#: case), so a tool that edits the pixels drops it instead of keeping a stale mask
+COVERAGE_TAG = b"glCV"
+
+
+def coverage_chunk(mask: np.ndarray) -> tuple[bytes, bytes]:
+    """The (tag, data) of a plain RGB PNG's coverage: (H, W) bool ``mask``, as width and
+    height (big-endian uint32) and the zlib-deflated rows of its bits (``numpy.packbits``, each
+    row padded to whole bytes).  Viewers ignore the chunk; :func:`glshade.diff` and ``glshade
+    diff`` read it as the image's coverage, as they read an alpha channel."""
+    m = np.ascontiguousarray(mask, bool)
+    h, w = m.shape
+    bits = np.packbits(m, axis=1).tobytes()
+    return COVERAGE_TAG, struct.pack(">II", w, h) + zlib.compress(bits, 1)
+
+
 def encode_png(pixels: np.ndarray, chunks: Sequence[tuple[bytes, bytes]] = (),
                compression: str | int = DEFAULT_COMPRESSION) -> bytes:
     """The PNG file of ``pixels``: (H, W, 3) or (H, W, 4) uint8 or uint16 levels, row 0 at

@@ -151,7 +151,7 @@ def reversed_z_cost(levels, sizes, frames: int) -> list[dict]:
             for level in levels:
                 std = sphere_scene(level)
                 rev = std.replace(camera=replace(std.camera, depth="reversed"))
-                same = diff(r.render(std), r.render(rev)).interior.max
+                same = diff(r.render(std), r.render(rev), srgb=False).interior.max
                 a, b = _ab(lambda std=std: r.render(std), lambda rev=rev: r.render(rev), frames)
                 da, db = _ab(lambda std=std: r.render(std, depth=True).depth,
                              lambda rev=rev: r.render(rev, depth=True).depth, frames)

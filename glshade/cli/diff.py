@@ -2,8 +2,10 @@
 (``.npy``) with :func:`glshade.diff`, print the report and exit 0 / 1 by the
 :class:`~glshade.Tolerance` its options give (one option per field; the defaults are the
 library's, so ``glshade diff`` and ``glshade.assert_close`` agree).  An alpha channel is the
-image's coverage, as in the library; the levels compared are the ones the PNGs' colour chunks
-name (an untagged PNG is assumed to match the other, and the report says so).  Exit 0 within
+image's coverage, as in the library (and so is the ``glCV`` chunk of a plain RGB PNG glshade
+saved); the levels compared are the ones the PNGs' colour chunks name (an untagged PNG is
+assumed to match the other, and the report says so); two float ``.npy`` frames: sRGB levels,
+as they display, ``--linear`` for linear.  Exit 0 within
 tolerance, 1 over it or when the sizes differ, 2 for bad input."""
 from __future__ import annotations
 
@@ -41,6 +43,13 @@ def add_options(d) -> None:
     for field, (option, metavar, kind, text) in OPTIONS.items():
         d.add_argument(option, dest=field, type=kind, metavar=metavar, help=text)
     d.add_argument("--tolerance", dest="old_tolerance", help=argparse.SUPPRESS)
+    enc = d.add_mutually_exclusive_group()
+    enc.add_argument("--linear", dest="srgb", action="store_const", const=False,
+                     help="compare float .npy frames in linear levels (default: sRGB, as "
+                          "they display and as glshade compare measures; PNGs: the levels "
+                          "their colour chunks name)")
+    enc.add_argument("--srgb", dest="srgb", action="store_const", const=True,
+                     help="compare in sRGB levels (float .npy frames are by default)")
 
 
 def tolerance(args) -> Tolerance:
@@ -120,7 +129,8 @@ def run(args) -> int:
         print(f"FAIL: image sizes differ: A ({args.a}) is {a.shape[1]}x{a.shape[0]}, B "
               f"({args.b}) is {b.shape[1]}x{b.shape[0]} pixels")
         return 1
-    report = diff(Path(args.a), Path(args.b), mask_a=mask_a, mask_b=mask_b, tolerance=tol)
+    report = diff(Path(args.a), Path(args.b), mask_a=mask_a, mask_b=mask_b, tolerance=tol,
+                  srgb=getattr(args, "srgb", None))
     if heat is not None:
         print(f"heat-map -> {report.heatmap(heat)}")
     print(report)       # its last line is the verdict

@@ -2,9 +2,11 @@
 subfigures, and its numbers as JSON.
 
 Files: ``gouraud.png`` and ``phong.png`` (the GL frames, exactly as in the panel: sRGB or
-linear levels, tagged so), ``diff.png`` (the |Gouraud - Phong| heat-map with its colour bar in
-8-bit levels and a two-line caption), and with the reference also ``reference_gouraud.png``,
-``reference_phong.png`` and ``gl_vs_reference.png``; ``numbers.json`` (:func:`numbers`).
+linear levels, tagged so, with their coverage chunk: ``glshade diff gouraud.png phong.png``
+prints the figure ``numbers.json`` holds), ``diff.png`` (the |Gouraud - Phong| heat-map with
+its colour bar in 8-bit levels and a two-line caption), and with the reference also
+``reference_gouraud.png``, ``reference_phong.png`` and ``gl_vs_reference.png``;
+``numbers.json`` (:func:`numbers`).
 Every file is written atomically.
 """
 from __future__ import annotations
@@ -42,14 +44,23 @@ def reference_numbers(rep: DiffReport) -> dict:
 
 def numbers(c: Comparison) -> dict:
     """The comparison's numbers: size (width, height), triangles, renderer, GL ms per frame per
-    shading, |Gouraud - Phong| over the covered pixels (:func:`error_numbers`, in the levels the
-    comparison measured: "8-bit sRGB levels" by default, as the panel shows), its worst
-    pixel, and GL vs reference per shading when it was rendered."""
+    shading, |Gouraud - Phong| over the pixels both images cover (:func:`error_numbers`, in the
+    levels the comparison measured -- ``levels`` "sRGB" by default, as the panel shows -- with
+    ``over_1_pixels`` and ``figure``: ``DiffReport.figure()``, the line ``glshade compare``
+    prints and ``glshade diff`` of the split PNGs and ``gs.diff`` give), its worst pixel, and
+    GL vs reference per shading when it was rendered."""
     gp = c.gouraud_vs_phong
+    both = gp.mask_a & gp.mask_b
+    if gp.ambiguous_at is not None:
+        both &= ~gp.ambiguous_at
+    figure = gp.covered
     out = {"size": list(c.size), "triangles": c.triangles, "renderer": c.renderer,
            "ms_per_frame": {sh: round(c.ms[sh], 4) for sh in SHADINGS},
-           "gouraud_vs_phong": {**error_numbers(gp.error, gp.mask_a | gp.mask_b),
-                                "encoding": f"8-bit {gp.levels} levels"},
+           "gouraud_vs_phong": {**error_numbers(gp.error, both),
+                                "encoding": f"8-bit {gp.levels} levels",
+                                "levels": gp.levels, "over": "pixels both images cover",
+                                "over_1_pixels": figure.at_2_or_more,
+                                "figure": gp.figure()},
            "worst_pixel": gp.worst or None}
     if c.vs_reference:
         out["gl_vs_reference"] = {sh: reference_numbers(rep) for sh, rep in
@@ -64,9 +75,13 @@ def write_split(c: Comparison, folder, srgb: bool = False) -> dict[str, Path]:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written = {}
+    frames = {**c.frames, **{f"reference {sh}": f for sh, f in c.references.items()}}
     for cell in (cell for row in cells(c, srgb) for cell in row):
         path = folder / f"{FILE_NAMES.get(cell.name, cell.name)}.png"
-        written[cell.name] = _write_cell(cell, path, srgb)
+        if cell.name in frames:      # the panel's pixels, and the coverage (glshade diff)
+            written[cell.name] = frames[cell.name].save(path, srgb=srgb)
+        else:
+            written[cell.name] = _write_cell(cell, path, srgb)
     text = json.dumps(numbers(c), indent=2) + "\n"
     written["numbers"] = atomic_write(folder / "numbers.json", lambda f: f.write(text.encode()))
     return written

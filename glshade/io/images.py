@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from glshade.model.errors import GlshadeError
+from glshade.png import COVERAGE_TAG
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -91,6 +92,34 @@ def png_encoding(path) -> str | None:
     except ImageFileError:   # damaged: read_image names the problem
         return None
     return None if gamma is None else {100000: "linear", 45455: "sRGB"}.get(gamma)
+
+
+def png_coverage(path) -> np.ndarray | None:
+    """(H, W) bool coverage of a PNG that glshade wrote as plain RGB (its ``glCV`` chunk,
+    :func:`glshade.png.coverage_chunk`); None when it has none or is not a PNG.  Raises
+    :class:`ImageFileError` naming the file when the chunk is damaged or of another size."""
+    path = Path(path)
+    if path.suffix.lower() != ".png" or not path.is_file():
+        return None
+    data = path.read_bytes()
+    if data[:8] != PNG_SIGNATURE or len(data) < 24:
+        return None
+    width, height = struct.unpack(">II", data[16:24])
+    try:
+        found = next((body for tag, body in _chunks(data, path) if tag == COVERAGE_TAG), None)
+    except ImageFileError:   # damaged: read_image names the problem
+        return None
+    if found is None:
+        return None
+    try:
+        w, h = struct.unpack(">II", found[:8])
+        bits = np.frombuffer(zlib.decompress(found[8:]), np.uint8)
+        if (w, h) != (width, height) or bits.size != h * ((w + 7) // 8):
+            raise ValueError(f"a {w}x{h} mask in a {width}x{height} image")
+    except (struct.error, zlib.error, ValueError) as exc:
+        raise ImageFileError(f"{path}: damaged glshade coverage chunk (glCV: {exc}); "
+                             "re-render it, or pass --mask") from None
+    return np.unpackbits(bits.reshape(h, -1), axis=1, count=w).astype(bool)
 
 
 def _chunks(data: bytes, path):

@@ -256,7 +256,7 @@ def check_case(renderer, case: Case, shading: ShadingChoice) -> dict:
     if nonfinite:
         problems.append(f"{nonfinite} non-finite values")
     if case.baseline is not None:
-        base = diff(gl, renderer.render(case.baseline, shading))
+        base = diff(gl, renderer.render(case.baseline, shading), srgb=False)  # targets' levels
         problems += [f"vs baseline: {p}" for p in base.failures(max_fraction_above_0=0.002)]
     return {"case": case.name, "shading": shading, "levels": max(report.interior.max,
                                                                   report.silhouette.max),

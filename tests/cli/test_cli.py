@@ -64,15 +64,18 @@ def test_diff_exit_codes_in_a_subprocess(tmp_path):
     b[2, 3] += 3 / 255
     np.save(tmp_path / "a.npy", a)
     np.save(tmp_path / "b.npy", b)
-    p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--heatmap", tmp_path / "h.png")
+    p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--heatmap", tmp_path / "h.png",
+                "--linear")
     assert p.returncode == 1, p.stderr
     assert "FAIL: interior max 3 > 1 levels; 1.5625 % of interior pixels above 0 levels" \
         in p.stdout
     assert "'row': 2, 'col': 3, 'levels': 3" in p.stdout and (tmp_path / "h.png").is_file()
     p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--max-levels", "3",
-                "--max-fraction-above-0", "0.02")
+                "--max-fraction-above-0", "0.02", "--linear")
     assert p.returncode == 0, p.stdout
     assert "PASS (interior <= 3 levels, <= 2 % of interior pixels above 0" in p.stdout
+    p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy")     # float: sRGB by default
+    assert "errors in 8-bit sRGB levels" in p.stdout and "'levels': 2" in p.stdout, p.stdout
 
 
 def test_turntable_in_a_subprocess(tmp_path):
@@ -278,7 +281,12 @@ def test_render_alpha_writes_coverage_and_diff_reads_it(tmp_path, capsys):
         assert im.mode == "RGBA"
         np.testing.assert_array_equal(np.asarray(im)[..., 3] == 255, frame.mask)
     capsys.readouterr()
-    assert main(["diff", str(rgb), str(rgba)]) == 0       # plain RGB judged on rgba's alpha
+    assert main(["diff", str(rgb), str(rgba)]) == 0       # plain RGB: its coverage chunk
+    out = capsys.readouterr().out
+    assert "coverage: a: its coverage chunk (glCV, as glshade saved it); b: its alpha " \
+        "channel" in out
+    Image.open(rgb).save(rgb)                             # another tool's copy: no chunk
+    assert main(["diff", str(rgb), str(rgba)]) == 0       # judged on rgba's alpha
     out = capsys.readouterr().out
     assert "coverage: b: its alpha channel; a: b's, and b's background elsewhere (a is plain " \
         "RGB)" in out

@@ -72,7 +72,12 @@ def test_identical_pixels_never_fail(tmp_path, baseline):
 def test_report_says_which_coverage_rule(tmp_path):
     f = shaded_frame()
     rgba = f.save(tmp_path / "b.png", alpha=True)
-    rgb = f.save(tmp_path / "c.png")
+    saved = f.save(tmp_path / "s.png")            # plain RGB, its coverage in the glCV chunk
+    rgb = tmp_path / "c.png"                      # plain RGB without it (another tool's copy)
+    Image.open(saved).save(rgb)
+    assert gs.diff(f, saved).coverage == (
+        "a: its Frame's coverage; b: its coverage chunk (glCV, as glshade saved it); where "
+        "neither covers, their backgrounds (both shown: no alpha)")
     assert gs.diff(f, rgba).coverage == "a: its Frame's coverage; b: its alpha channel"
     assert gs.diff(f, rgb).coverage == \
         "a: its Frame's coverage; b: a's, and a's background elsewhere (b is plain RGB)"

@@ -79,7 +79,7 @@ def test_float_images_are_quantised_first():
     a[2, 2, 0] = 100.3 / 255                  # same 8-bit level: no error
     a[3, 3, 0] = 101 / 255                    # one level
     a[4, 4, 0] = 3.0                          # clamped to 1.0: 255 - 100 levels
-    rep = gs.diff(a, b)
+    rep = gs.diff(a, b, srgb=False)    # linear levels
     assert rep.error[2, 2] == 0 and rep.error[3, 3] == 1 and rep.error[4, 4] == 155
     assert rep.interior.at_1 == 1 and rep.interior.at_2_or_more == 1
     assert rep.float_max_interior == pytest.approx(3.0 - float(base), abs=1e-6)
@@ -345,18 +345,52 @@ def test_rounding_ties_count_only_within_the_float_tolerance():
     and without a float tolerance nothing is a tie (the default verdict is unchanged)."""
     a = np.full((40, 40, 3), 0.3, np.float32)
     b = a.copy()
-    boundary = np.float32(100.5 / 255)                 # rint(x * 255) switches 100 -> 101 here
+    boundary = np.float32(100.5 / 255)     # linear rint(x * 255): 100 -> 101 here
     a[20, 20] = boundary - np.float32(2e-7)
     b[20, 20] = boundary + np.float32(2e-7)
-    report = gs.diff(a, b, max_float_error=1e-6)
+    report = gs.diff(a, b, srgb=False, max_float_error=1e-6)
     assert report.interior.at_1 == 1 and report.rounding_ties() == 1
     assert report.passed, report.failures()
     assert "rounding ties" in str(report)
     assert str(report).splitlines()[-1].startswith("  verdict: PASS (")  # print() says it
-    plain = gs.diff(a, b)                              # no float tolerance: 1/1444 > 0.05 %
+    plain = gs.diff(a, b, srgb=False)          # no float tolerance: 1/1444 > 0.05 %
     assert plain.rounding_ties() == 0 and not plain.passed
     assert str(plain).splitlines()[-1].startswith("  verdict: FAIL: ")
     b[20, 20] = boundary + np.float32(3e-3)            # still 1 level, but 3e-3 apart in float
-    far = gs.diff(a, b, max_float_error=1e-6)
+    far = gs.diff(a, b, srgb=False, max_float_error=1e-6)
     assert far.interior.at_1 == 1 and far.rounding_ties() == 0
     assert any("above 0 levels" in f for f in far.failures()), far.failures()
+
+
+def test_two_float_images_compare_in_srgb_levels_as_they_display():
+    """The one default: two float images are measured in sRGB levels (what glshade compare
+    measures and the picture shows), linear when asked; GL against the NumPy reference in
+    linear levels (its accuracy targets); untagged stored levels stay linear."""
+    b = np.full((H, W, 3), 0.02, np.float32)           # dark: sRGB levels are finer here
+    a = b.copy()
+    a[4, 4] = 0.03
+    rep = gs.diff(a, b)
+    srgb_step = int(gs.quantize(np.float32([0.03]), srgb=True)[0]) - \
+        int(gs.quantize(np.float32([0.02]), srgb=True)[0])
+    assert rep.levels == "sRGB" and rep.error[4, 4] == srgb_step == 9
+    assert "compared as they display" in rep.encoding
+    lin = gs.diff(a, b, srgb=False)
+    assert lin.levels == "linear" and lin.error[4, 4] == 3
+    assert gs.assert_close(b, b).levels == "sRGB"
+    # stored 8-bit levels without a tag: linear, as quantize() makes them
+    assert gs.diff(gs.quantize(a), gs.quantize(b)).levels == "linear"
+    assert gs.diff(a, gs.quantize(b)).levels == "linear"
+
+
+def test_gl_against_the_reference_is_judged_in_linear_levels():
+    scene = gs.Scene(meshes=[gs.icosphere(2)], lights=[gs.DirectionalLight()],
+                     camera=gs.Camera(eye=(0, 0, 3)))
+    ref = gs.render_reference(scene, "phong", (24, 24))
+    with gs.Renderer(size=(24, 24)) as r:
+        gl = r.render(scene, "phong")
+        other = r.render(scene, "gouraud")
+    rep = gs.diff(gl, ref)
+    assert rep.levels == "linear" and "accuracy targets" in rep.encoding
+    assert gs.diff(ref, gl).levels == "linear"
+    assert gs.diff(gl, other).levels == "sRGB"        # two GL frames: as displayed
+    assert gs.diff(gl, ref, srgb=True).levels == "sRGB"

@@ -59,10 +59,33 @@ def test_a_square_in_the_background_of_an_rgb_image_fails_everywhere(pair, capsy
 
 def test_the_same_rgb_image_unpainted_passes(pair, tmp_path):
     f, base, _ = pair
-    plain = f.save(tmp_path / "plain.png")
+    saved = f.save(tmp_path / "saved.png")     # plain RGB with glshade's coverage chunk
+    assert gs.assert_close(saved, base).coverage.startswith("a: its coverage chunk")
+    plain = tmp_path / "plain.png"             # plain RGB without one
+    Image.open(saved).save(plain)
     rep = gs.assert_close(plain, base)
     assert rep.background.pixels == (~f.mask).sum() and rep.background.max == 0
     assert main(["diff", str(plain), str(base)]) == 0
+
+
+def test_a_square_in_the_background_of_two_frames_or_their_saved_pngs_fails(tmp_path, capsys):
+    """Frames and the plain RGB PNGs glshade saves of them show their backgrounds: the pixels
+    neither covers are compared too, so a square painted there fails (gs.diff, glshade diff);
+    an RGBA baseline's transparent background is not compared."""
+    f = rendered()
+    g = gs.Frame(color=f.color.copy(), mask=f.mask)
+    g.color[:10, :10] = (1.0, 1.0, 0.0)
+    rep = gs.diff(g, f)
+    assert not rep.passed and rep.background_of == "both"
+    assert rep.background.pixels == (~f.mask).sum() and rep.background.at_2_or_more == 100
+    assert "px that neither image covers differ" in rep.verdict()
+    a, b = g.save(tmp_path / "g.png"), f.save(tmp_path / "f.png")
+    capsys.readouterr()
+    assert main(["diff", str(a), str(b)]) == 1
+    out = capsys.readouterr().out
+    assert "background (neither covers): " in out and "neither image covers differ" in out
+    assert gs.diff(f, f.save(tmp_path / "same.png")).passed
+    assert gs.diff(g.save(tmp_path / "ga.png", alpha=True), f).passed   # transparent there
 
 
 def test_size_mismatch_is_a_failed_comparison_naming_both_sizes(tmp_path, capsys):

@@ -14,7 +14,8 @@ from PIL import Image
 import glshade as gs
 import glshade.png as png_mod
 from glshade.frame import Frame, colour_chunks, png_info
-from glshade.png import check_compression, deflater, encode_png
+from glshade.io.images import png_coverage
+from glshade.png import COVERAGE_TAG, check_compression, coverage_chunk, deflater, encode_png
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"
 COMPRESSIONS = ["fast", "small", 0, 1, 6, 9]
@@ -65,15 +66,19 @@ def test_every_compression_decodes_to_the_levels_pillow_wrote(rendered, tmp_path
     data, before = out.read_bytes(), pillow_png(levels, srgb=True)
     np.testing.assert_array_equal(decoded(data), decoded(before))
     np.testing.assert_array_equal(decoded(data), levels)
-    assert [c for c in chunks(data) if c[0] != b"IDAT"] == \
+    assert [c for c in chunks(data) if c[0] not in (b"IDAT", COVERAGE_TAG)] == \
         [c for c in chunks(before) if c[0] != b"IDAT"]   # IHDR, sRGB + gAMA, IEND
+    # plain RGB carries its coverage in glshade's private chunk; RGBA in its alpha
+    assert (COVERAGE_TAG in [c[0] for c in chunks(data)]) == (not alpha)
+    if not alpha:
+        np.testing.assert_array_equal(png_coverage(out), frame.mask)
 
 
 @pytest.mark.parametrize("srgb", [False, True])
 def test_colour_chunks_are_those_pillow_wrote(rendered, tmp_path, srgb):
     levels = rendered[1].to_uint8(srgb=srgb)
     data = rendered[1].save(tmp_path / "a.png", srgb=srgb).read_bytes()
-    tags = [c for c in chunks(data) if c[0] != b"IDAT"]
+    tags = [c for c in chunks(data) if c[0] not in (b"IDAT", COVERAGE_TAG)]
     assert tags == [c for c in chunks(pillow_png(levels, srgb)) if c[0] != b"IDAT"]
     assert (b"sRGB", b"\x00") in tags if srgb else (b"gAMA", struct.pack(">I", 100000)) in tags
 
@@ -138,7 +143,8 @@ def test_pixels_must_be_rgb_or_rgba_levels():
 def test_frame_save_uses_the_fast_encoder_by_default(rendered, tmp_path):
     frame: Frame = rendered[0]
     data = frame.save(tmp_path / "a.png", srgb=True).read_bytes()
-    assert data == encode_png(frame.to_uint8(srgb=True), colour_chunks(True), "fast")
+    assert data == encode_png(frame.to_uint8(srgb=True),
+                              colour_chunks(True) + [coverage_chunk(frame.mask)], "fast")
 
 
 def test_glshade_render_takes_a_compression_option(tmp_path, capsys):
@@ -149,8 +155,9 @@ def test_glshade_render_takes_a_compression_option(tmp_path, capsys):
                  "--compression", "small"]) == 0
     data = out.read_bytes()
     srgb = (b"sRGB", b"\x00") in chunks(data)
-    assert data == encode_png(decoded(data), colour_chunks(srgb), "small")
-    assert data != encode_png(decoded(data), colour_chunks(srgb), "fast")
+    theirs = colour_chunks(srgb) + [coverage_chunk(png_coverage(out))]
+    assert data == encode_png(decoded(data), theirs, "small")
+    assert data != encode_png(decoded(data), theirs, "fast")
     with pytest.raises(SystemExit):
         main(["render", str(ASSETS / "torus.toml"), "-o", str(out), "--compression", "max"])
     assert "--compression: expected 'fast', 'small' or a level 0-9, got 'max'" in \

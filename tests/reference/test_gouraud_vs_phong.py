@@ -52,5 +52,5 @@ def test_phong_shows_the_highlight_gouraud_misses(renderer):
     assert abs(phong_peak - peak) < 0.01, (phong_peak, peak)   # the analytic peak value
     # measured: Phong ~1.0, Gouraud ~0.5 here -- the 0.5 ks highlight is missing entirely
     assert phong_peak - gouraud_there > 0.4, (phong_peak, gouraud_there)
-    report = gs.diff(gouraud, phong)
-    assert report.interior.max > 100    # levels
+    report = gs.diff(gouraud, phong, srgb=False)
+    assert report.interior.max > 100    # linear levels

@@ -77,7 +77,7 @@ def test_readouts_are_glshades_diff(page, view_renderer, default_scene):
         r = page.js("glshadeView.readouts()")
         ref = vh.scene_from_state(default_scene, page.js("glshadeView.state()"))
         d = gs.diff(view_renderer.render(ref, shading="gouraud"),
-                    view_renderer.render(ref, shading="phong"))
+                    view_renderer.render(ref, shading="phong"), srgb=False)   # as reset()
         both = d.mask_a & d.mask_b
         want = (int(d.error[both].max()), int((d.error[both] > 1).sum()), int(both.sum()))
         print(f"\n{steps}: page {r['max_levels']} levels, {r['over1_percent']:.2f} % > 1 "
@@ -101,7 +101,7 @@ def test_slider_moves_image_and_readouts_as_glshade_predicts(page, view_renderer
         sc = default_scene.replace(meshes=[replace(m, material=replace(m.material, shininess=ns))
                                            for m in default_scene.meshes])
         d = gs.diff(view_renderer.render(sc, shading="gouraud"),
-                    view_renderer.render(sc, shading="phong"))
+                    view_renderer.render(sc, shading="phong"), srgb=False)
         predicted.append(int(d.error[d.mask_a & d.mask_b].max()))
     assert (r0["max_levels"], r1["max_levels"]) == tuple(predicted)
     assert predicted[1] != predicted[0]
@@ -113,7 +113,7 @@ def test_heatmap_is_glshades(page, view_renderer, default_scene):
     """The |G - P| panel is diff.heat_rgb(error, max, only_a, only_b) of glshade's diff."""
     page.reset()
     d = gs.diff(view_renderer.render(default_scene, shading="gouraud"),
-                view_renderer.render(default_scene, shading="phong"))
+                view_renderer.render(default_scene, shading="phong"), srgb=False)
     want = heat_rgb(d.error, int(d.error.max()), d.mask_a & ~d.mask_b, d.mask_b & ~d.mask_a)
     import base64
     got = np.frombuffer(base64.b64decode(page.js("glshadeView.heat()")), np.uint8)
