@@ -29,7 +29,12 @@ DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "models.toml"
 MODELS = SPECULAR_MODELS            # ("phong", "blinn", "cook-torrance")
 TITLES = {"phong": "Phong (R.V)^ns", "blinn": "Blinn (N.H)^ns",
           "cook-torrance": "Cook-Torrance F D G / (4 N.V)"}
-CAPTION_LINES, TITLE_LINES = 2, 2
+TITLE_LINES = 2
+#: each caption at its widest (numbers and parameters at theirs): the room its row reserves
+ROOM = {model: [f"{TITLES[model]}, GL",
+                "m 8.888, ior 8.888 (schlick F), ks 8.88/8.88/8.88, 8888.88 ms"]
+        for model in MODELS}
+REF_ROOM = ["|GL - reference|, 8888888 ms ref.", "max 255, 8888888 px at 1, 8888888 cov."]
 
 
 @dataclass
@@ -96,7 +101,8 @@ def cells(c: ModelComparison, srgb: bool = False) -> list[list[Cell]]:
     """The panel's rows of cells (see the module docstring)."""
     row = [Cell(model, quantize(c.frames[model].color, srgb),
                 [f"{TITLES[model]}, GL", f"{parameters(c.scene, model)}, "
-                                         f"{c.ms[model]:.2f} ms"]) for model in MODELS]
+                                         f"{c.ms[model]:.2f} ms"], room=ROOM[model])
+           for model in MODELS]
     if not c.vs_reference:
         return [row]
     ref_row = []
@@ -108,7 +114,8 @@ def cells(c: ModelComparison, srgb: bool = False) -> list[list[Cell]]:
                                      rep.mismatch & rep.mask_b),
                             [f"|GL - reference|, {c.ms['reference ' + model]:.0f} ms ref.",
                              f"max {top}, {rep.interior.at_1 + rep.silhouette.at_1} px at 1, "
-                             f"{rep.coverage_mismatches} cov."], bar_top=top))
+                             f"{rep.coverage_mismatches} cov."], bar_top=top,
+                            room=REF_ROOM))
     return [row, ref_row]
 
 
@@ -116,9 +123,9 @@ def panel_boxes(size, reference: bool) -> dict:
     """{cell name: (x0, y0, x1, y1)} of each image in the panel of (width, height) ``size``
     images (cell names: the models; with ``reference`` also "MODEL vs reference")."""
     blank = np.zeros((size[1], size[0], 3), np.uint8)
-    rows = [[Cell(m, blank, [""] * CAPTION_LINES) for m in MODELS]]
+    rows = [[Cell(m, blank, [], room=ROOM[m]) for m in MODELS]]
     if reference:
-        rows.append([Cell(f"{m} vs reference", blank, [""] * CAPTION_LINES, 0) for m in MODELS])
+        rows.append([Cell(f"{m} vs reference", blank, [], 0, room=REF_ROOM) for m in MODELS])
     return layout(rows, TITLE_LINES)[1]
 
 

@@ -30,7 +30,7 @@ from glshade.typing import Shading, ShadingChoice
 
 DEFAULT_SCENE = Path(__file__).resolve().parent / "scenes" / "highlight_miss.toml"
 SHADINGS: tuple[Shading, ...] = ("gouraud", "phong")
-CAPTION_LINES, TITLE_LINES = 2, 2
+TITLE_LINES = 2
 
 
 @dataclass
@@ -151,51 +151,81 @@ def reference_line(name: str, rep: DiffReport, reference_ms: float) -> str:
             f"{rep.coverage_mismatches} coverage mismatches; reference {reference_ms:.0f} ms")
 
 
+def _gl_caption(sh: str, triangles, ms) -> list[str]:
+    return [f"{sh.capitalize()}, GL ({'per-vertex' if sh == 'gouraud' else 'per-fragment'} "
+            "lighting)", f"{triangles} triangles, {ms} ms/frame"]
+
+
+def _heat_caption(levels: str, top, over_1, over_5) -> list[str]:
+    return [f"|Gouraud - Phong|, {levels} levels", f"max {top}, {over_1} % > 1, {over_5} % > 5"]
+
+
+def _ref_caption(sh: str, ms, top, at_1) -> list[str]:
+    return [f"{sh.capitalize()}, NumPy reference, {ms} ms", f"vs GL: max {top}, {at_1} px at 1"]
+
+
+def _gl_ref_caption(top, mismatches) -> list[str]:
+    return ["|GL - reference|, linear levels", f"max {top}, {mismatches} coverage mismatches"]
+
+
+#: each caption at its widest (the numbers' widest), the room its row reserves (panel.Cell)
+ROOM = {"gouraud": _gl_caption("gouraud", "88888888", "8888.88"),
+        "phong": _gl_caption("phong", "88888888", "8888.88"),
+        "gouraud_vs_phong": _heat_caption("linear", 255, "100.0", "100.0"),
+        "reference gouraud": _ref_caption("gouraud", "8888888", 255, "8888888"),
+        "reference phong": _ref_caption("phong", "8888888", 255, "8888888"),
+        "gl_vs_reference": _gl_ref_caption(255, "8888888")}
+
+
 def cells(c: Comparison, srgb: bool = False) -> list[list[Cell]]:
     """The panel's rows of cells (see the module docstring)."""
     gp = c.gouraud_vs_phong
     s = region_stats(gp.error, gp.mask_a & gp.mask_b)
     row = [Cell(sh, quantize(c.frames[sh].color, srgb),
-                [f"{sh.capitalize()}, GL ({'per-vertex' if sh == 'gouraud' else 'per-fragment'}"
-                 " lighting)", f"{c.triangles} triangles, {c.ms[sh]:.2f} ms/frame"])
+                _gl_caption(sh, c.triangles, f"{c.ms[sh]:.2f}"), room=ROOM[sh])
            for sh in SHADINGS]
     row.append(Cell("gouraud_vs_phong", heat_rgb(gp.error, s["max"], gp.mismatch & gp.mask_a,
                                                  gp.mismatch & gp.mask_b),
-                    [f"|Gouraud - Phong|, {gp.levels} levels", f"max {s['max']}, "
-                     f"{s['over_1']:.1f} %"
-                     f" > 1, {s['over_5']:.1f} % > 5"], bar_top=s["max"]))
+                    _heat_caption(gp.levels, s["max"], f"{s['over_1']:.1f}",
+                                  f"{s['over_5']:.1f}"),
+                    bar_top=s["max"], room=ROOM["gouraud_vs_phong"]))
     if not c.references:
         return [row]
     ref_row = []
     for sh in SHADINGS:
         rep = c.vs_reference[sh]
         ref_row.append(Cell(f"reference {sh}", quantize(c.references[sh].color, srgb),
-                            [f"{sh.capitalize()}, NumPy reference, {c.ms['reference ' + sh]:.0f}"
-                             " ms", f"vs GL: max {max(rep.interior.max, rep.silhouette.max)}, "
-                             f"{rep.interior.at_1 + rep.silhouette.at_1} px at 1"]))
+                            _ref_caption(sh, f"{c.ms['reference ' + sh]:.0f}",
+                                         max(rep.interior.max, rep.silhouette.max),
+                                         rep.interior.at_1 + rep.silhouette.at_1),
+                            room=ROOM[f"reference {sh}"]))
     reps = list(c.vs_reference.values())
     err = np.maximum.reduce([r.error for r in reps])
     only_a = np.logical_or.reduce([r.mismatch & r.mask_a for r in reps])
     only_b = np.logical_or.reduce([r.mismatch & r.mask_b for r in reps])
     top = int(err.max())
     ref_row.append(Cell("gl_vs_reference", heat_rgb(err, top, only_a, only_b),
-                        ["|GL - reference|, linear levels", f"max {top}, "
-                         f"{sum(r.coverage_mismatches for r in reps)} coverage mismatches"],
-                        bar_top=top))
+                        _gl_ref_caption(top, sum(r.coverage_mismatches for r in reps)),
+                        bar_top=top, room=ROOM["gl_vs_reference"]))
     return [row, ref_row]
+
+
+def blank_rows(size, reference: bool) -> list[list[Cell]]:
+    """The panel's rows with blank images of (width, height) ``size`` and each cell's room
+    for its caption: the layout of every panel of that size."""
+    blank = np.zeros((size[1], size[0], 3), np.uint8)
+    names = [["gouraud", "phong", "gouraud_vs_phong"]]
+    if reference:
+        names.append(["reference gouraud", "reference phong", "gl_vs_reference"])
+    return [[Cell(n, blank, [], 0 if j == 2 else None, room=ROOM[n]) for j, n in enumerate(r)]
+            for r in names]
 
 
 def panel_boxes(size, reference: bool) -> dict:
     """{cell name: (x0, y0, x1, y1)} of each image in the panel of (width, height) ``size``
     images (cell names: gouraud, phong, gouraud_vs_phong; reference gouraud, reference phong,
     gl_vs_reference)."""
-    blank = np.zeros((size[1], size[0], 3), np.uint8)
-    names = [["gouraud", "phong", "gouraud_vs_phong"]]
-    if reference:
-        names.append(["reference gouraud", "reference phong", "gl_vs_reference"])
-    rows = [[Cell(n, blank, [""] * CAPTION_LINES, 0 if j == 2 else None)
-             for j, n in enumerate(r)] for r in names]
-    return layout(rows, TITLE_LINES)[1]
+    return layout(blank_rows(size, reference), TITLE_LINES)[1]
 
 
 def write_panel(c: Comparison, path, srgb: bool = False, title: str = "") -> dict:

@@ -29,7 +29,8 @@ def test_split_writes_the_frames_the_heat_map_and_the_numbers(tmp_path, capsys):
                                       frame.to_uint8(srgb=True))
     top = int(report.error.max())
     heat = np.asarray(Image.open(out / "diff.png").convert("RGB"))
-    blank = Cell("gouraud_vs_phong", np.zeros((SIZE[1], SIZE[0], 3), np.uint8), ["", ""], top)
+    blank = Cell("gouraud_vs_phong", np.zeros((SIZE[1], SIZE[0], 3), np.uint8), [], top,
+                 room=compare.ROOM["gouraud_vs_phong"])
     (w, h), boxes = layout([[blank]], 0)
     assert heat.shape == (h, w, 3)
     x0, y0, x1, y1 = boxes["gouraud_vs_phong"]
