@@ -37,7 +37,7 @@ def test_render_a_mesh_file_framed_and_lit(student_files, tmp_path, name, capsys
     lit = img.max(axis=2) > 0
     assert 0.1 < lit.mean() < 0.8
     assert not (lit[0].any() or lit[-1].any() or lit[:, 0].any() or lit[:, -1].any())
-    assert img.max() > 100         # the key light reaches it (ambient alone: 56 sRGB levels)
+    assert img.max() > 100         # the key light reaches it (ambient alone: 72 sRGB levels)
 
 
 def test_studio_scene_preset_shininess_and_lights(student_files):
@@ -45,7 +45,7 @@ def test_studio_scene_preset_shininess_and_lights(student_files):
     (mesh,) = sf.scene.meshes
     assert mesh.material.shininess == 80.0
     assert np.allclose(mesh.material.specular, presets.COLOURS["gold"])   # decoded table
-    assert len(sf.scene.lights) == 2 and sf.inputs == ((student_files / "part.stl").resolve(),)
+    assert len(sf.scene.lights) == 3 and sf.inputs == ((student_files / "part.stl").resolve(),)
     assert len(mesh.positions) == 642              # the STL's corners merged
     creased = load_input(student_files / "ring.ply", crease_angle=30).scene.meshes[0]
     smooth = load_input(student_files / "ring.ply", crease_angle=180).scene.meshes[0]
