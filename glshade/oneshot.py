@@ -17,6 +17,8 @@ BACKENDS = ("gl", "reference")
 
 def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | None = None,
            backend: str = "gl", *, device: int | None = None, samples: int = 1,
+           preset: str | None = None, shininess: float | None = None,
+           crease_angle: float | None = None, file_materials: bool = True,
            **options: Any) -> Frame:
     """Render ``scene`` once and return its :class:`Frame`.
 
@@ -39,6 +41,13 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
         GL on EGL, or the float64 NumPy reference (no MSAA: ``samples`` must be 1).
     device, samples :
         As for :class:`Renderer` (GL only).
+    preset, shininess, crease_angle, file_materials :
+        For a mesh file, as ``glshade render part.stl --preset gold --shininess 80
+        --crease-angle 30 --no-file-materials``: the material preset everywhere (see
+        :func:`glshade.preset`; default: the file's own materials, else "plastic"), its Phong
+        exponent, the angle (degrees) above which edges stay sharp, and whether OBJ + MTL /
+        glTF materials are used.  A SceneError for a scene file or a Scene, which name their
+        own materials.
     **options :
         The other fields of :class:`glshade.RenderOptions` (depth, cull, specialize,
         light_threshold, max_error, light_lists, dtype, srgb), or ``options=RenderOptions(...)``.
@@ -58,11 +67,18 @@ def render(scene: Scene | str | Path, shading: str = "phong", size: SizeLike | N
     size = None if size is None else check_size(size)
     given = options.pop("options", None)
     opts = RenderOptions.of(given, **({"shading": shading} if given is None else {}), **options)
+    studio = (preset, shininess, crease_angle, file_materials)
     if isinstance(scene, (str, Path)):
         from glshade.io.studio import load_input
 
-        loaded = load_input(scene, size)      # a fitted camera frames this size
+        loaded = load_input(scene, size, *studio)     # a fitted camera frames this size
         scene, size = loaded.scene, size or loaded.size
+    elif studio != (None, None, None, True):
+        from glshade.model.errors import SceneError
+
+        raise SceneError("preset, shininess, crease_angle and file_materials apply to a mesh "
+                         "file (gs.render('part.stl', preset='gold')); a Scene carries its own "
+                         "materials: use gs.preset('gold') for a Mesh's material")
     size = size or (512, 512)
     if backend == "reference":
         from glshade.reference.renderer import render_reference

@@ -53,7 +53,8 @@ def load_input(path, size=None, preset: str | None = None, shininess: float | No
     if path.suffix.lower() in SCENE_SUFFIXES:
         if (preset, shininess, crease_angle, file_materials) != (None, None, None, True):
             raise SceneError(f"{path}: --preset, --shininess, --crease-angle and "
-                             "--no-file-materials apply to a mesh file; a scene file names "
+                             "--no-file-materials apply to a mesh file (in Python: preset=, "
+                             "shininess=, crease_angle=, file_materials=); a scene file names "
                              "its own materials and normals")
         return load_scene(path, size)
     if path.suffix.lower().lstrip(".") not in MESH_FORMATS:

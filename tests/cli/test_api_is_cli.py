@@ -97,3 +97,25 @@ def test_the_other_entry_points_take_n_and_mesh_files(part):
     scene = gs.Scene(meshes=[gs.icosphere(1)], lights=[gs.DirectionalLight()])
     assert gs.advise(scene, size=16, shadings=("gouraud",), frames=1).shading == "gouraud"
     assert "iframe" in gs.view(scene, size=40).data        # a notebook's (IPython's) HTML
+
+
+def test_render_takes_the_clis_studio_options(part, tmp_path):
+    """gs.render(path, preset=..., shininess=..., crease_angle=...) is glshade render
+    --preset ... --shininess ... --crease-angle ...; a Scene or a scene file refuses them."""
+    out = tmp_path / "gold.npy"
+    assert main(["render", str(part), "-o", str(out), "--size", "40", "--preset", "gold",
+                 "--shininess", "80", "--crease-angle", "30"]) == 0
+    frame = gs.render(part, size=40, preset="gold", shininess=80, crease_angle=30)
+    assert np.array_equal(frame.color, np.load(out))
+    plain = gs.render(part, size=40)
+    assert not np.array_equal(frame.color, plain.color)
+    with pytest.raises(gs.SceneError, match="'golld' is not one of"):
+        gs.render(part, size=40, preset="golld")
+    scene = gs.Scene(meshes=[gs.icosphere(1)], lights=[gs.DirectionalLight()])
+    with pytest.raises(gs.SceneError, match=r"apply to a mesh file \(gs.render\('part.stl', "
+                                            r"preset='gold'\)\)"):
+        gs.render(scene, size=16, preset="gold")
+    toml = tmp_path / "s.toml"
+    toml.write_text('[[meshes]]\nprimitive = "icosphere"\n')
+    with pytest.raises(gs.SceneError, match="apply to a mesh file"):
+        gs.render(toml, size=16, preset="gold")
