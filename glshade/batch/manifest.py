@@ -1,7 +1,9 @@
 """Batch job manifests: JSON Lines, one job per line, validated whole before anything renders.
 
-A line is an object: ``scene`` (a scene file, relative to the manifest's folder, or an inline
-scene table), ``output`` (``.png`` or ``.npy``, relative to the manifest's folder; missing
+A line is an object: ``scene`` (a scene file, relative to the manifest's folder, an inline
+scene table, or a mesh file -- .stl, .obj, ... -- drawn in the studio of ``glshade render
+part.stl``, :mod:`glshade.batch.studiojob`, which takes ``material`` as a preset name and no
+other override), ``output`` (``.png`` or ``.npy``, relative to the manifest's folder; missing
 folders are created) and optional overrides: ``camera`` (keys merged into the scene's camera),
 ``lights`` (replace the scene's), ``material`` (a preset name or table, for every mesh),
 ``ambient``, ``background``, ``shading`` (flat, gouraud, phong, auto, adaptive;
@@ -20,10 +22,13 @@ import hashlib
 import json
 import os
 import re
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from glshade.batch.jobwarnings import CATEGORIES
 from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
+from glshade.batch.studiojob import is_mesh_file, studio_build, studio_data
 from glshade.io.scenefile import (
     DuplicateKeyError,
     build_scene,
@@ -62,7 +67,10 @@ class Job:
     line: 1-based manifest line.  output: absolute image path.  scene: the merged scene data
     (parsed TOML / JSON).  base: absolute folder that mesh paths resolve against.
     mesh_files: SHA-256 per mesh (None for primitives).  size: (width, height) in pixels.
-    hash: SHA-256 hex of the resolved job (see :func:`job_hash`).
+    hash: SHA-256 hex of the resolved job (see :func:`job_hash`).  warnings: the
+    ``Category: message`` of each MeshWarning / RenderWarning its scene raised when the
+    manifest was checked (its meshes' too, when another line built them first): under
+    ``--strict`` such a job fails without rendering, and the rest go on.
     """
 
     line: int
@@ -75,6 +83,7 @@ class Job:
     srgb: bool
     bits: int
     hash: str
+    warnings: tuple[str, ...] = ()
 
 
 def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bits: int,
@@ -88,11 +97,16 @@ def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bit
     return hashlib.sha256(canonical(payload).encode()).hexdigest()
 
 
-def load_manifest(path, limits: Limits = DEFAULT_LIMITS, srgb: bool = True) -> list[Job]:
+def load_manifest(path, limits: Limits = DEFAULT_LIMITS, srgb: bool = True,
+                  strict: bool = False) -> list[Job]:
     """Every job of the manifest at ``path``; ManifestError listing each bad line, a size
     over ``limits.max_pixels`` and a scene over ``limits.max_triangles`` included. ``srgb``:
     the PNG encoding of lines that do not set ``srgb`` (sRGB unless the command says
-    --linear: batch images are for looking at; ``.npy`` outputs are always linear)."""
+    --linear: batch images are for looking at; ``.npy`` outputs are always linear).
+
+    A MeshWarning or RenderWarning the check raises is recorded in the ``warnings`` of every
+    job whose scene it concerns (:class:`Job`); without ``strict`` it is also warned once
+    here, as before.  Never an error: ``--strict`` fails those jobs only."""
     path = Path(path)
     if not path.is_file():
         raise ManifestError([f"{path}: no such manifest file"])
@@ -123,6 +137,9 @@ def load_manifest(path, limits: Limits = DEFAULT_LIMITS, srgb: bool = True) -> l
         raise ManifestError(errors)
     if not jobs:
         raise ManifestError([f"{path}: no jobs (one JSON object per line)"])
+    if not strict:
+        for category, message in resolver.raised.values():
+            warnings.warn(message, category, stacklevel=2)
     return jobs
 
 
@@ -140,11 +157,49 @@ class _Resolver:
         self.folder = manifest.parent.resolve()
         self.meshes = MeshCache()
         self._scenes: dict[Path, dict] = {}
+        # id of a built mesh (or list of meshes) -> (it, the warnings its build raised)
+        self._mesh_warnings: dict[int, tuple[object, list[str]]] = {}
+        self._job_warnings: list[str] = []
+        #: "Category: message" -> (category, message) of every warning the check raised
+        self.raised: dict[str, tuple[type, str]] = {}
+
+    def _record(self, caught) -> list[str]:
+        out = []
+        for w in caught:
+            if issubclass(w.category, CATEGORIES):
+                text = f"{w.category.__name__}: {w.message}"
+                self.raised.setdefault(text, (w.category, str(w.message)))
+                out.append(text)
+        return out
+
+    def _build(self, t: Table, base: Path):
+        """:meth:`MeshCache.build`, noting the warnings a mesh's build raised against every
+        job that uses it (a cached mesh raises nothing the second time)."""
+        with warnings.catch_warnings(record=True) as caught:
+            for category in CATEGORIES:
+                warnings.simplefilter("always", category)
+            built = self.meshes.build(t, base)
+        entry = self._mesh_warnings.setdefault(id(built[0]), (built[0], []))
+        entry[1].extend(m for m in self._record(caught) if m not in entry[1])
+        self._job_warnings.extend(entry[1])
+        return built
 
     def job(self, n: int, line: str) -> Job:
+        """The Job of manifest line ``n``, with the warnings its check raised."""
+        self._job_warnings = []
+        with warnings.catch_warnings(record=True) as caught:
+            for category in CATEGORIES:
+                warnings.simplefilter("always", category)
+            job = self._job(n, line)
+        said = tuple(dict.fromkeys(self._job_warnings + self._record(caught)))
+        return replace(job, warnings=said) if said else job
+
+    def _job(self, n: int, line: str) -> Job:
         t = Table(_parse_line(line), "", LINE_KEYS)
         t.require("scene", "a scene file (.toml or .json) or an inline scene table")
         t.require("output", "the image to write (.png or .npy)")
+        if is_mesh_file(t.raw("scene")):
+            return self._studio_job(n, t)
         data, scene_path, label = self._scene(t.raw("scene"))
         merged = merge_overrides(data, t)
         shading = t.choice("shading", SHADING_CHOICES, "phong")
@@ -153,7 +208,7 @@ class _Resolver:
         if bits not in (8, 16) or isinstance(bits, bool):
             raise fail("bits", f"must be 8 or 16, got {bits!r}")
         try:
-            sf = build_scene(merged, scene_path, build=self.meshes.build)
+            sf = build_scene(merged, scene_path, build=self._build)
         except SceneError as exc:
             raise SceneError(_blame(str(exc), t, label)) from None
         size = _line_size(t)
@@ -167,6 +222,36 @@ class _Resolver:
         return Job(line=n, output=str(output), scene=merged, base=str(base), mesh_files=digests,
                    shading=shading, size=size, srgb=srgb, bits=bits,
                    hash=job_hash(merged, digests, shading, size, srgb, bits, output.suffix))
+
+    def _studio_job(self, n: int, t: Table) -> Job:
+        """A line whose scene is a mesh file: the studio of ``glshade render FILE``."""
+        from glshade.io.studio import STUDIO_SIZE
+
+        rel = t.raw("scene")
+        data = studio_data(rel, t.data)
+        shading = t.choice("shading", SHADING_CHOICES, "phong")
+        srgb = t.boolean("srgb", self.srgb)
+        bits = t.raw("bits", 8)
+        if bits not in (8, 16) or isinstance(bits, bool):
+            raise fail("bits", f"must be 8 or 16, got {bits!r}")
+        size = self.limits.check_size(_line_size(t) or STUDIO_SIZE, "size")
+        digests = mesh_digests(data, self.folder)
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                for category in CATEGORIES:
+                    warnings.simplefilter("always", category)
+                sf = studio_build(data, self.folder, size, digests)
+        except SceneError as exc:
+            raise SceneError(f"scene: {exc}") from None
+        entry = self._mesh_warnings.setdefault(id(sf), (sf, []))   # built once, said each line
+        entry[1].extend(m for m in self._record(caught) if m not in entry[1])
+        self._job_warnings.extend(entry[1])
+        self.limits.check_triangles(sum(m.triangle_count for m in sf.scene.meshes),
+                                    f"{rel}: meshes")
+        output = self._output(t, sf.inputs + (self.manifest.resolve(),))
+        return Job(line=n, output=str(output), scene=data, base=str(self.folder),
+                   mesh_files=digests, shading=shading, size=size, srgb=srgb, bits=bits,
+                   hash=job_hash(data, digests, shading, size, srgb, bits, output.suffix))
 
     def _scene(self, value) -> tuple[dict, Path, str]:
         """(scene data, path mesh files resolve from, label for its errors)."""

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
+from glshade.batch.jobwarnings import STRICT_PREFIX
 from glshade.batch.manifest import load_manifest
 from glshade.batch.worker import JobResult, WorkerConfig
 from glshade.model.limits import DEFAULT_LIMITS, Limits, check_memory
@@ -161,6 +162,16 @@ def plan(jobs, summary: Summary, collect=None) -> list:
     return todo
 
 
+def _warned_at_check(job) -> JobResult:
+    """The failed result, under ``--strict``, of a job whose scene raised a warning when the
+    manifest was checked (recorded in the failure list like any other)."""
+    more = f" (+{len(job.warnings) - 1} more)" if len(job.warnings) > 1 else ""
+    error = f"{STRICT_PREFIX}{job.warnings[0]}{more} (at the manifest check; nothing rendered)"
+    batch_store.record_failed(job, error, "parent")
+    return JobResult(line=job.line, output=job.output, status="failed", worker="parent",
+                     pid=os.getpid(), device=None, error=error, times={"total": 0.0})
+
+
 def _recovered(job) -> JobResult:
     """The result of a job whose output verifies but whose JobResult was lost."""
     record = batch_store.read_sidecar(job.output) or {}
@@ -183,7 +194,9 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     LocalCluster, ``workers`` times the largest job must fit this machine's memory too.
     srgb: the PNG encoding of lines that do not set ``srgb``.  strict: a job whose render
     raises a RenderWarning or MeshWarning fails, writing nothing (without it the job is done
-    and the summary counts and names it).  compression: of the PNGs (:mod:`glshade.png`).
+    and the summary counts and names it); so does a job whose scene or meshes warned when the
+    manifest was checked, before anything renders -- the other jobs go on.  compression: of
+    the PNGs (:mod:`glshade.png`).
     The outputs are flushed to disk once, at the end (:func:`glshade.batch.output.sync`).
     """
     from glshade.batch import engines as batch_engines
@@ -191,7 +204,7 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     start = time.perf_counter()
     run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
     compression = check_compression(compression)
-    jobs = load_manifest(manifest, limits, srgb)
+    jobs = load_manifest(manifest, limits, srgb, strict)
     if scheduler is None:  # the workers run here: all of them at once must fit in memory
         check_batch_memory(manifest, jobs, workers)
     summary = Summary(manifest=str(manifest), total=len(jobs), engine=engine, workers=workers)
@@ -204,6 +217,10 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         if result.status != "done":
             bar.set_postfix(failed=summary.failed)
 
+    if strict:      # a job whose scene warned at the check fails; the others render
+        for job in (j for j in todo if j.warnings):
+            collect(_warned_at_check(job))
+        todo = [j for j in todo if not j.warnings]
     config = WorkerConfig(devices=tuple(devices) if devices else None, env=tuple(env),
                           max_pixels=limits.max_pixels, max_triangles=limits.max_triangles,
                           strict=strict, compression=compression)

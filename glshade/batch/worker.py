@@ -218,6 +218,9 @@ def _render_job(job, state: _State, strict: bool = False):
             result.times = {"scene": t1 - t0, "render": time.perf_counter() - t1}
         except Exception as exc:  # recorded per job; the batch goes on
             _failed(job, result, exc, state.label, t0, strict)
+    # the manifest check's warnings of its scene (its meshes may come from a cache here)
+    checked = [w.split(": ", 1)[-1] for w in getattr(job, "warnings", ())]
+    result.warnings[:0] = [w for w in checked if w not in result.warnings]
     return result, frame, t0
 
 
@@ -275,6 +278,10 @@ def _build(job, state: _State):
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
+    if "studio" in job.scene:      # a mesh file: the studio of glshade render FILE
+        from glshade.batch.studiojob import studio_build
+
+        return studio_build(job.scene, Path(job.base), job.size, tuple(job.mesh_files)).scene
     return build_scene(job.scene, Path(job.base) / "(job)", build=state.meshes.build,
                        size=tuple(job.size)).scene
 
