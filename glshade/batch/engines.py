@@ -226,22 +226,11 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
     :func:`check_cluster` -- else ClusterError (exit 2) before any job is sent.  Returns 0
     (Dask retries lost tasks itself)."""
     distributed = _distributed()
-    cluster = None
-    if scheduler is None:
-        import dask
-
-        # a task on a worker that dies is not retried on the next one: it is quarantined
-        with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
-                _sigint_ignored_by_children():
-            # no dashboard; the scheduler's HTTP server on a free port (not 8787, which
-            # another cluster may hold: Dask then warns and moves)
-            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                               processes=True, dashboard_address=None,
-                                               scheduler_kwargs={"dashboard_address": ":0"},
-                                               silence_logs=logging.ERROR)
+    cluster = local_cluster(distributed, workers) if scheduler is None else None
     client = _client(distributed, cluster if cluster is not None else scheduler, scheduler)
     try:
         if cluster is not None:
+            ignore_sigint_on_workers(client)
             client.wait_for_workers(workers)
         else:
             check_cluster(client, scheduler, jobs)
@@ -278,6 +267,31 @@ def _sigint_ignored_by_children():
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def local_cluster(distributed, workers: int):
+    """The LocalCluster of ``workers`` single-threaded worker processes a batch without
+    --scheduler runs on (started with SIGINT ignored: :func:`_sigint_ignored_by_children`)."""
+    import dask
+
+    # a task on a worker that dies is not retried on the next one: it is quarantined
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+            _sigint_ignored_by_children():
+        # no dashboard; the scheduler's HTTP server on a free port (not 8787, which
+        # another cluster may hold: Dask then warns and moves)
+        return distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                        processes=True, dashboard_address=None,
+                                        scheduler_kwargs={"dashboard_address": ":0"},
+                                        silence_logs=logging.ERROR)
+
+
+def ignore_sigint_on_workers(client) -> None:
+    """Every worker of our LocalCluster ignores SIGINT, those the nanny starts again after a
+    crash included (:mod:`glshade.batch.daskplugin`); the workers of a cluster given with
+    --scheduler are not ours to change."""
+    from glshade.batch.daskplugin import IgnoreSigint
+
+    client.register_plugin(IgnoreSigint())
 
 
 class ClusterError(GlshadeError):

@@ -86,3 +86,43 @@ def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_pat
     again = run_batch(m, workers=2, engine="dask", progress=False)
     assert (again.done, again.skipped, again.failed) == (n - done, done, 0), again.text()
     assert check_outputs(jobs, out) == {"images": n, "verified": n, "temporaries": 0}
+
+
+def test_a_worker_restarted_after_a_crash_ignores_sigint_like_the_first_ones():
+    """The first workers inherit SIG_IGN from the batch; one the nanny starts again after a
+    SIGKILL must ignore it too (the worker plugin), or a later Ctrl-C kills it mid-job."""
+    _require_dask()
+    import os
+    import signal
+    import time
+
+    import distributed
+
+    from glshade.batch import engines
+    from glshade.batch.daskplugin import sigint_ignored
+
+    cluster = engines.local_cluster(distributed, 2)
+    client = distributed.Client(cluster)
+    try:
+        engines.ignore_sigint_on_workers(client)
+        client.wait_for_workers(2)
+        assert set(client.run(sigint_ignored).values()) == {True}
+        first = client.run(os.getpid)
+        victim = next(iter(first.values()))
+        os.kill(victim, signal.SIGKILL)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            time.sleep(0.2)
+            try:
+                pids = client.run(os.getpid)
+            except Exception:       # the dead worker is still listed for a moment
+                continue
+            if len(pids) == 2 and victim not in pids.values():
+                break
+        else:
+            pytest.fail(f"the nanny did not restart worker {victim} within 60 s")
+        assert set(pids.values()) - set(first.values())          # a new worker process
+        assert client.run(sigint_ignored) == dict.fromkeys(pids, True)
+    finally:
+        engines._close(client)
+        engines._close(cluster)
