@@ -15,12 +15,13 @@ import numpy as np
 
 from glshade.frame import Frame, atomic_write, pil_png, quantize
 from glshade.gl.renderer import Renderer
+from glshade.io.heatmap import with_colour_bar
 from glshade.model.camera import Camera
 from glshade.model.lights import DirectionalLight, Light, PointLight
 from glshade.model.material import Material
 from glshade.model.primitives import icosphere, torus
 from glshade.model.scene import Scene
-from glshade.pixeldiff import diff, heat_rgb
+from glshade.pixeldiff import DiffReport, diff, heat_rgb
 from glshade.plan.transforms import translation
 
 
@@ -48,14 +49,20 @@ def _rot_x(angle: float) -> np.ndarray:
     return m
 
 
-def side_by_side(frames: list[Frame], heat: np.ndarray, srgb: bool) -> np.ndarray:
-    """(H, W * (n + 1), 3) uint8: the frames then a heat-map, separated by 4 px gaps."""
-    h = frames[0].color.shape[0]
-    gap = np.full((h, 4, 3), 255, np.uint8)
-    panels = [quantize(f.color, srgb=srgb) for f in frames] + [heat]
-    row = [panels[0]]
-    for p in panels[1:]:
-        row += [gap, p]
+def side_by_side(frames: list[Frame], report: DiffReport, srgb: bool) -> np.ndarray:
+    """(H', W', 3) uint8: the frames, then the heat-map of ``report`` with its colour bar,
+    tick labels and unit -- exactly the picture ``report.heatmap()`` (and ``glshade diff
+    --heatmap``) writes -- separated by 4 px gaps, on white below the shorter ones."""
+    heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
+                    report.mask_b & ~report.mask_a)
+    panels = [quantize(f.color, srgb=srgb) for f in frames]
+    panels.append(with_colour_bar(heat, int(report.error.max()), f"{report.levels} levels"))
+    h = max(p.shape[0] for p in panels)
+    row = []
+    for p in panels:
+        if row:
+            row.append(np.full((h, 4, 3), 255, np.uint8))
+        row.append(np.concatenate([p, np.full((h - p.shape[0],) + p.shape[1:], 255, np.uint8)]))
     return np.concatenate(row, axis=1)
 
 
@@ -84,9 +91,7 @@ def main(argv=None) -> int:
     heat_path = report.heatmap(out / "gouraud_vs_phong_diff.png")   # with its colour bar
     from PIL import Image
 
-    heat = heat_rgb(report.error, int(report.error.max()), report.mask_a & ~report.mask_b,
-                    report.mask_b & ~report.mask_a)
-    panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]], heat, srgb)
+    panel = side_by_side([frames["flat"], frames["gouraud"], frames["phong"]], report, srgb)
     atomic_write(out / "side_by_side.png",
                  lambda f: Image.fromarray(panel).save(f, **pil_png(srgb)))
     w = report.worst
