@@ -29,8 +29,8 @@ def add_view(sub, common, size_type) -> None:
                    help="port on 127.0.0.1 (default: a free one)")
     v.add_argument("--no-browser", action="store_true", help="only print the URL")
     v.add_argument("--size", type=size_type, metavar="WxH",
-                   help=f"size of each panel in pixels (default: the scene file's, at most "
-                        f"512 wide, else {view_page.DEFAULT_SIZE[0]}x{view_page.DEFAULT_SIZE[1]})")
+                   help="size of each panel in pixels (default: the scene file's, at most "
+                        "512 wide, else 512x512 as glshade render and compare)")
     common(v, gl=False)
     v.set_defaults(run=run)
 

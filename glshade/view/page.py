@@ -49,16 +49,19 @@ class ViewInput:
 
 
 def load_input(path=None, size=None) -> ViewInput:
-    """A scene file (.toml / .json), any other file as a mesh in the studio scene of ``glshade
-    render`` / ``compare`` (framed for panels of ``size``, default theirs:
-    :data:`glshade.io.studio.STUDIO_SIZE`), or None: the built-in pair."""
+    """A scene file (.toml / .json; its camera, if it has none, framed for panels of
+    ``size``; its size, else 512x512 as ``glshade render`` and ``compare`` use), any other
+    file as a mesh in the studio scene of ``glshade render`` / ``compare`` (framed for panels
+    of ``size``, default theirs: :data:`glshade.io.studio.STUDIO_SIZE`), or None: the
+    built-in pair."""
     if path is None:
         sf = load_scene(default_scene_path())
         return ViewInput(sf.scene, sf.size, (), "glshade view: coarse / fine spheres")
     path = Path(path)
-    if path.suffix.lower() in SCENE_SUFFIXES:
-        sf = load_scene(path)
-        return ViewInput(sf.scene, sf.size, sf.inputs, f"glshade view: {path.name}")
+    if path.suffix.lower() in SCENE_SUFFIXES:     # no size of its own: render's and compare's
+        sf = load_scene(path, size)
+        return ViewInput(sf.scene, sf.size or STUDIO_SIZE, sf.inputs,
+                         f"glshade view: {path.name}")
     sf = studio_scene(path, size)
     return ViewInput(sf.scene, STUDIO_SIZE, sf.inputs, f"glshade view: {path.name}")
 

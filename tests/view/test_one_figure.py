@@ -90,3 +90,15 @@ def test_compare_view_render_diff_and_the_api_give_one_figure(tmp_path, capsys, 
     assert "gs.assert_close" in by and len(set(by.values())) == 1, by
     top, levels_name, pixels, over = by["gs.diff"]
     assert levels_name == ("sRGB" if srgb else "linear") and pixels > 1000 and top > 1
+
+
+def test_a_scene_file_without_a_size_or_camera_gets_compares_size_and_framing(tmp_path):
+    """view, like render and compare, shows a scene file without ``size`` at 512x512, and
+    frames one without a camera for the panels it draws."""
+    toml = tmp_path / "s.toml"
+    toml.write_text('[[meshes]]\nprimitive = "torus"\n[[lights]]\nkind = "directional"\n')
+    shown = view_page.load_input(toml)
+    assert view_page.panel_size(shown.size) == STUDIO_SIZE
+    assert shown.scene.camera == gs.load_scene(toml, STUDIO_SIZE).scene.camera
+    wide = view_page.load_input(toml, (300, 100))
+    assert wide.scene.camera == gs.load_scene(toml, (300, 100)).scene.camera
