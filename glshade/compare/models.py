@@ -34,7 +34,8 @@ TITLE_LINES = 2
 ROOM = {model: [f"{TITLES[model]}, GL",
                 "m 8.888, ior 8.888 (schlick F), ks 8.88/8.88/8.88, 8888.88 ms"]
         for model in MODELS}
-REF_ROOM = ["|GL - reference|, 8888888 ms ref.", "max 255, 8888888 px at 1, 8888888 cov."]
+REF_ROOM = ["|GL - reference|, linear levels",
+            "max 255, 8888888 px at 1, 8888888 cov., ref. 8888888 ms"]
 
 
 @dataclass
@@ -112,9 +113,10 @@ def cells(c: ModelComparison, srgb: bool = False) -> list[list[Cell]]:
         ref_row.append(Cell(f"{model} vs reference",
                             heat_rgb(rep.error, top, rep.mismatch & rep.mask_a,
                                      rep.mismatch & rep.mask_b),
-                            [f"|GL - reference|, {c.ms['reference ' + model]:.0f} ms ref.",
+                            [f"|GL - reference|, {rep.levels} levels",
                              f"max {top}, {rep.interior.at_1 + rep.silhouette.at_1} px at 1, "
-                             f"{rep.coverage_mismatches} cov."], bar_top=top,
+                             f"{rep.coverage_mismatches} cov., ref. "
+                             f"{c.ms['reference ' + model]:.0f} ms"], bar_top=top,
                             room=REF_ROOM))
     return [row, ref_row]
 

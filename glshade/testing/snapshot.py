@@ -110,7 +110,9 @@ class GlshadeSnapshot:
                 f"    {self.session.rerun(self.nodeid)}")
         report: DiffReport | None = None
         try:
-            compared = diff(image, path, tolerance=tol)
+            # a float .npy baseline in linear levels, as the PNG baselines hold them
+            compared = diff(image, path, tolerance=tol,
+                            srgb=False if path.suffix == ".npy" else None)
         except SizeMismatchError as exc:
             problem = f"{exc}"
         else:
@@ -178,9 +180,12 @@ def snapshot_image(image, nodeid: str):
                          f"alpha = coverage) with float, uint8 or uint16 values; got shape "
                          f"{arr.shape} {arr.dtype}")
     return arr
+
+
 def _levels_line(report) -> str:
     """The level counts of a DiffReport in one line."""
-    return (f"interior max {report.interior.max} levels, {report.interior.above_0} of "
+    return (f"interior max {report.interior.max} {report.levels} levels, "
+            f"{report.interior.above_0} of "
             f"{report.interior.pixels} px above 0; silhouette max {report.silhouette.max}; "
             f"{report.coverage_mismatches} coverage mismatches")
 
