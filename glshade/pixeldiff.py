@@ -189,7 +189,10 @@ class DiffReport:
         """One line: the largest error and how many pixels differ by more than 1 level, in
         which levels and over which pixels (what compare, view and diff all print)."""
         s = self.covered
-        return (f"max {s.max} {self.levels} levels over the {s.pixels:,} px both images cover; "
+        over = (f"all {s.pixels:,} px (neither image carries coverage)"
+                if self.coverage.startswith("neither") else
+                f"the {s.pixels:,} px both images cover")
+        return (f"max {s.max} {self.levels} levels over {over}; "
                 f"{s.at_2_or_more:,} px ({100 * s.at_2_or_more / max(s.pixels, 1):.2f} %) "
                 f"differ by > 1 level")
 

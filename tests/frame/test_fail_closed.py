@@ -147,3 +147,13 @@ def test_heatmap_carries_its_scale(pair, tmp_path):
     labels = px[:, W + 16:]
     assert (labels < 128).any()           # tick labels are drawn
     assert (px[H:, :W] < 128).any()       # the unit line under the map
+
+
+def test_the_figure_says_when_no_pixel_carries_coverage():
+    a = np.full((4, 4, 3), 0.5, np.float32)
+    b = a.copy()
+    b[1, 1] = 0.6
+    assert gs.diff(a, b).figure().startswith(
+        "max 15 sRGB levels over all 16 px (neither image carries coverage); 1 px")
+    f = rendered()
+    assert f"over the {f.mask.sum():,} px both images cover" in gs.diff(f, f).figure()
