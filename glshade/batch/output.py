@@ -19,12 +19,14 @@ from pathlib import Path
 import numpy as np
 
 from glshade.frame import atomic_write, colour_chunks, quantize
-from glshade.png import encode_png
+from glshade.png import coverage_chunk, encode_png
 
 
 def encode(frame, job, compression) -> bytes:
     """The file ``job.output`` gets: PNG of ``job.bits`` levels (sRGB-encoded when
-    ``job.srgb``) with its colour chunks, or ``.npy`` float32 linear colour."""
+    ``job.srgb``) with its colour chunks and its coverage (glCV, as ``Frame.save`` writes
+    it: ``glshade diff`` of two outputs counts the pixels both cover), or ``.npy`` float32
+    linear colour."""
     if Path(job.output).suffix.lower() == ".npy":
         buf = io.BytesIO()
         np.save(buf, frame.color.astype(np.float32))
@@ -33,7 +35,8 @@ def encode(frame, job, compression) -> bytes:
         pixels = frame.to_uint8(bool(job.srgb))
     else:
         pixels = quantize(frame.color, bool(job.srgb), job.bits)
-    return encode_png(pixels, colour_chunks(bool(job.srgb)), compression)
+    chunks = colour_chunks(bool(job.srgb)) + [coverage_chunk(frame.mask)]
+    return encode_png(pixels, chunks, compression)
 
 
 def digest(data: bytes) -> str:

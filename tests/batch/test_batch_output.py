@@ -18,8 +18,9 @@ from glshade.batch.manifest import load_manifest
 from glshade.batch.runner import run_batch
 from glshade.batch.worker import WorkerConfig, run_job
 from glshade.frame import colour_chunks
+from glshade.io.images import png_coverage
 from glshade.io.scenefile import load_scene
-from glshade.png import encode_png
+from glshade.png import coverage_chunk, encode_png
 
 
 def jobs_of(tmp_path, suffix=".png", **line):
@@ -109,8 +110,9 @@ def test_batch_takes_a_compression_option(tmp_path, capsys):
     data = Path(job.output).read_bytes()
     with Image.open(job.output) as im:
         levels = np.asarray(im)
-    assert data == encode_png(levels, colour_chunks(True), "small")   # not "fast"
-    assert data != encode_png(levels, colour_chunks(True), "fast")
+    chunks = colour_chunks(True) + [coverage_chunk(png_coverage(job.output))]
+    assert data == encode_png(levels, chunks, "small")   # not "fast"
+    assert data != encode_png(levels, chunks, "fast")
     with pytest.raises(SystemExit):
         main(["batch", str(m), "--compression", "tiny"])
     assert "--compression: expected 'fast', 'small' or a level 0-9, got 'tiny'" in \
