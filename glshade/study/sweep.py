@@ -2,8 +2,9 @@
 
 One cell per (level, shininess): ``glshade compare`` on that scene (Gouraud and Phong on GL,
 median ms of warm frames; with ``reference`` both again on the NumPy reference), summarised as
-one :class:`Row`.  The error is 8-bit levels of the linear frames over the pixels either
-shading covers, against Phong *at the same level* (with midpoint subdivision Phong's image
+one :class:`Row`.  The error is in 8-bit sRGB levels (as ``glshade compare`` measures and its
+pictures show; linear with ``srgb=False``) over the pixels both shadings cover, against Phong
+*at the same level* (with midpoint subdivision Phong's image
 does not change with the level; with Loop the surface itself moves).
 """
 from __future__ import annotations
@@ -57,7 +58,7 @@ class Study:
     size: tuple[int, int]
     renderer: str
     source: str
-    encoding: str = "8-bit levels of the linear frames"
+    encoding: str = "8-bit sRGB levels"
     meta: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -86,7 +87,7 @@ def run(scene: Scene | Callable[[int], Scene], *, levels=LEVELS, shininess=SHINI
         for ns in ns_values:
             bar.set_postfix_str(f"level {level}, ns {ns:g}, {triangle_count(refined)} triangles")
             c = compare.run(with_shininess(refined, ns), tuple(size), reference=reference,
-                            device=device, repeats=repeats)
+                            device=device, repeats=repeats, srgb=srgb)
             renderer = c.renderer
             folder = f"L{level}-ns{ns:g}"
             if images is not None:
@@ -94,13 +95,14 @@ def run(scene: Scene | Callable[[int], Scene], *, levels=LEVELS, shininess=SHINI
             rows.append(row_of(c, level, ns, folder if images is not None else ""))
             bar.update(1)
     bar.close()
-    return Study(rows, subdivision, tuple(size), renderer, source)
+    return Study(rows, subdivision, tuple(size), renderer, source,
+                 encoding=f"8-bit {'sRGB' if srgb else 'linear'} levels")
 
 
 def row_of(c: compare.Comparison, level: int, ns: float, images: str = "") -> Row:
     """The :class:`Row` of one cell's comparison."""
     gp = c.gouraud_vs_phong
-    e = error_numbers(gp.error, gp.mask_a | gp.mask_b)
+    e = error_numbers(gp.error, gp.mask_a & gp.mask_b)     # the pixels both cover
     row = Row(level, ns, c.triangles, round(c.ms["gouraud"], 4), round(c.ms["phong"], 4),
               e["max"], e["p99"], round(e["over_1"], 4), round(e["over_5"], 4), e["pixels"],
               images=images)

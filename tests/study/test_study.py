@@ -36,7 +36,11 @@ def test_study_command_writes_tables_plots_and_cells(tmp_path, capsys, ball):
     assert [int(r["triangles"]) for r in rows] == [80, 80, 320, 320]
     assert all(r["within_targets"] == "True" for r in rows)
     data = json.loads((out / "study.json").read_text())
-    assert data["encoding"] == "8-bit levels of the linear frames" and len(data["rows"]) == 4
+    assert data["encoding"] == "8-bit sRGB levels" and len(data["rows"]) == 4
+    # the cell's numbers are compare --split's: the same levels, the same figure
+    first = json.loads((out / "cells" / rows[0]["images"] / "numbers.json").read_text())
+    assert first["gouraud_vs_phong"]["levels"] == "sRGB"
+    assert int(rows[0]["max"]) == first["gouraud_vs_phong"]["max"]
     for name in ("error_vs_refinement.png", "error_vs_time.png"):
         assert Image.open(out / name).size[0] >= 600
     for r in rows:
