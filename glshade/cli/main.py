@@ -116,8 +116,9 @@ def _add_render(sub) -> None:
                    help="PNG bits per channel (default 8; a .npy is always float32)")
     add_compression_option(r)
     r.add_argument("--alpha", action="store_true",
-                   help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
-                        "that glshade diff and assert_close compare on its own coverage")
+                   help="store the coverage as alpha (RGBA PNG: transparent background; "
+                        "(H, W, 4) .npy). Without it a PNG stays plain RGB and carries the "
+                        "coverage in a glCV chunk that glshade diff reads")
     r.add_argument("--samples", type=int, default=1, metavar="N", help="MSAA samples (GL)")
     r.add_argument("--turntable", type=int, metavar="N",
                    help="N views around the camera target: numbered frames and an animated GIF")
