@@ -58,7 +58,7 @@ def side_by_side(frames: list[Frame], report: DiffReport, srgb: bool) -> np.ndar
     panels = [quantize(f.color, srgb=srgb) for f in frames]
     panels.append(with_colour_bar(heat, int(report.error.max()), f"{report.levels} levels"))
     h = max(p.shape[0] for p in panels)
-    row = []
+    row: list[np.ndarray] = []
     for p in panels:
         if row:
             row.append(np.full((h, 4, 3), 255, np.uint8))
