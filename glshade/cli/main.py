@@ -102,7 +102,8 @@ def _add_render(sub) -> None:
     r = sub.add_parser("render", help="render a scene file to PNG / .npy (or a turntable GIF)")
     r.add_argument("scene", metavar="SCENE_OR_MESH",
                    help="scene file (.toml or .json), or a mesh file (.obj .ply .stl .off .glb "
-                        ".gltf) shown in the default studio (fitted camera, key and fill light)")
+                        ".gltf) shown in the default studio (fitted camera, key, fill and "
+                        "head light)")
     r.add_argument("-o", "--output", action="append", type=Path, metavar="OUT",
                    help="NAME.png or NAME.npy (float32 linear); repeat for both "
                         "(default: SCENE-STEM.png here; with --turntable SCENE-STEM.gif)")
@@ -115,8 +116,9 @@ def _add_render(sub) -> None:
                    help="PNG bits per channel (default 8; a .npy is always float32)")
     add_compression_option(r)
     r.add_argument("--alpha", action="store_true",
-                   help="store the coverage as alpha (RGBA PNG, (H, W, 4) .npy): a baseline "
-                        "that glshade diff and assert_close compare on its own coverage")
+                   help="store the coverage as alpha (RGBA PNG: transparent background; "
+                        "(H, W, 4) .npy). Without it a PNG stays plain RGB and carries the "
+                        "coverage in a glCV chunk that glshade diff reads")
     r.add_argument("--samples", type=int, default=1, metavar="N", help="MSAA samples (GL)")
     r.add_argument("--turntable", type=int, metavar="N",
                    help="N views around the camera target: numbered frames and an animated GIF")
