@@ -58,6 +58,9 @@ plugins:
         python:
           paths: [.]
           options:
+            # Converted(default, convert) fields show their default (scripts/docsite)
+            extensions:
+              - scripts/docsite/griffe_converted.py:ConvertedDefaults
             docstring_style: numpy
             show_source: false
             show_root_heading: true
