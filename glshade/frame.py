@@ -253,10 +253,10 @@ class Frame:
     timings : dict of str to float
         Milliseconds per stage.
     ambiguous : (H, W) numpy.ndarray of bool or None
-        The reference backend marks pixels where float32 GL may legitimately differ: centres
-        within 1/256 px of an edge of a visible triangle (sub-pixel snapping decides coverage)
-        and shading within rounding of a jump of the model (the specular gate at N.L = 0, a spot
-        cone edge, a vanishing interpolated normal).  None from GL.
+        The reference backend marks pixels where float32 GL may legitimately differ: shading
+        within rounding of a jump of the model (the specular gate at N.L = 0, a spot cone
+        edge, a vanishing interpolated normal) and depth ties with a degenerate triangle that
+        has no exact depth.  Coverage is llvmpipe's exactly, so edges mark none.  None from GL.
     srgb : bool
         An 8-bit ``color`` holds sRGB-encoded levels.
     size : (int, int)

@@ -326,8 +326,8 @@ class DiffReport:
                  f"  coverage mismatches: {self.coverage_mismatches} "
                  f"(only in a: {self.only_in_a}, only in b: {self.only_in_b})",
                  f"  worst pixel: {self.worst or None}",
-                 "  ambiguous pixels (within 1/256 px of an edge, of a jump of the model, "
-                 "or a depth tie; excluded): "
+                 "  ambiguous pixels (within rounding of a jump of the model, or a depth tie "
+                 "without exact depth; excluded): "
                  f"{self.ambiguous}, of which coverage mismatches {self.ambiguous_mismatches}, "
                  f"max error {self.ambiguous_max}"]
         if self.float_max_interior is not None:

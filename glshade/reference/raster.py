@@ -4,7 +4,10 @@
   oow = 1 / clip.w, ndc = clip.xyz * oow, then x_win = fma(ndc.x, W/2, W/2) (and likewise
   y, z_win = fma(ndc.z, 0.5, 0.5); with reversed-Z's glClipControl ZERO_TO_ONE, z_win =
   ndc.z);
-* vertices snapped to 1/256 px (round to nearest), integer edge functions at pixel centres;
+* vertices snapped to 1/256 px as llvmpipe's ``calc_fixed_position`` does on x86 (SSE):
+  ``(x - 0.5) * 256`` in float32, rounded to nearest with ties to even (:func:`zplane.snap`), and
+  integer (int64) edge functions at pixel centres -- so coverage is llvmpipe's exactly, at
+  centres on an edge or one 1/256 step beside it too (scripts/llvmpipe_coverage_probe.py);
 * a centre exactly on an edge is covered if the edge is a *left* edge or a horizontal *bottom*
   edge in GL window coordinates (y up);
 * glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so window row y is image row y
@@ -43,10 +46,8 @@ class Fragments:
     z: (K,) float64 window depth (a float32 value: llvmpipe's plane equation at the pixel).
     exact: (K,) bool, ``z`` is GL's bit for bit (False only without a finite depth plane).
     front: (K,) bool, counter-clockwise in the image.
-    near_edge: (K,) bool, the centre lies within 1/256 px of one of the triangle's edges.
-    miss_pixel, miss_z: (M,) samples just *outside* a triangle (within 1/256 px of an edge).
-    Where a centre is that close to an edge, a vertex snapped one 1/256 step differently (GL's
-    float32 vertex transform is not reproduced bit for bit) can change which triangle covers it.
+    Coverage is llvmpipe's exactly (float32 window positions and their snapping are GL's),
+    so no pixel is ambiguous by coverage, however near an edge its centre lies.
     """
 
     pixel: np.ndarray
@@ -55,9 +56,6 @@ class Fragments:
     z: np.ndarray
     exact: np.ndarray
     front: np.ndarray
-    near_edge: np.ndarray
-    miss_pixel: np.ndarray
-    miss_z: np.ndarray
 
 
 def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
@@ -79,7 +77,7 @@ def rasterize(clip: np.ndarray, faces: np.ndarray, size: tuple[int, int],
     if not parts:
         empty = np.zeros(0, np.int64)
         return Fragments(empty, empty, np.zeros((0, 3)), np.zeros(0), np.zeros(0, bool),
-                         np.zeros(0, bool), np.zeros(0, bool), empty, np.zeros(0))
+                         np.zeros(0, bool))
     return Fragments(*(np.concatenate(arrays) for arrays in zip(*parts, strict=True)))
 
 
@@ -122,7 +120,7 @@ def _pixel_ranges(fixed_min, fixed_max, limit):
 
 def _chunks(win, width, height):
     """Slices of the triangle list holding about _CHUNK_CANDIDATES candidate pixels each."""
-    fixed = np.rint(win[..., :2] * np.float32(SUBPIXEL)).astype(np.int64)
+    fixed = zplane.snap(win)
     x0, x1 = _pixel_ranges(fixed[..., 0].min(1), fixed[..., 0].max(1), width)
     y0, y1 = _pixel_ranges(fixed[..., 1].min(1), fixed[..., 1].max(1), height)
     csum = np.cumsum(np.maximum(x1 - x0 + 1, 0) * np.maximum(y1 - y0 + 1, 0))
@@ -142,7 +140,7 @@ def _raster_chunk(win, clip_w, weights, face_id, exact, sl, width, height, cull)
         exact[sl]
     planes = zplane.plane(win)
     exact = exact & np.isfinite(planes).all(axis=0)
-    fixed = np.rint(win[..., :2] * np.float32(SUBPIXEL)).astype(np.int64)
+    fixed = zplane.snap(win)
     X, Y = fixed[..., 0], fixed[..., 1]
     # 2. Winding from the snapped signed area: facing, then one winding for all.
     area = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
@@ -169,29 +167,21 @@ def _raster_chunk(win, clip_w, weights, face_id, exact, sl, width, height, cull)
     # 5. Integer edge functions at the pixel centres, with the left / bottom tie rule.
     cx, cy = px * SUBPIXEL + SUBPIXEL // 2, py * SUBPIXEL + SUBPIXEL // 2
     inside = np.ones(len(tri), dtype=bool)
-    dist = np.empty((len(tri), 3))  # signed distance to each edge, in 1/256 px (inside > 0)
     for i in range(3):
         j = (i + 1) % 3
         dx, dy = X[:, j] - X[:, i], Y[:, j] - Y[:, i]
         tie_ok = (dy < 0) | ((dy == 0) & (dx > 0))  # left edge, or horizontal bottom edge
         e = dx[tri] * (cy - Y[tri, i]) - dy[tri] * (cx - X[tri, i])
         inside &= (e > 0) | ((e == 0) & tie_ok[tri])
-        dist[:, i] = e / np.hypot(dx, dy)[tri]
-    # 6. Centres within 1/256 px of an edge: covered ones are near_edge, uncovered ones misses.
-    close = np.abs(dist).min(axis=1) < 1.0
-    miss = ~inside & close & (dist > -1.0).all(axis=1)
-    pixel_all = py * width + px
-    z_miss = _depth(planes, win, exact, tri[miss], px[miss], py[miss])
-    # 7. Covered samples: perspective-correct barycentrics of the original face, llvmpipe's z.
-    tri, px, py, close = tri[inside], px[inside], py[inside], close[inside]
+    # 6. Covered samples: perspective-correct barycentrics of the original face, llvmpipe's z.
+    tri, px, py = tri[inside], px[inside], py[inside]
     bary_screen = _screen_barycentrics(win[tri].astype(np.float64), px + 0.5, py + 0.5)
     q = bary_screen / clip_w[tri].astype(np.float64)
     b = q / q.sum(axis=1, keepdims=True)
     bary = np.einsum("ki,kij->kj", b, weights[tri])
     z = _depth(planes, win, exact, tri, px, py)
     pixel = py * width + px
-    return (pixel, face_id[tri], bary, z, exact[tri], front[tri], close, pixel_all[miss],
-            z_miss)
+    return pixel, face_id[tri], bary, z, exact[tri], front[tri]
 
 
 def _depth(planes, win, exact, tri, px, py) -> np.ndarray:

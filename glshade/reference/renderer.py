@@ -23,7 +23,7 @@ from glshade.plan.draws import DepthWarning, plan_draws
 from glshade.plan.lightset import light_subset, material_terms
 from glshade.plan.options import RenderOptions
 from glshade.plan.transforms import FRAMEBUFFER_FLIP, view_depth_from_window
-from glshade.reference.raster import TIE_STEPS, clear_depth, depth_key, rasterize, resolve_depth
+from glshade.reference.raster import TIE_STEPS, clear_depth, rasterize, resolve_depth
 from glshade.reference.zplane import clip_from_local
 from glshade.typing import CullMode, ShadingChoice, SizeLike
 
@@ -95,7 +95,7 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
     color = np.broadcast_to(np.asarray(scene.background), (height * width, 3)).copy()
     mask = np.zeros(height * width, dtype=bool)
     zbuf = np.full(height * width, clear_depth(mode))
-    near_edge = np.zeros(height * width, dtype=bool)
+    ambiguous = np.zeros(height * width, dtype=bool)
     if frags:
         owner = np.concatenate([np.full(len(f.pixel), i) for i, f in enumerate(frags)])
         offsets = np.cumsum([0] + [len(_faces(d)) for d in plan.draws])
@@ -111,9 +111,8 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
             color[px], risky = shade_fragments(scene, draw, _mesh_faces(draw, f), mine)
             mask[px] = True
             zbuf[px] = f.z[mine]
-            near_edge[px] = f.near_edge[mine] | risky
-        near_edge |= _near_misses_in_front(frags, zbuf, mode)
-        near_edge[all_pixels[winners[inexact]]] = True
+            ambiguous[px] = risky
+        ambiguous[all_pixels[winners[inexact]]] = True
         tied = runner >= 0
         warn_depth_ties(plan, scene.camera, owner[winners[tied]], owner[runner[tied]],
                         int(inexact.sum()))
@@ -122,7 +121,7 @@ def _render_float(scene: Scene, size: tuple[int, int], options: RenderOptions) -
                   backend="reference",
                   keys=tuple(d.key for d in plan.draws), culling=plan.culling,
                   choices=plan.choices, split=plan.split, light_lists=plan.light_lists,
-                  ambiguous=near_edge.reshape(height, width))
+                  ambiguous=ambiguous.reshape(height, width))
     if not mask.any():
         warn_empty(scene, plan, (width, height))
     if options.depth:
@@ -164,16 +163,6 @@ def warn_depth_ties(plan, camera, first: np.ndarray, second: np.ndarray,
                    f"{TIE_STEPS} depth steps of each other (which one shows is decided by "
                    f"the rounding of float32 depth and flips with the view{marked})"
                    f": remove duplicate or coincident faces, {fix}", DepthWarning)
-
-
-def _near_misses_in_front(fragment_sets, zbuf, mode: str) -> np.ndarray:
-    """(H*W,) bool: pixels that a triangle *almost* covers (centre within 1/256 px outside an
-    edge) in front of what was drawn there -- where GL's snapping could draw that triangle."""
-    out = np.zeros(len(zbuf), dtype=bool)
-    for frags in fragment_sets:
-        front = depth_key(frags.miss_z, mode) <= depth_key(zbuf[frags.miss_pixel], mode)
-        out[frags.miss_pixel[front]] = True
-    return out
 
 
 # How close (in N.L, -L.D or R.V) to a discontinuity of the model a float32 evaluation may land

@@ -9,6 +9,8 @@ not (scripts/llvmpipe_depth_probe.py measures each choice against GL's depth buf
   product and sum rounded (:func:`clip_from_local`);
 * viewport (draw_llvm.c ``generate_viewport``): ``oow = 1 / w``, ``ndc = c * oow``,
   ``win = fma(ndc, scale, translate)`` (:func:`window_from_clip`);
+* fixed-point positions (lp_setup_tri.c ``calc_fixed_position``): ``(x - 0.5) * 256`` in
+  float32, rounded to nearest even (:func:`snap`; coverage and facing come from these);
 * triangle setup (lp_state_setup.c): the plane ``z = a0 + dzdx * x + dzdy * y`` from the
   unsnapped float32 window positions, with the vertices in llvmpipe's order (a clockwise
   triangle is set up as (v1, v0, v2)) and the origin at the pixel centre (x0 - 0.5)
@@ -24,6 +26,8 @@ import numpy as np
 
 F32 = np.float32
 UNORM24_MAX = (1 << 24) - 1
+#: fixed-point steps per pixel of llvmpipe's rasterizer (FIXED_ORDER = 8 bits)
+SUBPIXEL = 256
 
 
 def fma32(a, b, c) -> np.ndarray:
@@ -86,11 +90,21 @@ def window_from_clip(clip: np.ndarray, width: int, height: int,
         return fma32(ndc, scale, offset)
 
 
+def snap(win: np.ndarray) -> np.ndarray:
+    """(..., 2) int64 fixed-point (1/256 px) positions of float32 window coordinates ``win``
+    (..., >= 2), snapped as llvmpipe's ``calc_fixed_position`` does on x86 (SSE): ``(x -
+    0.5) * 256`` in float32 (the half-pixel offset first, so pixel centres fall on multiples
+    of 256), then ``_mm_cvtps_epi32``: round to nearest, ties to even.  Returned with the
+    offset added back (+128), so the centre of pixel i lies at 256 i + 128."""
+    xy = np.asarray(win)[..., :2].astype(F32)
+    return np.rint((xy - F32(0.5)) * F32(SUBPIXEL)).astype(np.int64) + SUBPIXEL // 2
+
+
 def setup_order(win: np.ndarray) -> np.ndarray:
     """(T, 3) vertex order llvmpipe's triangle setup uses: (0, 1, 2) for a triangle that is
     counter-clockwise in window coordinates after snapping to 1/256 px (positive area in
     lp_setup_tri.c's sense), else (1, 0, 2) (the provoking vertex stays last)."""
-    fixed = np.rint(np.asarray(win)[..., :2] * F32(256)).astype(np.int64)
+    fixed = snap(win)
     x, y = fixed[..., 0], fixed[..., 1]
     area = (x[:, 0] - x[:, 1]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 0] - y[:, 1])
     return np.where((area > 0)[:, None], [0, 1, 2], [1, 0, 2])

@@ -144,7 +144,7 @@ def test_gl_matches_reference_with_reversed_z(renderer, shading, mesh, lights, p
     assert report.coverage_mismatches == 0 and np.array_equal(gl.mask, ref.mask)
     standard = renderer.render(scene, shading, depth=True)
     assert np.array_equal(gl.mask, standard.mask) and np.array_equal(gl.color, standard.color)
-    covered = gl.mask & ~ref.ambiguous   # where a 1/256 px snap cannot change the triangle
+    covered = gl.mask & ~ref.ambiguous   # where no shading jump or inexact depth tie lies
     np.testing.assert_allclose(gl.depth[covered], ref.depth[covered], rtol=2e-5)
     np.testing.assert_allclose(gl.depth[covered], standard.depth[covered], rtol=2e-5)
 

@@ -56,7 +56,7 @@ def small(make_renderer):
 
 
 def same_winner(gl, ref):
-    """Pixels both cover (coverage-ambiguous edges aside) where the two show different
+    """Pixels both cover (ambiguous ones aside: there are none) where the two show different
     colours: a different surface won (the quads' colours are exact: ambient 1, no light)."""
     both = gl.mask & ref.mask & ~ref.ambiguous
     return int((gl.color[both] != ref.color[both]).any(axis=1).sum())
@@ -72,8 +72,8 @@ def test_layers_resolve_identically(small, depth, k, tilt, flip, projection):
     report = gs.assert_close(gl, ref)
     assert report.ambiguous == int(ref.ambiguous.sum())
     assert same_winner(gl, ref) == 0
-    # nothing is clipped: only pixels within 1/256 px of an edge are ambiguous, no depth tie
-    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum(), int(ref.ambiguous.sum())
+    # coverage is llvmpipe's and depth exact: no pixel is ambiguous, edges included
+    assert ref.ambiguous.sum() == 0, int(ref.ambiguous.sum())
     if k == 0:   # coincident: they z-fight, and the warning says who
         assert len(ties) == 1 and "'red' and 'green'" in ties[0], ties
         assert "reversed" in ties[0] if depth == "standard" else "far plane" in ties[0]
@@ -99,7 +99,7 @@ def test_clipped_layers_resolve_identically(small, depth, k, tilt):
     gs.assert_close(gl, ref)
     assert ref.mask.mean() > 0.9               # the quads overflow the view
     assert same_winner(gl, ref) == 0
-    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum(), int(ref.ambiguous.sum())
+    assert ref.ambiguous.sum() == 0, int(ref.ambiguous.sum())
     if k == 0:
         assert len(ties) == 1 and "'red' and 'green'" in ties[0], ties
         assert "marked ambiguous" not in ties[0]
@@ -130,7 +130,7 @@ def test_crossing_planes_tie_along_their_crossing_and_resolve_as_gl(small, depth
     tied = int(ties[0].split("z-fighting: ")[1].split(" pixels")[0].replace(",", ""))
     assert tied >= 30, ties                    # a real band of near-ties along the crossing
     assert same_winner(gl, ref) == 0
-    assert ref.ambiguous.sum() < 0.06 * ref.mask.sum()
+    assert ref.ambiguous.sum() == 0, int(ref.ambiguous.sum())
     shown = gl.color[gl.mask & ~ref.ambiguous]
     assert (shown[:, 0] == 1).sum() > 100 and (shown[:, 1] == 1).sum() > 100   # both show
 
