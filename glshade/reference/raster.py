@@ -5,9 +5,10 @@
   y, z_win = fma(ndc.z, 0.5, 0.5); with reversed-Z's glClipControl ZERO_TO_ONE, z_win =
   ndc.z);
 * vertices snapped to 1/256 px as llvmpipe's ``calc_fixed_position`` does on x86 (SSE):
-  ``(x - 0.5) * 256`` in float32, rounded to nearest with ties to even (:func:`zplane.snap`), and
-  integer (int64) edge functions at pixel centres -- so coverage is llvmpipe's exactly, at
-  centres on an edge or one 1/256 step beside it too (scripts/llvmpipe_coverage_probe.py);
+  ``(x - 0.5) * 256`` in float32, rounded to nearest with ties to even
+  (:func:`glshade.reference.zplane.snap`), and integer (int64) edge functions at pixel
+  centres -- so coverage is llvmpipe's exactly, at centres on an edge or one 1/256 step
+  beside it too (scripts/llvmpipe_coverage_probe.py);
 * a centre exactly on an edge is covered if the edge is a *left* edge or a horizontal *bottom*
   edge in GL window coordinates (y up);
 * glshade draws upside down (transforms.FRAMEBUFFER_FLIP), so window row y is image row y
