@@ -22,8 +22,10 @@ from glshade.png import DEFAULT_COMPRESSION, check_compression, encode_png
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
-    """IEC 61966-2-1 sRGB encode of linear values in [0, 1]."""
-    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    """IEC 61966-2-1 sRGB encode of linear values in [0, 1] (NaN stays NaN)."""
+    with np.errstate(invalid="ignore"):   # widening a signalling NaN raises FE_INVALID
+        c = np.asarray(c, dtype=np.float64)
+    c = np.clip(c, 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
 
@@ -99,8 +101,11 @@ def _linear_chunk(x, out, t, bits: int) -> None:
 
 def _srgb8_chunk(x, out, t, bits: int) -> None:
     """Clamp in float32 (NaN -> 0), then the level is ``L + (low >= T)`` from one lookup on the
-    float's high 16 bits, packed ``L << 17 | T`` (T: first low 16 bits reaching L + 1)."""
-    np.fmax(x, 0, out=t)
+    float's high 16 bits, packed ``L << 17 | T`` (T: first low 16 bits reaching L + 1).
+    ``+ 0`` first quiets signalling NaNs: C's fmax (NumPy's loop for short arrays and
+    remainders) returns NaN for a signalling one, which fmin then clamps to 1 (level 255)."""
+    np.add(x, np.float32(0), out=t)
+    np.fmax(t, 0, out=t)
     np.fmin(t, np.float32(1), out=t)
     halves = t.view(np.uint16)        # little-endian: [low, high] per float
     entry = np.take(_srgb8_table(), halves[1::2])

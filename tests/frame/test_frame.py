@@ -408,6 +408,22 @@ def test_quantize_of_huge_and_nan_values_is_silent(bits):
     assert q.tolist() == [[[top, 0, 0], [top, round(0.5 * top), 0]]]
 
 
+@pytest.mark.parametrize("bits", [8, 16])
+def test_srgb_quantize_of_a_signalling_nan_is_silent_and_zero(bits):
+    """Widening a signalling NaN (float32 0x7F800001) to float64 raises the invalid flag: the
+    sRGB encode does that widening (16-bit sRGB and linear_to_srgb), and NaN is handled
+    input there (it quantises to 0), so it must not warn."""
+    import warnings
+
+    snan = np.array([0x7F800001, 0xFF800001, 0x7FC00000], np.uint32).view(np.float32)
+    c = np.concatenate([snan, np.float32([0.5, 0.5, 0.5])]).reshape(1, 2, 3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        q = gs.quantize(c, srgb=True, bits=bits)
+        enc = frame_mod.linear_to_srgb(snan)
+    assert q[0, 0].tolist() == [0, 0, 0] and q[0, 1, 0] > 0 and np.isnan(enc).all()
+
+
 def test_saved_files_get_the_umask_mode_without_anyone_setting_the_umask(tmp_path, monkeypatch):
     """The umask is process-wide: reading it means setting it, which races with threads."""
     import os
