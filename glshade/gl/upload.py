@@ -18,8 +18,21 @@ if TYPE_CHECKING:
     import moderngl
 
 
-def _f4(a) -> bytes:
-    return np.ascontiguousarray(a, dtype=np.float32).tobytes()
+def _f4(a) -> np.ndarray:
+    """A C-contiguous float32 copy for ``ctx.buffer`` (which reads any buffer-protocol
+    object: no ``tobytes`` copy on the way)."""
+    return np.ascontiguousarray(a, dtype=np.float32)
+
+
+def _local_f4(mesh: Mesh) -> np.ndarray:
+    """(N, 3) float32 positions relative to the mesh origin: subtracted in float64, rounded
+    once, written straight into the float32 array (no float64 copy of the positions)."""
+    out = np.empty(mesh.positions.shape, np.float32)
+    return np.subtract(mesh.positions, mesh.origin, out=out, casting="same_kind")
+
+
+def _i4(faces: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(faces, np.int32)
 
 
 def _colors(mesh: Mesh) -> np.ndarray:
@@ -47,7 +60,7 @@ class MeshBuffers:
         self._vaos: dict[object, moderngl.VertexArray] = {}
         self._orders: dict[int, np.ndarray] = {}   # face order now in "idx_order_<slot>"
 
-    def _buffer(self, name: str, make: Callable[[], bytes]) -> moderngl.Buffer:
+    def _buffer(self, name: str, make: Callable[[], bytes | np.ndarray]) -> moderngl.Buffer:
         if name not in self._buffers:
             self._buffers[name] = self._ctx.buffer(make())
         return self._buffers[name]
@@ -68,7 +81,7 @@ class MeshBuffers:
     def _range(self, mesh: Mesh, program, key, faces: np.ndarray, first: int, count: int,
                slot: int):
         """``slot`` (the scene's mesh index) keeps apart the orders of a mesh listed twice."""
-        data = np.ascontiguousarray(mesh.faces[faces], np.int32).tobytes()
+        data = _i4(mesh.faces[faces])
         index = self._buffer(f"idx_order_{slot}", lambda: data)
         if self._orders.get(slot) is not faces:    # a new split (new plan): rewrite it
             index.write(data)
@@ -80,8 +93,8 @@ class MeshBuffers:
         return IndexRange(vao, 3 * first, 3 * count)
 
     def _make_vao(self, m: Mesh, program, key, index=None):
-        local = m.positions - m.origin
         if key.shading == "flat":
+            local = m.positions - m.origin
             corners = m.faces.reshape(-1)
             content = [
                 (self._buffer("flat_pos", lambda: _f4(local[corners])), "3f", "in_position"),
@@ -97,14 +110,14 @@ class MeshBuffers:
                 content.append((self._buffer("flat_tan", lambda: _f4(np.repeat(
                     _tangents(m)[m.faces].mean(axis=1), 3, 0))), "3f", "in_tangent"))
             return self._ctx.vertex_array(program, _active(program, content))
-        content = [(self._buffer("pos", lambda: _f4(local)), "3f", "in_position"),
+        content = [(self._buffer("pos", lambda: _local_f4(m)), "3f", "in_position"),
                    (self._buffer("nrm", lambda: _f4(m.normals)), "3f", "in_normal")]
         if key.vertex_colors:
             content.append((self._buffer("col", lambda: _f4(_colors(m))), "3f", "in_color"))
         if key.brdf_aniso:
             content.append((self._buffer("tan", lambda: _f4(_tangents(m))), "3f", "in_tangent"))
         if index is None:
-            index = self._buffer("idx", lambda: np.ascontiguousarray(m.faces, np.int32).tobytes())
+            index = self._buffer("idx", lambda: _i4(m.faces))
         return self._ctx.vertex_array(program, _active(program, content), index_buffer=index,
                                       index_element_size=4)
 

@@ -336,7 +336,9 @@ class Mesh:
     def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """((3,), (3,)) float64 object-space minimum and maximum of the positions (one pass
         each, shared by :attr:`origin` and :attr:`local_corners`)."""
-        return self.positions.min(axis=0), self.positions.max(axis=0)
+        p = self.positions     # per column: an axis-0 reduction over (N, 3) is 20x slower
+        return (np.array([p[:, k].min() for k in range(3)]),
+                np.array([p[:, k].max() for k in range(3)]))
 
     @cached_property
     def local_corners(self) -> np.ndarray:
@@ -385,8 +387,9 @@ class Mesh:
             verdict = edge_pairing(ids[self.faces], int(ids.max()) + 1)
             if verdict:
                 return False, verdict
-        volume = float(np.einsum("ij,ij->", self.positions[self.faces[:, 0]] - self.origin,
-                                 self._face_cross)) / 6.0
+        p0 = np.take(self.positions, self.faces[:, 0], axis=0)
+        p0 -= self.origin
+        volume = float(np.einsum("ij,ij->", p0, self._face_cross)) / 6.0
         if volume * np.linalg.det(self.model_matrix[:3, :3]) <= 0:
             return False, "wound inward (clockwise seen from outside)"
         return True, "closed and wound outward"
@@ -414,18 +417,36 @@ def used_vertices(faces: np.ndarray, n: int) -> np.ndarray:
     return used
 
 
+CHUNK = 1 << 12   # faces (or vertices) per pass of the chunked checks: temporaries under glibc's
+#                   mmap threshold (128 KiB), so they are reused from the heap and stay in cache
+
+
+def _chunks(n: int):
+    """Slices covering 0..n in steps of :data:`CHUNK`."""
+    return (slice(i, min(i + CHUNK, n)) for i in range(0, n, CHUNK))
+
+
 def face_cross(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """(F, 3) float64 (v1 - v0) x (v2 - v0), written out per coordinate on contiguous
-    columns (np.cross, or the same on (F, 3) rows, is several times slower), gathered with
-    np.take (4x faster than fancy indexing: 11 vs 43 ms CPU for 327,680 faces)."""
-    cols = np.ascontiguousarray(positions.T)
-    corners = [np.ascontiguousarray(faces[:, k]) for k in range(3)]
-    p0 = [np.take(c, corners[0]) for c in cols]
-    a = [np.take(c, corners[1]) - o for c, o in zip(cols, p0, strict=True)]
-    b = [np.take(c, corners[2]) - o for c, o in zip(cols, p0, strict=True)]
+    """(F, 3) float64 (v1 - v0) x (v2 - v0), written out per coordinate, chunk by chunk of
+    :data:`CHUNK` faces: the corners' rows gathered with np.take into reused buffers, so the
+    only new memory is the result (in a fresh process every new page is a page fault: the
+    whole-array version touched 6x the result's size)."""
+    positions = np.asarray(positions, dtype=np.float64)
     out = np.empty((len(faces), 3))
-    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        np.subtract(a[j] * b[k], a[k] * b[j], out=out[:, i])
+    n = min(CHUNK, len(faces))
+    p0, a, b, t = (np.empty((n, 3)) for _ in range(4))
+    for s in _chunks(len(faces)):
+        k = s.stop - s.start
+        f = faces[s]
+        np.take(positions, f[:, 0], axis=0, out=p0[:k])
+        np.take(positions, f[:, 1], axis=0, out=a[:k])
+        np.take(positions, f[:, 2], axis=0, out=b[:k])
+        a[:k] -= p0[:k]
+        b[:k] -= p0[:k]
+        for i, j, m in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+            np.multiply(a[:k, j], b[:k, m], out=t[:k, 0])
+            np.multiply(a[:k, m], b[:k, j], out=t[:k, 1])
+            np.subtract(t[:k, 0], t[:k, 1], out=out[s, i])
     return out
 
 
@@ -453,30 +474,50 @@ def edge_pairing(faces: np.ndarray, n: int) -> str:
     """"" if every edge of (F, 3) ``faces`` over ``n`` vertices is used by exactly two faces in
     opposite directions (watertight and consistently wound), else what fails.  One sort of
     keys ``(min * n + max) * 2 + (a > b)``: a closed, consistent mesh sorts into pairs with the
-    same edge and direction bits 0, 1."""
-    a, b = faces.reshape(-1), faces[:, [1, 2, 0]].reshape(-1)
-    keys, hi = np.minimum(a, b), np.maximum(a, b)
-    if len(keys) % 2 or np.any(keys == hi):
+    same edge and direction bits 0, 1.  The keys are built, and the sorted pairs checked, chunk
+    by chunk of :data:`CHUNK` faces, so the keys are the only array of the mesh's size."""
+    keys = np.empty((len(faces), 3), np.int64)
+    for s in _chunks(len(faces)):
+        a = np.asarray(faces[s], dtype=np.int64)
+        b = np.roll(a, -1, axis=1)   # edges (v0 v1), (v1 v2), (v2 v0)
+        lo = np.minimum(a, b)
+        hi = np.maximum(a, b)
+        if np.any(lo == hi):
+            return "not watertight"
+        lo *= 2 * n               # (lo * n + hi) * 2 + (a > b), in place
+        hi *= 2
+        lo += hi
+        lo += a > b
+        keys[s] = lo
+    flat = keys.reshape(-1)
+    if len(flat) % 2:
         return "not watertight"
-    keys *= 2 * n        # written in place: (lo * n + hi) * 2 + (a > b)
-    hi *= 2
-    keys += hi
-    keys += a > b
-    keys.sort()
-    edge = keys >> 1
-    first, second = edge[0::2], edge[1::2]
-    if np.any(first != second) or np.any(second[:-1] == first[1:]):
-        return "not watertight"
-    if np.any(keys[0::2] & 1) or not np.all(keys[1::2] & 1):
-        return "inconsistently wound"
-    return ""
+    flat.sort()
+    pairs = flat.reshape(-1, 2)
+    wound = ""
+    for s in _chunks(len(pairs)):
+        p = pairs[s]
+        first, second = p[:, 0] >> 1, p[:, 1] >> 1
+        if np.any(first != second) or np.any(second[:-1] == first[1:]):
+            return "not watertight"
+        if s.stop < len(pairs) and second[-1] == pairs[s.stop, 0] >> 1:
+            return "not watertight"
+        if not wound and (np.any(p[:, 0] & 1) or not np.all(p[:, 1] & 1)):
+            wound = "inconsistently wound"
+    return wound
 
 
 def safe_normalize_rows(x: np.ndarray) -> np.ndarray:
     """Normalise rows of (..., 3); rows shorter than 1e-20 (after scaling) become 0."""
     from glshade.lighting import safe_normalize
 
-    return safe_normalize(x)
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim != 2 or len(x) <= CHUNK:
+        return safe_normalize(x)
+    out = np.empty_like(x)     # row by row the same arithmetic, in cache-sized chunks
+    for s in _chunks(len(x)):
+        out[s] = safe_normalize(x[s])
+    return out
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
@@ -508,10 +549,20 @@ def _warn_degenerate(mesh: Mesh) -> None:
                        f"(first: {', '.join(map(str, zero_n[:3]))}); they light as if unlit "
                        f"(ambient and emissive only)", MeshWarning)
     # the faces face_normals leaves at zero (lighting.safe_normalize's threshold)
-    a = np.abs(mesh._face_cross)
-    zero_f = np.nonzero((a[:, 0] < SAFE_NORMALIZE_EPS) & (a[:, 1] < SAFE_NORMALIZE_EPS)
-                        & (a[:, 2] < SAFE_NORMALIZE_EPS))[0]
+    zero_f = zero_area_faces(mesh._face_cross)
     if len(zero_f):
         warn_at_caller(f"{mesh.name}: {len(zero_f)} faces have zero area "
                        f"(first: {', '.join(map(str, zero_f[:3]))}); GL draws nothing for them",
                        MeshWarning)
+
+
+def zero_area_faces(cross: np.ndarray) -> np.ndarray:
+    """Indices of the faces whose (F, 3) cross product has every component below
+    :data:`~glshade.lighting.SAFE_NORMALIZE_EPS` in magnitude (the faces
+    :attr:`Mesh.face_normals` leaves at zero), chunk by chunk of :data:`CHUNK` faces."""
+    zero = np.empty(len(cross), bool)
+    for s in _chunks(len(cross)):
+        a = np.abs(cross[s])
+        zero[s] = (a[:, 0] < SAFE_NORMALIZE_EPS) & (a[:, 1] < SAFE_NORMALIZE_EPS) \
+            & (a[:, 2] < SAFE_NORMALIZE_EPS)
+    return np.nonzero(zero)[0]
