@@ -7,7 +7,6 @@ along the viewing axis in world units (-z_eye), +inf where nothing was drawn.
 from __future__ import annotations
 
 import os
-import secrets
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -446,6 +445,8 @@ def atomic_write(path: Path, write: Callable[[BinaryIO], object], sync: bool = T
     kernel applies the process's umask, as for any new file (mkstemp would give 0600; reading
     the umask would mean setting it, which races with other threads).  sync=False skips the
     fsync before the rename: for callers that check what they read back (the batch)."""
+    import secrets  # here: hashlib, hmac and random load only when a frame is saved
+
     tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp"
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666)
     try:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import ctypes.util
 from functools import cache
 from typing import Any
 
@@ -52,7 +51,10 @@ _SIGNATURES: dict[str, tuple[Any, ...]] = {  # name: argument types (all return 
 @cache
 def gl_function(name: str):
     """The GL entry point ``name`` (one of _SIGNATURES) as a ctypes function, via EGL."""
-    egl = ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")
+    from ctypes.util import find_library  # here: it imports subprocess and shutil, and
+    #                                        standard depth never needs these entry points
+
+    egl = ctypes.CDLL(find_library("EGL") or "libEGL.so.1")
     egl.eglGetProcAddress.restype = ctypes.c_void_p
     egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
     address = egl.eglGetProcAddress(name.encode())

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import ctypes.util
 import os
 import re
 import threading
@@ -41,7 +40,14 @@ def _decode(message: str) -> str:
 
 def _check_libegl() -> None:
     try:
-        ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")
+        ctypes.CDLL("libEGL.so.1")    # the soname first: find_library runs ldconfig (9+ ms)
+        return
+    except OSError:
+        pass
+    from ctypes.util import find_library
+
+    try:
+        ctypes.CDLL(find_library("EGL") or "libEGL.so.1")
     except OSError as exc:
         raise EGLError(f"step 'load libEGL' failed ({exc}). Install Mesa's EGL and its "
                        f"software rasteriser: {APT_FIX}") from None

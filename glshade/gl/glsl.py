@@ -7,14 +7,15 @@ from __future__ import annotations
 
 import re
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
 
 
 def _shader_dir() -> Path:
-    packaged = Path(str(resources.files("glshade"))) / "shaders"
+    # the package's own folder (what importlib.resources.files("glshade") names for an
+    # installed wheel, without importing importlib.resources and tempfile on the render path)
+    packaged = Path(__file__).resolve().parents[1] / "shaders"
     if packaged.is_dir():
         return packaged
     source_tree = Path(__file__).resolve().parents[2] / "shaders"  # running from a checkout
