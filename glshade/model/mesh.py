@@ -475,14 +475,14 @@ def edge_pairing(faces: np.ndarray, n: int) -> str:
     opposite directions (watertight and consistently wound), else what fails.  One sort of
     keys ``(min * n + max) * 2 + (a > b)``: a closed, consistent mesh sorts into pairs with the
     same edge and direction bits 0, 1.  The keys are built, and the sorted pairs checked, chunk
-    by chunk of :data:`CHUNK` faces, so the keys are the only array of the mesh's size."""
+    by chunk, so the keys are the only array of the mesh's size."""
     keys = np.empty((len(faces), 3), np.int64)
     for s in _chunks(len(faces)):
         a = np.asarray(faces[s], dtype=np.int64)
-        b = np.roll(a, -1, axis=1)   # edges (v0 v1), (v1 v2), (v2 v0)
+        b = a[:, [1, 2, 0]]                  # edges (v0 v1), (v1 v2), (v2 v0)
         lo = np.minimum(a, b)
         hi = np.maximum(a, b)
-        if np.any(lo == hi):
+        if (lo == hi).any():
             return "not watertight"
         lo *= 2 * n               # (lo * n + hi) * 2 + (a > b), in place
         hi *= 2
@@ -493,16 +493,15 @@ def edge_pairing(faces: np.ndarray, n: int) -> str:
     if len(flat) % 2:
         return "not watertight"
     flat.sort()
-    pairs = flat.reshape(-1, 2)
-    wound = ""
-    for s in _chunks(len(pairs)):
-        p = pairs[s]
-        first, second = p[:, 0] >> 1, p[:, 1] >> 1
-        if np.any(first != second) or np.any(second[:-1] == first[1:]):
+    wound, step = "", 8 * CHUNK           # an even number of sorted keys per pass
+    for i in range(0, len(flat), step):
+        k = flat[i:i + step]
+        # edge ids of this pass and the next pass's first: equal within each pair, and
+        # different from pair to pair (each edge used by exactly two faces)
+        d = np.diff(flat[i:i + step + 1] >> 1)
+        if d[0::2].any() or not d[1::2].all():
             return "not watertight"
-        if s.stop < len(pairs) and second[-1] == pairs[s.stop, 0] >> 1:
-            return "not watertight"
-        if not wound and (np.any(p[:, 0] & 1) or not np.all(p[:, 1] & 1)):
+        if not wound and ((k[0::2] & 1).any() or not (k[1::2] & 1).all()):
             wound = "inconsistently wound"
     return wound
 

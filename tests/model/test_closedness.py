@@ -72,3 +72,48 @@ def test_normals_and_face_cross_are_bit_identical_to_the_plain_formulas():
                 np.add.at(acc, mesh.faces[:, corner], cross)
             np.testing.assert_array_equal(area_weighted_normals(mesh.positions, mesh.faces),
                                           safe_normalize(acc))
+
+
+def whole_array_pairing(faces, n):
+    """edge_pairing's rule on the whole key array at once (the definition the chunked passes
+    follow)."""
+    a, b = faces.reshape(-1), faces[:, [1, 2, 0]].reshape(-1)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    if np.any(lo == hi) or len(lo) % 2:
+        return "not watertight"
+    keys = np.sort((lo * n + hi) * 2 + (a > b))
+    edge = keys >> 1
+    if np.any(edge[0::2] != edge[1::2]) or np.any(edge[1::2][:-1] == edge[2::2]):
+        return "not watertight"
+    if np.any(keys[0::2] & 1) or not np.all(keys[1::2] & 1):
+        return "inconsistently wound"
+    return ""
+
+
+def test_chunked_checks_equal_the_whole_array_formulas_across_chunk_boundaries():
+    """face_cross, edge_pairing, zero_area_faces and safe_normalize_rows work in passes of
+    CHUNK faces (keys: 8 CHUNK per pass); a 20,480-face sphere spans several, and the faults
+    sit on the passes' edges."""
+    from glshade.model import mesh as m
+
+    ico = gs.icosphere(5)
+    faces, n = np.array(ico.faces), len(ico.positions)
+    assert len(faces) > 4 * m.CHUNK
+    p = ico.positions[faces]
+    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    np.testing.assert_array_equal(face_cross(ico.positions, faces), cross)
+    np.testing.assert_array_equal(m.safe_normalize_rows(cross), safe_normalize(cross))
+    flat = cross.copy()
+    flat[[0, m.CHUNK - 1, m.CHUNK, len(flat) - 1]] = 0.0
+    np.testing.assert_array_equal(m.zero_area_faces(flat), [0, m.CHUNK - 1, m.CHUNK,
+                                                             len(flat) - 1])
+    variants = {"closed": faces}
+    for k in (m.CHUNK - 1, m.CHUNK, 2 * m.CHUNK + 1, len(faces) - 1):
+        flipped = faces.copy()
+        flipped[k] = flipped[k][::-1]
+        variants[f"face {k} flipped"] = flipped
+        variants[f"face {k} dropped"] = np.delete(faces, k, axis=0)
+        variants[f"face {k} twice"] = np.vstack([faces, faces[k:k + 1], faces[k:k + 1, ::-1]])
+    verdicts = {name: edge_pairing(f, n) for name, f in variants.items()}
+    assert verdicts == {name: whole_array_pairing(f, n) for name, f in variants.items()}
+    assert set(verdicts.values()) == {"", "not watertight", "inconsistently wound"}
