@@ -14,6 +14,9 @@ workloads take turns frame by frame, so the machine's noise hits them alike:
 * ``+ depth``: the same with ``depth=True`` (the depth readback; conversion waits for use);
 * ``sRGB``: ``dtype="uint8", srgb=True`` (GL's sRGB encode on write).
 
+Then the first frame of a fresh process against raw moderngl's
+(:mod:`glshade.bench.first_frame`).
+
 The ratios split glshade's frame / raw into the lighting program's own cost (glshade's program
 / raw: the GLSL twin of glshade.lighting with its NaN guards, against a shader that has none)
 and glshade's overhead around the draw (glshade 8-bit / glshade's program).  Wall-clock
@@ -139,6 +142,15 @@ def report_lines(rows: list[dict], frames: int) -> list[str]:
     return out
 
 
+def first_frame_lines(quick: bool = False, runs: int = 5) -> list[str]:
+    """The section of :mod:`glshade.bench.first_frame`: a fresh process's Mesh + first frame
+    of 327,680 triangles at 512² against raw moderngl's (quick: 20,480 at 256², 2 runs)."""
+    from glshade.bench import first_frame
+
+    result = first_frame.measure(5, 256, 2) if quick else first_frame.measure(7, 512, runs)
+    return first_frame.report_lines(result)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m glshade.bench.frame_profile",
                                  description=__doc__.split("\n\n")[0])
@@ -148,7 +160,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     frames = 6 if args.quick else args.frames
     rows = profile((256,) if args.quick else (512, 1024), (3, 5), frames)
-    text = "\n".join(report_lines(rows, frames))
+    text = "\n".join(report_lines(rows, frames) + first_frame_lines(args.quick))
     print(text)
     if args.output:
         with open(args.output, "w") as f:

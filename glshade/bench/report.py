@@ -89,6 +89,7 @@ def report(args) -> Report:
     profile_frames = 6 if args.quick else 40
     prof = frame_profile.profile([256] if args.quick else [512, 1024], [3, 5], profile_frames)
     rep.text("", *frame_profile.report_lines(prof, profile_frames))
+    rep.text("", *frame_profile.first_frame_lines(args.quick))
     rep.data("frame profile", [{**{k: v for k, v in r.items() if k != "ms"},
                                 **{f"{w} ms": r["ms"][w] for w in frame_profile.WORKLOADS}}
                                for r in prof])
