@@ -54,7 +54,7 @@ def run_one(system: str, arrays_file: str, size: int) -> dict:
     clock = _Clock()
     if system == "glshade":
         from glshade.gl.renderer import Renderer
-        from glshade.model import camera, lights, material, mesh, scene  # noqa: F401
+        from glshade.model import camera, lights, material, mesh, scene  # noqa: F401  (timed)
         clock.lap("import")
         r = Renderer(size=(size, size))
         clock.lap("context")
