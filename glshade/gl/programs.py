@@ -1,7 +1,7 @@
 """GLSL programs: one per variant key and context, compiled on first use and cached."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -88,12 +88,26 @@ def write_uniforms(program, values: dict[str, np.ndarray]) -> None:
             uniform.write(array.tobytes())
 
 
+def uniform_writes(program, values: dict[str, np.ndarray]) -> tuple[tuple[Any, bytes], ...]:
+    """``values`` as (uniform, bytes) pairs for :func:`write_prepared`, computed once per
+    prepared draw (names the compiler removed as unused are dropped)."""
+    pairs = ((program.get(name, None), array) for name, array in values.items())
+    return tuple((u, array.tobytes()) for u, array in pairs if u is not None)
+
+
+def write_prepared(writes: tuple[tuple[Any, bytes], ...]) -> None:
+    """Write the pairs of :func:`uniform_writes` (what :func:`write_uniforms` writes)."""
+    for uniform, data in writes:
+        uniform.write(data)
+
+
 class LightBuffer:
     """The uniform buffer behind the ``Lights`` block, grown as needed and reused."""
 
     def __init__(self, ctx):
         self._ctx = ctx
         self._buffer = None
+        self._held = b""        # the bytes the buffer holds from its start
 
     def bind(self, lights: LightSet) -> None:
         """Upload ``lights`` and bind the buffer to the block's binding point."""
@@ -107,7 +121,10 @@ class LightBuffer:
             if self._buffer is not None:
                 self._buffer.release()
             self._buffer = self._ctx.buffer(reserve=max(len(data), 4096))
-        self._buffer.write(data)
+            self._held = b""
+        if data is not self._held and data != self._held:   # a repeated frame: no upload
+            self._buffer.write(data)
+            self._held = data
         self._buffer.bind_to_uniform_block(LIGHTS_BINDING)
 
     @property

@@ -24,7 +24,8 @@ from glshade.gl.programs import (
     ProgramCache,
     tile_uniforms,
     uniform_values,
-    write_uniforms,
+    uniform_writes,
+    write_prepared,
 )
 from glshade.gl.target import RenderTarget, target_format, window_depth_from_native
 from glshade.gl.upload import MeshBuffers, face_orders
@@ -54,7 +55,7 @@ class PreparedDraw(NamedTuple):
     """One draw as a repeated frame of the same scene replays it."""
 
     program: Any                   # moderngl.Program of the draw's variant key
-    uniforms: dict[str, Any]       # uniform name -> value, written before the draw
+    uniforms: tuple[tuple[Any, bytes], ...]  # (uniform, value bytes) written before the draw
     light_bytes: bytes             # the packed light block (std140)
     cull: str                      # "none" | "back" | "front"
     vertex_array: Any              # moderngl.VertexArray over the mesh's cached buffers
@@ -286,7 +287,8 @@ class Renderer:
                                                         order)
             texture = self._brdf_textures.get(draw.mesh.material.brdf) \
                 if draw.key.brdf_table else None
-            prepared.append(PreparedDraw(program, values, light_block(draw.lights).tobytes(),
+            prepared.append(PreparedDraw(program, uniform_writes(program, values),
+                                         light_block(draw.lights).tobytes(),
                                          draw.cull, vao, texture))
         return tuple(prepared)
 
@@ -376,7 +378,7 @@ class Renderer:
         ctx = self._gl.ctx
         self.light_lists.use()
         for draw in prepared:
-            write_uniforms(draw.program, draw.uniforms)
+            write_prepared(draw.uniforms)
             if draw.brdf_texture is not None:
                 draw.brdf_texture.use(BRDF_TEXTURE_UNIT)
             self._light_buffer.bind_bytes(draw.light_bytes)
