@@ -7,7 +7,6 @@ along the viewing axis in world units (-z_eye), +inf where nothing was drawn.
 from __future__ import annotations
 
 import os
-import secrets
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -22,8 +21,10 @@ from glshade.png import DEFAULT_COMPRESSION, check_compression, coverage_chunk, 
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:
-    """IEC 61966-2-1 sRGB encode of linear values in [0, 1]."""
-    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    """IEC 61966-2-1 sRGB encode of linear values in [0, 1] (NaN stays NaN)."""
+    with np.errstate(invalid="ignore"):   # widening a signalling NaN raises FE_INVALID
+        c = np.asarray(c, dtype=np.float64)
+    c = np.clip(c, 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
 
@@ -99,8 +100,11 @@ def _linear_chunk(x, out, t, bits: int) -> None:
 
 def _srgb8_chunk(x, out, t, bits: int) -> None:
     """Clamp in float32 (NaN -> 0), then the level is ``L + (low >= T)`` from one lookup on the
-    float's high 16 bits, packed ``L << 17 | T`` (T: first low 16 bits reaching L + 1)."""
-    np.fmax(x, 0, out=t)
+    float's high 16 bits, packed ``L << 17 | T`` (T: first low 16 bits reaching L + 1).
+    ``+ 0`` first quiets signalling NaNs: C's fmax (NumPy's loop for short arrays and
+    remainders) returns NaN for a signalling one, which fmin then clamps to 1 (level 255)."""
+    np.add(x, np.float32(0), out=t)
+    np.fmax(t, 0, out=t)
     np.fmin(t, np.float32(1), out=t)
     halves = t.view(np.uint16)        # little-endian: [low, high] per float
     entry = np.take(_srgb8_table(), halves[1::2])
@@ -445,6 +449,8 @@ def atomic_write(path: Path, write: Callable[[BinaryIO], object], sync: bool = T
     kernel applies the process's umask, as for any new file (mkstemp would give 0600; reading
     the umask would mean setting it, which races with other threads).  sync=False skips the
     fsync before the rename: for callers that check what they read back (the batch)."""
+    import secrets  # here: hashlib, hmac and random load only when a frame is saved
+
     tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp"
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666)
     try:
