@@ -67,7 +67,7 @@ def glshade_split(manifest: Path) -> dict[str, float]:
     from glshade.frame import colour_chunks
     from glshade.gl.renderer import Renderer
     from glshade.io.scenefile import build_scene
-    from glshade.png import DEFAULT_COMPRESSION, encode_png
+    from glshade.png import DEFAULT_COMPRESSION, coverage_chunk, encode_png
     from glshade.typing import ShadingChoice
 
     meshes = MeshCache()
@@ -87,7 +87,8 @@ def glshade_split(manifest: Path) -> dict[str, float]:
         clock.lap("render")
         pixels = frame.to_uint8(bool(job.srgb))
         clock.lap("pack")
-        data = encode_png(pixels, colour_chunks(bool(job.srgb)), DEFAULT_COMPRESSION)
+        data = encode_png(pixels, colour_chunks(bool(job.srgb)) + [coverage_chunk(frame.mask)],
+                          DEFAULT_COMPRESSION)   # the coverage chunk counted with the encode
         clock.lap("encode")
         digest = output.digest(data)
         clock.lap("hash")
