@@ -107,8 +107,15 @@ class Material:
 
     Parameters
     ----------
-    emissive, ambient, diffuse, specular : (3,) float or float
-        ke, ka, kd, ks: linear RGB, >= 0 (a scalar is grey).
+    emissive : (3,) float or float
+        ke, light the surface gives off whatever the lights: linear RGB, >= 0 (a scalar is
+        grey).
+    ambient : (3,) float or float
+        ka, the share of the scene's ambient light reflected: linear RGB, >= 0.
+    diffuse : (3,) float or float
+        kd, the Lambert reflectance: linear RGB, >= 0.
+    specular : (3,) float or float
+        ks, the specular reflectance: linear RGB, >= 0.
     shininess : float
         Phong exponent ns >= 0 (0 means S = 1 wherever N.L > 0); phong and blinn only.
     roughness : float
