@@ -341,7 +341,7 @@ class DiffReport:
         lines += [
                  f"  coverage mismatches: {self.coverage_mismatches} "
                  f"(only in a: {self.only_in_a}, only in b: {self.only_in_b})",
-                 f"  worst pixel: {self.worst or None}",
+                 f"  worst pixel: {_worst_text(self.worst)}",
                  "  ambiguous pixels (within rounding of a jump of the model, or a depth tie "
                  "without exact depth; excluded): "
                  f"{self.ambiguous}, of which coverage mismatches {self.ambiguous_mismatches}, "
@@ -637,3 +637,12 @@ def assert_close(a, b, *, tolerance: Tolerance | None = None, heatmap=None, mask
             report.heatmap(heatmap)
         raise AssertionError("images differ: " + "; ".join(problems) + "\n" + str(report))
     return report
+
+
+def _worst_text(worst: dict | None) -> str:
+    """``worst`` (row, col, levels, a, b) as one line: ``row 12, col 34: 3 levels (a [100,
+    103, 100], b [100, 100, 100])``; ``none`` for identical images."""
+    if not worst or not worst["levels"]:
+        return "none (no pixel differs)"
+    return (f"row {worst['row']}, col {worst['col']}: {worst['levels']} levels "
+            f"(a {list(worst['a'])}, b {list(worst['b'])})")

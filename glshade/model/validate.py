@@ -104,7 +104,7 @@ def float_array(value: npt.ArrayLike, field: str, shape: tuple[int, ...], *,
     bad = ~np.isfinite(arr)
     if bad.any():
         rows = np.unique(np.nonzero(bad)[0])
-        raise _fail(field, f"{len(rows)} rows contain NaN or Inf (first: {_first(rows)}); "
+        raise _fail(field, f"{_rows(len(rows))} NaN or Inf (first: {_first(rows)}); "
                            "fix or drop those rows before rendering")
     if nonnegative and (arr < 0).any():
         rows = np.unique(np.nonzero(arr < 0)[0])
@@ -228,3 +228,8 @@ def known_arguments(cls: _C) -> _C:
 
     cls.__init__ = __init__  # type: ignore[misc]  # replacing __init__ is this decorator's job
     return cls
+
+
+def _rows(n: int) -> str:
+    """``"1 row contains"`` / ``"3 rows contain"``."""
+    return "1 row contains" if n == 1 else f"{n} rows contain"

@@ -69,13 +69,13 @@ def test_diff_exit_codes_in_a_subprocess(tmp_path):
     assert p.returncode == 1, p.stderr
     assert "FAIL: interior max 3 > 1 levels; 1.5625 % of interior pixels above 0 levels" \
         in p.stdout
-    assert "'row': 2, 'col': 3, 'levels': 3" in p.stdout and (tmp_path / "h.png").is_file()
+    assert "worst pixel: row 2, col 3: 3 levels" in p.stdout and (tmp_path / "h.png").is_file()
     p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy", "--max-levels", "3",
                 "--max-fraction-above-0", "0.02", "--linear")
     assert p.returncode == 0, p.stdout
     assert "PASS (interior <= 3 levels, <= 2 % of interior pixels above 0" in p.stdout
     p = glshade("diff", tmp_path / "a.npy", tmp_path / "b.npy")     # float: sRGB by default
-    assert "errors in 8-bit sRGB levels" in p.stdout and "'levels': 2" in p.stdout, p.stdout
+    assert "errors in 8-bit sRGB levels" in p.stdout and ": 2 levels (a " in p.stdout, p.stdout
 
 
 def test_turntable_in_a_subprocess(tmp_path):

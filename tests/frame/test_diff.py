@@ -258,7 +258,7 @@ def test_assert_close_failure_message_explains_itself(tmp_path):
     msg = str(info.value)
     assert "interior max 3 > 1 levels" in msg
     assert "interior" in msg and "silhouette" in msg and "coverage mismatches" in msg
-    assert "worst pixel" in msg and "'row': 12" in msg and "'col': 34" in msg
+    assert "worst pixel: row 12, col 34: 3 levels" in msg
     assert "[100, 103, 100]" in msg
     assert heat.exists()                      # heat map written on failure
     with Image.open(heat) as im:

@@ -370,7 +370,7 @@ def test_mesh_nan_in_normals_or_colors(field):
     arr = np.full((3, 3), 0.5)
     arr[2, 1] = np.nan
     msg = raises_scene_error(lambda: tri(**{field: arr}), field, "NaN or Inf")
-    assert "1 rows" in msg and "first: 2" in msg
+    assert "1 row contains" in msg and "first: 2" in msg
 
 
 @pytest.mark.parametrize("field", ["normals", "colors"])
