@@ -53,3 +53,27 @@ def differences(gl, ref) -> np.ndarray:
     """(P,) max-channel |GL - reference| in 8-bit levels over the unambiguous interior."""
     inner = ref.mask & ~ref.ambiguous
     return (np.abs(gl.color - ref.color) * 255).max(axis=-1)[inner]
+
+
+def sine_normals(size: int = 256, periods: int = 8, slope: float = 0.5) -> np.ndarray:
+    """(size, size, 3) uint8 tangent-space normals of the height field
+    sin(x) sin(y) (``periods`` across the map, gradient up to ``slope``), encoded n/2 + 1/2."""
+    t = (np.arange(size) + 0.5) / size * 2 * np.pi * periods
+    gx = slope * np.cos(t)[None, :] * np.sin(t)[:, None]
+    gy = slope * np.sin(t)[None, :] * np.cos(t)[:, None]
+    n = np.stack([-gx, -gy, np.ones_like(gx)], -1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    return np.rint((n * 0.5 + 0.5) * 255).astype(np.uint8)
+
+
+def normal_mapped_quad(size: int = 256) -> gs.Scene:
+    """The fresh-user trial's scene: gs.plane with a sinusoidal normal map (linear, bilinear),
+    a highlight across it, seen from slightly off its axis."""
+    p0 = gs.plane(2.0, 8)
+    uvs = (p0.positions[:, :2] + 1) / 2
+    m = gs.Material(diffuse=0.7, specular=0.4, shininess=40,
+                    normal_map=gs.Texture(sine_normals(size, slope=0.55), colorspace="linear"))
+    mesh = gs.Mesh(p0.positions, p0.faces, normals=p0.normals, uvs=uvs, material=m,
+                   name="normal-mapped quad")
+    return gs.Scene(meshes=[mesh], lights=[gs.PointLight(position=(-1.5, 1.5, 2.0))],
+                    camera=gs.Camera(eye=(0.5, 0.5, 3.0), target=(0, 0, 0), up=(0, 1, 0)))

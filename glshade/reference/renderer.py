@@ -218,7 +218,8 @@ def shade_fragments(scene, draw, frags, sel, size=None) -> tuple[np.ndarray, np.
     (K,) bool marking those whose shading is :func:`unstable` (or whose nearest texel is
     ambiguous); ``size`` (width, height) of the frame, needed by textured draws."""
     texels = fragment_texels(draw, frags, sel, size,
-                             lambda: clip_coordinates(draw.mesh, draw.transform)) \
+                             lambda: clip_coordinates(draw.mesh, draw.transform),
+                             scene.camera is not None and scene.camera.depth == "reversed") \
         if draw.key.textured else None
     if texels is not None:
         color, risky = _shade_textured(scene, draw, frags, sel, texels)

@@ -66,7 +66,8 @@ def wrap_index(i: np.ndarray, n: int, mode: str) -> np.ndarray:
 
 def _nearest(values: np.ndarray, uv: np.ndarray, mode: str) -> tuple[np.ndarray, np.ndarray]:
     h, w = values.shape[:2]
-    x, y = uv[:, 0] * w, uv[:, 1] * h
+    x = (uv[:, 0].astype(np.float32) * np.float32(w)).astype(np.float64)
+    y = (uv[:, 1].astype(np.float32) * np.float32(h)).astype(np.float64)
     i = wrap_index(np.floor(x).astype(np.int64), w, mode)
     j = wrap_index(np.floor(y).astype(np.int64), h, mode)
     near = (np.abs(x - np.rint(x)) < TEXEL_EPS) | (np.abs(y - np.rint(y)) < TEXEL_EPS)
@@ -98,7 +99,8 @@ def bilinear_fixed(level: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
     h, w = level.shape[:2]
     out = []
     for n, c in ((w, uv[:, 0]), (h, uv[:, 1])):
-        fixed = np.rint(c * (n * 256.0)).astype(np.int64) - 128
+        scaled = (c.astype(np.float32) * np.float32(n)).astype(np.float32) * np.float32(256)
+        fixed = np.rint(scaled).astype(np.int64) - 128
         out.append((fixed >> 8, (fixed & 255)[:, None]))
     (i0, wx), (j0, wy) = out
     i = [wrap_index(i0 + d, w, mode) for d in (0, 1)]

@@ -12,6 +12,7 @@ import numpy as np
 
 from glshade.model.texture import Texture
 from glshade.model.uv_tangents import uv_tangents
+from glshade.reference.attributes import llvmpipe_attribute, unclipped
 from glshade.reference.sampling import level_of_detail, perspective_uv, sample
 
 
@@ -35,14 +36,18 @@ class TexelSamples:
 
 
 def fragment_texels(draw, frags, sel, size: tuple[int, int] | None,
-                    clip_of: Callable[[], np.ndarray] | None = None) -> TexelSamples:
+                    clip_of: Callable[[], np.ndarray] | None = None,
+                    zero_to_one: bool = False) -> TexelSamples:
     """The texels of fragments ``sel`` of ``frags`` (faces indexing the whole mesh) of a
     textured ``draw``, in a frame of ``size`` (width, height); ``clip_of()`` gives the mesh's
-    (V, 4) clip coordinates (trilinear maps' level of detail needs them)."""
+    (V, 4) clip coordinates (GL's float32 texture coordinates and trilinear maps' level of
+    detail need them); ``zero_to_one``: the camera's reversed-Z clip volume (which triangles
+    GL clips)."""
     mesh, key = draw.mesh, draw.key
     faces = mesh.faces[frags.face[sel]]
     bary = frags.bary[sel][..., None]
-    uv = np.sum(mesh.uvs[faces] * bary, axis=1)
+    uv, exact = gl_texture_coordinates(mesh, frags.face[sel], bary, frags.pixel[sel], size,
+                                       clip_of, zero_to_one)
     ambiguous = np.zeros(len(uv), bool)
     ones = np.ones((len(uv), 3))
     lod_inputs: dict = {}
@@ -56,10 +61,11 @@ def fragment_texels(draw, frags, sel, size: tuple[int, int] | None,
             if not lod_inputs:
                 if clip_of is None or size is None:
                     raise ValueError("a trilinear map needs the frame size and clip coordinates")
-                lod_inputs.update(quad_differences(draw, frags, sel, faces, size, clip_of()))
+                lod_inputs.update(quad_differences(draw, frags, sel, size, clip_of(),
+                                                    zero_to_one))
             lod = level_of_detail(texture, lod_inputs["dx"], lod_inputs["dy"])
         texels, near = sample(texture, uv, lod)
-        ambiguous = ambiguous | near
+        ambiguous = ambiguous | (near & ~exact)
         return texels
 
     m = mesh.material
@@ -77,15 +83,70 @@ def fragment_texels(draw, frags, sel, size: tuple[int, int] | None,
                         ones if emissive is None else emissive, normal, frame, ambiguous)
 
 
-def quad_differences(draw, frags, sel, faces, size, clip) -> dict[str, np.ndarray]:
-    """{"dx", "dy"}: (K, 2) texture-coordinate differences across each fragment's 2x2 pixel
-    quad (its top-left pixel to the next one in x and in y), from the planes of the triangles
-    ``faces`` (K, 3) over vertices with clip coordinates ``clip`` (V, 4)."""
+def gl_texture_coordinates(mesh, face_ids, bary, pixel, size, clip_of, zero_to_one=False
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """((K, 2) float64 texture coordinates of fragments at row-major ``pixel`` (K,) of the
+    mesh's faces ``face_ids`` (K,), (K,) bool: the coordinate is GL's bit for bit).
+
+    With the frame ``size`` and ``clip_of()`` (the mesh's (V, 4) clip coordinates) given, the
+    fragments of triangles GL draws unclipped get llvmpipe's float32 interpolation
+    (:func:`glshade.reference.attributes.llvmpipe_attribute`); the others (and all without
+    them) the float64 perspective-correct barycentrics ``bary`` (K, 3, 1) applied to the
+    float32 corner coordinates.  ``zero_to_one``: the reversed-Z clip volume."""
+    def barycentric(sel) -> np.ndarray:
+        corners = mesh.uvs[mesh.faces[face_ids[sel]]].astype(np.float32).astype(np.float64)
+        return np.sum(corners * bary[sel], axis=1)
+
+    if size is None or clip_of is None or not len(face_ids):
+        return barycentric(slice(None)), np.zeros(len(face_ids), bool)
+    tri = _Triangles(mesh, face_ids, clip_of(), zero_to_one)
+    exact = tri.unclipped[tri.index]
+    uv = np.empty((len(face_ids), 2))
     width = size[0]
-    clip = clip[faces]
-    uvs = draw.mesh.uvs[faces]
+    uv[exact] = tri.at(exact, pixel[exact] % width, pixel[exact] // width, size)
+    if not exact.all():
+        uv[~exact] = barycentric(~exact)
+    return uv, exact
+
+
+class _Triangles:
+    """The distinct faces of K fragments: ``index`` (K,) into them, their clip coordinates,
+    float32 corner texture coordinates and which of them GL draws unclipped."""
+
+    def __init__(self, mesh, face_ids: np.ndarray, clip: np.ndarray, zero_to_one: bool):
+        if len(face_ids) >= len(mesh.faces):     # set up every face: cheaper than sorting
+            faces, self.index = np.arange(len(mesh.faces)), face_ids
+        else:
+            faces, self.index = np.unique(face_ids, return_inverse=True)
+        corners = mesh.faces[faces]
+        self.clip = clip[corners]
+        self.uvs = mesh.uvs[corners].astype(np.float32)
+        self.unclipped = unclipped(self.clip, zero_to_one)
+
+    def at(self, sel: np.ndarray, px: np.ndarray, py: np.ndarray, size) -> np.ndarray:
+        """(k, 2) GL's float32 coordinates of fragments ``sel`` (K,) bool at (px, py) (k,)."""
+        return llvmpipe_attribute(self.clip, self.uvs, self.index[sel], px, py, size)
+
+
+def quad_differences(draw, frags, sel, size, clip, zero_to_one: bool = False
+                     ) -> dict[str, np.ndarray]:
+    """{"dx", "dy"}: (K, 2) texture-coordinate differences across each fragment's 2x2 pixel
+    quad (its top-left pixel to the next one in x and in y), from the planes of the fragments'
+    triangles over vertices with clip coordinates ``clip`` (V, 4): llvmpipe's float32 values
+    where GL draws the triangle unclipped, else float64."""
+    width = size[0]
+    face_ids = frags.face[sel]
+    faces = draw.mesh.faces[face_ids]
+    tri = _Triangles(draw.mesh, face_ids, clip, zero_to_one)
+    exact = tri.unclipped[tri.index]
     pixel = frags.pixel[sel]
     qx, qy = (pixel % width) & ~1, (pixel // width) & ~1
-    at = lambda dx, dy: perspective_uv(clip, uvs, qx + dx, qy + dy, size)
+
+    def at(dx: int, dy: int) -> np.ndarray:
+        uv = perspective_uv(clip[faces], draw.mesh.uvs[faces], qx + dx, qy + dy, size)
+        if exact.any():
+            uv[exact] = tri.at(exact, qx[exact] + dx, qy[exact] + dy, size)
+        return uv
+
     origin = at(0, 0)
     return {"dx": at(1, 0) - origin, "dy": at(0, 1) - origin}

@@ -24,9 +24,9 @@ def test_all_maps_on_a_sphere(gl, filter, shading):
     assert np.array_equal(frame.mask, ref.mask)
     d = differences(frame, ref)
     assert ref.keys[0].diffuse_map and ref.keys[0].normal_map == (shading == "phong")
-    # the residual is the normal map's 8-bit fixed-point weights at rounding boundaries,
-    # amplified by the highlight (0.41 levels measured); without it 0.001
-    assert d.max() <= (1.0 if shading == "phong" else 0.02)
+    # GL's float32 texture coordinates reproduced: 0.001 levels (float64 ones put the normal
+    # map's fixed-point weights across rounding boundaries: 0.41 levels under the highlight)
+    assert d.max() <= 0.02
 
 
 @pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror"])
@@ -43,13 +43,10 @@ def test_wrap_modes_and_colour_spaces(gl, wrap, colorspace, filter):
     frame = gl.render(scene, "phong")
     assert np.array_equal(frame.mask, ref.mask)
     # sRGB: llvmpipe's approximate decode reproduced (the exact curve is 0.26 levels off);
-    # linear 8-bit: its fixed-point filter, where a coordinate on a rounding boundary of the
-    # 8.8 fixed point may take the neighbouring 1/256 weight (up to 1 level)
+    # linear 8-bit: its fixed-point filter at GL's float32 texture coordinates (float64 ones
+    # cross rounding boundaries of the 8.8 fixed point: 0.65 levels)
     d = differences(frame, ref)
-    if colorspace == "srgb" or filter == "nearest" or not texture.eight_bit:
-        assert d.max() <= 0.02
-    else:
-        assert d.max() <= 1.0 and (d > 0.02).mean() < 0.01
+    assert d.max() <= 0.02
 
 
 def test_the_texture_shows(gl):
