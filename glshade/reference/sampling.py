@@ -15,6 +15,10 @@ sampling", gives the rules and the measurements behind them).
   length of d(u W, v H)/dx and /dy and llvmpipe's piecewise-linear log2; the two nearest
   levels filtered bilinearly and mixed by frac(lod).
 
+Texel-space products u * W (and * 256) are taken in float32, as llvmpipe takes them; the
+coordinates themselves are GL's float32 values where the caller has them
+(glshade.reference.attributes).
+
 Shapes: uv (K, 2) float64, derivatives (K, 2) per screen axis, results (K, 3) linear.
 """
 from __future__ import annotations
@@ -23,8 +27,9 @@ import numpy as np
 
 from glshade.model.texture import Texture
 
-#: a texel coordinate this close to a texel boundary (nearest) may fall either side in GL's
-#: float32 interpolation: such fragments are marked ambiguous
+#: a float64 texel coordinate this close to a texel boundary (nearest) may fall either side
+#: in GL's float32 interpolation: such fragments are marked ambiguous (only those of clipped
+#: triangles have float64 coordinates: glshade.reference.attributes gives the others GL's)
 TEXEL_EPS = 2e-3
 
 
