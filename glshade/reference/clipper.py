@@ -50,7 +50,7 @@ def _dot4(c: np.ndarray, p: np.ndarray) -> F32:
 
 
 def clip_triangle(clip: np.ndarray, win: np.ndarray, mask: int, size: tuple[int, int],
-                  zero_to_one: bool = False) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+                  zero_to_one: bool = False, attributes: np.ndarray | None = None) -> list:
     """The triangles Mesa's clipper emits for one triangle.
 
     Parameters
@@ -65,26 +65,33 @@ def clip_triangle(clip: np.ndarray, win: np.ndarray, mask: int, size: tuple[int,
         The viewport in pixels.
     zero_to_one : bool
         glClipControl's ZERO_TO_ONE depth mode.
+    attributes : (3, C) numpy.ndarray of float32 or None
+        Vertex attributes to carry: new vertices get ``out + t (in - out)`` in float32, as
+        the clipper interpolates a perspective-correct attribute (draw_pipe_clip.c).
 
     Returns
     -------
     list of (clip (3, 4) float32, win (3, 3) float32, weights (3, 3) float64)
         Each emitted triangle's vertices and their barycentric weights with respect to the
-        original triangle; empty if nothing is left (or a distance is not finite).
+        original triangle; empty if nothing is left (or a distance is not finite).  With
+        ``attributes``, a fourth element: the (3, C) float32 attributes of its vertices.
     """
     width, height = size
     z_scale = 1.0 if zero_to_one else 0.5
     scale = np.array([width / 2, height / 2, z_scale], dtype=F32)
     trans = np.array([width / 2, height / 2, 1.0 - z_scale], dtype=F32)
     planes = _planes(zero_to_one)
-    poly = [(np.asarray(clip[i], F32), np.asarray(win[i], F32), np.eye(3)[i]) for i in range(3)]
+    attrs = np.zeros((3, 0), F32) if attributes is None else np.asarray(attributes, F32)
+    poly = [(np.asarray(clip[i], F32), np.asarray(win[i], F32), np.eye(3)[i], attrs[i])
+            for i in range(3)]
 
     def interp(t, out, inn):
         c = (out[0] + F32(t) * (inn[0] - out[0])).astype(F32)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):   # w = 0: a
             oow = F32(F32(1.0) / c[3])        # corner the next planes cut away, or dropped
             w = ((c[:3] * oow).astype(F32) * scale).astype(F32) + trans
-        return c, w.astype(F32), out[2] + float(t) * (inn[2] - out[2])
+        a = (out[3] + F32(t) * (inn[3] - out[3])).astype(F32)
+        return c, w.astype(F32), out[2] + float(t) * (inn[2] - out[2]), a
 
     while mask and len(poly) >= 3:
         plane_idx = (mask & -mask).bit_length() - 1
@@ -123,5 +130,6 @@ def clip_triangle(clip: np.ndarray, win: np.ndarray, mask: int, size: tuple[int,
         vs = (poly[i - 1], poly[i], poly[0])
         win_t = np.stack([v[1] for v in vs])
         if np.isfinite(win_t).all():   # a vertex at w = 0 has no window position: nothing drawn
-            fan.append((np.stack([v[0] for v in vs]), win_t, np.stack([v[2] for v in vs])))
+            tri = (np.stack([v[0] for v in vs]), win_t, np.stack([v[2] for v in vs]))
+            fan.append(tri if attributes is None else tri + (np.stack([v[3] for v in vs]),))
     return fan

@@ -28,8 +28,8 @@ import numpy as np
 from glshade.model.texture import Texture
 
 #: a float64 texel coordinate this close to a texel boundary (nearest) may fall either side
-#: in GL's float32 interpolation: such fragments are marked ambiguous (only those of clipped
-#: triangles have float64 coordinates: glshade.reference.attributes gives the others GL's)
+#: in GL's float32 interpolation: such fragments are marked ambiguous (only fragments without
+#: GL's float32 coordinate, from glshade.reference.attributes, have float64 ones)
 TEXEL_EPS = 2e-3
 
 

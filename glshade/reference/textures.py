@@ -12,7 +12,8 @@ import numpy as np
 
 from glshade.model.texture import Texture
 from glshade.model.uv_tangents import uv_tangents
-from glshade.reference.attributes import llvmpipe_attribute, unclipped
+from glshade.reference import clipper
+from glshade.reference.attributes import clipped_attribute, llvmpipe_attribute
 from glshade.reference.sampling import level_of_detail, perspective_uv, sample
 
 
@@ -100,10 +101,9 @@ def gl_texture_coordinates(mesh, face_ids, bary, pixel, size, clip_of, zero_to_o
     if size is None or clip_of is None or not len(face_ids):
         return barycentric(slice(None)), np.zeros(len(face_ids), bool)
     tri = _Triangles(mesh, face_ids, clip_of(), zero_to_one)
-    exact = tri.unclipped[tri.index]
-    uv = np.empty((len(face_ids), 2))
     width = size[0]
-    uv[exact] = tri.at(exact, pixel[exact] % width, pixel[exact] // width, size)
+    uv = np.empty((len(face_ids), 2))
+    exact = tri.at(uv, pixel % width, pixel // width, size)
     if not exact.all():
         uv[~exact] = barycentric(~exact)
     return uv, exact
@@ -121,11 +121,30 @@ class _Triangles:
         corners = mesh.faces[faces]
         self.clip = clip[corners]
         self.uvs = mesh.uvs[corners].astype(np.float32)
-        self.unclipped = unclipped(self.clip, zero_to_one)
+        self.zero_to_one = zero_to_one
+        self.masks, gone = clipper.clip_masks(self.clip, zero_to_one)
+        self.unclipped = (self.masks == 0) & ~gone
 
-    def at(self, sel: np.ndarray, px: np.ndarray, py: np.ndarray, size) -> np.ndarray:
-        """(k, 2) GL's float32 coordinates of fragments ``sel`` (K,) bool at (px, py) (k,)."""
-        return llvmpipe_attribute(self.clip, self.uvs, self.index[sel], px, py, size)
+    def at(self, out: np.ndarray, px: np.ndarray, py: np.ndarray, size) -> np.ndarray:
+        """Write GL's float32 coordinates of the K fragments at pixels (px, py) (K,) into
+        ``out`` (K, 2); (K,) bool: those written (all but fragments of triangles the clipper
+        leaves nothing of)."""
+        done = self.unclipped[self.index]
+        if done.any():
+            out[done] = llvmpipe_attribute(self.clip, self.uvs, self.index[done], px[done],
+                                           py[done], size)
+        rest = np.nonzero(~done)[0]
+        if not len(rest):
+            return done
+        rest = rest[np.argsort(self.index[rest], kind="stable")]
+        tris, starts = np.unique(self.index[rest], return_index=True)
+        for t, sel in zip(tris, np.split(rest, starts[1:]), strict=True):   # one by one: they
+            values = clipped_attribute(self.clip[t], self.uvs[t], int(self.masks[t]),  # straddle
+                                       px[sel], py[sel], size, self.zero_to_one)   # the volume
+            if values is not None:
+                out[sel] = values
+                done[sel] = True
+        return done
 
 
 def quad_differences(draw, frags, sel, size, clip, zero_to_one: bool = False
@@ -138,14 +157,15 @@ def quad_differences(draw, frags, sel, size, clip, zero_to_one: bool = False
     face_ids = frags.face[sel]
     faces = draw.mesh.faces[face_ids]
     tri = _Triangles(draw.mesh, face_ids, clip, zero_to_one)
-    exact = tri.unclipped[tri.index]
     pixel = frags.pixel[sel]
     qx, qy = (pixel % width) & ~1, (pixel // width) & ~1
 
     def at(dx: int, dy: int) -> np.ndarray:
-        uv = perspective_uv(clip[faces], draw.mesh.uvs[faces], qx + dx, qy + dy, size)
-        if exact.any():
-            uv[exact] = tri.at(exact, qx[exact] + dx, qy[exact] + dy, size)
+        uv = np.empty((len(pixel), 2))
+        exact = tri.at(uv, qx + dx, qy + dy, size)
+        if not exact.all():
+            uv[~exact] = perspective_uv(clip[faces[~exact]], draw.mesh.uvs[faces[~exact]],
+                                        qx[~exact] + dx, qy[~exact] + dy, size)
         return uv
 
     origin = at(0, 0)

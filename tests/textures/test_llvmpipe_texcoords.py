@@ -6,7 +6,13 @@ pixels, by a few ulps: enough to move u W 256 across a rounding boundary)."""
 import numpy as np
 
 from glshade.gl.target import RenderTarget
-from glshade.reference.attributes import attribute_planes, llvmpipe_attribute, unclipped
+from glshade.reference.attributes import (
+    attribute_planes,
+    clipped_attribute,
+    llvmpipe_attribute,
+    unclipped,
+)
+from glshade.reference.clipper import clip_masks
 from glshade.reference.sampling import perspective_uv
 
 SIZE = 48
@@ -68,3 +74,43 @@ def test_the_planes_are_set_up_in_float32():
     at = llvmpipe_attribute(clip, values, np.zeros(4, int), np.array([20, 21, 22, 23]),
                             np.array([24, 24, 25, 25]), (SIZE, SIZE))
     assert np.allclose(at, 0.25, rtol=1e-6, atol=0)
+
+
+def test_clipped_triangles_interpolate_the_clippers_fan(make_renderer):
+    """Triangles reaching past the view volume: GL clips them (new vertices with float32
+    attributes) and its v_uv is clipped_attribute's, pixel for pixel."""
+    renderer = make_renderer((SIZE, SIZE))
+    rng = np.random.default_rng(5)
+    covered = exact = clipped = 0
+    with renderer.lock, renderer.ctx as ctx:
+        prog = ctx.program(vertex_shader=VERT, fragment_shader=FRAG)
+        target = RenderTarget(ctx, (SIZE, SIZE), 1, "f4")
+        vbo = ctx.buffer(reserve=72)
+        vao = ctx.vertex_array(prog, [(vbo, "4f 2f", "in_clip", "in_uv")])
+        try:
+            for _ in range(30):
+                w = rng.uniform(0.3, 5.0, (3, 1))
+                ndc = rng.uniform(-1.6, 1.6, (3, 3))
+                ndc[:, 2] = rng.uniform(-0.9, 0.9, 3)
+                clip = np.hstack([ndc * w, w]).astype(np.float32)
+                uv = rng.uniform(-2.0, 3.0, (3, 2)).astype(np.float32)
+                mask = int(clip_masks(clip[None])[0][0])
+                vbo.write(np.hstack([clip, uv]).astype(np.float32).tobytes())
+                target.begin((0, 0, 0))
+                vao.render()
+                ctx.finish()
+                rgba = target.read_color()
+                py, px = np.nonzero(rgba[..., 3] > 0)
+                if not len(px) or not mask:
+                    continue
+                mine = clipped_attribute(clip, uv, mask, px, py, (SIZE, SIZE))
+                assert mine is not None
+                clipped += 1
+                covered += len(px)
+                exact += int(np.all(mine == rgba[py, px, :2], axis=1).sum())
+        finally:
+            for obj in (vao, vbo, prog):
+                obj.release()
+            target.release()
+    assert clipped > 15 and covered > 5000, (clipped, covered)
+    assert exact == covered, (exact, covered)

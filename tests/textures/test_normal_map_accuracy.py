@@ -37,6 +37,18 @@ def test_the_trials_normal_mapped_quad(gl256):
     assert ref.ambiguous[ref.mask].mean() < 0.002  # no pixel excluded for its texel coordinate
 
 
+def test_the_quad_close_up_where_gl_clips_it(gl256):
+    """The quad filling the view: most of its triangles reach past the view volume and GL
+    draws the clipper's fan; the reference interpolates the same new vertices (float64
+    coordinates there: 1.5 levels of float error, 2 levels in 8 bits)."""
+    scene = normal_mapped_quad()
+    scene = gs.Scene(meshes=scene.meshes, lights=scene.lights,
+                     camera=gs.Camera(eye=(0.2, -0.3, 0.9), target=(0, 0, 0), up=(0, 1, 0)))
+    gl, ref = gl256.render(scene, "phong"), gs.render_reference(scene, "phong", 256)
+    assert ref.mask.all()
+    check(gl, ref)
+
+
 @pytest.mark.parametrize("srgb", [False, True])
 def test_a_normal_mapped_sphere(make_renderer, srgb):
     """Phong with a sinusoidal normal map on a sphere: float frames compared in linear levels,
