@@ -15,6 +15,10 @@ sampling", gives the rules and the measurements behind them).
   length of d(u W, v H)/dx and /dy and llvmpipe's piecewise-linear log2; the two nearest
   levels filtered bilinearly and mixed by frac(lod).
 
+Texel-space products u * W (and * 256) are taken in float32, as llvmpipe takes them; the
+coordinates themselves are GL's float32 values where the caller has them
+(glshade.reference.attributes).
+
 Shapes: uv (K, 2) float64, derivatives (K, 2) per screen axis, results (K, 3) linear.
 """
 from __future__ import annotations
@@ -23,8 +27,9 @@ import numpy as np
 
 from glshade.model.texture import Texture
 
-#: a texel coordinate this close to a texel boundary (nearest) may fall either side in GL's
-#: float32 interpolation: such fragments are marked ambiguous
+#: a float64 texel coordinate this close to a texel boundary (nearest) may fall either side
+#: in GL's float32 interpolation: such fragments are marked ambiguous (only fragments without
+#: GL's float32 coordinate, from glshade.reference.attributes, have float64 ones)
 TEXEL_EPS = 2e-3
 
 
@@ -66,7 +71,8 @@ def wrap_index(i: np.ndarray, n: int, mode: str) -> np.ndarray:
 
 def _nearest(values: np.ndarray, uv: np.ndarray, mode: str) -> tuple[np.ndarray, np.ndarray]:
     h, w = values.shape[:2]
-    x, y = uv[:, 0] * w, uv[:, 1] * h
+    x = (uv[:, 0].astype(np.float32) * np.float32(w)).astype(np.float64)
+    y = (uv[:, 1].astype(np.float32) * np.float32(h)).astype(np.float64)
     i = wrap_index(np.floor(x).astype(np.int64), w, mode)
     j = wrap_index(np.floor(y).astype(np.int64), h, mode)
     near = (np.abs(x - np.rint(x)) < TEXEL_EPS) | (np.abs(y - np.rint(y)) < TEXEL_EPS)
@@ -98,7 +104,8 @@ def bilinear_fixed(level: np.ndarray, uv: np.ndarray, mode: str) -> np.ndarray:
     h, w = level.shape[:2]
     out = []
     for n, c in ((w, uv[:, 0]), (h, uv[:, 1])):
-        fixed = np.rint(c * (n * 256.0)).astype(np.int64) - 128
+        scaled = (c.astype(np.float32) * np.float32(n)).astype(np.float32) * np.float32(256)
+        fixed = np.rint(scaled).astype(np.int64) - 128
         out.append((fixed >> 8, (fixed & 255)[:, None]))
     (i0, wx), (j0, wy) = out
     i = [wrap_index(i0 + d, w, mode) for d in (0, 1)]
