@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import struct
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,6 +29,59 @@ MTL_MAPS = {"map_kd": "diffuse_map", "map_ks": "specular_map", "map_ke": "emissi
 #: the largest Phong exponent a file's Ns or a glTF roughness maps to
 MAX_SHININESS = 1000.0
 _MTL_COLOURS = {"ka": "ambient", "kd": "diffuse", "ks": "specular", "ke": "emissive"}
+#: MTL statements glshade knows and does not use (silently skipped; others get a note)
+MTL_OTHER = ("ni", "tf", "sharpness", "map_ka", "map_ns", "map_d", "map_tr", "map_opacity",
+             "disp", "decal", "refl", "map_refl", "pr", "pm", "ps", "pc", "pcr", "aniso",
+             "anisor", "map_pr", "map_pm", "map_ps", "map_ao", "map_rma", "map_orm", "km",
+             "map_disp", "map_aat", "halo", "ao")
+#: texture statement options and how many arguments each takes (-o, -s, -t: 1 to 3 numbers)
+_MAP_OPTIONS = {"-blendu": 1, "-blendv": 1, "-boost": 1, "-mm": 2, "-texres": 1, "-clamp": 1,
+                "-bm": 1, "-imfchan": 1, "-type": 1, "-cc": 1, "-o": 3, "-s": 3, "-t": 3}
+_MAP_DEFAULTS = {"-o": (0.0, 0.0, 0.0), "-s": (1.0, 1.0, 1.0), "-t": (0.0, 0.0, 0.0),
+                 "-bm": (1.0,), "-mm": (0.0, 1.0)}
+
+
+class MtlMap(NamedTuple):
+    """One MTL texture statement: the image ``file`` (after the options; it may contain
+    spaces), the ``wrap`` its ``-clamp`` option asks for, the options glshade ignores as
+    they were written ("" for none) and the statement's text after its keyword."""
+
+    file: str
+    wrap: str
+    ignored: str
+    text: str
+
+
+def parse_map_statement(args: list[str]) -> MtlMap:
+    """An MTL texture statement's words after its keyword as an :class:`MtlMap`: options
+    (``-clamp on`` gives wrap "clamp"; ``-s``, ``-o``, ``-t`` take up to three numbers) then
+    the file name, its words joined by single spaces (``map_Kd my checker.png``)."""
+    i, wrap, ignored = 0, "repeat", []
+    while i < len(args) - 1 and args[i].lower() in _MAP_OPTIONS:
+        option, count = args[i].lower(), _MAP_OPTIONS[args[i].lower()]
+        values: list[str] = []
+        j = i + 1
+        while j < len(args) - 1 and len(values) < count:
+            if option in ("-clamp", "-imfchan", "-type", "-cc", "-blendu", "-blendv"):
+                values.append(args[j])
+            else:
+                try:
+                    float(args[j])
+                except ValueError:
+                    break
+                values.append(args[j])
+            j += 1
+        if option == "-clamp" and values:
+            wrap = "clamp" if values[0].lower() == "on" else "repeat"
+        elif values and not (option in _MAP_DEFAULTS and
+                             _is_default(values, _MAP_DEFAULTS[option])):
+            ignored.append(" ".join([args[i], *values]))
+        i = j
+    return MtlMap(" ".join(args[i:]), wrap, " ".join(ignored), " ".join(args))
+
+
+def _is_default(values: list[str], default: tuple[float, ...]) -> bool:
+    return all(float(x) == d for x, d in zip(values, default, strict=False))
 
 
 def parse_mtl(text: str, name: str) -> tuple[dict[str, Material], list[str]]:
@@ -45,6 +99,10 @@ def parse_mtl(text: str, name: str) -> tuple[dict[str, Material], list[str]]:
         if key == "newmtl":
             current = found.setdefault(" ".join(args), {})
             continue
+        if key not in (*_MTL_COLOURS, "ns", "d", "tr", "illum", *MTL_MAPS, *MTL_OTHER):
+            notes.append(f"{name}:{number}: unknown statement {words[0]!r} skipped"
+                         f"{_did_you_mean(key, words[0])}")
+            continue
         if current is None or key not in (*_MTL_COLOURS, "ns", "d", "tr", "illum"):
             continue
         try:
@@ -59,11 +117,11 @@ def parse_mtl(text: str, name: str) -> tuple[dict[str, Material], list[str]]:
     return materials, notes
 
 
-def mtl_maps(text: str) -> dict[str, dict[str, str]]:
-    """{material name: {Material map field: image file name}} of an MTL file's texture
-    statements (:data:`MTL_MAPS`; the file name is the statement's last word, after its
-    options such as ``-bm 1.0``)."""
-    out: dict[str, dict[str, str]] = {}
+def mtl_maps(text: str) -> dict[str, dict[str, MtlMap]]:
+    """{material name: {Material map field: :class:`MtlMap`}} of an MTL file's texture
+    statements (:data:`MTL_MAPS`; options such as ``-clamp on`` parsed by
+    :func:`parse_map_statement`)."""
+    out: dict[str, dict[str, MtlMap]] = {}
     current = None
     for raw in text.splitlines():
         words = raw.split("#", 1)[0].split()
@@ -73,8 +131,20 @@ def mtl_maps(text: str) -> dict[str, dict[str, str]]:
         if key == "newmtl":
             current = out.setdefault(" ".join(words[1:]), {})
         elif current is not None and key in MTL_MAPS and len(words) > 1:
-            current.setdefault(MTL_MAPS[key], words[-1])
+            current.setdefault(MTL_MAPS[key], parse_map_statement(words[1:]))
     return {name: maps for name, maps in out.items() if maps}
+
+
+def _did_you_mean(key: str, written: str) -> str:
+    """``"; did you mean 'map_Kd'?"`` for an unknown MTL statement, in the usual spelling."""
+    import difflib
+
+    spelled = {k.lower(): k for k in ("newmtl", "Ka", "Kd", "Ks", "Ke", "Ns", "Ni", "d", "Tr",
+                                      "Tf", "illum", "map_Ka", "map_Kd", "map_Ks", "map_Ke",
+                                      "map_Ns", "map_d", "map_Bump", "bump", "norm", "disp",
+                                      "decal", "refl")}
+    close = difflib.get_close_matches(key, list(spelled), n=1, cutoff=0.6)
+    return f"; did you mean {spelled[close[0]]!r}?" if close else ""
 
 
 def _mtl_value(key: str, args: list[str]):
@@ -127,25 +197,71 @@ def gltf_document(data: bytes, ext: str) -> dict:
     return doc if isinstance(doc, dict) else {}
 
 
+def gltf_material_keys(doc: dict) -> list[str]:
+    """One key per glTF material, by index: its name where that names it alone, else
+    ``"material 3"`` (unnamed: trimesh's exports) or ``"paint (3)"`` (a name shared); never
+    two alike.  glshade tags each material with its key before trimesh reads the file
+    (:func:`gltf_tagged`), so primitives find their material by index."""
+    items = doc.get("materials")
+    items = items if isinstance(items, list) else []
+    names = [m.get("name") if isinstance(m, dict) and isinstance(m.get("name"), str)
+             and m.get("name") else None for m in items]
+    counts: dict[str, int] = {}
+    for n in names:
+        if n:
+            counts[n] = counts.get(n, 0) + 1
+    keys: list[str] = []
+    for i, n in enumerate(names):
+        key = n if n and counts[n] == 1 else f"material {i}" if not n else f"{n} ({i})"
+        keys.append(f"{key} #{i}" if key in keys or (not n and key in counts) else key)
+    return keys
+
+
+def gltf_tagged(data: bytes, ext: str) -> bytes:
+    """The ``.gltf`` / ``.glb`` file's bytes with each material's ``name`` set to its
+    :func:`gltf_material_keys` key (``data`` itself where the file has no materials or its
+    JSON cannot be read; the BIN chunk is kept byte for byte)."""
+    doc = gltf_document(data, ext)
+    items = doc.get("materials")
+    if not isinstance(items, list) or not items:
+        return data
+    for m, key in zip(items, gltf_material_keys(doc), strict=True):
+        if isinstance(m, dict):
+            m["name"] = key
+    text = json.dumps(doc).encode("utf-8")
+    if ext != "glb":
+        return text
+    text += b" " * (-len(text) % 4)
+    (length,) = struct.unpack_from("<I", data, 12)
+    rest = data[20 + length:]
+    chunk = struct.pack("<II", len(text), 0x4E4F534A) + text
+    return data[:4] + struct.pack("<II", struct.unpack_from("<I", data, 4)[0],
+                                  12 + len(chunk) + len(rest)) + chunk + rest
+
+
 def gltf_materials(doc: dict) -> dict[str, Material]:
-    """{material name: Material} of a glTF document's named materials (trimesh names each
-    primitive's material by it)."""
+    """{material key: Material} of a glTF document's materials, named or not (keys:
+    :func:`gltf_material_keys`)."""
+    items = doc.get("materials")
     out = {}
-    for m in doc.get("materials", []) if isinstance(doc.get("materials"), list) else []:
-        if isinstance(m, dict) and isinstance(m.get("name"), str):
+    for m, key in zip(items if isinstance(items, list) else [], gltf_material_keys(doc),
+                      strict=True):
+        if isinstance(m, dict):
             try:
-                out[m["name"]] = pbr_material(m)
+                out[key] = pbr_material(m)
             except (TypeError, ValueError):
                 continue
     return out
 
 
 def gltf_double_sided(doc: dict) -> set[str]:
-    """Names of a glTF document's materials with ``doubleSided: true`` (glTF: back faces are
-    drawn and lit with the normal flipped; glshade's ``Mesh.two_sided``)."""
-    items = doc.get("materials", [])
-    return {m["name"] for m in items if isinstance(items, list) and isinstance(m, dict)
-            and isinstance(m.get("name"), str) and m.get("doubleSided") is True}
+    """Keys (:func:`gltf_material_keys`) of a glTF document's materials with
+    ``doubleSided: true`` (glTF: back faces are drawn and lit with the normal flipped;
+    glshade's ``Mesh.two_sided``)."""
+    items = doc.get("materials")
+    return {key for m, key in zip(items if isinstance(items, list) else [],
+                                  gltf_material_keys(doc), strict=True)
+            if isinstance(m, dict) and m.get("doubleSided") is True}
 
 
 def pbr_material(m: dict) -> Material:

@@ -9,89 +9,24 @@ unless a glTF sampler asks for nearest or for mipmaps ("trilinear").
 """
 from __future__ import annotations
 
-import io
-import warnings
-from typing import Any, cast
-
-import numpy as np
+from typing import cast
 
 from glshade.model.errors import SceneError
-from glshade.model.texture import MAX_TEXTURE_SIDE, ColorSpace, Filter, Texture, Wrap
-
-#: texels one texture image may have (checked on its header before decoding)
-MAX_TEXTURE_PIXELS = 16 * 1024 * 1024
-_MAGIC = {b"\x89PNG\r\n\x1a\n": "PNG", b"\xff\xd8\xff": "JPEG"}
-
-
-def image_kind(data: bytes) -> str | None:
-    """"PNG" or "JPEG" from the file's first bytes, else None."""
-    for magic, kind in _MAGIC.items():
-        if data.startswith(magic):
-            return kind
-    return None
-
-
-def header_size(data: bytes, kind: str) -> tuple[int, int] | None:
-    """(width, height) from a PNG's IHDR or a JPEG's start-of-frame marker, read from the
-    bytes without decoding anything; None where the header is missing."""
-    import struct
-
-    if kind == "PNG":
-        if len(data) < 24 or data[12:16] != b"IHDR":
-            return None
-        width, height = struct.unpack(">II", data[16:24])
-        return int(width), int(height)
-    i = 2
-    while i + 9 < len(data):
-        if data[i] != 0xFF:
-            return None
-        marker = data[i + 1]
-        if marker in (0xD8, 0x01) or 0xD0 <= marker <= 0xD7:
-            i += 2
-            continue
-        length = struct.unpack(">H", data[i + 2:i + 4])[0]
-        if 0xC0 <= marker <= 0xCF and marker not in (0xC4, 0xC8, 0xCC):
-            height, width = struct.unpack(">HH", data[i + 5:i + 9])
-            return int(width), int(height)
-        i += 2 + length
-    return None
+from glshade.model.texture import ColorSpace, Filter, Texture, Wrap
+from glshade.model.textureimage import MAX_TEXTURE_PIXELS as MAX_TEXTURE_PIXELS
+from glshade.model.textureimage import decode_texels
+from glshade.model.textureimage import header_size as header_size
+from glshade.model.textureimage import image_kind as image_kind
 
 
 def decode_texture(data: bytes, name: str, colorspace: str = "srgb", *, wrap: str = "repeat",
                    filter: str = "bilinear", max_pixels: int = MAX_TEXTURE_PIXELS) -> Texture:
-    """The :class:`Texture` of PNG / JPEG bytes ``data`` (file ``name``); SceneError, one line
-    naming ``name``, for another format, a corrupt file, or more than ``max_pixels`` texels
-    (read from the header, before decoding) or a side over the texture limit."""
-    from PIL import Image
-
-    kind = image_kind(data)
-    if kind is None:
-        raise SceneError(f"{name}: not a PNG or JPEG image (glshade reads only those)")
-    size = header_size(data, kind)
-    if size is None:
-        raise SceneError(f"{name}: a {kind} whose header gives no image size (truncated?)")
-    width, height = size
-    if width * height > max_pixels or max(width, height) > MAX_TEXTURE_SIDE:
-        raise SceneError(f"{name}: {width}x{height} texels is over the texture budget "
-                         f"({max_pixels:,} texels, {MAX_TEXTURE_SIDE} per side); not decoded "
-                         "-- downscale the image")
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", Image.DecompressionBombWarning)
-            image: Any = Image.open(io.BytesIO(data))
-            if image.size != (width, height):
-                raise SceneError(f"{name}: its header sizes disagree ({width}x{height} and "
-                                 f"{image.size[0]}x{image.size[1]})")
-            image = image.convert("RGBA" if "A" in image.getbands() else "RGB")
-            texels = np.asarray(image, dtype=np.uint8)
-    except SceneError:
-        raise
-    except Exception as exc:   # PIL raises many types for corrupt files
-        raise SceneError(f"{name}: a {kind} that cannot be decoded ({type(exc).__name__}: "
-                         f"{exc})") from None
-    return Texture(texels, colorspace=cast(ColorSpace, colorspace), wrap=cast(Wrap, wrap),
-                   filter=cast(Filter, filter), name=name)
-
+    """The :class:`Texture` (named ``name``) of PNG / JPEG bytes ``data``:
+    :func:`glshade.model.textureimage.decode_texels` (SceneError, one line naming ``name``,
+    for another format, a corrupt file, or over the pixel budget, checked on the header
+    before decoding).  Options as for :class:`Texture`."""
+    return Texture(decode_texels(data, name, max_pixels), colorspace=cast(ColorSpace, colorspace),
+                   wrap=cast(Wrap, wrap), filter=cast(Filter, filter), name=name)
 
 #: glTF sampler enums -> glshade's wrap modes and filters
 _GLTF_WRAP = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
@@ -101,27 +36,52 @@ _GLTF_MAPS = (("baseColorTexture", "diffuse_map", "srgb"),
               ("normalTexture", "normal_map", "linear"))
 
 
-def gltf_texture_refs(doc: dict) -> dict[str, dict[str, tuple[int, str, str, str]]]:
-    """{material name: {Material map field: (image index, colorspace, wrap, filter)}} of a
-    glTF document's named materials (base colour, emissive and normal textures on
-    TEXCOORD_0; the sampler's wrapS and filters)."""
+def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, str, str]]],
+                                          list[str]]:
+    """({material key: {Material map field: (image index, colorspace, wrap, filter)}}, notes)
+    of a glTF document's materials, keyed as :func:`glshade.io.filematerials.
+    gltf_material_keys` (by index, named or not): base colour, emissive and normal textures
+    on TEXCOORD_0, with the sampler's wrapS and filters.  The base colour texture of a
+    material with metallicFactor > 0 (glTF's default is 1) is its ``specular_map`` too (a
+    metal's ks is its base colour; exact for metallic 1).  A map that cannot be drawn (another
+    texture coordinate set, a texture index past the file's textures, a texture without an
+    image source) is one note saying so, and is left out."""
+    from glshade.io.filematerials import gltf_material_keys
+
     def items(key):
         value = doc.get(key, [])
         return value if isinstance(value, list) else []
 
-    textures, samplers, out = items("textures"), items("samplers"), {}
-    for m in items("materials"):
-        if not isinstance(m, dict) or not isinstance(m.get("name"), str):
+    textures, samplers = items("textures"), items("samplers")
+    out: dict[str, dict[str, tuple[int, str, str, str]]] = {}
+    notes: list[str] = []
+    for m, mkey in zip(items("materials"), gltf_material_keys(doc), strict=True):
+        if not isinstance(m, dict):
             continue
         maps = {}
         pbr = m.get("pbrMetallicRoughness") or {}
         for key, field, colorspace in _GLTF_MAPS:
-            ref = (pbr if key == "baseColorTexture" else m).get(key)
-            if not isinstance(ref, dict) or ref.get("texCoord", 0) != 0:
+            ref = (pbr if key == "baseColorTexture" else m).get(key) \
+                if isinstance(pbr, dict) else None
+            if ref is None:
+                continue
+            where = f"material {mkey!r}: {field} ({key}) not drawn"
+            if not isinstance(ref, dict):
+                notes.append(f"{where} (expected an object with an index)")
+                continue
+            if ref.get("texCoord", 0) != 0:
+                notes.append(f"{where} (it uses TEXCOORD_{ref.get('texCoord')}; glshade "
+                             "reads TEXCOORD_0 only)")
                 continue
             t = ref.get("index")
             tex = textures[t] if isinstance(t, int) and 0 <= t < len(textures) else None
-            if not isinstance(tex, dict) or not isinstance(tex.get("source"), int):
+            if not isinstance(tex, dict):
+                notes.append(f"{where} (texture index {t!r}: the file has "
+                             f"{len(textures)} texture{'s' * (len(textures) != 1)})")
+                continue
+            if not isinstance(tex.get("source"), int):
+                notes.append(f"{where} (texture {t} names no image source; glshade reads "
+                             "PNG / JPEG sources, not texture extensions)")
                 continue
             s = tex.get("sampler")
             sampler = samplers[s] if isinstance(s, int) and 0 <= s < len(samplers) and \
@@ -130,9 +90,25 @@ def gltf_texture_refs(doc: dict) -> dict[str, dict[str, tuple[int, str, str, str
             filt = "nearest" if sampler.get("magFilter") == 9728 else \
                 "trilinear" if sampler.get("minFilter") in _GLTF_MIPMAPPED else "bilinear"
             maps[field] = (tex["source"], colorspace, wrap, filt)
+            metal = pbr.get("metallicFactor", 1.0)
+            if field == "diffuse_map" and isinstance(metal, (int, float)) and metal > 0:
+                maps["specular_map"] = maps[field]   # a metal's ks is its base colour
+                if "metallicFactor" not in pbr:
+                    notes.append(f"material {mkey!r}: no metallicFactor, so glTF's default "
+                                 "1 (a metal) applies: the base colour texture tints only "
+                                 "highlights (specular_map); give metallicFactor 0 for a "
+                                 "painted, non-metal surface (trimesh's exports leave it out)")
         if maps:
-            out[m["name"]] = maps
-    return out
+            out[mkey] = maps
+    return out, notes
+
+
+def gltf_image_uri(doc: dict, index: int) -> str | None:
+    """The ``uri`` of glTF image ``index`` (a file name or a data URI), or None."""
+    images = doc.get("images")
+    image = images[index] if isinstance(images, list) and 0 <= index < len(images) else None
+    uri = image.get("uri") if isinstance(image, dict) else None
+    return uri if isinstance(uri, str) else None
 
 
 def gltf_image_bytes(doc: dict, index: int, binary: bytes | None, read) -> tuple[bytes, str]:

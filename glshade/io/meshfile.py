@@ -70,11 +70,19 @@ def load_meshes(path, material: Material | None = None, *, file_materials: bool 
     if not path.is_file():
         raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
     try:
-        parts = read_parts(path)
+        read = _read(path)
     except SceneError as exc:
         raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
-    if not any(m is not None for _, m, _ in parts):
-        return [load_mesh(path, default, **kwargs)]
+    parts = _parts(*read)
+    if not any(m is not None for _, m, _ in parts):   # one mesh, from what was read
+        import trimesh
+
+        tm = read[0].to_mesh() if isinstance(read[0], trimesh.Scene) else read[0]
+        kwargs.setdefault("name", path.stem)
+        try:
+            return [Mesh.from_trimesh(tm, material=default, **kwargs)]
+        except SceneError as exc:
+            raise SceneError(f"{path}: {exc}") from None
     stem = kwargs.pop("name", None) or path.stem
     meshes = []
     for tm, mat, double in parts:
@@ -153,16 +161,22 @@ def read_parts(path: Path) -> list[tuple[Any, Material | None, bool]]:
     group, each with the glshade Material its file material maps to (None where the file
     names none: :mod:`glshade.io.filematerials`) and whether that material is double-sided
     (glTF ``doubleSided``)."""
+    return _parts(*_read(path))
+
+
+def _parts(tm, materials: dict[str, Material], double: set[str]
+           ) -> list[tuple[Any, Material | None, bool]]:
     import trimesh
 
-    tm, materials, double = _read(path)
     pieces = [tm] if isinstance(tm, trimesh.Trimesh) else \
         [p for p in tm.dump(concatenate=False) if isinstance(p, trimesh.Trimesh) and len(p.faces)]
     parts: list[tuple[Any, Material | None, bool]] = []
     for part in pieces:
         name = getattr(getattr(part.visual, "material", None), "name", None)
-        named = isinstance(name, str)
-        parts.append((part, materials.get(name) if named else None, named and name in double))
+        if isinstance(name, str):
+            parts.append((part, materials.get(name), name in double))
+        else:
+            parts.append((part, None, False))
     return parts
 
 
@@ -177,12 +191,18 @@ def _read(path: Path):
         check_gltf(data, path.name) if ext == "gltf" else None
     if problem:
         raise SceneError(problem)
+    if ext in ("gltf", "glb"):   # materials found by index, named or not
+        from glshade.io.filematerials import gltf_tagged
+
+        tagged = gltf_tagged(data, ext)
+    else:
+        tagged = data
     try:
         # no force="mesh": trimesh 4.5+ routes that through a Scene and drops file normals;
         # images embedded in a GLB are decoded by trimesh: PIL refuses those over the texture
         # budget on their header (a decompression bomb), and glshade decodes its own copy
         with _pixel_budget():
-            tm: Any = trimesh.load(io.BytesIO(data), file_type=ext, process=False,
+            tm: Any = trimesh.load(io.BytesIO(tagged), file_type=ext, process=False,
                                    resolver=resolver)  # type: ignore[arg-type]  # duck-typed
     except Exception as exc:  # trimesh raises many types; name the file and the cause
         if resolver.refused:   # a buffer it needed was refused: that is the reason
@@ -195,7 +215,7 @@ def _read(path: Path):
         raise SceneError(f"{path.name}: contains no triangles")
     if isinstance(tm, trimesh.Trimesh):   # a Scene's parts come without the file's normals
         tm.metadata["file_normals"] = file_has_normals(data, ext)
-    for line in resolver.refused:
+    for line in dict.fromkeys(resolver.refused):   # trimesh may ask twice: warn once
         warn_at_caller(line, MeshWarning)
     double: set[str] = set()
     if ext in ("gltf", "glb"):
@@ -203,7 +223,7 @@ def _read(path: Path):
 
         double = gltf_double_sided(gltf_document(data, ext))
     materials, used = _file_materials(path.name, ext, data, resolver)
-    unused = [name for name in resolver.images if name not in used]
+    unused = [name for name in dict.fromkeys(resolver.images) if name not in used]
     if unused:
         warn_at_caller(f"{path.name}: refers to {', '.join(unused)}; not read (no material "
                        "map uses it)", MeshWarning)
@@ -265,16 +285,35 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
 
     used: set[str] = set()
     if ext in ("gltf", "glb"):
+        from urllib.parse import unquote
+
+        from glshade.io.filetextures import gltf_image_uri
+
         doc = gltf_document(data, ext)
         out = gltf_materials(doc)
         binary = glb_binary(data) if ext == "glb" else None
-        for mname, refs in gltf_texture_refs(doc).items():
+        refs, notes = gltf_texture_refs(doc)
+        decoded: dict[tuple, Any] = {}   # one Texture per image and sampling
+        for line in notes:
+            warn_at_caller(f"{name}: {line}", MeshWarning)
+        if notes:   # a map that cannot be drawn was named: no second line about its image
+            used.update(resolver.images)
+        for mname, fields in refs.items():
             maps = {}
-            for field, (index, colorspace, wrap, filt) in refs.items():
+            for field, (index, colorspace, wrap, filt) in fields.items():
+                uri = gltf_image_uri(doc, index)
+                if uri is not None:   # read or refused below: either way, not "unused"
+                    used.update((uri, unquote(uri)))
+                key = (index, colorspace, wrap, filt)
+                if key in decoded:    # the same image again (a metal's specular_map)
+                    if decoded[key] is not None:
+                        maps[field] = decoded[key]
+                    continue
+                decoded[key] = None
                 try:
                     blob, ref = gltf_image_bytes(doc, index, binary, resolver.read_file)
-                    used.add(ref)
-                    maps[field] = decode_texture(blob, ref, colorspace, wrap=wrap, filter=filt)
+                    maps[field] = decoded[key] = decode_texture(blob, ref, colorspace,
+                                                                wrap=wrap, filter=filt)
                 except SceneError as exc:
                     warn_at_caller(f"{name}: material {mname!r}: {field} not drawn ({exc})",
                                    MeshWarning)
@@ -282,18 +321,25 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                 out[mname] = _with_maps(out[mname], maps)
         return out, used
     out = {}
+    mtl_files = []
     for ref, blob in list(resolver.blobs.items()):
         if ref.lower().endswith(".mtl"):
+            mtl_files.append(ref)
             text = blob.decode("utf-8", "replace")
             found, notes = parse_mtl(text, ref)
-            for mname, names in mtl_maps(text).items():
+            for mname, statements in mtl_maps(text).items():
                 maps = {}
-                for field, image in names.items():
-                    used.add(image)
+                for field, statement in statements.items():
+                    used.update((statement.file, statement.text))
+                    if statement.ignored:
+                        notes.append(f"{ref}: material {mname!r}: {field} options "
+                                     f"{statement.ignored} ignored (glshade does not scale, "
+                                     "offset or adjust texture maps)")
                     try:
                         colorspace = "linear" if field == "normal_map" else "srgb"
-                        maps[field] = decode_texture(resolver.read_file(image), image,
-                                                     colorspace)
+                        maps[field] = decode_texture(resolver.read_file(statement.file),
+                                                     statement.file, colorspace,
+                                                     wrap=statement.wrap)
                     except SceneError as exc:
                         notes.append(f"{ref}: material {mname!r}: {field} not drawn ({exc})")
                 if mname in found and maps:
@@ -301,7 +347,27 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
             out.update(found)
             for line in notes:
                 warn_at_caller(f"{name}: {line}", MeshWarning)
+    if mtl_files:
+        _warn_unknown_usemtl(name, data, out, mtl_files)
     return out, used
+
+
+_USEMTL = re.compile(rb"^[ \t]*usemtl[ \t]+([^\r\n#]*?)[ \t]*\r?$", re.M)
+
+
+def _warn_unknown_usemtl(name: str, data: bytes, materials: dict, mtl_files: list[str]
+                         ) -> None:
+    """One MeshWarning per ``usemtl`` of the OBJ ``data`` that names no material of the MTL
+    files it read (those faces are drawn with the default material)."""
+    from glshade.model.validate import did_you_mean
+
+    names = dict.fromkeys(m.decode("utf-8", "replace") for m in _USEMTL.findall(data))
+    for missing in [n for n in names if n and n not in materials]:
+        defined = ", ".join(map(repr, materials)) or "none"
+        warn_at_caller(f"{name}: usemtl {missing!r}: no such material in "
+                       f"{', '.join(mtl_files)} (it defines {defined})"
+                       f"{did_you_mean(missing, materials)}; drawn with the default material",
+                       MeshWarning)
 
 
 def _with_maps(material: Material, maps: dict[str, Any]) -> Material:

@@ -2,6 +2,14 @@
 
 Smooth primitives carry exact analytic vertex normals; ``cube`` and ``plane`` have one normal
 per face (vertices are not shared between faces).
+
+Texture coordinates (``Mesh.uvs``, v = 0 at an image's bottom row): ``plane`` spans [0, 1]^2
+over the square; each ``cube`` face spans [0, 1]^2, upright seen from outside (+z up on the
+side faces); ``uv_sphere`` is longitude (u, from +x towards +y) by latitude (v = 0 at the
+south pole); ``torus`` is the angle around the z axis (u) by the angle around the tube (v,
+0 on the outer equator).  The sphere's and torus's seam vertices are duplicated, one copy per
+side (positions and analytic normals unchanged, so untextured images are too); ``icosphere``
+has none.
 """
 from __future__ import annotations
 
@@ -68,7 +76,13 @@ def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
     tm = _creation().uv_sphere(radius=radius, count=[rings, segments])
     tm.merge_vertices()
     kwargs.setdefault("name", "uv_sphere")
-    return _smooth(tm.vertices, tm.faces, tm.vertices / radius, material, **kwargs)
+    p = np.asarray(tm.vertices, dtype=np.float64)
+    faces = np.asarray(tm.faces)
+    u = _turns(p[:, 1], p[:, 0])
+    v = np.arccos(np.clip(-p[:, 2] / radius, -1.0, 1.0)) / np.pi
+    pole = np.hypot(p[:, 0], p[:, 1]) <= 1e-9 * radius
+    index, faces, uvs = _seam_split(faces, u, v, pole)
+    return _smooth(p[index], faces, p[index] / radius, material, uvs=uvs, **kwargs)
 
 
 def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections: int = 48,
@@ -102,7 +116,10 @@ def torus(major_radius: float = 1.0, minor_radius: float = 0.35, major_sections:
     ring *= major_radius / np.linalg.norm(ring, axis=1, keepdims=True)
     normals = (p - ring) / minor_radius
     kwargs.setdefault("name", "torus")
-    return _smooth(p, tm.faces, normals, material, **kwargs)
+    u = _turns(p[:, 1], p[:, 0])
+    v = _turns(p[:, 2], np.linalg.norm(p[:, :2], axis=1) - major_radius)
+    index, faces, uvs = _seam_split(np.asarray(tm.faces), u, v, np.zeros(len(p), bool))
+    return _smooth(p[index], faces, normals[index], material, uvs=uvs, **kwargs)
 
 
 def cube(size: float = 1.0, material: Material | None = None, **kwargs) -> Mesh:
@@ -154,8 +171,9 @@ def plane(size: float = 2.0, divisions: int = 1, material: Material | None = Non
     faces = np.concatenate([np.stack([a, a + 1, a + divisions + 2], 1),
                             np.stack([a, a + divisions + 2, a + divisions + 1], 1)])
     normals = np.tile([0.0, 0.0, 1.0], (len(pos), 1))
+    uvs = (pos[:, :2] + size / 2) / size
     return Mesh(pos, faces, normals=normals, material=material or Material(),
-                name=kwargs.pop("name", "plane"), **kwargs)
+                name=kwargs.pop("name", "plane"), uvs=uvs, **kwargs)
 
 
 def _smooth(positions, faces, normals, material, **kwargs) -> Mesh:
@@ -169,4 +187,62 @@ def _faceted(tm, material, **kwargs) -> Mesh:
     p = np.asarray(tm.vertices, dtype=np.float64)[tm.faces].reshape(-1, 3)
     faces = np.arange(len(p)).reshape(-1, 3)
     normals = np.repeat(np.asarray(tm.face_normals, dtype=np.float64), 3, axis=0)
-    return Mesh(p, faces, normals=normals, material=material or Material(), **kwargs)
+    return Mesh(p, faces, normals=normals, material=material or Material(),
+                uvs=_box_uvs(p, normals), **kwargs)
+
+
+def _box_uvs(p: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """(N, 2) texture coordinates of an axis-aligned box's unshared corners ``p`` with face
+    ``normals``: each face spans [0, 1]^2, v up (+z on side faces, +y on top and bottom), u
+    to the right seen from outside (u axis = up x normal)."""
+    n = np.rint(normals)
+    up = np.where(np.abs(n[:, 2:3]) > 0.5, [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])
+    right = np.cross(up, n)
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    centre, extent = (lo + hi) / 2, np.where(hi > lo, hi - lo, 1.0)
+    q = p - centre
+    u = np.einsum("ij,ij->i", q, right) / (np.abs(right) @ extent) + 0.5
+    v = np.einsum("ij,ij->i", q, up) / (np.abs(up) @ extent) + 0.5
+    return np.stack([u, v], axis=1)
+
+
+def _turns(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """atan2(y, x) in turns, [0, 1) (a value within 1e-9 of a full turn is 0)."""
+    t = np.mod(np.arctan2(y, x) / (2 * np.pi), 1.0)
+    return np.where(t > 1.0 - 1e-9, 0.0, t)
+
+
+def _seam_split(faces: np.ndarray, u: np.ndarray, v: np.ndarray, pole: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(source vertex of each new vertex (M,), re-indexed faces (F, 3), uvs (M, 2)) of a
+    periodic (u, v) in [0, 1) per vertex: a face that spans a seam (its corners more than
+    half a turn apart) takes u + 1 (v + 1) at the corners on the low side; a ``pole`` corner
+    takes the mean u of the face's other corners.  Vertices whose corners all agree keep
+    their index; the others are duplicated after them, one copy per distinct (u, v)."""
+    cu, cv = u[faces].copy(), v[faces].copy()
+    for c in (cu, cv):
+        wraps = (c.max(axis=1) - c.min(axis=1)) > 0.5
+        c[wraps] = np.where(c[wraps] < 0.5, c[wraps] + 1.0, c[wraps])
+    at_pole = pole[faces]
+    if at_pole.any():
+        others = np.where(at_pole, np.nan, cu)
+        mean = np.nanmean(np.where(at_pole.all(axis=1, keepdims=True), 0.0, others), axis=1)
+        cu = np.where(at_pole, mean[:, None], cu)
+    corners = np.stack([faces.ravel(), np.rint(cu.ravel() * 2 ** 20),
+                        np.rint(cv.ravel() * 2 ** 20)], axis=1)
+    keys, first, inverse = np.unique(corners, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    vertex = keys[:, 0].astype(np.int64)
+    # the first key of each source vertex keeps its index; the others are appended
+    order = np.lexsort((first, vertex))
+    is_first = np.ones(len(keys), bool)
+    is_first[order[1:]] = vertex[order[1:]] != vertex[order[:-1]]
+    new_index = np.empty(len(keys), np.int64)
+    new_index[is_first] = vertex[is_first]
+    extra = np.flatnonzero(~is_first)
+    new_index[extra] = len(u) + np.arange(len(extra))
+    source = np.concatenate([np.arange(len(u)), vertex[extra]])
+    uvs = np.zeros((len(source), 2))
+    uvs[new_index, 0] = cu.ravel()[first]
+    uvs[new_index, 1] = cv.ravel()[first]
+    return source, new_index[inverse].reshape(faces.shape), uvs

@@ -54,8 +54,9 @@ def _meshes(value: Mesh | Iterable[Mesh], field: str) -> tuple[Mesh, ...]:
         if m.material.maps and m.uvs is None:
             raise SceneError(f"{field}[{i}].uvs: {m.name!r} has a material with "
                              f"{', '.join(m.material.maps)}, which needs texture coordinates; "
-                             "pass Mesh(uvs=(N, 2) array), load a file that has them, or "
-                             "drop the maps")
+                             "pass Mesh(uvs=(N, 2) array), use a primitive that has them "
+                             "(plane, cube, uv_sphere, torus; icosphere has none), load a "
+                             "file that has them, or drop the maps")
     return meshes
 
 

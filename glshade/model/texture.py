@@ -10,11 +10,13 @@ uploaded as they are, so both backends sample the same levels.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import PurePath
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from glshade.model import textureimage
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
 
@@ -24,7 +26,7 @@ Filter = Literal["nearest", "bilinear", "trilinear"]
 COLOR_SPACES: tuple[ColorSpace, ...] = ("srgb", "linear")
 WRAPS: tuple[Wrap, ...] = ("repeat", "clamp", "mirror")
 FILTERS: tuple[Filter, ...] = ("nearest", "bilinear", "trilinear")
-MAX_TEXTURE_SIDE = 8192   # llvmpipe's GL_MAX_TEXTURE_SIZE is 16384; 8192 keeps uploads sane
+MAX_TEXTURE_SIDE = textureimage.MAX_TEXTURE_SIDE   # texels per side, at most
 
 
 def srgb_decode(c: np.ndarray) -> np.ndarray:
@@ -40,28 +42,50 @@ def srgb_encode(c: np.ndarray) -> np.ndarray:
 
 
 def _image(value: ArrayLike, field: str) -> np.ndarray:
-    """(H, W, 3|4) uint8 or float32, read-only; SceneError naming ``field`` otherwise."""
+    """(H, W, 3|4) uint8, uint16 or float32 texels; SceneError naming ``field`` otherwise."""
     arr = np.asarray(value)
     if arr.ndim == 2:
         arr = np.repeat(arr[..., None], 3, axis=2)
     if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4) or 0 in arr.shape[:2]:
+        hint = "; to read an image file use Texture.from_file(path)" \
+            if isinstance(value, (str, PurePath)) else ""
         raise SceneError(f"{field}: expected an (H, W, 3) or (H, W, 4) image, got shape "
-                         f"{arr.shape}")
+                         f"{arr.shape}{hint}")
     if arr.shape[2] == 1:
         arr = np.repeat(arr, 3, axis=2)
     if max(arr.shape[:2]) > MAX_TEXTURE_SIDE:
         raise SceneError(f"{field}: {arr.shape[1]}x{arr.shape[0]} texels exceeds the "
                          f"{MAX_TEXTURE_SIDE} texel side limit; downscale the image")
-    if arr.dtype == np.uint8:
-        out = np.ascontiguousarray(arr)
-    elif arr.dtype.kind in "fiu" and arr.dtype != np.bool_:
-        out = np.ascontiguousarray(arr, dtype=np.float32)
-        if not np.all(np.isfinite(out)) or np.any(out < 0):
-            raise SceneError(f"{field}: float texels must be finite and >= 0")
-    else:
-        raise SceneError(f"{field}: expected uint8 or float texels, got dtype {arr.dtype}")
-    out.setflags(write=False)
+    if arr.dtype in (np.uint8, np.uint16):
+        return np.ascontiguousarray(arr)
+    if arr.dtype.kind in "iu":
+        raise SceneError(f"{field}: integer texels must be uint8 (0..255) or uint16 "
+                         f"(0..65535), got dtype {arr.dtype}; convert the array (e.g. "
+                         "image.astype(np.uint8)), or pass float linear values")
+    if arr.dtype.kind != "f":
+        raise SceneError(f"{field}: expected uint8, uint16 or float texels, got dtype "
+                         f"{arr.dtype}")
+    out = np.ascontiguousarray(arr, dtype=np.float32)
+    if not np.all(np.isfinite(out)) or np.any(out < 0):
+        raise SceneError(f"{field}: float texels must be finite and >= 0")
     return out
+
+
+def _sixteen_bit(image: np.ndarray, colorspace: str) -> np.ndarray:
+    """float32 linear values of uint16 texels: /65535, decoded from sRGB where ``colorspace``
+    is "srgb" (alpha is never decoded)."""
+    x = image.astype(np.float64) / 65535.0
+    if colorspace == "srgb":
+        x[..., :3] = srgb_decode(x[..., :3])
+    return np.ascontiguousarray(x, dtype=np.float32)
+
+
+def _option(value: object, field: str, allowed: tuple[str, ...]) -> str:
+    """``value`` lower-cased if it is a string (options are case-insensitive), checked
+    against ``allowed`` (SceneError naming ``field``, with a did-you-mean)."""
+    if isinstance(value, str) and value.lower() in allowed:
+        return value.lower()
+    return str(v.choice(value, field, allowed))   # raises: not one of them
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -74,11 +98,15 @@ class Texture:
     ----------
     image : (H, W, 3) or (H, W, 4) array_like
         Row 0 = the image's top row (as decoded from a PNG); v = 0 samples the bottom row.
-        uint8 texels are 8-bit (decoded from sRGB with ``colorspace="srgb"``); any other
-        numeric dtype is stored as float32 linear values (>= 0, no decode).  A 2-D array is
-        grey.  Alpha is stored but unused (glshade draws opaque surfaces).
+        uint8 texels are 8-bit (decoded from sRGB with ``colorspace="srgb"``); uint16 texels
+        are scaled by 1/65535 (and decoded from sRGB with ``colorspace="srgb"``) and stored
+        as float32 linear values (``colorspace`` becomes "linear"); float texels are linear
+        values (>= 0, no decode); other integer dtypes are refused.  A 2-D array is grey.
+        Alpha is stored but unused (glshade draws opaque surfaces).  To read a PNG / JPEG
+        file use :meth:`from_file`.
     colorspace : {"srgb", "linear"}
-        How uint8 texels encode values: "srgb" for colour maps (diffuse, specular,
+        (``colorspace``, ``wrap`` and ``filter`` are case-insensitive.)  How uint8
+        texels encode values: "srgb" for colour maps (diffuse, specular,
         emissive; GL: an SRGB8_ALPHA8 texture, decoded per texel before filtering), "linear"
         for data such as normal maps.  Float images must be "linear".
     wrap : {"repeat", "clamp", "mirror"}
@@ -104,15 +132,47 @@ class Texture:
 
     def __post_init__(self) -> None:
         image = _image(self.image, "image")
-        object.__setattr__(self, "image", image)
-        v.choice(self.colorspace, "colorspace", COLOR_SPACES)
-        v.choice(self.wrap, "wrap", WRAPS)
-        v.choice(self.filter, "filter", FILTERS)
-        if image.dtype != np.uint8 and self.colorspace == "srgb":
+        colorspace = _option(self.colorspace, "colorspace", COLOR_SPACES)
+        object.__setattr__(self, "wrap", _option(self.wrap, "wrap", WRAPS))
+        object.__setattr__(self, "filter", _option(self.filter, "filter", FILTERS))
+        if image.dtype == np.uint16:      # 16-bit: kept as float32 linear values
+            image, colorspace = _sixteen_bit(image, colorspace), "linear"
+        elif image.dtype != np.uint8 and colorspace == "srgb":
             raise SceneError("colorspace: float texels are linear values; pass "
-                             "colorspace=\"linear\" (or uint8 texels for sRGB)")
+                             "colorspace=\"linear\" (or uint8 / uint16 texels for sRGB)")
+        image.setflags(write=False)
+        object.__setattr__(self, "image", image)
+        object.__setattr__(self, "colorspace", colorspace)
         if not isinstance(self.name, str):
             raise SceneError(f"name: expected a string, got {self.name!r}")
+
+    @classmethod
+    def from_file(cls, path: str | PurePath, colorspace: ColorSpace = "srgb",
+                  wrap: Wrap = "repeat", filter: Filter = "bilinear") -> Texture:
+        """The texture in a PNG or JPEG file, decoded as mesh files' maps are (8-bit, 16-bit,
+        grey, grey + alpha and palette PNGs; at most ``MAX_TEXTURE_PIXELS`` texels, checked
+        on the header before decoding).
+
+        Parameters
+        ----------
+        path : str or Path
+            The image file; the texture is named by its file name.
+        colorspace, wrap, filter : str
+            As for :class:`Texture` ("srgb" for colour maps, "linear" for normal maps).
+
+        Returns
+        -------
+        Texture
+            uint8 texels for an 8-bit file; float32 linear values for a 16-bit one.
+
+        Raises
+        ------
+        SceneError
+            No such file, not a PNG / JPEG, corrupt, or over the pixel budget: one line
+            naming the file.
+        """
+        return cls(textureimage.read_texels(path), colorspace=colorspace, wrap=wrap,
+                   filter=filter, name=PurePath(path).name)
 
     @property
     def size(self) -> tuple[int, int]:

@@ -136,11 +136,13 @@ def test_gltf_samplers_choose_wrap_and_filter():
     from glshade.io.filetextures import gltf_texture_refs
 
     doc = {"materials": [{"name": "m", "pbrMetallicRoughness": {"baseColorTexture":
-                                                                 {"index": 0}},
+                                                                 {"index": 0},
+                                                                 "metallicFactor": 0},
                           "normalTexture": {"index": 1}}],
            "textures": [{"source": 0, "sampler": 0}, {"source": 1}],
            "samplers": [{"wrapS": 33071, "magFilter": 9728}]}
-    refs = gltf_texture_refs(json.loads(json.dumps(doc)))
+    refs, notes = gltf_texture_refs(json.loads(json.dumps(doc)))
+    assert notes == []
     assert refs == {"m": {"diffuse_map": (0, "srgb", "clamp", "nearest"),
                           "normal_map": (1, "linear", "repeat", "bilinear")}}
 
