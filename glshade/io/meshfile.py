@@ -17,7 +17,8 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
     """Load any format trimesh reads (OBJ, PLY, STL, OFF, GLB, ...) into a :class:`Mesh`.
 
     Files it refers to are read from its own folder only (a ``.gltf``'s buffers, an OBJ's MTL
-    files; nothing outside it, no textures).  Vertices repeated per triangle (STL) are merged,
+    files; nothing outside it).  One Mesh, without the file's materials or texture maps: use
+    :func:`load_meshes` for those.  Vertices repeated per triangle (STL) are merged,
     so normals smooth.
 
     Parameters

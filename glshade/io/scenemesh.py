@@ -2,8 +2,9 @@
 generated primitive), transform, material (presets) and the normals choice.
 
 Mesh files are read as bytes and parsed by trimesh; the files a mesh refers to (its MTL, a
-.gltf's buffers) are read from its own folder only (glshade.io.confined), never textures.  A
-file with materials of its own builds one mesh per material group (docs/assets.md).
+.gltf's buffers, the PNG / JPEG maps its materials name) are read from its own folder only
+(glshade.io.confined).  A file with materials of its own builds one mesh per material group
+(docs/assets.md); a scene file names no texture images itself.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Texture import problems a fresh-user trial found (issue #25): trimesh's unnamed glTF
+"""Texture import problems a fresh-user trial found: trimesh's unnamed glTF
 materials, MTL map options and file names with spaces, and one warning line per problem
 (never a false "no material map uses it", never the same line twice)."""
 import io

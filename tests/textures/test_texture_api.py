@@ -1,4 +1,4 @@
-"""The Python side of textures (issue #25): Texture.from_file, uint16 and other integer texels,
+"""The Python side of textures: Texture.from_file, uint16 and other integer texels,
 case-insensitive options, and the built-in primitives' texture coordinates."""
 import io
 
