@@ -217,8 +217,9 @@ def _seam_split(faces: np.ndarray, u: np.ndarray, v: np.ndarray, pole: np.ndarra
     """(source vertex of each new vertex (M,), re-indexed faces (F, 3), uvs (M, 2)) of a
     periodic (u, v) in [0, 1) per vertex: a face that spans a seam (its corners more than
     half a turn apart) takes u + 1 (v + 1) at the corners on the low side; a ``pole`` corner
-    takes the mean u of the face's other corners.  Vertices whose corners all agree keep
-    their index; the others are duplicated after them, one copy per distinct (u, v)."""
+    takes the mean u of the face's other corners.  Every vertex keeps its index, with its
+    own (u, v) where some corner uses that, else with its first other one (a pole); each
+    further distinct (u, v) of a vertex is a copy after the originals."""
     cu, cv = u[faces].copy(), v[faces].copy()
     for c in (cu, cv):
         wraps = (c.max(axis=1) - c.min(axis=1)) > 0.5
@@ -228,21 +229,28 @@ def _seam_split(faces: np.ndarray, u: np.ndarray, v: np.ndarray, pole: np.ndarra
         others = np.where(at_pole, np.nan, cu)
         mean = np.nanmean(np.where(at_pole.all(axis=1, keepdims=True), 0.0, others), axis=1)
         cu = np.where(at_pole, mean[:, None], cu)
-    corners = np.stack([faces.ravel(), np.rint(cu.ravel() * 2 ** 20),
-                        np.rint(cv.ravel() * 2 ** 20)], axis=1)
-    keys, first, inverse = np.unique(corners, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
+    n = len(u)
+    uvs = np.stack([u, v], axis=1)
+    differs = (cu != u[faces]) | (cv != v[faces])      # corners that need another (u, v)
+    if not differs.any():
+        return np.arange(n), faces, uvs
+    keys = np.stack([faces[differs], np.rint(cu[differs] * 2 ** 20),
+                     np.rint(cv[differs] * 2 ** 20)], axis=1)
+    keys, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     vertex = keys[:, 0].astype(np.int64)
-    # the first key of each source vertex keeps its index; the others are appended
-    order = np.lexsort((first, vertex))
-    is_first = np.ones(len(keys), bool)
-    is_first[order[1:]] = vertex[order[1:]] != vertex[order[:-1]]
+    plain = np.zeros(n, bool)                          # vertices some corner uses as they are
+    plain[faces[~differs]] = True
+    first_of_vertex = np.ones(len(keys), bool)         # keys are sorted by vertex first
+    first_of_vertex[1:] = vertex[1:] != vertex[:-1]
+    reuse = first_of_vertex & ~plain[vertex]           # e.g. a pole: one copy keeps its index
     new_index = np.empty(len(keys), np.int64)
-    new_index[is_first] = vertex[is_first]
-    extra = np.flatnonzero(~is_first)
-    new_index[extra] = len(u) + np.arange(len(extra))
-    source = np.concatenate([np.arange(len(u)), vertex[extra]])
-    uvs = np.zeros((len(source), 2))
-    uvs[new_index, 0] = cu.ravel()[first]
-    uvs[new_index, 1] = cv.ravel()[first]
-    return source, new_index[inverse].reshape(faces.shape), uvs
+    new_index[reuse] = vertex[reuse]
+    extra = np.flatnonzero(~reuse)
+    new_index[extra] = n + np.arange(len(extra))
+    source = np.concatenate([np.arange(n), vertex[extra]])
+    uvs = np.concatenate([uvs, np.zeros((len(extra), 2))])
+    uvs[new_index] = np.stack([cu[differs][first], cv[differs][first]], axis=1)
+    new_faces = faces.copy()
+    new_faces[differs] = new_index[inverse.reshape(-1)]
+    return source, new_faces, uvs
+
