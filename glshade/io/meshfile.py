@@ -359,10 +359,15 @@ _USEMTL = re.compile(rb"^[ \t]*usemtl[ \t]+([^\r\n#]*?)[ \t]*\r?$", re.M)
 def _warn_unknown_usemtl(name: str, data: bytes, materials: dict, mtl_files: list[str]
                          ) -> None:
     """One MeshWarning per ``usemtl`` of the OBJ ``data`` that names no material of the MTL
-    files it read (those faces are drawn with the default material)."""
+    files it read, or one when it has materials and no ``usemtl`` at all (those faces are
+    drawn with the default material)."""
     from glshade.model.validate import did_you_mean
 
     names = dict.fromkeys(m.decode("utf-8", "replace") for m in _USEMTL.findall(data))
+    if not names and materials:
+        warn_at_caller(f"{name}: {', '.join(mtl_files)} defines "
+                       f"{', '.join(map(repr, materials))} but no usemtl line uses it; drawn "
+                       "with the default material", MeshWarning)
     for missing in [n for n in names if n and n not in materials]:
         defined = ", ".join(map(repr, materials)) or "none"
         warn_at_caller(f"{name}: usemtl {missing!r}: no such material in "

@@ -189,6 +189,16 @@ def test_usemtl_naming_no_mtl_material_warns(tmp_path):
     assert mesh.material.diffuse_map is None
 
 
+def test_an_mtl_that_no_usemtl_uses_warns(tmp_path):
+    path = obj_with(tmp_path, "newmtl tex\nKd 1 0 0\nmap_Kd t.png\n")
+    path.write_text(QUAD_OBJ.replace("usemtl tex\n", ""))
+    with pytest.warns(gs.MeshWarning) as record:
+        [mesh] = load_meshes(path)
+    lines = messages(record)
+    assert len(lines) == 1 and "m.mtl defines 'tex' but no usemtl line uses it" in lines[0]
+    assert mesh.material.diffuse_map is None
+
+
 def test_an_unknown_mtl_statement_warns_with_did_you_mean(tmp_path):
     path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kdd t.png\n")
     with pytest.warns(gs.MeshWarning) as record:
