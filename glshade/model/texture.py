@@ -111,8 +111,8 @@ class Texture:
         for data such as normal maps.  Float images must be "linear".
     wrap : {"repeat", "clamp", "mirror"}
         Coordinates outside [0, 1]: GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT.
-    filter : {"nearest", "bilinear", "trilinear"}
-        GL_NEAREST, GL_LINEAR, or GL_LINEAR_MIPMAP_LINEAR over :meth:`levels` (magnification
+    filter : {"bilinear", "nearest", "trilinear"}
+        (Default "bilinear".)  GL_NEAREST, GL_LINEAR, or GL_LINEAR_MIPMAP_LINEAR over :meth:`levels` (magnification
         is GL_LINEAR for both "bilinear" and "trilinear").
     name : str
         Names the texture in messages (a file name, when loaded).
