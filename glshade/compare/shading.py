@@ -162,7 +162,7 @@ def _heat_caption(levels: str, top, over_1, over_5) -> list[str]:
 
 def _ref_caption(sh: str, ms, top, at_1, levels: str = "linear") -> list[str]:
     return [f"{sh.capitalize()}, NumPy reference, {ms} ms",
-            f"vs GL: max {top} {levels} levels, {at_1} px at 1"]
+            f"vs GL: interior max {top} {levels}, {at_1} px at 1"]
 
 
 def _gl_ref_caption(top, mismatches) -> list[str]:
@@ -197,8 +197,7 @@ def cells(c: Comparison, srgb: bool = False) -> list[list[Cell]]:
         rep = c.vs_reference[sh]
         ref_row.append(Cell(f"reference {sh}", quantize(c.references[sh].color, srgb),
                             _ref_caption(sh, f"{c.ms['reference ' + sh]:.0f}",
-                                         max(rep.interior.max, rep.silhouette.max),
-                                         rep.interior.at_1 + rep.silhouette.at_1, rep.levels),
+                                         rep.interior.max, rep.interior.at_1, rep.levels),
                             room=ROOM[f"reference {sh}"]))
     reps = list(c.vs_reference.values())
     err = np.maximum.reduce([r.error for r in reps])

@@ -76,3 +76,16 @@ def test_wrap_breaks_at_spaces_and_inside_a_word_too_long():
     assert len(lines) > 1 and " ".join(lines) == "Gouraud, GL (per-vertex lighting)"
     parts = wrap("x" * 60, 40)
     assert "".join(parts) == "x" * 60 and len(parts) > 1
+
+
+def test_reference_captions_give_the_console_lines_numbers(comparisons):
+    """The panel's 'vs GL' caption and `compare`'s printed GL-vs-reference line give the same
+    figures: the interior max and the interior pixels at 1 level."""
+    c = comparisons[96]
+    ref_cells = {cell.name: cell for cell in compare.cells(c, True)[1]}
+    for sh, rep in c.vs_reference.items():
+        caption = " ".join(ref_cells[f"reference {sh}"].lines)
+        line = compare.reference_line(sh, rep, 0.0)
+        assert f"interior max {rep.interior.max} " in caption, caption
+        assert f"{rep.interior.at_1} px at 1" in caption and \
+            f"{rep.interior.at_1} px at 1 level" in line, (caption, line)
