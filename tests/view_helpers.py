@@ -146,15 +146,17 @@ def scene_from_state(scene, st):
     for mesh, gid, m in zip(scene.meshes, st["geometries"], st["materials"], strict=True):
         mat = gs.Material(emissive=m["ke"], ambient=m["ka"], diffuse=m["kd"], specular=m["ks"],
                           shininess=m["ns"], roughness=m["roughness"], ior=m["ior"],
-                          fresnel=m["fresnel"])
+                          fresnel=m["fresnel"], **mesh.material.maps)
+        uvs = mesh.uvs
         if gid.startswith("ico_"):
             _, radius, level = gid.split("_")
             g = gs.icosphere(int(level), radius=float(radius))
             positions, faces, normals, colors = g.positions, g.faces, g.normals, None
+            uvs = None
         else:
             positions, faces, normals, colors = mesh.positions, mesh.faces, mesh.normals, \
                 mesh.colors
-        meshes.append(gs.Mesh(positions, faces, normals, colors=colors, material=mat,
+        meshes.append(gs.Mesh(positions, faces, normals, colors=colors, uvs=uvs, material=mat,
                               model_matrix=mesh.model_matrix, name=mesh.name,
                               two_sided=mesh.two_sided))
     lights = []

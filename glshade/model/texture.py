@@ -112,8 +112,8 @@ class Texture:
     wrap : {"repeat", "clamp", "mirror"}
         Coordinates outside [0, 1]: GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT.
     filter : {"bilinear", "nearest", "trilinear"}
-        (Default "bilinear".)  GL_NEAREST, GL_LINEAR, or GL_LINEAR_MIPMAP_LINEAR over :meth:`levels` (magnification
-        is GL_LINEAR for both "bilinear" and "trilinear").
+        (Default "bilinear".)  GL_NEAREST, GL_LINEAR, or GL_LINEAR_MIPMAP_LINEAR over
+        :meth:`levels` (magnification is GL_LINEAR for both "bilinear" and "trilinear").
     name : str
         Names the texture in messages (a file name, when loaded).
 

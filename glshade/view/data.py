@@ -1,7 +1,9 @@
 """The data a `glshade view` page embeds, built from a glshade Scene.
 
 Everything the page needs goes into one JSON object: mesh data (base64: float64 positions,
-the float32 normals the GL backend uploads, uint32 indices), the GLSL ES 3.00 text of every
+the float32 normals the GL backend uploads, uint32 indices; float32 uvs and UV tangents of
+textured meshes), texture maps (their mip levels as glshade.gl.map_textures uploads them, up
+to :data:`TEXTURE_BUDGET` texel bytes), the GLSL ES 3.00 text of every
 variant a control can reach (made from glshade's own assembled sources by
 :mod:`glshade.view.shaders`, keyed by glshade's own :func:`~glshade.plan.variant.variant_key`
 on real meshes), camera, lights, the ``Lights`` block layout and the heat-map colours of
@@ -16,10 +18,12 @@ from typing import Any
 
 import numpy as np
 
+from glshade.gl.map_textures import MAP_UNITS
 from glshade.model.lights import DirectionalLight, PointLight, SpotLight
 from glshade.model.material import SPECULAR_MODELS
 from glshade.model.primitives import icosphere
 from glshade.model.scene import SHADINGS, Scene
+from glshade.model.uv_tangents import uv_tangents
 from glshade.pixeldiff import heat_rgb
 from glshade.plan.culling import face_culling
 from glshade.plan.lightset import BLOCK_LAYOUT
@@ -31,6 +35,7 @@ FORMAT = "glshade-view/1"
 ICO_LEVELS = tuple(range(6))      # icosphere subdivisions the tessellation control offers
 SLIDER_KS = (0.5, 0.5, 0.5)       # ks the ks slider scales when the material's own is black
 SLIDER_NS = 32.0                  # ns behind the "ns > 0" variants when the material's is 0
+TEXTURE_BUDGET = 32 * 2 ** 20     # texel bytes a page embeds (mip levels included), pre-base64
 
 
 def b64(array, dtype: str) -> str:
@@ -38,15 +43,22 @@ def b64(array, dtype: str) -> str:
     return base64.b64encode(np.ascontiguousarray(array, dtype=dtype).tobytes()).decode("ascii")
 
 
-def geometry(mesh) -> dict:
+def geometry(mesh, textured: bool = False) -> dict:
     """One mesh's buffers as the GL backend uploads them (positions float64: the page
-    subtracts ``origin`` in doubles and rounds once, like glshade.gl.upload)."""
+    subtracts ``origin`` in doubles and rounds once, like glshade.gl.upload).  ``textured``:
+    also its float32 ``uvs`` and, for a normal map, the float32 UV tangent frames of
+    :func:`glshade.model.uv_tangents.uv_tangents` (what glshade.gl.upload uploads)."""
+    uvs = tangents = None
+    if textured:
+        uvs = b64(mesh.uvs, "<f4")
+        if mesh.material.normal_map is not None:
+            tangents = b64(uv_tangents(mesh), "<f4")
     return {
         "positions": b64(mesh.positions, "<f8"), "origin": [float(x) for x in mesh.origin],
         "normals": b64(mesh.normals, "<f4"), "indices": b64(mesh.faces, "<u4"),
         "colors": b64(mesh.colors, "<f8") if mesh.has_vertex_colors else None,
         "vertex_count": int(len(mesh.positions)), "triangle_count": int(len(mesh.faces)),
-        "closed": bool(mesh.is_closed),
+        "closed": bool(mesh.is_closed), "uvs": uvs, "uv_tangents": tangents,
     }
 
 
@@ -145,10 +157,13 @@ def variants(scene: Scene, mesh, shaders: _Shaders) -> dict[str, str]:
     return out
 
 
-def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) -> dict:
-    """The page's record of ``scene.meshes[index]``; adds its geometries to ``geometries``."""
+def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders,
+               textures: dict) -> dict:
+    """The page's record of ``scene.meshes[index]``; adds its geometries to ``geometries``
+    and its maps' textures to ``textures`` (id -> :func:`texture_entry`)."""
     mesh = scene.meshes[index]
-    ico = None if mesh.has_vertex_colors else icosphere_level(mesh)
+    textured = bool(mesh.material.maps)
+    ico = None if mesh.has_vertex_colors or textured else icosphere_level(mesh)
     own, ico_ids = f"mesh{index}", None
     if ico is not None:
         level, radius = ico
@@ -159,28 +174,67 @@ def mesh_entry(scene: Scene, index: int, geometries: dict, shaders: _Shaders) ->
         if level in ICO_LEVELS:
             own = ico_ids[level]
     if own not in geometries:
-        geometries[own] = geometry(mesh)
+        geometries[own] = geometry(mesh, textured)
     matrix = mesh.model_matrix
     assert matrix is not None  # Mesh fills it in (the identity by default)
     return {"name": mesh.name, "model": [float(x) for x in matrix.reshape(-1)],
             "material": material(mesh.material), "geometry": own, "icosphere": ico_ids,
             "ico_level": ico[0] if ico else None, "two_sided": mesh.two_sided,
             "variants": variants(scene, mesh, shaders),
-            "cull_auto": face_culling(scene, mesh, "auto")[0]}
+            "cull_auto": face_culling(scene, mesh, "auto")[0],
+            "maps": {name: texture_id(t, textures) for name, t in mesh.material.maps.items()}}
 
 
-def untextured(scene: Scene) -> Scene:
-    """``scene`` with every material's texture maps removed (the page does not sample
-    textures yet), and one RenderWarning naming the meshes that had them."""
+def texture_entry(texture) -> dict:
+    """One map as glshade.gl.map_textures uploads it: its levels (``Texture.levels()``, all of
+    them for trilinear, else level 0) as RGBA rows bottom-up, base64 uint8 or float32, with
+    the internal format, wrap mode and filter."""
+    levels = texture.levels() if texture.filter == "trilinear" else texture.levels()[:1]
+    if texture.eight_bit:
+        fmt = "SRGB8_ALPHA8" if texture.colorspace == "srgb" else "RGBA8"
+    else:
+        fmt = "RGBA32F"
+    return {"name": texture.name, "format": fmt, "wrap": texture.wrap, "filter": texture.filter,
+            "levels": [{"width": int(lv.shape[1]), "height": int(lv.shape[0]),
+                        "texels": b64(lv[::-1], "u1" if texture.eight_bit else "<f4")}
+                       for lv in levels]}
+
+
+def texture_id(texture, textures: dict) -> str:
+    """The page's id of ``texture`` (a Texture shared by several maps is embedded once)."""
+    for tid, (t, _) in textures.items():
+        if t is texture:
+            return tid
+    tid = f"t{len(textures)}"
+    textures[tid] = (texture, texture_entry(texture))
+    return tid
+
+
+def texture_bytes(scene: Scene) -> int:
+    """Texel bytes the page would embed for ``scene``'s maps (each Texture once, its mip
+    levels included for trilinear), before base64."""
+    seen: dict[int, int] = {}
+    for m in scene.meshes:
+        for t in m.material.maps.values():
+            levels = t.levels() if t.filter == "trilinear" else t.levels()[:1]
+            seen[id(t)] = sum(lv.nbytes for lv in levels)
+    return sum(seen.values())
+
+
+def within_texture_budget(scene: Scene) -> Scene:
+    """``scene`` if its maps' texels fit :data:`TEXTURE_BUDGET`; else ``scene`` with every
+    material's texture maps removed and one RenderWarning naming the meshes that had them."""
     from glshade.model.errors import RenderWarning, warn_at_caller
 
-    textured = [m for m in scene.meshes if m.material.maps]
-    if not textured:
+    total = texture_bytes(scene)
+    if total <= TEXTURE_BUDGET:
         return scene
+    textured = [m for m in scene.meshes if m.material.maps]
     names = ", ".join(repr(m.name) for m in textured[:3]) + \
         (f" and {len(textured) - 3} more" if len(textured) > 3 else "")
-    warn_at_caller(f"view: the browser viewer does not draw texture maps yet; {names} "
-                   "shown untextured (glshade render / compare draw them)", RenderWarning)
+    warn_at_caller(f"view: the texture maps' {total:,} texel bytes are over the page's texture "
+                   f"budget ({TEXTURE_BUDGET:,} bytes); {names} shown untextured (glshade "
+                   "render / compare draw them; downscale the images)", RenderWarning)
     plain = []
     for m in scene.meshes:
         maps: dict[str, Any] = dict.fromkeys(m.material.maps)
@@ -190,11 +244,13 @@ def untextured(scene: Scene) -> Scene:
 
 def page_data(scene: Scene, size: tuple[int, int], title: str = "glshade view") -> dict:
     """The JSON object the page embeds; ``size`` = (width, height) of each panel in pixels.
-    Texture maps are left out (:func:`untextured`)."""
-    scene = untextured(scene)
+    Texture maps over the budget are left out (:func:`within_texture_budget`)."""
+    scene = within_texture_budget(scene)
     geometries: dict[str, dict] = {}
+    textures: dict[str, tuple] = {}
     shaders = _Shaders()
-    meshes = [mesh_entry(scene, i, geometries, shaders) for i in range(len(scene.meshes))]
+    meshes = [mesh_entry(scene, i, geometries, shaders, textures)
+              for i in range(len(scene.meshes))]
     cam = scene.camera
     return {
         "format": FORMAT, "title": title, "glshade_version": __version__,
@@ -207,5 +263,7 @@ def page_data(scene: Scene, size: tuple[int, int], title: str = "glshade view") 
         "lights": [light(x) for x in scene.lights],
         "block_layout": [list(group) for group in BLOCK_LAYOUT],
         "meshes": meshes, "geometries": geometries, "shaders": shaders.sources,
+        "map_units": dict(MAP_UNITS),
+        "textures": {tid: entry for tid, (_, entry) in textures.items()},
         "heat": heat_table(), "ico_levels": list(ICO_LEVELS),
     }

@@ -6,7 +6,8 @@ conversion is mechanical and keeps every line after the header:
 
 * the desktop ``#version N [core]`` line becomes ``#version 300 es`` plus ``precision highp``
   for float and int (both stages must agree on uniform precision, and the lighting twin needs
-  IEEE fp32 in both; WebGL2 guarantees highp in both stages);
+  IEEE fp32 in both; WebGL2 guarantees highp in both stages) and sampler2D (ES defaults it
+  to lowp: the material maps' texels are sampled at full precision, as on desktop GL);
 * an identifier that an ``#if``/``#elif`` tests but nothing ``#define``s (``SHADING_FLAT`` when
   the prelude defines only ``SHADING_PHONG 1``) is 0 in desktop GLSL, as in C, but an error in
   GLSL ES 3.00 (ANGLE: "unexpected token after conditional expression"): each gets an explicit
@@ -21,7 +22,8 @@ import re
 
 from glshade.gl.glsl import program_sources
 
-ES_HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
+ES_HEADER = ("#version 300 es\nprecision highp float;\nprecision highp int;\n"
+             "precision highp sampler2D;\n")
 HEADER_END = "// end of the GLSL ES header added by glshade.view.shaders\n"
 _DIRECTIVE_IF = re.compile(r"^\s*#\s*(?:el)?if\b(.*)$", re.MULTILINE)
 _DEFINE = re.compile(r"^\s*#\s*define\s+([A-Za-z_]\w*)", re.MULTILINE)

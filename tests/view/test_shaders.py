@@ -70,8 +70,9 @@ def test_conversion_defines_untested_names_zero_and_keeps_every_line():
     assert "#define SHADING_FLAT 0\n" in es and "#define SHADING_GOURAUD 0\n" in es
     assert "#define SHADING_PHONG 0" not in es          # the prelude defines it
     assert untested_defines("#if A\n#elif defined(B) || C > 1\n#endif\n#define C 2\n") == ["A"]
-    assert es.count("\n") == desktop.count("\n") + 3 + es.split("// end of the")[0].count(
-        "#define")
+    # the header's lines replace the #version line; then the #define lines and the end marker
+    assert es.count("\n") == desktop.count("\n") + ES_HEADER.count("\n") + es.split(
+        "// end of the")[0].count("#define")
 
 
 @pytest.mark.parametrize("bad", ["double x = 1.0;", "dvec3 v;", "gl_FragColor = vec4(1);",

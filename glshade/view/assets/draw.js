@@ -21,7 +21,7 @@ function compile(type, src, what) {
   if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) fail(`compiling ${what} failed:\n${gl.getShaderInfoLog(s)}`);
   return s;
 }
-const ATTRIBS = ["in_position", "in_normal", "in_centroid", "in_color"];
+const ATTRIBS = ["in_position", "in_normal", "in_centroid", "in_color", "in_uv", "in_uv_tangent"];
 function link(vs, fs, what) {
   const p = gl.createProgram();
   gl.attachShader(p, compile(gl.VERTEX_SHADER, vs, what + " (vertex)"));
@@ -43,6 +43,11 @@ function program(id) {      // compiled on first use, like gl.programs.ProgramCa
     if (block !== gl.INVALID_INDEX) gl.uniformBlockBinding(p, block, LIGHTS_BINDING);
     const loc = {};
     UNIFORMS.forEach((n) => { loc[n] = gl.getUniformLocation(p, n); });
+    gl.useProgram(p);       // map samplers on gl.map_textures.MAP_UNITS, as gl.programs sets them
+    for (const [name, unit] of Object.entries(MAP_UNITS)) {
+      const s = gl.getUniformLocation(p, `u_${name}`);
+      if (s !== null) gl.uniform1i(s, unit);
+    }
     programs[id] = { p, loc, block };
   }
   return programs[id];
@@ -61,21 +66,24 @@ function geometry(id) {
   const vao = gl.createVertexArray(); gl.bindVertexArray(vao);
   attrib(0, local32); attrib(1, nrm);
   if (col) attrib(3, new Float32Array(col));
+  const uv = g.uvs ? f32(g.uvs) : null;
+  if (uv) attrib(4, uv, 2);
+  if (g.uv_tangents) attrib(5, f32(g.uv_tangents), 4);
   const ib = gl.createBuffer(); gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ib);
   gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, idx, gl.STATIC_DRAW);
   gl.bindVertexArray(null);
-  geoCache[id] = { g, pos, local, idx, vao, col, count: idx.length, flatVao: null, wire: null };
+  geoCache[id] = { g, pos, local, idx, vao, col, uv, count: idx.length, flatVao: null, wire: null };
   return geoCache[id];
 }
-function attrib(loc, data) {
+function attrib(loc, data, size = 3) {
   const b = gl.createBuffer(); gl.bindBuffer(gl.ARRAY_BUFFER, b);
   gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
-  gl.enableVertexAttribArray(loc); gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
+  gl.enableVertexAttribArray(loc); gl.vertexAttribPointer(loc, size, gl.FLOAT, false, 0, 0);
 }
-function flatVao(geo) {     // gl/upload.py flat buffers: corners, face normal, face centroid
+function flatVao(geo) {     // gl/upload.py flat buffers: corners, face normal, face centroid (corner uvs)
   if (geo.flatVao) return geo.flatVao;
   const F = geo.idx.length / 3, P = new Float32Array(9 * F), N = new Float32Array(9 * F), C = new Float32Array(9 * F);
-  const K = geo.col ? new Float32Array(9 * F) : null;
+  const K = geo.col ? new Float32Array(9 * F) : null, T = geo.uv ? new Float32Array(6 * F) : null;
   for (let f = 0; f < F; f++) {
     const i0 = geo.idx[3 * f], i1 = geo.idx[3 * f + 1], i2 = geo.idx[3 * f + 2];
     const p = (i) => [geo.pos[3 * i], geo.pos[3 * i + 1], geo.pos[3 * i + 2]];
@@ -90,11 +98,13 @@ function flatVao(geo) {     // gl/upload.py flat buffers: corners, face normal, 
       const j = 9 * f + 3 * c;
       for (let k = 0; k < 3; k++) { P[j + k] = geo.local[3 * vi + k]; N[j + k] = fn[k]; C[j + k] = ctr[k]; }
       if (K) for (let k = 0; k < 3; k++) K[j + k] = (geo.col[3 * i0 + k] + geo.col[3 * i1 + k] + geo.col[3 * i2 + k]) / 3;
+      if (T) for (let k = 0; k < 2; k++) T[6 * f + 2 * c + k] = geo.uv[2 * vi + k];
     });
   }
   const vao = gl.createVertexArray(); gl.bindVertexArray(vao);
   attrib(0, P); attrib(1, N); attrib(2, C);
   if (K) attrib(3, K);
+  if (T) attrib(4, T, 2);
   gl.bindVertexArray(null);
   geo.flatVao = { vao, count: 3 * F };
   return geo.flatVao;
@@ -122,6 +132,37 @@ const wireProg = link(
   "void main() { gl_Position = u_mvp * vec4(in_position, 1.0); }\n",
   "#version 300 es\nprecision highp float;\nuniform vec4 u_color;\nout vec4 f_color;\n" +
   "void main() { f_color = u_color; }\n", "wireframe overlay");
+
+// material maps like gl.map_textures.MapTextures: one texture per embedded map, uploaded on
+// first use with the levels glshade computed (rows already bottom-up), its wrap and filter
+const MAP_UNITS = DATA.map_units;   // gl.map_textures.MAP_UNITS
+const floatLinear = !!gl.getExtension("OES_texture_float_linear");
+const texCache = {};
+function mapTexture(id) {
+  if (texCache[id]) return texCache[id];
+  const t = DATA.textures[id];
+  const fmt = { SRGB8_ALPHA8: [gl.SRGB8_ALPHA8, gl.UNSIGNED_BYTE], RGBA8: [gl.RGBA8, gl.UNSIGNED_BYTE],
+                RGBA32F: [gl.RGBA32F, gl.FLOAT] }[t.format];
+  if (t.format === "RGBA32F" && t.filter !== "nearest" && !floatLinear)
+    fail(`texture '${t.name}' is float (RGBA32F) with ${t.filter} filtering, which needs the WebGL2 extension OES_texture_float_linear; this browser lacks it (use 8-bit texels, or filter "nearest")`);
+  const tex = gl.createTexture();
+  gl.activeTexture(gl.TEXTURE0); gl.bindTexture(gl.TEXTURE_2D, tex);
+  gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4); gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+  t.levels.forEach((lv, k) => {
+    const b = bytes(lv.texels), data = fmt[1] === gl.FLOAT ? new Float32Array(b.buffer) : b;
+    gl.texImage2D(gl.TEXTURE_2D, k, fmt[0], lv.width, lv.height, 0, gl.RGBA, fmt[1], data);
+  });
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_BASE_LEVEL, 0);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAX_LEVEL, t.levels.length - 1);
+  const nearest = t.filter === "nearest";
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, nearest ? gl.NEAREST : t.levels.length > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, nearest ? gl.NEAREST : gl.LINEAR);
+  const wrap = { repeat: gl.REPEAT, clamp: gl.CLAMP_TO_EDGE, mirror: gl.MIRRORED_REPEAT }[t.wrap];
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap); gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+  gl.bindTexture(gl.TEXTURE_2D, null);
+  texCache[id] = tex;
+  return tex;
+}
 
 function target(internal, format, type) {   // colour texture + 24-bit depth, like gl.target.RenderTarget
   const tex = gl.createTexture(); gl.bindTexture(gl.TEXTURE_2D, tex);
@@ -221,6 +262,11 @@ function drawPanel(shading, draws) {      // gl.renderer's draw: clear, depth <,
     const prog = program(d.sid);
     gl.useProgram(prog.p);
     setUniforms(prog, d.u);
+    for (const [name, tid] of Object.entries(d.mesh.maps || {})) {
+      const tex = mapTexture(tid);     // (an upload binds unit 0)
+      gl.activeTexture(gl.TEXTURE0 + MAP_UNITS[name]); gl.bindTexture(gl.TEXTURE_2D, tex);
+    }
+    gl.activeTexture(gl.TEXTURE0);
     if (prog.block !== gl.INVALID_INDEX) {
       gl.bindBuffer(gl.UNIFORM_BUFFER, lightUbo);
       gl.bufferData(gl.UNIFORM_BUFFER, d.block, gl.DYNAMIC_DRAW);
