@@ -162,7 +162,7 @@ def _heat_caption(levels: str, top, over_1, over_5) -> list[str]:
 
 def _ref_caption(sh: str, ms, top, at_1, levels: str = "linear") -> list[str]:
     return [f"{sh.capitalize()}, NumPy reference, {ms} ms",
-            f"vs GL: interior max {top} {levels}, {at_1} px at 1"]
+            f"vs GL: interior max {top} {levels} levels, {at_1} px at 1"]
 
 
 def _gl_ref_caption(top, mismatches) -> list[str]:
