@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 
 from glshade.batch.manifest import ManifestError, load_manifest
 from glshade.cli.main import main
+from glshade.io.schema import printable
 
 TALLY = Tally()
 SCENE = {"meshes": [{"primitive": "icosphere", "subdivisions": 1}]}
@@ -68,7 +69,10 @@ def check(lines: list, capsys) -> str:
             assert found and int(found.group(1)) in existing, e
         assert main(["batch", str(m), "--no-progress"]) == 2
         err = capsys.readouterr().err
-        assert err.startswith("glshade: error: ") and exc.errors[0] in err, err
+        # the CLI escapes what is not printable in each line (schema.printable), so a control
+        # character from the file cannot split a line of the message
+        shown = "\n".join(printable(line) for line in exc.errors[0].split("\n"))
+        assert err.startswith("glshade: error: ") and shown in err, err
         assert sorted(p.name for p in folder.iterdir()) == ["jobs.jsonl", "scene.toml"]
         return "refused"
     if not existing:
