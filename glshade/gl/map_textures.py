@@ -8,16 +8,11 @@ of ``Texture.levels()`` (computed in NumPy, so both backends filter the same lev
 """
 from __future__ import annotations
 
-import weakref
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from glshade.gl.clip_control import gl_function
+from glshade.gl.texture_cache import TextureCache
 from glshade.model.texture import Texture
-
-if TYPE_CHECKING:
-    import moderngl
 
 #: texture unit of each map's sampler (BRDF tables use 0, light lists 1)
 MAP_UNITS = {"diffuse_map": 2, "specular_map": 3, "emissive_map": 4, "normal_map": 5}
@@ -31,23 +26,9 @@ def _bottom_up(level: np.ndarray) -> bytes:
     return np.ascontiguousarray(level[::-1]).tobytes()
 
 
-class MapTextures:
+class MapTextures(TextureCache):
     """moderngl textures of :class:`Texture` objects in one context (freed on the next lookup
-    after their Texture is gone)."""
-
-    def __init__(self, ctx):
-        self._ctx = ctx
-        self._textures: dict[int, tuple[weakref.ref, moderngl.Texture]] = {}
-
-    def get(self, texture: Texture):
-        """The moderngl texture of ``texture``, with its wrap mode and filter set."""
-        for tid in [k for k, (ref, _) in self._textures.items() if ref() is None]:
-            self._textures.pop(tid)[1].release()
-        entry = self._textures.get(id(texture))
-        if entry is None or entry[0]() is not texture:
-            entry = (weakref.ref(texture), self._upload(texture))
-            self._textures[id(texture)] = entry
-        return entry[1]
+    after their Texture is gone); ``get(texture)`` gives one with its wrap mode and filter."""
 
     def _upload(self, texture: Texture):
         ctx = self._ctx
@@ -74,12 +55,3 @@ class MapTextures:
     def bound(self, material) -> tuple[tuple[int, object], ...]:
         """(unit, moderngl texture) of each map ``material`` has, to bind before its draw."""
         return tuple((MAP_UNITS[name], self.get(t)) for name, t in material.maps.items())
-
-    @property
-    def object_count(self) -> int:
-        return len(self._textures)
-
-    def release(self) -> None:
-        for _, texture in self._textures.values():
-            texture.release()
-        self._textures.clear()
