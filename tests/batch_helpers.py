@@ -45,12 +45,20 @@ def glshade_env() -> dict:
     return env
 
 
+def _terminal_signals() -> None:
+    """In the child before exec: SIGINT as a shell in a terminal leaves it (default), whatever
+    the test process's own disposition is (a child inherits SIG_IGN; Python then installs no
+    KeyboardInterrupt handler and a Ctrl-C test's batch would run to the end)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_batch(manifest: Path, *args) -> subprocess.Popen:
-    """``python -m glshade batch MANIFEST ARGS`` in its own session (process group)."""
+    """``python -m glshade batch MANIFEST ARGS`` in its own session (process group), with
+    SIGINT at its default as in a terminal (:func:`_terminal_signals`)."""
     return subprocess.Popen([sys.executable, "-m", "glshade", "batch", str(manifest),
                              "--no-progress", *map(str, args)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=glshade_env(),
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_terminal_signals)
 
 
 def run_batch(manifest: Path, *args, timeout=120) -> subprocess.CompletedProcess:
