@@ -224,10 +224,17 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
     each, or on the cluster at ``scheduler`` -- which must answer within
     ``CONNECT_TIMEOUT_S``, have a worker within ``WORKER_WAIT_S``, and pass
     :func:`check_cluster` -- else ClusterError (exit 2) before any job is sent.  Returns 0
-    (Dask retries lost tasks itself)."""
+    (Dask retries lost tasks itself).
+
+    Ctrl-C: the jobs in flight finish and are collected, the cluster is closed, and the
+    outputs of jobs sent whose results did not come back are checked on disk (``replan``):
+    with a LocalCluster the summary's done count is the outputs written.  The workers of a
+    cluster given with --scheduler may still finish a cancelled task after that; its output
+    verifies on the next run and is skipped."""
     distributed = _distributed()
     cluster = local_cluster(distributed, workers) if scheduler is None else None
     client = _client(distributed, cluster if cluster is not None else scheduler, scheduler)
+    closables = [client] if cluster is None else [client, cluster]
     try:
         if cluster is not None:
             ignore_sigint_on_workers(client)
@@ -235,11 +242,27 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
         else:
             check_cluster(client, scheduler, jobs)
         window = PER_WORKER * max(len(client.scheduler_info()["workers"]), workers)
-        _dask_loop(client, distributed, iter(jobs), window, config, collect)
-    finally:
-        _close(client)
-        if cluster is not None:
-            _close(cluster)
+    except BaseException:
+        for closable in closables:
+            _close(closable)
+        raise
+    sent: dict = {}  # line -> job: sent to the cluster, result not collected
+    # from the first job sent until the cluster is closed, Ctrl-C and SIGTERM are counted
+    # (a second one during the shutdown must not cut it short: a half-closed LocalCluster
+    # hangs the next close)
+    with _Interrupts() as interrupts:
+        try:
+            _dask_loop(client, distributed, iter(jobs), window, config, collect, sent,
+                       interrupts)
+        finally:
+            for closable in closables:  # a LocalCluster's workers end: nothing more is written
+                _close(closable)
+            if interrupts.count:
+                # a job whose output was written but whose result did not come back (a
+                # second Ctrl-C) is done: the summary counts what is on disk
+                replan(list(sent.values()), collect)
+    if interrupts.count:
+        raise KeyboardInterrupt
     return 0
 
 
@@ -361,7 +384,12 @@ def _memory_problems(worker: dict, available, jobs) -> list[str]:
             "threads (--nthreads), or render that line smaller"]
 
 
-def _dask_loop(client, distributed, queue, window: int, config, collect) -> None:
+def _dask_loop(client, distributed, queue, window: int, config, collect, sent: dict,
+               interrupts: _Interrupts) -> None:
+    """Keep ``window`` jobs of ``queue`` in flight on ``client`` and collect each result;
+    ``sent`` maps the line of each job sent and not yet collected to the job.  Once
+    ``interrupts`` counts a Ctrl-C or SIGTERM it stops sending, lets the jobs in flight
+    finish (:func:`_finish_in_flight`) and returns."""
     by_key, completed = {}, distributed.as_completed()
 
     def submit(job, alone: bool = False) -> None:
@@ -369,53 +397,84 @@ def _dask_loop(client, distributed, queue, window: int, config, collect) -> None
         future = client.submit(task, job, config, pure=False,
                                key=f"glshade-{kind}-{job.line}-{job.hash[:12]}")
         by_key[future.key] = (future, job, alone)
+        sent[job.line] = job
         completed.add(future)
+
+    def collected(result: JobResult) -> None:
+        sent.pop(result.line, None)
+        collect(result)
+
+    def finished(future, resubmit: bool) -> None:
+        _, job, alone = by_key.pop(future.key)
+        try:
+            result = future.result()
+        except distributed.KilledWorker:  # it was on workers that died: run it alone
+            if not alone and resubmit:
+                submit(job, alone=True)
+            elif alone:
+                _give_up(job, "Dask: the workers running it alone died too", collected)
+        except Exception as exc:  # the job is lost, not the run
+            _give_up(job, f"Dask: {type(exc).__name__}: {exc}", collected)
+        else:
+            collected(result)
 
     for job in islice(queue, window):
         submit(job)
-    try:
-        for future in completed:
-            # the entry stays until its result is collected: a Ctrl-C while the result is
-            # fetched leaves it to _finish_in_flight, so the summary misses no output
-            _, job, alone = by_key[future.key]
-            try:
-                result = future.result()
-            except distributed.KilledWorker:  # it was on workers that died: run it alone
-                del by_key[future.key]
-                if not alone:
-                    submit(job, alone=True)
-                    continue
-                _give_up(job, "Dask: the workers running it alone died too", collect)
-            except Exception as exc:  # the job is lost, not the run
-                del by_key[future.key]
-                _give_up(job, f"Dask: {type(exc).__name__}: {exc}", collect)
-            else:
-                del by_key[future.key]
-                collect(result)
-            nxt = next(queue, None)
+    while by_key and not interrupts.count:
+        for future in _ready(completed):
+            finished(future, resubmit=True)
+            nxt = None if interrupts.count else next(queue, None)
             if nxt is not None:
                 submit(nxt)
-    except KeyboardInterrupt:   # as the local engine: the jobs in flight finish first
-        _finish_in_flight(distributed, by_key, collect)
-        raise
+    if interrupts.count:
+        _finish_in_flight(client, by_key, completed, interrupts, finished)
 
 
-def _finish_in_flight(distributed, by_key: dict, collect) -> None:
+def _ready(completed, poll_s: float = 0.05) -> list:
+    """The futures of ``completed`` (a distributed ``as_completed``) that have finished:
+    waits up to ``poll_s`` for one, so that an interrupt is seen within that time."""
+    with completed.thread_condition:  # held while checking: no notification is missed
+        if not completed.has_ready():
+            completed.thread_condition.wait(timeout=poll_s)
+    return completed.next_batch(block=False)
+
+
+def _finish_in_flight(client, by_key: dict, completed, interrupts, finished) -> None:
     """After Ctrl-C: wait for the tasks in flight (at most PER_WORKER per worker) and collect
-    the results that come back, so the summary counts every output written.  A second
-    Ctrl-C stops waiting; the tasks left are cancelled (their outputs, if any get written,
-    verify on the next run and are skipped)."""
-    futures = [entry[0] for entry in by_key.values()]
-    # distributed's sync() raises UnboundLocalError when the interrupt cancelled the call it
-    # waits on: that too only ends the wait (what was written verifies on the next run)
-    try:
-        distributed.wait(futures)
-    except (KeyboardInterrupt, UnboundLocalError):
-        pass
-    for future, _, _ in list(by_key.values()):
-        if future.status == "finished":
-            try:
-                collect(future.result())
-            except (KeyboardInterrupt, UnboundLocalError):
-                break
-    distributed.default_client().cancel([f for f in futures if f.status != "finished"])
+    their results, so the summary counts every output written; jobs that need running
+    again alone are left to the next run.  A second Ctrl-C stops waiting and cancels the
+    tasks left (:func:`run_dask` then checks their outputs on disk)."""
+    while by_key and interrupts.count < 2:
+        for future in _ready(completed):
+            finished(future, resubmit=False)
+    if by_key:
+        client.cancel([entry[0] for entry in by_key.values()])
+
+
+class _Interrupts:
+    """While the Dask loop and the cluster's shutdown run (in the main thread), SIGINT and
+    SIGTERM are counted instead of raising KeyboardInterrupt wherever the main thread is:
+    raised inside one of distributed's blocking calls, the interrupt loses the result being
+    fetched, distributed's ``sync`` logs a NameError from its cancel callback or raises
+    UnboundLocalError, and a close it cuts short hangs.  The loop checks ``count``
+    between calls; :func:`run_dask` raises KeyboardInterrupt once the cluster is closed.
+    Outside the main thread (no handler can be set there) nothing changes and ``count``
+    stays 0."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.count = 0
+        self._previous: dict = {}
+
+    def _handler(self, signum, frame) -> None:
+        self.count += 1
+
+    def __enter__(self) -> _Interrupts:
+        if threading.current_thread() is threading.main_thread():
+            self._previous = {s: signal.signal(s, self._handler) for s in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)

@@ -50,15 +50,20 @@ def test_dask_local_cluster_of_two_workers_end_to_end(tmp_path):
     assert all(batch_store.verify(j) for j in load_manifest(m))
 
 
-def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_path):
+@pytest.mark.parametrize("presses", [1, 2], ids=["ctrl-c", "ctrl-c-twice"])
+def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_path, presses):
     """Ctrl-C (SIGINT to the whole process group, as a terminal sends it) stops a Dask batch
     as it stops the local engine: exit 130, the summary's "interrupted:" line and nothing on
-    stderr (Dask's processes used to print 7 tracebacks), a summary
-    whose done count is the outputs on disk, and a resume that renders exactly the rest."""
+    stderr (Dask's processes used to print 7 tracebacks; distributed's sync() a NameError
+    when the interrupt landed inside it), a summary whose done count is the outputs on
+    disk, and a resume that renders exactly the rest.  Pressed twice, the batch stops
+    waiting for the jobs in flight: those whose outputs were written before the cluster
+    closed are still counted (checked on disk), so the count stays exact."""
     _require_dask()
     import os
     import re
     import signal
+    import time
 
     from batch_helpers import check_outputs, start_batch, wait_for_sidecars, wait_session_gone
 
@@ -70,7 +75,9 @@ def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_pat
     proc = start_batch(m, "--engine", "dask", "--workers", "2")
     try:
         assert wait_for_sidecars(out, 3, proc, timeout=120) < n
-        os.killpg(proc.pid, signal.SIGINT)
+        for press in range(presses):
+            time.sleep(0.02 * press)  # the second press while the jobs in flight finish
+            os.killpg(proc.pid, signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=90)
         wait_session_gone(proc.pid)
     finally:
@@ -81,7 +88,8 @@ def test_ctrl_c_of_a_dask_batch_is_one_line_and_resumes_the_missing_jobs(tmp_pat
     done, skipped, failed = (int(x) for x in re.search(
         r"(\d+) done, (\d+) skipped, (\d+) failed", stdout).groups())
     on_disk = check_outputs(jobs, out)
-    assert (skipped, failed) == (0, 0) and done == on_disk["verified"] == on_disk["images"]
+    assert (skipped, failed) == (0, 0), stdout
+    assert done == on_disk["verified"] == on_disk["images"], (stdout, on_disk)
     assert 3 <= done < n
     again = run_batch(m, workers=2, engine="dask", progress=False)
     assert (again.done, again.skipped, again.failed) == (n - done, done, 0), again.text()
