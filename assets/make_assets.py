@@ -68,6 +68,20 @@ def main() -> None:
                                            header="glshade assets/make_assets.py: (2,3) torus knot")
     (HERE / "knot.obj").write_text(text)
     print(f"knot.obj: {len(positions)} vertices, {len(faces)} faces")
+    checker().save(HERE / "checker.png", optimize=False, compress_level=9)
+    print("checker.png: 128x64 texels, 16x8 squares")
+
+
+def checker():
+    """A 128x64 sRGB checkerboard of 16x8 squares (cream and terracotta, a thin dark line
+    where squares meet): 2:1 like an equirectangular map, so it wraps a uv_sphere once."""
+    from PIL import Image
+
+    v, u = np.indices((64, 128))
+    odd = ((u // 8) + (v // 8)) % 2
+    rgb = np.where(odd[..., None], (196, 92, 58), (238, 226, 196)).astype(np.uint8)
+    rgb[(u % 8 == 0) | (v % 8 == 0)] = (60, 48, 40)
+    return Image.fromarray(rgb, "RGB")
 
 
 if __name__ == "__main__":

@@ -334,9 +334,11 @@ def _client(distributed, target, scheduler):
 
 def check_cluster(client, scheduler: str, jobs) -> None:
     """ClusterError unless the cluster has a worker and every worker has glshade (this
-    version), every mesh file of ``jobs`` (same path, same bytes) and, for each of its
-    threads, the memory for a frame of the largest job."""
+    version), every file ``jobs`` read (:func:`glshade.batch.meshcache.files_read`: mesh
+    files, the files they refer to, textures and BRDF files; same path, same bytes) and, for
+    each of its threads, the memory for a frame of the largest job."""
     from glshade.batch import probe
+    from glshade.batch.meshcache import files_read
     from glshade.version import __version__
 
     try:
@@ -345,9 +347,7 @@ def check_cluster(client, scheduler: str, jobs) -> None:
         raise ClusterError(f"--scheduler {scheduler}: the scheduler has no workers after "
                            f"{WORKER_WAIT_S:.0f} s; start some with `dask worker {scheduler} "
                            "--nthreads 1`") from None
-    files = sorted({(str(Path(j.base) / m["file"]), digest) for j in jobs
-                    for m, digest in zip(j.scene.get("meshes", []), j.mesh_files, strict=True)
-                    if digest})
+    files = sorted({f for j in jobs for f in files_read(j.scene, Path(j.base), j.mesh_files)})
     probe.by_value()
     answers = client.run(probe.check_worker, __version__, files, on_error="return")
     memory = client.run(probe.available_memory, on_error="return")

@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from glshade.batch.jobwarnings import CATEGORIES
-from glshade.batch.meshcache import MeshCache, canonical, mesh_digests
+from glshade.batch.meshcache import MeshCache, canonical, material_digests, mesh_digests
 from glshade.batch.studiojob import is_mesh_file, studio_build, studio_data
 from glshade.io.scenefile import (
     DuplicateKeyError,
@@ -66,7 +66,9 @@ class Job:
 
     line: 1-based manifest line.  output: absolute image path.  scene: the merged scene data
     (parsed TOML / JSON).  base: absolute folder that mesh paths resolve against.
-    mesh_files: SHA-256 per mesh (None for primitives).  size: (width, height) in pixels.
+    mesh_files: SHA-256 per mesh (None for primitives).  material_files: (absolute path,
+    SHA-256) of each texture and BRDF file the scene's material tables name.  size: (width,
+    height) in pixels.
     hash: SHA-256 hex of the resolved job (see :func:`job_hash`).  warnings: the
     ``Category: message`` of each MeshWarning / RenderWarning its scene raised when the
     manifest was checked (its meshes' too, when another line built them first): under
@@ -84,16 +86,20 @@ class Job:
     bits: int
     hash: str
     warnings: tuple[str, ...] = ()
+    material_files: tuple[tuple[str, str], ...] = ()
 
 
 def job_hash(scene: dict, mesh_files: tuple, shading: str, size, srgb: bool, bits: int,
-             suffix: str) -> str:
-    """SHA-256 hex of a resolved job: scene data, mesh file hashes, options, glshade version."""
+             suffix: str, material_files: tuple = ()) -> str:
+    """SHA-256 hex of a resolved job: scene data, mesh file hashes, material (texture and
+    BRDF) file hashes, options, glshade version."""
     from glshade.version import __version__
 
     payload = {"glshade": __version__, "scene": scene, "mesh_files": list(mesh_files),
                "shading": shading, "size": list(size), "srgb": srgb, "bits": bits,
                "format": suffix}
+    if material_files:  # absent, a job hashes as it did before scene files named maps
+        payload["material_files"] = [[os.path.basename(f), d] for f, d in material_files]
     return hashlib.sha256(canonical(payload).encode()).hexdigest()
 
 
@@ -218,10 +224,11 @@ class _Resolver:
                                     f"{label}meshes")
         output = self._output(t, sf.inputs + (self.manifest.resolve(),))
         base = scene_path.parent.resolve()
-        digests = mesh_digests(merged, base)
+        digests, materials = mesh_digests(merged, base), material_digests(merged, base)
         return Job(line=n, output=str(output), scene=merged, base=str(base), mesh_files=digests,
-                   shading=shading, size=size, srgb=srgb, bits=bits,
-                   hash=job_hash(merged, digests, shading, size, srgb, bits, output.suffix))
+                   shading=shading, size=size, srgb=srgb, bits=bits, material_files=materials,
+                   hash=job_hash(merged, digests, shading, size, srgb, bits, output.suffix,
+                                 materials))
 
     def _studio_job(self, n: int, t: Table) -> Job:
         """A line whose scene is a mesh file: the studio of ``glshade render FILE``."""

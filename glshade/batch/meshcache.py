@@ -23,7 +23,12 @@ from pathlib import Path
 from typing import Any
 
 from glshade.io.confined import recording_reads
-from glshade.io.scenemesh import build_mesh, material_from_table
+from glshade.io.scenemesh import (
+    build_mesh,
+    check_map_uvs,
+    material_files,
+    material_from_table,
+)
 from glshade.io.schema import Table
 from glshade.model.mesh import Mesh
 
@@ -108,6 +113,29 @@ def mesh_digests(scene: dict, base: Path) -> tuple:
     return tuple(out)
 
 
+def material_digests(scene: dict, base: Path) -> tuple[tuple[str, str], ...]:
+    """(absolute path, SHA-256 hex) of every texture and BRDF file the material tables of
+    ``scene["meshes"]`` name (:func:`glshade.io.scenemesh.material_files`), sorted, each
+    once; a file that is not there is left out (validation reports it)."""
+    files = {str(f) for item in scene.get("meshes", []) if isinstance(scene, dict)
+             and isinstance(item, dict) for f in material_files(Table(item, ""), Path(base))}
+    return tuple((f, file_digest(f)) for f in sorted(files) if os.path.isfile(f))
+
+
+def files_read(scene: dict, base: Path, mesh_files: tuple) -> list[tuple[str, str]]:
+    """(absolute path, SHA-256 hex of its bytes) of every file a job of ``scene`` reads: its
+    mesh files (``mesh_files``: their :func:`mesh_digests`, None for primitives), the files
+    those refer to (an MTL, buffers, textures) and its material files -- what a worker of
+    another machine must have, byte for byte."""
+    out = []
+    for item, digest in zip(scene.get("meshes", []), mesh_files, strict=True):
+        if digest:
+            path = os.path.abspath(Path(base) / item["file"])
+            out += [(f, file_digest(f)) for f in (path, *referenced_files(path))
+                    if os.path.isfile(f)]
+    return out + list(material_digests(scene, base))
+
+
 class MeshCache:
     """A ``build(table, folder) -> (Mesh, mesh file or None)`` for
     :func:`glshade.io.scenefile.build_scene` that keeps at most ``limit`` geometries and
@@ -152,7 +180,8 @@ class MeshCache:
             if material is not None:
                 # the same read-only arrays, bit for bit, with this material (a new identity)
                 mesh = mesh.with_material(
-                    material_from_table(Table({"material": material}, t.path)))
+                    material_from_table(Table({"material": material}, t.path), base))
+                check_map_uvs(mesh, t)
             dressed = (mesh, path)
             self._put(self._dressed, dressed_key, dressed)
         return dressed

@@ -31,12 +31,12 @@ def check_worker(version: str, files: list) -> list:
             with open(path, "rb") as f:
                 same = hashlib.sha256(f.read()).hexdigest() == digest
         except OSError as exc:
-            problems.append(f"{path}: the scene's mesh file is missing there ({exc.strerror}); "
+            problems.append(f"{path}: a file the scenes read is missing there ({exc.strerror}); "
                             "every worker needs the manifest's files at the same paths (a "
                             "shared file system)")
             continue
         if not same:
-            problems.append(f"{path}: the scene's mesh file differs there from the batch's "
+            problems.append(f"{path}: a file the scenes read differs there from the batch's "
                             "copy (SHA-256); give every worker the same files")
     return problems
 

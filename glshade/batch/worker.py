@@ -22,7 +22,7 @@ from pathlib import Path
 from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
 from glshade.batch.jobwarnings import job_warnings, strict_error
-from glshade.batch.meshcache import MeshCache, mesh_digests
+from glshade.batch.meshcache import MeshCache, material_digests, mesh_digests
 from glshade.model.limits import DEFAULT_MAX_PIXELS, DEFAULT_MAX_TRIANGLES
 from glshade.png import DEFAULT_COMPRESSION
 
@@ -270,8 +270,9 @@ def _frame_dtype(job) -> dict:
 
 def _build(job, state: _State):
     """The job's Scene, meshes from the worker's cache; refuses mesh files (or the files they
-    refer to) that changed since the manifest was read (their fingerprint is part of the job
-    hash).  Built first, so the fingerprint knows what the loader read."""
+    refer to) and material files that changed since the manifest was read (their
+    fingerprints are part of the job hash).  Built first, so the fingerprint knows what the
+    loader read."""
     from glshade.io.scenefile import build_scene
     from glshade.model.errors import SceneError
 
@@ -286,6 +287,10 @@ def _build(job, state: _State):
     if mesh_digests(job.scene, Path(job.base)) != tuple(job.mesh_files):
         raise SceneError("a mesh file changed since the manifest was read; run the batch "
                          "again to render it with the new file")
+    if material_digests(job.scene, Path(job.base)) != tuple(job.material_files):
+        raise SceneError("a texture or BRDF file its materials name changed since the "
+                         "manifest was read; run the batch again to render it with the new "
+                         "file")
     return scene
 
 

@@ -17,7 +17,13 @@ from pathlib import Path
 
 from glshade.io.json_hints import describe_json
 from glshade.io.meshfile import similar_files
-from glshade.io.scenemesh import MATERIAL_KEYS, NORMALS_KEYS, build_mesh, mesh_keys
+from glshade.io.scenemesh import (
+    MATERIAL_KEYS,
+    NORMALS_KEYS,
+    build_mesh,
+    material_files,
+    mesh_keys,
+)
 from glshade.io.schema import FieldError, Table, fail, prefixed, unknown_keys
 from glshade.io.toml_hints import describe
 from glshade.model.camera import DEPTH_MODES, PROJECTIONS, Camera
@@ -49,10 +55,10 @@ class SceneFileError(SceneError):
 class SceneFile:
     """A loaded scene file.
 
-    scene: the validated Scene.  path: the scene file.  inputs: the scene file and every mesh
-    file it read, resolved (commands never write over them).  size: the file's default image
-    (width, height) in pixels, or None.  shading: the file's default shading (one of
-    SHADING_CHOICES, e.g. "adaptive"), or None.
+    scene: the validated Scene.  path: the scene file.  inputs: the scene file and every mesh,
+    texture and BRDF file it read, resolved (commands never write over them).  size: the
+    file's default image (width, height) in pixels, or None.  shading: the file's default
+    shading (one of SHADING_CHOICES, e.g. "adaptive"), or None.
     """
 
     scene: Scene
@@ -76,8 +82,8 @@ def load_scene(path, size=None) -> SceneFile:
     Returns
     -------
     SceneFile
-        The validated ``scene``, the ``path``, the ``inputs`` (scene and mesh files read), the
-        file's default ``size`` and ``shading``.
+        The validated ``scene``, the ``path``, the ``inputs`` (scene, mesh, texture and
+        BRDF files read), the file's default ``size`` and ``shading``.
 
     Raises
     ------
@@ -176,7 +182,8 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
                   background=root.vec3("background", (0.0, 0.0, 0.0), broadcast=True),
                   specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
                   two_sided=root.boolean("two_sided", False))
-    inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None)
+    inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None) + \
+        tuple(f for t in items for f in material_files(t, path.parent))
     return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size,
                      shading=root.choice("shading", SHADING_CHOICES))
 

@@ -4,7 +4,10 @@ generated primitive), transform, material (presets) and the normals choice.
 Mesh files are read as bytes and parsed by trimesh; the files a mesh refers to (its MTL, a
 .gltf's buffers, the PNG / JPEG maps its materials name) are read from its own folder only
 (glshade.io.confined).  A file with materials of its own builds one mesh per material group
-(docs/assets.md); a scene file names no texture images itself.
+(docs/assets.md).  A ``material`` table may name texture images itself (``diffuse_map =
+"wood.png"``, relative to the scene file, like ``brdf``): :func:`material_files` lists the
+files a table's material reads, so that commands never write over them and a batch's job
+hash covers their bytes.
 """
 from __future__ import annotations
 
@@ -29,8 +32,9 @@ from glshade.io.schema import Table, checked, fail, prefixed
 from glshade.model import presets, primitives
 from glshade.model import validate as v
 from glshade.model.errors import SceneError
-from glshade.model.material import FRESNELS, MASKINGS, Material
+from glshade.model.material import FRESNELS, MAP_FIELDS, MASKINGS, Material
 from glshade.model.mesh import Mesh, MeshWarning
+from glshade.model.texture import COLOR_SPACES, FILTERS, WRAPS, Texture
 from glshade.plan.transforms import translation
 
 MESH_FORMATS = ("obj", "ply", "stl", "off", "glb", "gltf")
@@ -39,7 +43,8 @@ NORMALS_KEYS = ("smooth", "crease_angle")      # normals = { smooth = true, crea
 COMMON_KEYS = ("name", "material", "normals", "translate", "rotate", "scale", "matrix")
 MATERIAL_KEYS = ("preset", "color", "emissive", "ambient", "diffuse", "specular", "shininess",
                  "roughness", "ior", "fresnel",   # the last three: Cook-Torrance
-                 "masking", "brdf")               # Cook-Torrance's G; a BRDF file
+                 "masking", "brdf") + MAP_FIELDS  # Cook-Torrance's G; a BRDF file; maps
+MAP_KEYS = ("file", "wrap", "filter", "colorspace")  # diffuse_map = { file = "a.png", ... }
 # the Material fields a brdf replaces (emissive and ambient still apply)
 REPLACED_BY_BRDF = ("diffuse", "specular", "shininess", "roughness", "ior", "fresnel", "masking")
 # primitive -> (function, {parameter: (kind, default, low, high)}); kind "int" or "positive"
@@ -112,8 +117,24 @@ def build_mesh(t: Table, base: Path) -> tuple[Mesh | list[Mesh], Path | None]:
             else:
                 path = None
                 mesh = _primitive(t, kind, material, model, name)
+    check_map_uvs(mesh, t)
     with prefixed(t.path):
         return _with_normals(mesh, normals, crease, t.field("normals")), path
+
+
+def check_map_uvs(mesh: Mesh, t: Table) -> None:
+    """A SceneError naming the first map of mesh table ``t``'s material if ``mesh`` (built
+    with it) has no texture coordinates to sample it with."""
+    if mesh.uvs is not None or not mesh.material.maps or not isinstance(t.raw("material"), dict):
+        return
+    key = next(k for k in MAP_FIELDS if k in t.raw("material"))
+    what = f"primitive {t.raw('primitive')!r}" if t.has("primitive") else \
+        f"{Path(str(t.raw('file'))).name}"
+    raise fail(f"{t.field('material')}.{key}", f"{what} has no texture coordinates to map it "
+                                               "with; use a primitive that has them (plane, "
+                                               "cube, uv_sphere, torus; icosphere has none), a "
+                                               "mesh file with them (OBJ vt, glTF TEXCOORD_0), "
+                                               "or drop the map")
 
 
 def _primitive(t: Table, kind: str, material: Material, model, name) -> Mesh:
@@ -277,6 +298,9 @@ def material_from_table(t: Table, base: Path = Path(".")) -> Material:
         overrides["masking"] = m.choice("masking", MASKINGS)
     if m.has("brdf"):
         overrides["brdf"] = _brdf_file(m, base)
+    for key in MAP_FIELDS:
+        if m.has(key):
+            overrides[key] = _map_file(m, key, base)
     with prefixed(field):
         return presets.preset(name, colour, **overrides) if name else Material(**overrides)
 
@@ -295,13 +319,59 @@ def _no_replaced_keys(m: Table) -> None:
                                  f"{', '.join(REPLACED_BY_BRDF)}); drop {key} or drop brdf")
 
 
+def _map_file(m: Table, key: str, base: Path) -> Texture:
+    """The Texture material key ``key`` names: ``"wood.png"`` or ``{ file = "wood.png", wrap,
+    filter, colorspace }``, the path relative to ``base``; colour maps sRGB and normal maps
+    linear unless ``colorspace`` says otherwise; wrap "repeat", filter "bilinear"."""
+    value = m.raw(key)
+    if isinstance(value, dict):
+        spec = m.table(key, MAP_KEYS)
+        name, field = spec.raw("file"), spec.field("file")
+    elif isinstance(value, str):
+        spec, name, field = Table({}, m.field(key)), value, m.field(key)
+    else:
+        raise fail(m.field(key), f"expected the path of a PNG or JPEG image, or a table "
+                                 f"{{ file, wrap, filter, colorspace }}, got {value!r}")
+    if not isinstance(name, str) or not name:
+        raise fail(field, "expected the path of a PNG or JPEG image (relative to the scene "
+                          f"file), got {name!r}")
+    path = _relative(name, base)
+    if not path.is_file():
+        raise fail(field, f"no such file: {path}{similar_files(path)}")
+    colorspace = spec.choice("colorspace", COLOR_SPACES,
+                             "linear" if key == "normal_map" else "srgb")
+    wrap, filter_ = spec.choice("wrap", WRAPS, "repeat"), spec.choice("filter", FILTERS,
+                                                                       "bilinear")
+    try:
+        return Texture.from_file(path, colorspace=colorspace, wrap=wrap, filter=filter_)
+    except SceneError as exc:
+        raise fail(field, str(exc)) from None
+
+
+def _relative(name: str, base: Path) -> Path:
+    return Path(name) if Path(name).is_absolute() else base / name
+
+
+def material_files(t: Table, base: Path) -> list[Path]:
+    """The files mesh table ``t``'s material reads (its ``brdf`` and maps), resolved against
+    ``base``, in key order; names that are not paths are left to the material's own errors."""
+    material = t.raw("material")
+    if not isinstance(material, dict):
+        return []
+    names = [material.get("brdf")]
+    for key in MAP_FIELDS:
+        value = material.get(key)
+        names.append(value.get("file") if isinstance(value, dict) else value)
+    return [_relative(n, base).resolve() for n in names if isinstance(n, str) and n]
+
+
 def _brdf_file(m: Table, base: Path):
     """The BrdfTable of the file ``m.brdf`` names (a string path, relative to ``base``)."""
     name = m.raw("brdf")
     if not isinstance(name, str) or not name:
         raise fail(m.field("brdf"), f"expected the path of a BRDF file (.binary or .npz), got "
                                     f"{name!r}")
-    path = Path(name) if Path(name).is_absolute() else base / name
+    path = _relative(name, base)
     if not path.is_file():
         raise fail(m.field("brdf"), f"no such file: {path}{similar_files(path)}")
     try:

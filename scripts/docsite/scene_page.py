@@ -59,6 +59,12 @@ FORMAT_KEYS = {
                  "a `preset` kind",
         "brdf": "a BRDF file relative to the scene file: MERL `.binary` or glshade's "
                 "simulated `.npz` (replaces diffuse, specular and the specular model)",
+        **{key: f"a PNG or JPEG relative to the scene file, or `{{ file, wrap, filter, "
+                f"colorspace }}` (wrap `repeat`, filter `bilinear`, colorspace `{space}` by "
+                "default): `gs.Texture.from_file` with those options; the mesh needs texture "
+                "coordinates"
+           for key, space in (("diffuse_map", "srgb"), ("specular_map", "srgb"),
+                              ("emissive_map", "srgb"), ("normal_map", "linear"))},
     },
     "light": {"kind": "`point`, `directional` or `spot`"},
     "manifest": {

@@ -241,7 +241,7 @@ def test_workers_without_glshade_or_without_the_files_are_named(cluster, tmp_pat
     assert re.match(r"  worker tcp://127\.0\.0\.1:\d+ \(name bare\): glshade is not installed "
                     r"there \(ModuleNotFoundError: No module named 'glshade(\.version)?'\)", bare)
     nofiles, = [x for x in lines if "(name nofiles)" in x]
-    assert f"{tmp_path / 'data' / 'tetra.obj'}: the scene's mesh file is missing there" in nofiles
+    assert f"{tmp_path / 'data' / 'tetra.obj'}: a file the scenes read is missing there" in nofiles
     assert not (tmp_path / "out").exists()  # nothing written
 
 

@@ -92,8 +92,8 @@ SCENE_CASES = [
      ": meshes[0].material.diffuse: must be >= 0 in every component, got (-0.1, 0.5, 0.5)"),
     ("material-unknown-key", "s.toml", MESH_OK + 'material = { shinyness = 5 }\n',
      ": meshes[0].material.shinyness: unknown key (did you mean 'shininess'?); allowed: "
-     "ambient, brdf, color, diffuse, emissive, fresnel, ior, masking, preset, roughness, "
-     "shininess, specular"),
+     "ambient, brdf, color, diffuse, diffuse_map, emissive, emissive_map, fresnel, ior, "
+     "masking, normal_map, preset, roughness, shininess, specular, specular_map"),
     ("preset-and-brdf", "s.toml", MESH_OK + 'material = { preset = "gold", brdf = "velvet.npz" }\n',
      ": meshes[0].material: preset and brdf cannot be combined: brdf replaces the diffuse and "
      "specular terms the preset sets, leaving only its ambient; drop preset (set ambient or "
