@@ -24,6 +24,16 @@ def ignore_sigint() -> bool:
     return True
 
 
+def quiet_logs() -> None:
+    """Silence distributed's loggers in this process below CRITICAL: run on every worker of
+    an interrupted batch's LocalCluster just before it closes, where a worker still running
+    a cancelled task would otherwise log (at ERROR, with a traceback) that its heartbeat
+    found the scheduler gone."""
+    import logging
+
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+
+
 def sigint_ignored() -> bool:
     """True when this process ignores SIGINT (its disposition is SIG_IGN)."""
     return signal.getsignal(signal.SIGINT) is signal.SIG_IGN

@@ -255,6 +255,8 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
             _dask_loop(client, distributed, iter(jobs), window, config, collect, sent,
                        interrupts)
         finally:
+            if interrupts.count and cluster is not None:
+                _quiet_workers(client)
             for closable in closables:  # a LocalCluster's workers end: nothing more is written
                 _close(closable)
             if interrupts.count:
@@ -264,6 +266,18 @@ def run_dask(jobs, workers: int, config, collect, replan, scheduler=None) -> int
     if interrupts.count:
         raise KeyboardInterrupt
     return 0
+
+
+def _quiet_workers(client) -> None:
+    """Our LocalCluster's workers, about to be closed after an interrupt, log nothing
+    (:func:`glshade.batch.daskplugin.quiet_logs`); a worker that cannot be reached is
+    left as it is."""
+    from glshade.batch.daskplugin import quiet_logs
+
+    try:
+        client.run(quiet_logs, on_error="ignore")
+    except Exception:  # the shutdown goes on whatever the workers answer
+        pass
 
 
 def _close(closable) -> None:
