@@ -44,12 +44,17 @@ _MAP_DEFAULTS = {"-o": (0.0, 0.0, 0.0), "-s": (1.0, 1.0, 1.0), "-t": (0.0, 0.0, 
 class MtlMap(NamedTuple):
     """One MTL texture statement: the image ``file`` (after the options; it may contain
     spaces), the ``wrap`` its ``-clamp`` option asks for, the options glshade ignores as
-    they were written ("" for none) and the statement's text after its keyword."""
+    they were written ("" for none), the statement's text after its keyword, and the
+    texture-coordinate transform of its ``-s`` and ``-o`` options: (u, v) ``scale`` and
+    ``offset``, a texel looked up at uv * scale + offset (their w, for 3D textures, is
+    ignored)."""
 
     file: str
     wrap: str
     ignored: str
     text: str
+    scale: tuple[float, float] = (1.0, 1.0)
+    offset: tuple[float, float] = (0.0, 0.0)
 
 
 def parse_map_statement(args: list[str]) -> MtlMap:
@@ -57,6 +62,7 @@ def parse_map_statement(args: list[str]) -> MtlMap:
     (``-clamp on`` gives wrap "clamp"; ``-s``, ``-o``, ``-t`` take up to three numbers) then
     the file name, its words joined by single spaces (``map_Kd my checker.png``)."""
     i, wrap, ignored = 0, "repeat", []
+    uv = {"-s": [1.0, 1.0], "-o": [0.0, 0.0]}
     while i < len(args) - 1 and args[i].lower() in _MAP_OPTIONS:
         option, count = args[i].lower(), _MAP_OPTIONS[args[i].lower()]
         values: list[str] = []
@@ -73,11 +79,32 @@ def parse_map_statement(args: list[str]) -> MtlMap:
             j += 1
         if option == "-clamp" and values:
             wrap = "clamp" if values[0].lower() == "on" else "repeat"
+        elif option in uv and values:   # u [v [w]]: v defaults to the default, w is 3D
+            uv[option][:len(values[:2])] = [float(x) for x in values[:2]]
+            if len(values) > 2 and float(values[2]) != _MAP_DEFAULTS[option][2]:
+                ignored.append(f"{args[i]} w {values[2]}")
         elif values and not (option in _MAP_DEFAULTS and
                              _is_default(values, _MAP_DEFAULTS[option])):
             ignored.append(" ".join([args[i], *values]))
         i = j
-    return MtlMap(" ".join(args[i:]), wrap, " ".join(ignored), " ".join(args))
+    return MtlMap(" ".join(args[i:]), wrap, " ".join(ignored), " ".join(args),
+                  (uv["-s"][0], uv["-s"][1]), (uv["-o"][0], uv["-o"][1]))
+
+
+def uv_transform(statements: dict[str, MtlMap]) -> tuple[tuple | None, str]:
+    """The (scale, offset) the maps ``statements`` of one MTL material give its texture
+    coordinates: None for the identity; also None, with a note, when the maps ask for
+    different ones (one set of texture coordinates serves every map of a material)."""
+    found = {field: (m.scale, m.offset) for field, m in statements.items()}
+    kinds = set(found.values())
+    if len(kinds) > 1:
+        said = ", ".join(f"{field} -s {' '.join(f'{x:g}' for x in sc)} -o "
+                         f"{' '.join(f'{x:g}' for x in of)}" for field, (sc, of) in found.items())
+        return None, (f"its maps ask for different -s / -o ({said}); one set of texture "
+                      "coordinates serves them all, so none is applied")
+    if not kinds or kinds == {((1.0, 1.0), (0.0, 0.0))}:
+        return None, ""
+    return kinds.pop(), ""
 
 
 def _is_default(values: list[str], default: tuple[float, ...]) -> bool:

@@ -151,7 +151,7 @@ def read_trimesh(path: Path):
     error, when the mesh could not be read without it), and unread textures warn once."""
     import trimesh
 
-    tm, _, _ = _read(path)
+    tm, _, _, _ = _read(path)
     if isinstance(tm, trimesh.Scene):
         tm = tm.to_mesh()
     return tm
@@ -165,8 +165,13 @@ def read_parts(path: Path) -> list[tuple[Any, Material | None, bool]]:
     return _parts(*_read(path))
 
 
-def _parts(tm, materials: dict[str, Material], double: set[str]
+def _parts(tm, materials: dict[str, Material], double: set[str],
+           transforms: dict[str, tuple] | None = None
            ) -> list[tuple[Any, Material | None, bool]]:
+    """One (trimesh part, its Material or None, double-sided) per material group; the texture
+    coordinates of a group whose MTL maps say ``-s`` / ``-o`` are transformed here (uv *
+    scale + offset, as three.js and Blender apply them), once, in the part just read."""
+    import numpy as np
     import trimesh
 
     pieces = [tm] if isinstance(tm, trimesh.Trimesh) else \
@@ -175,6 +180,10 @@ def _parts(tm, materials: dict[str, Material], double: set[str]
     for part in pieces:
         name = getattr(getattr(part.visual, "material", None), "name", None)
         if isinstance(name, str):
+            uv = getattr(part.visual, "uv", None)
+            if transforms and name in transforms and uv is not None:
+                scale, offset = transforms[name]
+                part.visual.uv = np.asarray(uv, np.float64) * scale + offset  # type: ignore[union-attr]
             parts.append((part, materials.get(name), name in double))
         else:
             parts.append((part, None, False))
@@ -223,12 +232,12 @@ def _read(path: Path):
         from glshade.io.filematerials import gltf_document, gltf_double_sided
 
         double = gltf_double_sided(gltf_document(data, ext))
-    materials, used = _file_materials(path.name, ext, data, resolver)
+    materials, used, transforms = _file_materials(path.name, ext, data, resolver)
     unused = [name for name in dict.fromkeys(resolver.images) if name not in used]
     if unused:
         warn_at_caller(f"{path.name}: refers to {', '.join(unused)}; not read (no material "
                        "map uses it)", MeshWarning)
-    return tm, materials, double
+    return tm, materials, double, transforms
 
 
 def _pixel_budget():
@@ -272,11 +281,18 @@ def file_has_normals(data: bytes, ext: str) -> bool:
 
 
 def _file_materials(name: str, ext: str, data: bytes, resolver
-                    ) -> tuple[dict[str, Material], set[str]]:
+                    ) -> tuple[dict[str, Material], set[str], dict[str, tuple]]:
     """({name: Material} of the MTL files the OBJ read, or of the glTF's materials, with
-    their texture maps; the image references used); notes about what could not be used
-    warn, one line each (a map that cannot be read is left out)."""
-    from glshade.io.filematerials import gltf_document, gltf_materials, mtl_maps, parse_mtl
+    their texture maps; the image references used; {name: (scale, offset)} of the MTL
+    materials whose maps' ``-s`` / ``-o`` transform the texture coordinates); notes about
+    what could not be used warn, one line each (a map that cannot be read is left out)."""
+    from glshade.io.filematerials import (
+        gltf_document,
+        gltf_materials,
+        mtl_maps,
+        parse_mtl,
+        uv_transform,
+    )
     from glshade.io.filetextures import (
         decode_texture,
         glb_binary,
@@ -320,8 +336,9 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                                    MeshWarning)
             if mname in out and maps:
                 out[mname] = _with_maps(out[mname], maps)
-        return out, used
+        return out, used, {}
     out = {}
+    transforms: dict[str, tuple] = {}
     mtl_files = []
     for ref, blob in list(resolver.blobs.items()):
         if ref.lower().endswith(".mtl"):
@@ -334,8 +351,8 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                     used.update((statement.file, statement.text))
                     if statement.ignored:
                         notes.append(f"{ref}: material {mname!r}: {field} options "
-                                     f"{statement.ignored} ignored (glshade does not scale, "
-                                     "offset or adjust texture maps)")
+                                     f"{statement.ignored} ignored (glshade applies only "
+                                     "-clamp, -s and -o)")
                     try:
                         colorspace = "linear" if field == "normal_map" else "srgb"
                         maps[field] = decode_texture(resolver.read_file(statement.file),
@@ -345,12 +362,18 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                         notes.append(f"{ref}: material {mname!r}: {field} not drawn ({exc})")
                 if mname in found and maps:
                     found[mname] = _with_maps(found[mname], maps)
+                    transform, note = uv_transform(
+                        {f: m for f, m in statements.items() if f in maps})
+                    if note:
+                        notes.append(f"{ref}: material {mname!r}: {note}")
+                    if transform is not None:
+                        transforms[mname] = transform
             out.update(found)
             for line in notes:
                 warn_at_caller(f"{name}: {line}", MeshWarning)
     if mtl_files:
         _warn_unknown_usemtl(name, data, out, mtl_files)
-    return out, used
+    return out, used, transforms
 
 
 _USEMTL = re.compile(rb"^[ \t]*usemtl[ \t]+([^\r\n#]*?)[ \t]*\r?$", re.M)

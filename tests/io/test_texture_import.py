@@ -150,17 +150,52 @@ def obj_with(folder, mtl: str, usemtl: str = "tex", images=("t.png",)):
 
 
 def test_mtl_map_options_clamp_and_one_line_for_the_ignored_ones(tmp_path):
-    path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -clamp on -s 2 2 1 t.png\n")
+    path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -clamp on -t 0.1 0 0 -s 2 2 3 t.png\n")
     with pytest.warns(gs.MeshWarning) as record:
         [mesh] = load_meshes(path)
     lines = messages(record)
-    assert len(lines) == 1 and "options -s 2 2 1 ignored" in lines[0], lines
+    assert len(lines) == 1 and "options -t 0.1 0 0 -s w 3 ignored" in lines[0], lines
     texture = mesh.material.diffuse_map
     assert texture is not None and texture.wrap == "clamp" and texture.name == "t.png"
     # default-valued options and -clamp off say nothing
     path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -clamp off -s 1 1 1 -bm 1.0 t.png\n")
     [mesh] = load_meshes(path)
     assert mesh.material.diffuse_map.wrap == "repeat"
+
+
+def test_mtl_scale_and_offset_transform_the_texture_coordinates(tmp_path, recwarn):
+    """``-s u v`` and ``-o u v`` look each texel up at uv * s + o (three.js's repeat and
+    offset, Blender's mapping): the same pixels as an OBJ whose vt are transformed so."""
+    statement = "map_Kd -s 2 0.5 -o 0.25 0.1 0 t.png"
+    [mesh] = load_meshes(obj_with(tmp_path, f"newmtl tex\nKd 1 1 1\n{statement}\n"
+                                            f"map_Ks -o 0.25 0.1 -s 2 0.5 1 t.png\n"))
+    assert not recwarn.list, messages(recwarn.list)
+    by_corner = {tuple(p[:2]): tuple(t) for p, t in zip(mesh.positions.tolist(),
+                                                        mesh.uvs.tolist(), strict=True)}
+    assert by_corner == {tuple(float(x) for x in p[:2]): (u * 2 + 0.25, v * 0.5 + 0.1)
+                         for p, (u, v) in zip(QUAD["vertices"], QUAD_UV, strict=True)}
+    moved = tmp_path / "moved"
+    moved.mkdir()
+    obj = obj_with(moved, "newmtl tex\nKd 1 1 1\nmap_Kd t.png\nmap_Ks t.png\n")
+    vts = "".join(f"vt {u * 2 + 0.25:.17g} {v * 0.5 + 0.1:.17g}\n" for u, v in QUAD_UV)
+    text = obj.read_text()
+    obj.write_text(text[:text.index("vt ")] + vts + text[text.index("usemtl"):])
+    [by_hand] = load_meshes(obj)
+    ours, theirs = render_both(mesh), render_both(by_hand)
+    assert np.array_equal(ours[0].color, theirs[0].color)              # GL
+    assert np.array_equal(ours[1].color, theirs[1].color)              # the reference
+    identity, = load_meshes(obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd t.png\n"))
+    assert not np.array_equal(render_both(identity)[0].color, ours[0].color)
+
+
+def test_maps_that_disagree_on_scale_and_offset_get_neither_and_say_so(tmp_path):
+    path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -s 2 2 t.png\nmap_Ks t.png\n")
+    with pytest.warns(gs.MeshWarning) as record:
+        [mesh] = load_meshes(path)
+    lines = messages(record)
+    assert len(lines) == 1 and "its maps ask for different -s / -o (diffuse_map -s 2 2 -o 0 0, " \
+        "specular_map -s 1 1 -o 0 0)" in lines[0] and "none is applied" in lines[0], lines
+    assert sorted(map(tuple, mesh.uvs.tolist())) == sorted(map(tuple, QUAD_UV))
 
 
 def test_an_mtl_image_name_with_a_space_is_that_file(tmp_path):
