@@ -41,6 +41,10 @@ _MAP_DEFAULTS = {"-o": (0.0, 0.0, 0.0), "-s": (1.0, 1.0, 1.0), "-t": (0.0, 0.0, 
                  "-bm": (1.0,), "-mm": (0.0, 1.0)}
 
 
+#: the largest |value| of an MTL -s / -o applied (texture coordinates stay finite in float32)
+MAX_UV_TRANSFORM = 1e6
+
+
 class MtlMap(NamedTuple):
     """One MTL texture statement: the image ``file`` (after the options; it may contain
     spaces), the ``wrap`` its ``-clamp`` option asks for, the options glshade ignores as
@@ -79,6 +83,9 @@ def parse_map_statement(args: list[str]) -> MtlMap:
             j += 1
         if option == "-clamp" and values:
             wrap = "clamp" if values[0].lower() == "on" else "repeat"
+        elif option in uv and values and not all(abs(float(x)) <= MAX_UV_TRANSFORM
+                                                 for x in values):   # nan, inf, 1e300
+            ignored.append(" ".join([args[i], *values]))
         elif option in uv and values:   # u [v [w]]: v defaults to the default, w is 3D
             uv[option][:len(values[:2])] = [float(x) for x in values[:2]]
             if len(values) > 2 and float(values[2]) != _MAP_DEFAULTS[option][2]:

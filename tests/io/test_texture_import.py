@@ -188,6 +188,16 @@ def test_mtl_scale_and_offset_transform_the_texture_coordinates(tmp_path, recwar
     assert not np.array_equal(render_both(identity)[0].color, ours[0].color)
 
 
+@pytest.mark.parametrize("option", ["-s nan 1", "-o inf", "-s 1e300 1"])
+def test_a_scale_or_offset_that_is_not_a_sane_number_is_ignored_and_named(tmp_path, option):
+    path = obj_with(tmp_path, f"newmtl tex\nKd 1 1 1\nmap_Kd {option} t.png\n")
+    with pytest.warns(gs.MeshWarning) as record:
+        [mesh] = load_meshes(path)
+    lines = messages(record)
+    assert len(lines) == 1 and f"options {option} ignored" in lines[0], lines
+    assert sorted(map(tuple, mesh.uvs.tolist())) == sorted(map(tuple, QUAD_UV))
+
+
 def test_maps_that_disagree_on_scale_and_offset_get_neither_and_say_so(tmp_path):
     path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -s 2 2 t.png\nmap_Ks t.png\n")
     with pytest.warns(gs.MeshWarning) as record:
