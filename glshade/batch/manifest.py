@@ -27,7 +27,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from glshade.batch.jobwarnings import CATEGORIES
-from glshade.batch.meshcache import MeshCache, canonical, material_digests, mesh_digests
+from glshade.batch.meshcache import (
+    MeshCache,
+    canonical,
+    material_digests,
+    mesh_digests,
+    referenced_inputs,
+)
 from glshade.batch.studiojob import is_mesh_file, studio_build, studio_data
 from glshade.io.scenefile import (
     DuplicateKeyError,
@@ -39,6 +45,7 @@ from glshade.io.scenefile import (
 from glshade.io.schema import Table, fail
 from glshade.model.errors import GlshadeError, SceneError
 from glshade.model.limits import DEFAULT_LIMITS, Limits
+from glshade.model.material import MAP_FIELDS
 from glshade.model.scene import SHADING_CHOICES
 from glshade.model.validate import check_size
 
@@ -207,7 +214,7 @@ class _Resolver:
         if is_mesh_file(t.raw("scene")):
             return self._studio_job(n, t)
         data, scene_path, label = self._scene(t.raw("scene"))
-        merged = merge_overrides(data, t)
+        merged = merge_overrides(data, t, self.folder, scene_path.parent)
         shading = t.choice("shading", SHADING_CHOICES, "phong")
         srgb = t.boolean("srgb", self.srgb)
         bits = t.raw("bits", 8)
@@ -222,8 +229,9 @@ class _Resolver:
         size = self.limits.check_size(size or sf.size or (512, 512), field)
         self.limits.check_triangles(sum(m.triangle_count for m in sf.scene.meshes),
                                     f"{label}meshes")
-        output = self._output(t, sf.inputs + (self.manifest.resolve(),))
         base = scene_path.parent.resolve()
+        output = self._output(t, sf.inputs + referenced_inputs(merged, base)
+                              + (self.manifest.resolve(),))
         digests, materials = mesh_digests(merged, base), material_digests(merged, base)
         return Job(line=n, output=str(output), scene=merged, base=str(base), mesh_files=digests,
                    shading=shading, size=size, srgb=srgb, bits=bits, material_files=materials,
@@ -255,7 +263,8 @@ class _Resolver:
         self._job_warnings.extend(entry[1])
         self.limits.check_triangles(sum(m.triangle_count for m in sf.scene.meshes),
                                     f"{rel}: meshes")
-        output = self._output(t, sf.inputs + (self.manifest.resolve(),))
+        output = self._output(t, sf.inputs + referenced_inputs(data, self.folder)
+                              + (self.manifest.resolve(),))
         return Job(line=n, output=str(output), scene=data, base=str(self.folder),
                    mesh_files=digests, shading=shading, size=size, srgb=srgb, bits=bits,
                    hash=job_hash(data, digests, shading, size, srgb, bits, output.suffix))
@@ -285,8 +294,9 @@ class _Resolver:
         resolved = Path(os.path.realpath(path)) if exists or path.is_symlink() else path
         for source in inputs:  # already resolved by build_scene
             if resolved == source or (exists and os.path.samefile(path, source)):
-                raise fail("output", f"{value}: is an input of this job (the manifest, a scene"
-                                     " or a mesh file); choose another name")
+                raise fail("output", f"{value}: is an input of this job (the manifest, a scene,"
+                                     " a mesh file or a file one of them reads); choose "
+                                     "another name")
         return path
 
 
@@ -319,11 +329,15 @@ def _line_size(t: Table):
         raise fail("size", str(exc).removeprefix("size: ")) from None
 
 
-def merge_overrides(scene: dict, t: Table) -> dict:
+def merge_overrides(scene: dict, t: Table, line_folder: Path | None = None,
+                    scene_folder: Path | None = None) -> dict:
     """``scene`` data with the line's overrides applied: ``camera`` keys merged, ``lights`` /
     ``ambient`` / ``background`` replaced, ``material`` set on every mesh.  Only what changes
     is copied; the rest is shared with ``scene`` (so a million jobs of one scene file hold
-    one copy of it), and nothing is ever modified in place."""
+    one copy of it), and nothing is ever modified in place.  The files a line's material
+    names (``brdf``, maps) are relative to ``line_folder`` (the manifest's, like every path
+    of a line): they are rewritten relative to ``scene_folder``, which the scene's paths
+    resolve against."""
     merged = dict(scene)
     if t.has("camera"):
         camera = t.raw("camera")
@@ -336,9 +350,33 @@ def merge_overrides(scene: dict, t: Table) -> dict:
             merged[key] = t.raw(key)
     meshes = merged.get("meshes")
     if t.has("material") and isinstance(meshes, list):
-        merged["meshes"] = [dict(m, material=t.raw("material")) if isinstance(m, dict) else m
+        material = t.raw("material")
+        if line_folder is not None and scene_folder is not None:
+            material = _rebased(material, Path(line_folder), Path(scene_folder))
+        merged["meshes"] = [dict(m, material=material) if isinstance(m, dict) else m
                             for m in meshes]
     return merged
+
+
+def _rebased(material, line_folder: Path, scene_folder: Path):
+    """A line's ``material`` with the relative paths of its brdf and maps (relative to the
+    manifest's folder) made relative to ``scene_folder``; anything else as it is."""
+    if not isinstance(material, dict) or line_folder.resolve() == scene_folder.resolve():
+        return material
+
+    def rebase(name):
+        if not isinstance(name, str) or not name or Path(name).is_absolute():
+            return name
+        return os.path.relpath(line_folder / name, scene_folder)
+
+    out = dict(material)
+    for key in ("brdf", *MAP_FIELDS):
+        value = out.get(key)
+        if isinstance(value, dict) and "file" in value:
+            out[key] = dict(value, file=rebase(value["file"]))
+        elif key in out:
+            out[key] = rebase(value)
+    return out
 
 
 def _blame(message: str, t: Table, label: str) -> str:

@@ -122,6 +122,19 @@ def material_digests(scene: dict, base: Path) -> tuple[tuple[str, str], ...]:
     return tuple((f, file_digest(f)) for f in sorted(files) if os.path.isfile(f))
 
 
+def referenced_inputs(scene: dict, base: Path) -> tuple[Path, ...]:
+    """The files the mesh files of ``scene["meshes"]`` refer to (:func:`referenced_files`:
+    an MTL, buffers, textures), resolved: a job's inputs, whether or not this process's
+    cache built the mesh for this line."""
+    out: list[Path] = []
+    for item in scene.get("meshes", []) if isinstance(scene, dict) else []:
+        rel = item.get("file") if isinstance(item, dict) else None
+        path = Path(base) / rel if isinstance(rel, str) and rel else None
+        if path is not None and path.is_file():
+            out += [Path(r).resolve() for r in referenced_files(path)]
+    return tuple(out)
+
+
 def files_read(scene: dict, base: Path, mesh_files: tuple) -> list[tuple[str, str]]:
     """(absolute path, SHA-256 hex of its bytes) of every file a job of ``scene`` reads: its
     mesh files (``mesh_files``: their :func:`mesh_digests`, None for primitives), the files

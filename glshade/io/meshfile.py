@@ -180,10 +180,11 @@ def _parts(tm, materials: dict[str, Material], double: set[str],
     for part in pieces:
         name = getattr(getattr(part.visual, "material", None), "name", None)
         if isinstance(name, str):
-            uv = getattr(part.visual, "uv", None)
+            visual: Any = part.visual      # a TextureVisuals where it has uv
+            uv = getattr(visual, "uv", None)
             if transforms and name in transforms and uv is not None:
                 scale, offset = transforms[name]
-                part.visual.uv = np.asarray(uv, np.float64) * scale + offset  # type: ignore[union-attr]
+                visual.uv = np.asarray(uv, np.float64) * scale + offset
             parts.append((part, materials.get(name), name in double))
         else:
             parts.append((part, None, False))

@@ -15,6 +15,7 @@ import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 
+from glshade.io.confined import recording_reads
 from glshade.io.json_hints import describe_json
 from glshade.io.meshfile import similar_files
 from glshade.io.scenemesh import (
@@ -56,7 +57,8 @@ class SceneFile:
     """A loaded scene file.
 
     scene: the validated Scene.  path: the scene file.  inputs: the scene file and every mesh,
-    texture and BRDF file it read, resolved (commands never write over them).  size: the
+    texture and BRDF file it read, the files its mesh files refer to (an MTL, buffers,
+    textures) included, resolved (commands never write over them).  size: the
     file's default image (width, height) in pixels, or None.  shading: the file's default
     shading (one of SHADING_CHOICES, e.g. "adaptive"), or None.
     """
@@ -171,9 +173,11 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
     items = root.tables("meshes")
     if not items:
         raise fail("meshes", "the scene has no meshes; add at least one [[meshes]] table")
-    # a mesh file with materials of its own builds one mesh per material group
-    built = [(m, p) for item, p in (build(t, path.parent) for t in items)
-             for m in (item if isinstance(item, list) else [item])]
+    # a mesh file with materials of its own builds one mesh per material group; what its
+    # loader reads besides it (an MTL, buffers, textures) is an input too
+    with recording_reads() as referenced:
+        built = [(m, p) for item, p in (build(t, path.parent) for t in items)
+                 for m in (item if isinstance(item, list) else [item])]
     lights = [_light(t) for t in root.tables("lights")]
     file_size = _size(root)
     camera = scene_camera(root, [m for m, _ in built], size or file_size)
@@ -183,6 +187,7 @@ def build_scene(data, path: Path, build=build_mesh, size=None) -> SceneFile:
                   specular_model=root.choice("specular_model", SPECULAR_MODELS, "phong"),
                   two_sided=root.boolean("two_sided", False))
     inputs = (path.resolve(),) + tuple(p.resolve() for _, p in built if p is not None) + \
+        tuple(p.resolve() for p in referenced) + \
         tuple(f for t in items for f in material_files(t, path.parent))
     return SceneFile(scene=scene, path=path, inputs=inputs, size=file_size,
                      shading=root.choice("shading", SHADING_CHOICES))

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import re
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -301,6 +302,8 @@ def material_from_table(t: Table, base: Path = Path(".")) -> Material:
     for key in MAP_FIELDS:
         if m.has(key):
             overrides[key] = _map_file(m, key, base)
+    if m.has("emissive_map") and not m.has("emissive"):   # the map is what is emitted
+        overrides["emissive"] = (1.0, 1.0, 1.0)
     with prefixed(field):
         return presets.preset(name, colour, **overrides) if name else Material(**overrides)
 
@@ -335,13 +338,16 @@ def _map_file(m: Table, key: str, base: Path) -> Texture:
     if not isinstance(name, str) or not name:
         raise fail(field, "expected the path of a PNG or JPEG image (relative to the scene "
                           f"file), got {name!r}")
-    path = _relative(name, base)
-    if not path.is_file():
-        raise fail(field, f"no such file: {path}{similar_files(path)}")
-    colorspace = spec.choice("colorspace", COLOR_SPACES,
-                             "linear" if key == "normal_map" else "srgb")
-    wrap, filter_ = spec.choice("wrap", WRAPS, "repeat"), spec.choice("filter", FILTERS,
-                                                                       "bilinear")
+    path = _existing_file(name, base, field)
+    options = Table({k: v.lower() if isinstance(v, str) else v for k, v in spec.data.items()},
+                    spec.path)      # as Texture takes them: in any case
+    colorspace = options.choice("colorspace", COLOR_SPACES,
+                                "linear" if key == "normal_map" else "srgb")
+    if key == "normal_map" and colorspace != "linear":
+        raise fail(options.field("colorspace"), "a normal map holds vectors, not colours: it "
+                                                "is read as linear; drop colorspace")
+    wrap = options.choice("wrap", WRAPS, "repeat")
+    filter_ = options.choice("filter", FILTERS, "bilinear")
     try:
         return Texture.from_file(path, colorspace=colorspace, wrap=wrap, filter=filter_)
     except SceneError as exc:
@@ -350,6 +356,20 @@ def _map_file(m: Table, key: str, base: Path) -> Texture:
 
 def _relative(name: str, base: Path) -> Path:
     return Path(name) if Path(name).is_absolute() else base / name
+
+
+def _existing_file(name: str, base: Path, field: str) -> Path:
+    """The file ``name`` (relative to ``base``, or absolute) that a material key names;
+    SceneError naming ``field`` for a URL, a folder or a file that is not there."""
+    if re.match(r"^[A-Za-z][A-Za-z0-9+.-]*://", name):
+        raise fail(field, f"{name}: URLs are not read; download the file and give its path "
+                          "(relative to the scene file)")
+    path = _relative(name, base)
+    if path.is_dir():
+        raise fail(field, f"{path} is a folder; give the path of a file in it")
+    if not path.is_file():
+        raise fail(field, f"no such file: {path}{similar_files(path)}")
+    return path
 
 
 def material_files(t: Table, base: Path) -> list[Path]:
@@ -371,9 +391,7 @@ def _brdf_file(m: Table, base: Path):
     if not isinstance(name, str) or not name:
         raise fail(m.field("brdf"), f"expected the path of a BRDF file (.binary or .npz), got "
                                     f"{name!r}")
-    path = _relative(name, base)
-    if not path.is_file():
-        raise fail(m.field("brdf"), f"no such file: {path}{similar_files(path)}")
+    path = _existing_file(name, base, m.field("brdf"))
     try:
         return load_brdf_table(path)
     except SceneError as exc:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from glshade.io.confined import recording_reads
 from glshade.io.meshfile import load_meshes
 from glshade.io.scenefile import SceneFile, load_scene
 from glshade.io.scenemesh import MESH_FORMATS
@@ -78,8 +79,9 @@ def studio_scene(path, size=None, preset: str | None = None, shininess: float | 
         overrides["shininess"] = v.finite_float(shininess, "--shininess", minimum=0.0)
     chosen = presets.preset(name, **overrides)
     forced = chosen if (preset, shininess) != (None, None) else None
-    meshes = load_meshes(path, forced, default=chosen, file_materials=file_materials,
-                         crease_angle=crease_angle)
+    with recording_reads() as referenced:   # an MTL, buffers, textures: inputs too
+        meshes = load_meshes(path, forced, default=chosen, file_materials=file_materials,
+                             crease_angle=crease_angle)
     if crease_angle is None:   # keep a box a box
         meshes = [m if m.normals_source == "given" else
                   m.replace(normals=None, crease_angle=STUDIO_CREASE_ANGLE) for m in meshes]
@@ -87,7 +89,8 @@ def studio_scene(path, size=None, preset: str | None = None, shininess: float | 
     camera = Camera.fit(meshes, direction=STUDIO_DIRECTION, aspect=aspect)
     scene = Scene(meshes=meshes, camera=camera, lights=studio_lights(camera),
                   ambient=(AMBIENT,) * 3)
-    return SceneFile(scene=scene, path=path, inputs=(path.resolve(),), size=None)
+    return SceneFile(scene=scene, path=path, size=None,
+                     inputs=(path.resolve(),) + tuple(p.resolve() for p in referenced))
 
 
 def studio_lights(camera: Camera) -> list[DirectionalLight]:

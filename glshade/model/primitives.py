@@ -53,7 +53,9 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0, material: Material | N
 
 def uv_sphere(segments: int = 32, rings: int = 16, radius: float = 1.0,
               material: Material | None = None, **kwargs) -> Mesh:
-    """Latitude-longitude sphere with radial unit normals.
+    """Latitude-longitude sphere with radial unit normals, its poles on the z axis (v = 0 at
+    -z, 1 at +z; u from +x towards +y): the default camera, looking down -z, sees it pole-on,
+    so an equirectangular map stands upright after ``rotate = [-90, 0, 0]`` (x by -90 deg).
 
     Parameters
     ----------

@@ -47,6 +47,19 @@ FORMAT_KEYS = {
         "vertex_colors": "`true`: use the file's vertex colours (8-bit ones are sRGB-decoded)",
         "file_materials": "`false`: ignore the file's own materials (OBJ + MTL, glTF)",
         "primitive": "{primitives}",
+        "subdivisions": "`icosphere`: each subdivision splits every triangle in 4 "
+                        "(20 x 4^n triangles)",
+        "radius": "`icosphere`, `uv_sphere`: radius, object units",
+        "segments": "`uv_sphere`: divisions around its polar axis, z (longitude)",
+        "rings": "`uv_sphere`: divisions from pole (-z) to pole (+z); with the default "
+                 "camera the sphere is seen pole-on: `rotate = [-90, 0, 0]` stands a map "
+                 "upright",
+        "major_radius": "`torus`: from the z axis to the centre of the tube",
+        "minor_radius": "`torus`: radius of the tube",
+        "major_sections": "`torus`: divisions around the z axis",
+        "minor_sections": "`torus`: divisions around the tube",
+        "size": "`cube`: edge length; `plane`: side length (the plane faces +z)",
+        "divisions": "`plane`: quads per side",
     },
     "normals": {
         "smooth": "`true`: area-weighted normals",
@@ -65,6 +78,8 @@ FORMAT_KEYS = {
                 "coordinates"
            for key, space in (("diffuse_map", "srgb"), ("specular_map", "srgb"),
                               ("emissive_map", "srgb"), ("normal_map", "linear"))},
+        "emissive": "linear `[r, g, b]` or a number, added unlit; it multiplies "
+                    "`emissive_map`, and is 1 when the table gives the map without it",
     },
     "light": {"kind": "`point`, `directional` or `spot`"},
     "manifest": {
@@ -80,7 +95,8 @@ FORMAT_KEYS = {
         "lights": "replace the scene's lights",
         "ambient": "replaces the scene's ambient",
         "background": "replaces the scene's background",
-        "material": "a preset name or material table, set on every mesh",
+        "material": "a preset name or material table, set on every mesh (the files it names, "
+                    "`brdf` and maps, relative to the manifest)",
     },
 }
 

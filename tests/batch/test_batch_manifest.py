@@ -82,8 +82,8 @@ def test_outputs_never_overwrite_an_input(scenes):
     with pytest.raises(ManifestError) as err:
         load_manifest(m)
     assert [e.split(": ", 1)[1] for e in err.value.errors] == [
-        "output: x.png: is an input of this job (the manifest, a scene or a mesh file); "
-        "choose another name",
+        "output: x.png: is an input of this job (the manifest, a scene, a mesh file or a file "
+        "one of them reads); choose another name",
         "output: knot.obj: unsupported extension '.obj'; use .png or .npy"]
 
 

@@ -11,7 +11,7 @@ from batch_helpers import orbit_jobs, write_manifest
 from PIL import Image
 
 import glshade as gs
-from glshade.batch.manifest import load_manifest
+from glshade.batch.manifest import ManifestError, load_manifest
 from glshade.batch.meshcache import files_read, material_digests
 from glshade.batch.runner import run_batch
 from glshade.batch.worker import WorkerConfig, run_job
@@ -66,6 +66,13 @@ def test_options_and_a_colour_map_read_as_linear_data(tmp_path):
     assert (m.specular_map.colorspace, m.specular_map.wrap, m.specular_map.filter) == \
         ("linear", "mirror", "nearest")
     assert m.emissive_map.colorspace == "srgb"
+    assert tuple(m.emissive) == (1.0, 1.0, 1.0)     # a map alone is what is emitted
+    path = _scene(tmp_path, '{ emissive = 0.5, emissive_map = "checker.png" }')
+    assert tuple(load_scene(path).scene.meshes[0].material.emissive) == (0.5, 0.5, 0.5)
+    path = _scene(tmp_path, '{ diffuse_map = { file = "checker.png", colorspace = "LINEAR", '
+                            'wrap = "Clamp", filter = "Nearest" } }')
+    d = load_scene(path).scene.meshes[0].material.diffuse_map
+    assert (d.colorspace, d.wrap, d.filter) == ("linear", "clamp", "nearest")
 
 
 @pytest.mark.parametrize("material, mesh, message", [
@@ -83,7 +90,15 @@ def test_options_and_a_colour_map_read_as_linear_data(tmp_path):
     ('{ diffuse_map = "scene.toml" }', 'primitive = "plane"',
      r"meshes\[0\]\.material\.diffuse_map: \S*scene\.toml: not a PNG or JPEG"),
     ('{ normal_map = { file = "bumps.png", colorspace = "srgb" } }', 'primitive = "plane"',
-     r"meshes\[0\]\.material\.normal_map: a normal map holds vectors, not colours"),
+     r"meshes\[0\]\.material\.normal_map\.colorspace: a normal map holds vectors, not "
+     r"colours: it is read as linear; drop colorspace$"),
+    ('{ diffuse_map = "https://example.com/a.png" }', 'primitive = "plane"',
+     r"material\.diffuse_map: https://example\.com/a\.png: URLs are not read; download"),
+    ('{ diffuse_map = "." }', 'primitive = "plane"',
+     r"material\.diffuse_map: \S+ is a folder; give the path of a file in it$"),
+    ('{ brdf = "." }', 'primitive = "plane"', r"material\.brdf: \S+ is a folder"),
+    ('{ diffuse_map = { file = "checker.png", colorspace = "sRGB", wrap = "Clamp" } }',
+     'primitive = "icosphere"', r"diffuse_map: primitive 'icosphere'"),  # any case is fine
     ('{ diffuse_map = "checker.png" }', 'primitive = "icosphere"',
      r"meshes\[0\]\.material\.diffuse_map: primitive 'icosphere' has no texture coordinates "
      r".*uv_sphere"),
@@ -109,6 +124,68 @@ def test_render_refuses_to_write_over_a_texture_the_scene_reads(tmp_path, capsys
     assert main(["render", str(path), "-o", str(tmp_path / "checker.png")]) == 2
     assert "is an input of this command" in capsys.readouterr().err
     assert (tmp_path / "checker.png").read_bytes() == before
+
+
+def _textured_obj(folder):
+    """q.obj + q.mtl naming c.png (its own texture, read from its folder)."""
+    folder.mkdir(exist_ok=True)
+    (folder / "q.obj").write_text(
+        "mtllib q.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+        "vt 0 1\nusemtl tex\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n")
+    (folder / "q.mtl").write_text("newmtl tex\nKd 1 1 1\nmap_Kd c.png\n")
+    Image.fromarray(CHECKER.astype(np.uint8)).save(folder / "c.png")
+    return folder / "q.obj"
+
+
+def test_no_command_writes_over_a_texture_a_mesh_files_mtl_names(tmp_path, capsys):
+    """The MTL and the texture an OBJ reads are inputs like the OBJ: render of the mesh file,
+    of a scene naming it, compare, and a batch line all refuse them as outputs."""
+    obj = _textured_obj(tmp_path / "objdir")
+    scene = tmp_path / "s.toml"
+    scene.write_text('[[meshes]]\nfile = "objdir/q.obj"\n[[lights]]\nkind = "point"\n'
+                     'position = [1, 2, 4]\n')
+    texture, mtl = tmp_path / "objdir" / "c.png", tmp_path / "objdir" / "q.mtl"
+    before = texture.read_bytes()
+    for command in (["render", str(obj), "-o", str(texture)],
+                    ["render", str(scene), "-o", str(texture)],
+                    ["compare", str(obj), "-o", str(texture)],
+                    ["render", str(scene), "-o", str(mtl.with_suffix(".png"))]):
+        code = main(command)
+        err = capsys.readouterr().err
+        if command[-1].endswith("q.png"):       # not an input: renders
+            assert code == 0, err
+            continue
+        assert code == 2 and "is an input of this command" in err, (command, err)
+    assert texture.read_bytes() == before
+    m = write_manifest(tmp_path / "jobs.jsonl", [
+        {"scene": "s.toml", "output": "out/a.png"},
+        {"scene": "objdir/q.obj", "output": "out/b.png"}])
+    load_manifest(m)   # fine
+    for line in ({"scene": "s.toml", "output": "objdir/c.png"},
+                 {"scene": "objdir/q.obj", "output": "objdir/c.png"}):
+        bad = write_manifest(tmp_path / "bad.jsonl", [{"scene": "s.toml", "output": "x.png"},
+                                                      line])
+        with pytest.raises(ManifestError, match=r"bad\.jsonl:2: output: objdir/c\.png: is an "
+                                                r"input of this job"):
+            load_manifest(bad)
+    assert texture.read_bytes() == before
+
+
+def test_a_lines_material_names_its_files_relative_to_the_manifest(tmp_path):
+    scenes, jobs = tmp_path / "scenes", tmp_path / "jobs"
+    scenes.mkdir(), jobs.mkdir()
+    (scenes / "s.toml").write_text('[[meshes]]\nprimitive = "plane"\n[[lights]]\n'
+                                   'kind = "point"\nposition = [1, 2, 4]\n')
+    Image.fromarray(CHECKER.astype(np.uint8)).save(jobs / "mine.png")
+    m = write_manifest(jobs / "jobs.jsonl", [
+        {"scene": "../scenes/s.toml", "output": "out/a.png",
+         "material": {"diffuse_map": "mine.png"}},
+        {"scene": "../scenes/s.toml", "output": "out/b.png",
+         "material": {"diffuse_map": {"file": "mine.png", "wrap": "clamp"}}}])
+    a, b = load_manifest(m)
+    assert a.material_files == b.material_files == ((str(jobs / "mine.png"),
+                                                     material_digests(a.scene, scenes)[0][1]),)
+    assert run_batch(m, progress=False).done == 2
 
 
 def _batch(tmp_path, n=3):
