@@ -8,7 +8,9 @@ documented in docs/assets.md).
 * **glTF 2.0**: ``pbrMetallicRoughness`` (``baseColorFactor``, ``metallicFactor``,
   ``roughnessFactor``: linear already) and ``emissiveFactor``, mapped onto the Phong model:
   kd = base (1 - metallic), ks = 0.04 (1 - metallic) + base metallic, ns = 2 / alpha^2 - 2 with
-  alpha = roughness^2 (the Blinn-Phong exponent of the same highlight width), ka = kd.
+  alpha = roughness^2 (the Blinn-Phong exponent of the same highlight width), ka = kd; per
+  texel where a metallic-roughness texture (or a base colour texture on a partly metallic
+  surface) makes them vary: :mod:`glshade.io.gltfpbr`.
 """
 from __future__ import annotations
 
@@ -298,18 +300,46 @@ def gltf_double_sided(doc: dict) -> set[str]:
             if isinstance(m, dict) and m.get("doubleSided") is True}
 
 
-def pbr_material(m: dict) -> Material:
-    """A glTF material (metallic-roughness) on the Phong model (module docstring)."""
+def pbr_factors(m: dict) -> tuple[np.ndarray, float, float]:
+    """(baseColorFactor RGB, metallicFactor, roughnessFactor) of a glTF material, clipped to
+    [0, 1] (glTF's defaults: 1, 1, 1); TypeError / ValueError for values that are not
+    numbers."""
     pbr = m.get("pbrMetallicRoughness", {}) or {}
     base = np.clip(np.asarray(pbr.get("baseColorFactor", [1, 1, 1, 1]), float)[:3], 0, 1)
     metal = float(np.clip(pbr.get("metallicFactor", 1.0), 0.0, 1.0))
     rough = float(np.clip(pbr.get("roughnessFactor", 1.0), 0.0, 1.0))
+    return base, metal, rough
+
+
+def roughness_shininess(rough: float) -> float:
+    """The Phong exponent of a glTF roughness: 2 / alpha^2 - 2 with alpha = roughness^2 (the
+    Blinn-Phong exponent of the same highlight width), at most MAX_SHININESS."""
+    alpha = max(rough * rough, 1e-3)
+    return float(min(max(2.0 / alpha ** 2 - 2.0, 0.0), MAX_SHININESS))
+
+
+def pbr_material(m: dict) -> Material:
+    """A glTF material (metallic-roughness) on the Phong model (module docstring)."""
+    base, metal, rough = pbr_factors(m)
     emissive = np.clip(np.asarray(m.get("emissiveFactor", [0, 0, 0]), float)[:3], 0, None)
     strength = (m.get("extensions") or {}).get("KHR_materials_emissive_strength", {})
     emissive = emissive * float(strength.get("emissiveStrength", 1.0))
     kd = base * (1.0 - metal)
     ks = 0.04 * (1.0 - metal) + base * metal
-    alpha = max(rough * rough, 1e-3)
-    ns = float(min(max(2.0 / alpha ** 2 - 2.0, 0.0), MAX_SHININESS))
     return Material(ambient=tuple(kd), diffuse=tuple(kd), specular=tuple(ks),
-                    emissive=tuple(emissive), shininess=ns)
+                    emissive=tuple(emissive), shininess=roughness_shininess(rough))
+
+
+def gltf_pbr_factors(doc: dict) -> dict[str, tuple[np.ndarray, float, float]]:
+    """{material key (:func:`gltf_material_keys`): :func:`pbr_factors`} of a glTF
+    document's materials."""
+    items = doc.get("materials")
+    out = {}
+    for m, key in zip(items if isinstance(items, list) else [], gltf_material_keys(doc),
+                      strict=True):
+        if isinstance(m, dict):
+            try:
+                out[key] = pbr_factors(m)
+            except (TypeError, ValueError):
+                continue
+    return out

@@ -28,12 +28,17 @@ def decode_texture(data: bytes, name: str, colorspace: str = "srgb", *, wrap: st
     return Texture(decode_texels(data, name, max_pixels), colorspace=cast(ColorSpace, colorspace),
                    wrap=cast(Wrap, wrap), filter=cast(Filter, filter), name=name)
 
+#: the key of a glTF material's metallic-roughness texture among its maps: not a Material
+#: field, it is baked into the diffuse and specular maps (glshade.io.gltfpbr)
+METALLIC_ROUGHNESS = "metallic_roughness"
 #: glTF sampler enums -> glshade's wrap modes and filters
 _GLTF_WRAP = {10497: "repeat", 33071: "clamp", 33648: "mirror"}
 _GLTF_MIPMAPPED = {9984, 9985, 9986, 9987}
 _GLTF_MAPS = (("baseColorTexture", "diffuse_map", "srgb"),
+              ("metallicRoughnessTexture", METALLIC_ROUGHNESS, "linear"),
               ("emissiveTexture", "emissive_map", "srgb"),
               ("normalTexture", "normal_map", "linear"))
+_PBR_KEYS = ("baseColorTexture", "metallicRoughnessTexture")   # in pbrMetallicRoughness
 
 
 def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, str, str]]],
@@ -41,9 +46,11 @@ def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, st
     """({material key: {Material map field: (image index, colorspace, wrap, filter)}}, notes)
     of a glTF document's materials, keyed as :func:`glshade.io.filematerials.
     gltf_material_keys` (by index, named or not): base colour, emissive and normal textures
-    on TEXCOORD_0, with the sampler's wrapS and filters.  The base colour texture of a
-    material with metallicFactor > 0 (glTF's default is 1) is its ``specular_map`` too (a
-    metal's ks is its base colour; exact for metallic 1).  A map that cannot be drawn (another
+    on TEXCOORD_0, with the sampler's wrapS and filters, and the metallic-roughness texture
+    as :data:`METALLIC_ROUGHNESS` (baked with the base colour by glshade.io.gltfpbr).  The
+    base colour texture of a material with metallicFactor > 0 (glTF's default is 1) is its
+    ``specular_map`` too (a metal's ks is its base colour; exact for metallic 1, baked
+    otherwise).  A map that cannot be drawn (another
     texture coordinate set, a texture index past the file's textures, a texture without an
     image source) is one note saying so, and is left out."""
     from glshade.io.filematerials import gltf_material_keys
@@ -61,7 +68,7 @@ def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, st
         maps = {}
         pbr = m.get("pbrMetallicRoughness") or {}
         for key, field, colorspace in _GLTF_MAPS:
-            ref = (pbr if key == "baseColorTexture" else m).get(key) \
+            ref = (pbr if key in _PBR_KEYS else m).get(key) \
                 if isinstance(pbr, dict) else None
             if ref is None:
                 continue

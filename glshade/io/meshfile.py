@@ -290,16 +290,19 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
     from glshade.io.filematerials import (
         gltf_document,
         gltf_materials,
+        gltf_pbr_factors,
         mtl_maps,
         parse_mtl,
         uv_transform,
     )
     from glshade.io.filetextures import (
+        METALLIC_ROUGHNESS,
         decode_texture,
         glb_binary,
         gltf_image_bytes,
         gltf_texture_refs,
     )
+    from glshade.io.gltfpbr import baked_pbr, needs_baking
 
     used: set[str] = set()
     if ext in ("gltf", "glb"):
@@ -308,7 +311,7 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
         from glshade.io.filetextures import gltf_image_uri
 
         doc = gltf_document(data, ext)
-        out = gltf_materials(doc)
+        out, pbr = gltf_materials(doc), gltf_pbr_factors(doc)
         binary = glb_binary(data) if ext == "glb" else None
         refs, notes = gltf_texture_refs(doc)
         decoded: dict[tuple, Any] = {}   # one Texture per image and sampling
@@ -335,8 +338,13 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                 except SceneError as exc:
                     warn_at_caller(f"{name}: material {mname!r}: {field} not drawn ({exc})",
                                    MeshWarning)
-            if mname in out and maps:
+            mr = maps.pop(METALLIC_ROUGHNESS, None)
+            if mname in out and (maps or mr is not None):
                 out[mname] = _with_maps(out[mname], maps)
+                factors = pbr.get(mname)
+                if factors is not None and needs_baking(maps.get("diffuse_map"), mr,
+                                                        factors[1]):
+                    out[mname] = baked_pbr(out[mname], maps.get("diffuse_map"), mr, factors)
         return out, used, {}
     out = {}
     transforms: dict[str, tuple] = {}
