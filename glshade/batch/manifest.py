@@ -38,6 +38,7 @@ from glshade.batch.studiojob import is_mesh_file, studio_build, studio_data
 from glshade.io.scenefile import (
     DuplicateKeyError,
     build_scene,
+    duplicate_key_at,
     no_duplicate_keys,
     parse_text,
     read_text,
@@ -306,7 +307,8 @@ def _parse_line(line: str) -> dict:
     except json.JSONDecodeError as exc:
         raise SceneError(f"1:{exc.colno}: JSON syntax error: {exc.msg}") from None
     except DuplicateKeyError as exc:
-        raise SceneError(f"JSON: duplicate key {exc.args[0]!r}") from None
+        raise SceneError(f"1:{duplicate_key_at(line)[1]}: JSON: duplicate key "
+                         f"{exc.args[0]!r} in the object that starts here; keep one") from None
     if not isinstance(data, dict):
         raise SceneError("expected a JSON object per line (scene, output and overrides), got "
                          f"{type(data).__name__}")

@@ -128,7 +128,9 @@ def parse_text(text: str, path: Path) -> dict:
             raise SceneFileError(f"{path}:{exc.lineno}:{exc.colno}: JSON syntax error: "
                                  f"{describe_json(exc)}") from None
         except DuplicateKeyError as exc:
-            raise SceneFileError(f"{path}: JSON: duplicate key {exc.args[0]!r}") from None
+            line, col = duplicate_key_at(text)
+            raise SceneFileError(f"{path}:{line}:{col}: JSON: duplicate key {exc.args[0]!r} "
+                                 "in the object that starts here; keep one") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -149,6 +151,37 @@ def no_duplicate_keys(pairs) -> dict:
             raise DuplicateKeyError(key)
         out[key] = value
     return out
+
+
+def duplicate_key_at(text: str) -> tuple[int, int]:
+    """(line, column), 1-based, of the ``{`` of the innermost JSON object in ``text`` that
+    repeats a key -- found by parsing again with the pure-Python scanner, which lets each
+    object's start be known (only after json.loads raised DuplicateKeyError); (1, 1) if
+    none is found."""
+    import json.decoder
+    import json.scanner
+
+    decoder = json.JSONDecoder(object_pairs_hook=no_duplicate_keys)
+    found: list[int] = []
+
+    def parse_object(s_and_end, *args):
+        try:
+            return json.decoder.JSONObject(s_and_end, *args)  # type: ignore[attr-defined]  # private in typeshed
+        except DuplicateKeyError:
+            if not found:            # the innermost object raises first
+                found.append(s_and_end[1] - 1)
+            raise
+
+    decoder.parse_object = parse_object  # type: ignore[attr-defined]  # the scanner reads it
+    decoder.scan_once = json.scanner.py_make_scanner(decoder)  # type: ignore[attr-defined]  # private in typeshed
+    try:
+        decoder.decode(text)
+    except (DuplicateKeyError, ValueError):
+        pass
+    if not found:
+        return 1, 1
+    before = text[:found[0]]
+    return before.count("\n") + 1, found[0] - (before.rfind("\n") + 1) + 1
 
 
 def _toml_position(message: str, text: str) -> tuple[int, int, str]:

@@ -220,3 +220,12 @@ def test_engine_choice_errors(tmp_path, capsys, monkeypatch):
     assert main(["batch", str(m), "--workers", "0"]) == 2
     assert not (tmp_path / "out").exists()
     assert SCENE["meshes"][0]["subdivisions"] == 3  # the shared scene was not modified
+
+
+def test_a_line_that_repeats_a_key_is_named_with_its_column(tmp_path):
+    m = tmp_path / "jobs.jsonl"
+    m.write_text('{"scene": "s.toml", "camera": {"fov_y": 30, "fov_y": 40}, "output": "a.png"}\n')
+    with pytest.raises(ManifestError) as err:
+        load_manifest(m)
+    assert err.value.errors == [f"{m}:1: 1:31: JSON: duplicate key 'fov_y' in the object that "
+                                "starts here; keep one"]

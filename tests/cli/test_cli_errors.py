@@ -49,7 +49,11 @@ SCENE_CASES = [
      ":3:1: JSON syntax error: Expecting property name enclosed in double quotes in `}`; fix: "
      "remove the comma before '}': JSON allows no trailing comma"),
     ("json-duplicate", "s.json", '{"ambient": 0.2, "ambient": 0.3, "meshes": []}',
-     ": JSON: duplicate key 'ambient'"),
+     ":1:1: JSON: duplicate key 'ambient' in the object that starts here; keep one"),
+    ("json-duplicate-nested", "s.json",
+     '{"meshes": [\n  {"primitive": "plane",\n   "material": {"diffuse_map": "a.png",\n'
+     '                "diffuse_map": "b.png"}}]}',
+     ":3:16: JSON: duplicate key 'diffuse_map' in the object that starts here; keep one"),
     ("no-meshes", "s.toml", 'ambient = 0.2\n',
      ": meshes: the scene has no meshes; add at least one [[meshes]] table"),
     ("meshes-not-array", "s.toml", 'meshes = 3\n',
