@@ -1,4 +1,4 @@
-"""A glTF material's metallic-roughness *texture* on glShade's Phong model: the per-texel
+"""A glTF material's metallic-roughness *texture* on glshade's Phong model: the per-texel
 form of :func:`glshade.io.filematerials.pbr_material`'s mapping (docs/assets.md).
 
 Per texel x, with B(x) the base colour texture (sRGB-decoded; 1 without one), m(x) =
@@ -8,15 +8,18 @@ green channel (glTF 2.0, 3.9.2):
     kd(x) = ka(x) = baseColorFactor B(x) (1 - m(x))
     ks(x) = 0.04 (1 - m(x)) + baseColorFactor B(x) m(x)
 
-glShade has no per-texel Phong exponent, so the shininess comes from the texels' mean
-roughness.  The two products are baked here, once, into float32 linear maps: ``diffuse_map`` =
-B (1 - m) with the material's diffuse = ambient = baseColorFactor, and ``specular_map`` = ks
-with specular = 1.  Both twins then sample them like any float map, so GL still matches the
-reference; what baking changes is where the product is filtered: a texel's product is filtered
-rather than the product of two filtered texels (the same at texel centres and with nearest
-sampling).  A metallic-roughness texture of another size than the base colour texture is
-sampled at the base texture's texel centres (nearest).  Also baked, without such a texture:
-a base colour texture with 0 < metallicFactor < 1, whose ks mixes 0.04 and the texture.
+glshade has no per-texel Phong exponent, so the shininess comes from the texels' mean
+roughness.  The two products are baked here, once, into maps: ``diffuse_map`` = B (1 - m)
+with the material's diffuse = ambient = baseColorFactor, and ``specular_map`` = ks with
+specular = 1.  From 8-bit textures they are 8-bit sRGB maps like the file's own (each product
+rounded to the nearest sRGB level: a metal or paint texel, m = 1 or 0, keeps its base texel
+exactly), so they cost what the file's textures cost; from a 16-bit texture, float32 linear.
+Both twins sample them like any map, so GL still matches the reference; what baking changes
+is where the product is filtered: a texel's product is filtered rather than the product of two
+filtered texels (the same at texel centres and with nearest sampling).  A metallic-roughness
+texture of another size than the base colour texture is sampled at the base texture's texel
+centres (nearest).  Also baked, without such a texture: a base colour texture with 0 <
+metallicFactor < 1, whose ks mixes 0.04 and the texture.
 """
 from __future__ import annotations
 
@@ -25,7 +28,7 @@ from dataclasses import replace
 import numpy as np
 
 from glshade.model.material import Material
-from glshade.model.texture import Texture, srgb_decode
+from glshade.model.texture import Texture, srgb_decode, srgb_encode
 
 DIELECTRIC_F0 = 0.04   # glTF's specular reflectance of a non-metal
 
@@ -61,9 +64,16 @@ def baked_pbr(material: Material, base: Texture | None, mr: Texture | None,
     diffuse = b * (1.0 - metal)
     specular = DIELECTRIC_F0 * (1.0 - metal) + colour * b * metal
 
+    eight_bit = all(t is None or t.image.dtype == np.uint8 for t in (base, mr))
+
     def texture(values: np.ndarray, what: str) -> Texture:
+        name = f"{template.name} ({what}, baked)"
+        if eight_bit:    # as the file's own: 8-bit sRGB, the same memory and sampling path
+            texels = np.round(srgb_encode(np.clip(values, 0.0, 1.0)) * 255.0).astype(np.uint8)
+            return Texture(texels, colorspace="srgb", wrap=template.wrap,
+                           filter=template.filter, name=name)
         return Texture(values.astype(np.float32), colorspace="linear", wrap=template.wrap,
-                       filter=template.filter, name=f"{template.name} ({what}, baked)")
+                       filter=template.filter, name=name)
 
     return replace(material, diffuse=tuple(colour), ambient=tuple(colour),
                    specular=(1.0, 1.0, 1.0), shininess=roughness_shininess(rough),
