@@ -19,6 +19,11 @@ if TYPE_CHECKING:
 
 PROJECTIONS: tuple[Projection, ...] = ("perspective", "orthographic")
 DEPTH_MODES: tuple[DepthMode, ...] = ("standard", "reversed")
+#: the smallest fov_y (degrees) and near / orthographic height (world units) accepted: below
+#: them the projection's float arithmetic underflows (a fov_y or near of 5e-324, found by the
+#: scene fuzzer, made a NaN projection and an empty image) or GL's float32 one overflows
+MIN_FOV_Y = 1e-6
+MIN_EXTENT = 1e-30
 
 
 @v.known_arguments
@@ -35,13 +40,13 @@ class Camera:
     up : (3,) float
         Up direction, world; nonzero and not parallel to ``target - eye``.
     fov_y : float
-        Full vertical field of view in degrees, 0 < fov_y <= 179 (perspective).
+        Full vertical field of view in degrees, 1e-6 <= fov_y <= 179 (perspective).
     near, far : float
-        Clip distances along the view axis in world units, 0 < near < far.
+        Clip distances along the view axis in world units, 1e-30 <= near < far.
     projection : {"perspective", "orthographic"}
         The projection.
     height : float
-        Full view height in world units, > 0 (orthographic).
+        Full view height in world units, >= 1e-30 (orthographic).
     depth : {"standard", "reversed"}
         ``"standard"``: 24-bit depth, window depth 0 at near, ``less`` test.  ``"reversed"``
         (reversed-Z): float32 depth, glClipControl ZERO_TO_ONE, window depth 1 at near and 0 at
@@ -59,14 +64,14 @@ class Camera:
                                                   path="camera.target")
     up: Converted[Vec3Like, Vec3] = Converted((0.0, 1.0, 0.0), v.point, path="camera.up")
     fov_y: Converted[float, float] = Converted(
-        45.0, v.bounded(minimum=0.0, strict_min=True, maximum=179.0), path="camera.fov_y")
+        45.0, v.bounded(minimum=MIN_FOV_Y, maximum=179.0), path="camera.fov_y")
     near: Converted[float, float] = Converted(
-        0.1, v.bounded(minimum=0.0, strict_min=True), path="camera.near")
+        0.1, v.bounded(minimum=MIN_EXTENT), path="camera.near")
     far: Converted[float, float] = Converted(100.0, v.bounded(), path="camera.far")
     projection: Converted[Projection, Projection] = Converted(
         "perspective", v.one_of(PROJECTIONS), path="camera.projection")
     height: Converted[float, float] = Converted(
-        2.0, v.bounded(minimum=0.0, strict_min=True), path="camera.height")
+        2.0, v.bounded(minimum=MIN_EXTENT), path="camera.height")
     depth: Converted[DepthMode, DepthMode] = Converted(
         "standard", v.one_of(DEPTH_MODES), path="camera.depth")
 
@@ -109,7 +114,7 @@ class Camera:
         if not any(fwd):
             raise SceneError("direction: must not be zero")
         v.choice(projection, "projection", PROJECTIONS)
-        fov_y = v.finite_float(fov_y, "fov_y", minimum=0.0, strict_min=True, maximum=179.0)
+        fov_y = v.finite_float(fov_y, "fov_y", minimum=MIN_FOV_Y, maximum=179.0)
         margin = v.finite_float(margin, "margin", minimum=0.0, maximum=10.0)
         aspect = v.finite_float(aspect, "aspect", minimum=0.0, strict_min=True)
         v.choice(depth, "depth", DEPTH_MODES)

@@ -43,11 +43,22 @@ num = st.floats(-5, 5)
 vec3 = st.lists(num, min_size=3, max_size=3)
 colour = st.one_of(st.floats(0, 1), st.lists(st.floats(0, 1), min_size=3, max_size=3),
                    st.sampled_from(["gold", "red", "white"]))
+# a texture map: the folder's tex.png, names that are not images or not there (the output
+# itself among them), or a table of options
+image = st.sampled_from(["tex.png", "tex.png", "TEX.png", "missing.png", "../outside.png",
+                         "mesh.obj", "", ".", "work/out.png", "https://example.com/t.png"])
+texture_map = st.one_of(image, st.fixed_dictionaries({"file": good_or(image)}, optional={
+    "wrap": st.sampled_from(["repeat", "Clamp", "mirror", "clmap"]),
+    "filter": st.sampled_from(["nearest", "bilinear", "trilinear", "cubic"]),
+    "colorspace": st.sampled_from(["srgb", "linear", "sRGB", "xyz"])}))
 material = st.one_of(st.sampled_from(["gold", "silver", "red plastic", "nonexistent"]),
                      st.fixed_dictionaries({}, optional={
                          "preset": st.sampled_from(["plastic", "metal", "bogus"]),
                          "color": good_or(colour), "shininess": good_or(st.floats(0, 200)),
-                         "specular": good_or(colour), "emissive": good_or(colour)}))
+                         "specular": good_or(colour), "emissive": good_or(colour),
+                         "diffuse_map": good_or(texture_map),
+                         "normal_map": good_or(texture_map),
+                         "emissive_map": good_or(texture_map)}))
 PARAMS = {"icosphere": {"subdivisions": st.integers(0, 3), "radius": st.floats(0.1, 2)},
           "torus": {"major_sections": st.integers(3, 24), "minor_sections": st.integers(3, 12)},
           "uv_sphere": {"segments": st.integers(3, 24), "rings": st.integers(2, 12)},
@@ -123,6 +134,18 @@ def mutate(text: str, e) -> str:
     return text[:at] + e[2] + text[at + e[1]:]
 
 
+def _tex_png() -> bytes:
+    import io
+
+    from PIL import Image
+    out = io.BytesIO()
+    Image.new("RGB", (4, 4), (200, 120, 40)).save(out, format="PNG")
+    return out.getvalue()
+
+
+TEX_PNG = _tex_png()
+
+
 def check(suffix: str, text: str, capsys) -> str:
     """Render the document with the real CLI; the outcome ("rendered" or "refused")."""
     folder = Path(tempfile.mkdtemp(prefix="glshade-fuzz-"))
@@ -130,6 +153,7 @@ def check(suffix: str, text: str, capsys) -> str:
     scene, out = folder / f"scene{suffix}", folder / "work" / "out.png"
     scene.write_text(text)
     (folder / "mesh.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    (folder / "tex.png").write_bytes(TEX_PNG)
     before, cwd = sorted(folder.rglob("*")), os.getcwd()
     os.chdir(folder / "work")  # anything written to the working folder would show up
     try:

@@ -107,3 +107,20 @@ def test_a_fitted_scene_file_frames_the_size_it_is_rendered_at(make_renderer, tm
     clipped = make_renderer(tall).render(square_fit, shading="phong").mask
     assert clipped[:, 0].any() or clipped[:, -1].any()    # negative control: runs off the sides
     assert framed(make_renderer(tall).render(path, shading="phong").mask)   # Renderer(path)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("fov_y", 5e-324, r"camera\.fov_y: must be >= 1e-06"),
+    ("near", 5e-324, r"camera\.near: must be >= 1e-30"),
+    ("height", 5e-324, r"camera\.height: must be >= 1e-30"),
+])
+def test_a_frustum_too_small_for_float_arithmetic_is_refused(field, value, message):
+    """A denormal fov_y or near (the scene fuzzer's 5e-324) made a NaN projection and an
+    empty image; the smallest accepted values still draw."""
+    with pytest.raises(gs.SceneError, match=message):
+        gs.Camera(**{field: value})
+    from glshade.model.camera import MIN_EXTENT, MIN_FOV_Y
+    camera = gs.Camera(fov_y=MIN_FOV_Y, near=MIN_EXTENT, depth="reversed")
+    scene = gs.Scene(meshes=[gs.cube()], camera=camera, lights=[gs.PointLight((1, 1, 3))])
+    frame = gs.render_reference(scene, "phong", (8, 8))
+    assert np.isfinite(frame.color).all() and frame.mask.all()
