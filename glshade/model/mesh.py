@@ -42,7 +42,7 @@ class MeshArrays(NamedTuple):
     tangents: np.ndarray | None
     normals_source: str
     vertex_source: np.ndarray | None = None   # (N,) the given vertex of each stored one, where
-    #                                           the crease split duplicated vertices
+    #                                           a crease or mirrored-UV split duplicated some
     uvs: np.ndarray | None = None             # (N, 2) texture coordinates
 
 
@@ -56,8 +56,10 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
     Steps: positions (N, 3) finite; faces (F, 3) indices into them; the model matrix affine and
     invertible; colours (N, 3) >= 0; texture coordinates (N, 2) finite; then the normals --
     given ones normalised, else area-weighted, or with ``crease_angle`` split at creases
-    (re-indexing positions, faces, colours, tangents and uvs and noting the split) -- and
-    last the tangents against the normals.
+    (re-indexing positions, faces, colours, tangents and uvs and noting the split); vertices
+    where mirrored texture coordinates meet split the same way
+    (:func:`glshade.model.uv_tangents.split_mirrored`); last the tangents against the
+    normals.
     """
     pos = v.float_array(positions, "positions", (-1, 3))
     if len(pos) == 0:
@@ -93,6 +95,17 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
         # denormal GL flushes to 0; the shaders renormalise anyway
         nrm = safe_normalize_rows(v.float_array(normals, "normals", (len(pos), 3)))
         source = "given"
+    if uv is not None:
+        from glshade.model.uv_tangents import split_mirrored
+
+        mirror = split_mirrored(idx, uv)
+        if mirror is not None:
+            index, idx = mirror
+            notes += (f"split {len(index) - len(pos)} vertices where mirrored texture "
+                      "coordinates meet (one tangent frame per side, as MikkTSpace)",)
+            pos, nrm, uv = pos[index], nrm[index], uv[index]
+            col, tan = None if col is None else col[index], None if tan is None else tan[index]
+            source_index = index if source_index is None else source_index[index]
     if tan is not None:
         tan = checked_tangents(tan, nrm, used_vertices(idx, len(pos)))
     for arr in (pos, idx, nrm, col, tan, source_index, uv):
@@ -150,8 +163,9 @@ class Mesh:
     normals_source : str
         Which normals were used: "given", "area-weighted" or "area-weighted, crease A°".
     vertex_source : (N,) numpy.ndarray of int64 or None
-        The given vertex each stored vertex came from, where the crease split duplicated
-        vertices; None otherwise, so warnings number vertices as given.
+        The given vertex each stored vertex came from, where the crease split or the split of
+        mirrored texture coordinates duplicated vertices; None otherwise, so warnings number
+        vertices as given.
 
     Raises
     ------

@@ -6,7 +6,8 @@ B = w (N x T).
 Shapes: (N, 4) float64: unit tangent xyz (object space, like the normals) and w = +1 or -1.
 Faces add their UV-derivative tangent and bitangent to their corners, weighted by the corner
 angle (as MikkTSpace does); a vertex whose faces give no usable direction (degenerate UVs)
-gets any unit vector orthogonal to its normal, w = 1.
+gets any unit vector orthogonal to its normal, w = 1.  A vertex shared by faces of both
+handednesses (mirrored UVs) is split when the Mesh is made (:func:`split_mirrored`).
 """
 from __future__ import annotations
 
@@ -15,6 +16,34 @@ import weakref
 import numpy as np
 
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def split_mirrored(faces: np.ndarray, uvs: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Where mirrored texture coordinates meet (a vertex whose faces map the image with both
+    handednesses: a symmetric model whose halves share one UV island), the vertex is
+    duplicated for its mirrored faces, as MikkTSpace splits it: one tangent frame per
+    handedness, instead of their average (which cancels).  Returns (index, faces): index
+    (M,) the input vertex of each output vertex (the first N are the inputs), faces (F, 3)
+    into them; None when no vertex needs it.  Faces with degenerate texture coordinates take
+    no side."""
+    uv = uvs[faces]
+    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    n = len(uvs)
+    right = np.zeros(n, bool)
+    mirrored = np.zeros(n, bool)
+    right[faces[det > 1e-20].reshape(-1)] = True
+    mirrored[faces[det < -1e-20].reshape(-1)] = True
+    both = right & mirrored
+    if not both.any():
+        return None
+    split = np.flatnonzero(both)
+    new_id = np.full(n, -1, np.int64)
+    new_id[split] = n + np.arange(len(split))
+    out = faces.copy()
+    corners = out[det < -1e-20]
+    out[det < -1e-20] = np.where(new_id[corners] >= 0, new_id[corners], corners)
+    return np.concatenate([np.arange(n), split]), out
 
 
 def uv_tangents(mesh) -> np.ndarray:
