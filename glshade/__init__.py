@@ -28,7 +28,8 @@ _LAZY = {
     "cube": "glshade.model.primitives", "icosphere": "glshade.model.primitives",
     "plane": "glshade.model.primitives", "torus": "glshade.model.primitives",
     "uv_sphere": "glshade.model.primitives",
-    "load_mesh": "glshade.io.meshfile", "load_scene": "glshade.io.scenefile",
+    "load_mesh": "glshade.io.meshfile", "load_meshes": "glshade.io.meshfile",
+    "load_scene": "glshade.io.scenefile",
     "VariantKey": "glshade.plan.variant", "variant_key": "glshade.plan.variant",
     "RenderOptions": "glshade.plan.options",
     "Renderer": "glshade.gl.renderer",
@@ -46,8 +47,8 @@ __all__ = [
     "MeshWarning", "PointLight", "RenderOptions", "RenderWarning", "Renderer", "Scene",
     "SceneError", "ShaderError", "SpotLight", "Texture", "Tolerance", "VariantKey",
     "__version__", "advise", "assert_close", "cube", "diff", "icosphere", "load_mesh",
-    "load_scene", "plane", "preset", "quantize", "render", "render_reference", "torus",
-    "uv_sphere", "variant_key", "view",
+    "load_meshes", "load_scene", "plane", "preset", "quantize", "render", "render_reference",
+    "torus", "uv_sphere", "variant_key", "view",
 ]
 # the lazily loaded names are exactly the public ones (tests/package/test_typing.py checks it)
 
@@ -70,7 +71,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs; never executed
     from glshade.accuracy.advise import advise
     from glshade.frame import Frame, quantize
     from glshade.gl.renderer import Renderer
-    from glshade.io.meshfile import load_mesh
+    from glshade.io.meshfile import load_mesh, load_meshes
     from glshade.io.scenefile import load_scene
     from glshade.model.brdf_aniso import AnisotropicBrdfTable
     from glshade.model.brdf_table import BrdfTable

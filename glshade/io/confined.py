@@ -61,7 +61,9 @@ def reference_problem(folder: Path, name: str) -> str:
     if not target.is_relative_to(root):
         return f"a link to {target}, outside the mesh file's folder"
     if not target.is_file():
-        return "no such file in the mesh file's folder"
+        where = "the mesh file's folder" if Path(text).parent == Path(".") else \
+            f"{Path(text).parent.as_posix()}/ below the mesh file's folder"
+        return f"no such file in {where}"
     if target.stat().st_size > MAX_REFERENCED_BYTES:
         return f"larger than {MAX_REFERENCED_BYTES >> 20} MiB"
     return ""

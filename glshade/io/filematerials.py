@@ -87,16 +87,17 @@ def parse_map_statement(args: list[str]) -> MtlMap:
             wrap = "clamp" if values[0].lower() == "on" else "repeat"
         elif option in uv and values and not all(abs(float(x)) <= MAX_UV_TRANSFORM
                                                  for x in values):   # nan, inf, 1e300
-            ignored.append(" ".join([args[i], *values]))
+            ignored.append(" ".join([args[i], *values]) + f" (not numbers within "
+                                                          f"±{MAX_UV_TRANSFORM:,.0f})")
         elif option in uv and values:   # u [v [w]]: v defaults to the default, w is 3D
             uv[option][:len(values[:2])] = [float(x) for x in values[:2]]
             if len(values) > 2 and float(values[2]) != _MAP_DEFAULTS[option][2]:
-                ignored.append(f"{args[i]} w {values[2]}")
+                ignored.append(f"the w of {args[i]} ({values[2]}; for 3D textures)")
         elif values and not (option in _MAP_DEFAULTS and
                              _is_default(values, _MAP_DEFAULTS[option])):
             ignored.append(" ".join([args[i], *values]))
         i = j
-    return MtlMap(" ".join(args[i:]), wrap, " ".join(ignored), " ".join(args),
+    return MtlMap(" ".join(args[i:]), wrap, ", ".join(ignored), " ".join(args),
                   (uv["-s"][0], uv["-s"][1]), (uv["-o"][0], uv["-o"][1]))
 
 

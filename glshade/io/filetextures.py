@@ -97,6 +97,11 @@ def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, st
             filt = "nearest" if sampler.get("magFilter") == 9728 else \
                 "trilinear" if sampler.get("minFilter") in _GLTF_MIPMAPPED else "bilinear"
             maps[field] = (tex["source"], colorspace, wrap, filt)
+            if field == "emissive_map" and not _nonzero(m.get("emissiveFactor")):
+                notes.append(f"material {mkey!r}: an emissiveTexture but emissiveFactor "
+                             f"{'is 0' if 'emissiveFactor' in m else 'absent'} (glTF's "
+                             "default is 0), so the texture emits nothing; give "
+                             "emissiveFactor [1, 1, 1] to see it")
             metal = pbr.get("metallicFactor", 1.0)
             if field == "diffuse_map" and isinstance(metal, (int, float)) and metal > 0:
                 maps["specular_map"] = maps[field]   # a metal's ks is its base colour
@@ -108,6 +113,12 @@ def gltf_texture_refs(doc: dict) -> tuple[dict[str, dict[str, tuple[int, str, st
         if maps:
             out[mkey] = maps
     return out, notes
+
+
+def _nonzero(factor) -> bool:
+    """True if a glTF colour factor (a list of numbers) has a component above 0."""
+    return isinstance(factor, list) and any(isinstance(x, (int, float)) and x > 0
+                                            for x in factor)
 
 
 def gltf_image_uri(doc: dict, index: int) -> str | None:

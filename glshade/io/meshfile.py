@@ -42,13 +42,28 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
         No such file (with the closest names in its folder), a file trimesh cannot read, or
         invalid geometry; the message starts with the path.
     """
-    path = Path(path)
+    return _load_one(Path(path), material, material is None, **kwargs)
+
+
+def _load_one(path: Path, material: Material | None, say_materials: bool, **kwargs) -> Mesh:
+    """:func:`load_mesh`; with ``say_materials``, a file with materials of its own warns
+    that they are not used (one MeshWarning naming :func:`load_meshes`)."""
     if not path.is_file():
         raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
     try:
-        tm = read_trimesh(path)
+        tm, materials, _, _ = _read(path)
     except SceneError as exc:   # its message may start with the file's name: say it once
         raise SceneError(f"{path}: {str(exc).removeprefix(path.name + ': ')}") from None
+    import trimesh
+
+    if isinstance(tm, trimesh.Scene):
+        tm = tm.to_mesh()
+    if say_materials and materials:
+        maps = sorted({k for m in materials.values() for k in m.maps})
+        warn_at_caller(f"{path.name}: has {len(materials)} material(s) of its own"
+                       f"{' with ' + ', '.join(maps) if maps else ''}; load_mesh makes one Mesh "
+                       "with Material(): use gs.load_meshes(path) to keep them (one Mesh per "
+                       "material), or pass material= to choose one", MeshWarning)
     kwargs.setdefault("name", path.stem)
     try:
         return Mesh.from_trimesh(tm, material=material, **kwargs)
@@ -59,15 +74,38 @@ def load_mesh(path, material: Material | None = None, **kwargs) -> Mesh:
 def load_meshes(path, material: Material | None = None, *, file_materials: bool = True,
                 default: Material | None = None, **kwargs) -> list[Mesh]:
     """The mesh file at ``path`` as one :class:`Mesh` per material group (per-draw materials),
-    each with the Material its file material maps to (OBJ + MTL, glTF:
-    :mod:`glshade.io.filematerials`) and named ``stem:material``; a group whose file names no
-    material, or a file without materials, gets ``default`` (None: ``Material()``).
+    each with the Material its file material maps to (OBJ + MTL, glTF, texture maps included:
+    :mod:`glshade.io.filematerials`, docs/assets.md) and named ``stem:material``.
 
-    ``material`` given, or ``file_materials=False``, or a file without materials: one Mesh,
-    as :func:`load_mesh`.  Other keyword arguments as for :func:`load_mesh`."""
+    Parameters
+    ----------
+    path : str or Path
+        The mesh file; the files it refers to are read from its own folder only.
+    material : Material or None
+        Given: one Mesh with it, as :func:`load_mesh` (the file's materials unused).
+    file_materials : bool
+        False: one Mesh, as :func:`load_mesh`, with ``default``.
+    default : Material or None
+        The material of groups whose file names none, and of files without materials
+        (None: ``Material()``).
+    **kwargs
+        As for :func:`load_mesh` (``crease_angle``, ``vertex_colors``, ``model_matrix``,
+        ``name``: the stem of the meshes' names).
+
+    Returns
+    -------
+    list of Mesh
+        One per material group (one for a file without materials); a group whose file
+        material is glTF ``doubleSided`` is lit on both sides.
+
+    Raises
+    ------
+    SceneError
+        As :func:`load_mesh`.
+    """
     path = Path(path)
     if material is not None or not file_materials:
-        return [load_mesh(path, material, **kwargs)]
+        return [_load_one(path, material, False, **kwargs)]
     if not path.is_file():
         raise SceneError(f"{path}: no such mesh file{similar_files(path)}")
     try:
@@ -360,8 +398,8 @@ def _file_materials(name: str, ext: str, data: bytes, resolver
                     used.update((statement.file, statement.text))
                     if statement.ignored:
                         notes.append(f"{ref}: material {mname!r}: {field} options "
-                                     f"{statement.ignored} ignored (glshade applies only "
-                                     "-clamp, -s and -o)")
+                                     f"{statement.ignored} ignored (glshade applies -clamp "
+                                     "and the u and v of -s and -o)")
                     try:
                         colorspace = "linear" if field == "normal_map" else "srgb"
                         maps[field] = decode_texture(resolver.read_file(statement.file),

@@ -154,7 +154,8 @@ def test_mtl_map_options_clamp_and_one_line_for_the_ignored_ones(tmp_path):
     with pytest.warns(gs.MeshWarning) as record:
         [mesh] = load_meshes(path)
     lines = messages(record)
-    assert len(lines) == 1 and "options -t 0.1 0 0 -s w 3 ignored" in lines[0], lines
+    assert len(lines) == 1 and "options -t 0.1 0 0, the w of -s (3; for 3D textures) " \
+        "ignored (glshade applies -clamp and the u and v of -s and -o)" in lines[0], lines
     texture = mesh.material.diffuse_map
     assert texture is not None and texture.wrap == "clamp" and texture.name == "t.png"
     # default-valued options and -clamp off say nothing
@@ -194,7 +195,8 @@ def test_a_scale_or_offset_that_is_not_a_sane_number_is_ignored_and_named(tmp_pa
     with pytest.warns(gs.MeshWarning) as record:
         [mesh] = load_meshes(path)
     lines = messages(record)
-    assert len(lines) == 1 and f"options {option} ignored" in lines[0], lines
+    assert len(lines) == 1 and f"options {option} (not numbers within ±1,000,000) ignored" \
+        in lines[0], lines
     assert sorted(map(tuple, mesh.uvs.tolist())) == sorted(map(tuple, QUAD_UV))
 
 
@@ -274,3 +276,39 @@ def test_sixteen_bit_grey_and_palette_pngs_decode_as_their_values(tmp_path):
     pal = Image.fromarray(TEXELS).convert("P", palette=Image.Palette.ADAPTIVE, colors=16)
     decoded = decode_texture(png_of(pal), "p.png").image
     assert np.array_equal(decoded, np.asarray(pal.convert("RGB")))
+
+
+def test_load_mesh_says_when_it_leaves_the_files_materials_out(tmp_path, recwarn):
+    """gs.load_mesh makes one Mesh with Material(); a file with materials of its own says so
+    once, naming gs.load_meshes (top level, like load_mesh); asked for explicitly (a material
+    given, file_materials=False) it says nothing."""
+    path = obj_with(tmp_path, "newmtl tex\nKd 1 0 0\nmap_Kd t.png\n")
+    with pytest.warns(gs.MeshWarning, match=r"q\.obj: has 1 material\(s\) of its own with "
+                                            r"diffuse_map; load_mesh makes one Mesh with "
+                                            r"Material\(\): use gs\.load_meshes\(path\)"):
+        mesh = gs.load_mesh(path)
+    assert mesh.material.diffuse_map is None
+    recwarn.clear()
+    gs.load_mesh(path, gs.Material(diffuse=0.5))
+    gs.load_meshes(path, file_materials=False)
+    [textured] = gs.load_meshes(path)
+    assert not recwarn.list, messages(recwarn.list)
+    assert textured.material.diffuse_map is not None
+
+
+def test_a_gltf_emissive_texture_without_its_factor_says_it_emits_nothing(tmp_path):
+    path = gltf_with(tmp_path, {"index": 0})
+    doc = json.loads(path.read_text())
+    doc["materials"][0]["emissiveTexture"] = {"index": 0}
+    doc["materials"][0].pop("emissiveFactor", None)
+    path.write_text(json.dumps(doc))
+    with pytest.warns(gs.MeshWarning) as record:
+        [mesh] = load_meshes(path)
+    lines = messages(record)
+    assert len(lines) == 1 and "material 'm': an emissiveTexture but emissiveFactor absent " \
+        "(glTF's default is 0), so the texture emits nothing; give emissiveFactor [1, 1, 1]" \
+        in lines[0], lines
+    doc["materials"][0]["emissiveFactor"] = [1, 1, 1]
+    path.write_text(json.dumps(doc))
+    [mesh] = load_meshes(path)       # no warning: the suite makes one an error
+    assert mesh.material.emissive_map is not None and tuple(mesh.material.emissive) == (1, 1, 1)
