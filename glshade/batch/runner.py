@@ -48,9 +48,11 @@ class Summary:
     first_s: float | None = None
     last_s: float | None = None
     results: list = field(default_factory=list)
+    arrivals: list = field(default_factory=list)   # seconds from start of each result
 
     def add(self, result: JobResult, elapsed: float) -> None:
         self.results.append(result)
+        self.arrivals.append(elapsed)
         if result.status == "done":
             self.done += 1
         else:
@@ -70,14 +72,20 @@ class Summary:
 
     @property
     def steady_images_per_s(self) -> float:
-        """Jobs per second between the first and the last result (start-up excluded)."""
-        span = (self.last_s or 0) - (self.first_s or 0)
-        return (len(self.results) - 1) / span if span > 0 else 0.0
+        """Jobs per second after the first result (start-up excluded): the results that came
+        back later over the time from the first to the last.  Results come back in bursts (a
+        local task is CHUNK jobs), so those of the first burst are not counted; 0.0 when
+        every result came in it."""
+        first = self.first_s or 0.0
+        later = sum(t > first + 1e-3 for t in self.arrivals)
+        span = (self.last_s or 0.0) - first
+        return later / span if later and span > 0 else 0.0
 
     def rates(self) -> str:
-        """``"overall, X steady after Y s to the first image "`` when two or more results came
-        back (the start-up: the pool, each worker's context and first frame), else ``""``."""
-        if len(self.results) < 2 or not self.steady_images_per_s:
+        """``"overall, X steady after Y s to the first image "`` when results came back after
+        the first ones (the start-up: the pool, each worker's context and first frame), else
+        ``""``."""
+        if not self.steady_images_per_s:
             return ""
         return (f"overall, {self.steady_images_per_s:.2f} steady after {self.first_s:.1f} s to "
                 "the first image ")
