@@ -26,14 +26,18 @@ def split_mirrored(faces: np.ndarray, uvs: np.ndarray) -> tuple[np.ndarray, np.n
     (M,) the input vertex of each output vertex (the first N are the inputs), faces (F, 3)
     into them; None when no vertex needs it.  Faces with degenerate texture coordinates take
     no side."""
-    uv = uvs[faces]
-    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    u, v = uvs[:, 0], uvs[:, 1]
+    a, b, c = faces[:, 0], faces[:, 1], faces[:, 2]
+    ua, va = u[a], v[a]
+    det = (u[b] - ua) * (v[c] - va) - (u[c] - ua) * (v[b] - va)
+    flipped = det < -1e-20
+    if not flipped.any() or not (det > 1e-20).any():    # one handedness: nothing to split
+        return None
     n = len(uvs)
     right = np.zeros(n, bool)
     mirrored = np.zeros(n, bool)
     right[faces[det > 1e-20].reshape(-1)] = True
-    mirrored[faces[det < -1e-20].reshape(-1)] = True
+    mirrored[faces[flipped].reshape(-1)] = True
     both = right & mirrored
     if not both.any():
         return None
@@ -41,8 +45,8 @@ def split_mirrored(faces: np.ndarray, uvs: np.ndarray) -> tuple[np.ndarray, np.n
     new_id = np.full(n, -1, np.int64)
     new_id[split] = n + np.arange(len(split))
     out = faces.copy()
-    corners = out[det < -1e-20]
-    out[det < -1e-20] = np.where(new_id[corners] >= 0, new_id[corners], corners)
+    corners = out[flipped]
+    out[flipped] = np.where(new_id[corners] >= 0, new_id[corners], corners)
     return np.concatenate([np.arange(n), split]), out
 
 
