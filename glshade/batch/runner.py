@@ -14,12 +14,13 @@ import os
 import statistics
 import sys
 import time
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 from glshade.batch import output as batch_output
 from glshade.batch import store as batch_store
-from glshade.batch.jobwarnings import STRICT_PREFIX
+from glshade.batch.jobwarnings import CATEGORIES, STRICT_PREFIX
 from glshade.batch.manifest import load_manifest
 from glshade.batch.worker import JobResult, WorkerConfig
 from glshade.model.limits import DEFAULT_LIMITS, Limits, check_memory
@@ -212,11 +213,14 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
     start = time.perf_counter()
     run = batch_engines.engine(engine)  # refuses ray / a missing dask before any work
     compression = check_compression(compression)
-    jobs = load_manifest(manifest, limits, srgb, strict)
+    with warnings.catch_warnings(record=True) as checked:
+        warnings.simplefilter("always")
+        jobs = load_manifest(manifest, limits, srgb, strict)
     if scheduler is None:  # the workers run here: all of them at once must fit in memory
         check_batch_memory(manifest, jobs, workers)
     summary = Summary(manifest=str(manifest), total=len(jobs), engine=engine, workers=workers)
     todo = plan(jobs, summary)
+    _warn_for(checked, todo)
     bar = _bar(len(jobs), summary.skipped, progress)
 
     def collect(result: JobResult) -> None:
@@ -250,6 +254,17 @@ def run_batch(manifest, workers: int = 1, engine: str = "local", devices=None, e
         except OSError as exc:  # a read-only manifest folder: the summary still lists them
             print(f"glshade: warning: cannot write the failure list: {exc}", file=sys.stderr)
     return summary
+
+
+def _warn_for(checked, todo) -> None:
+    """Say again the warnings the manifest check raised (``checked``), but of glshade's own
+    (mesh and render warnings, "Category: message" in ``Job.warnings``) only those of jobs
+    still to render: a re-run whose jobs are all done says nothing about their meshes."""
+    concerned = {w for job in todo for w in job.warnings}
+    for w in checked:
+        if not issubclass(w.category, CATEGORIES) or \
+                f"{w.category.__name__}: {w.message}" in concerned:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 def check_batch_memory(manifest, jobs, workers: int) -> None:

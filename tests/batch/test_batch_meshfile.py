@@ -85,3 +85,24 @@ def test_strict_fails_only_the_jobs_whose_mesh_warned_at_the_check(tmp_path):
     with pytest.warns(MeshWarning, match="zero area"):
         s = run_batch(m, progress=False)
     assert (s.done, s.failed) == (3, 0) and [r.line for r in s.warned] == [3, 4, 5], s.text()
+
+
+def test_a_rerun_says_nothing_about_the_meshes_of_jobs_already_done(tmp_path, recwarn):
+    """The manifest check's mesh warnings are said for the jobs still to render: a re-run
+    whose jobs are all done and verified skips them without repeating their meshes'
+    warnings; a job to render again (its output removed) brings its warning back."""
+    degenerate_obj(tmp_path / "bad.obj")
+    bad = {"meshes": [{"file": "bad.obj"}], "lights": [{"kind": "directional"}],
+           "camera": {"eye": [0.5, 0.5, 3], "target": [0.5, 0.5, 0]}}
+    m = write_manifest(tmp_path / "jobs.jsonl",
+                       [{"scene": bad, "output": f"out/bad{i}.png", "size": [24, 24]}
+                        for i in range(2)] + orbit_jobs(1, size=(24, 24)))
+    with pytest.warns(MeshWarning, match="zero area"):
+        assert run_batch(m, progress=False).done == 3
+    recwarn.clear()
+    again = run_batch(m, progress=False)
+    assert (again.done, again.skipped) == (0, 3) and not recwarn.list, \
+        [str(w.message) for w in recwarn.list]
+    (tmp_path / "out" / "bad1.png").unlink()
+    with pytest.warns(MeshWarning, match="zero area"):
+        assert run_batch(m, progress=False).done == 1
