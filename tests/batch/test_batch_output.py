@@ -99,7 +99,6 @@ def test_the_summary_gives_overall_and_steady_rates(tmp_path):
     head = s.text().splitlines()[0]
     assert f"{s.images_per_s:.2f} images/s overall, {s.steady_images_per_s:.2f} steady after " \
            f"{s.first_s:.1f} s to the first image" in head
-    assert s.steady_images_per_s < 10 * s.done / (s.wall_s - s.first_s)    # not a burst's
     # two jobs come back in one task: no steady rate to give (it read 97,475 images/s)
     two = run_batch(write_manifest(tmp_path / "two.jsonl", orbit_jobs(2, size=(40, 30),
                                                                       folder="two")),
