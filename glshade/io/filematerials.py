@@ -279,13 +279,20 @@ def gltf_tagged(data: bytes, ext: str) -> bytes:
 def gltf_materials(doc: dict) -> dict[str, Material]:
     """{material key: Material} of a glTF document's materials, named or not (keys:
     :func:`gltf_material_keys`)."""
+    return _by_material_key(doc, pbr_material)
+
+
+def _by_material_key(doc: dict, read) -> dict:
+    """{material key (:func:`gltf_material_keys`): ``read(material)``} of a glTF document's
+    materials; a material that is not an object, or whose values ``read`` refuses
+    (TypeError, ValueError), is left out."""
     items = doc.get("materials")
     out = {}
     for m, key in zip(items if isinstance(items, list) else [], gltf_material_keys(doc),
                       strict=True):
         if isinstance(m, dict):
             try:
-                out[key] = pbr_material(m)
+                out[key] = read(m)
             except (TypeError, ValueError):
                 continue
     return out
@@ -334,13 +341,4 @@ def pbr_material(m: dict) -> Material:
 def gltf_pbr_factors(doc: dict) -> dict[str, tuple[np.ndarray, float, float]]:
     """{material key (:func:`gltf_material_keys`): :func:`pbr_factors`} of a glTF
     document's materials."""
-    items = doc.get("materials")
-    out = {}
-    for m, key in zip(items if isinstance(items, list) else [], gltf_material_keys(doc),
-                      strict=True):
-        if isinstance(m, dict):
-            try:
-                out[key] = pbr_factors(m)
-            except (TypeError, ValueError):
-                continue
-    return out
+    return _by_material_key(doc, pbr_factors)

@@ -84,9 +84,7 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
         if len(index) > len(pos):
             notes += (f"split {len(pos)} vertices into {len(index)} at edges sharper than "
                       f"{angle:g}°",)
-        pos, col, tan = pos[index], None if col is None else col[index], \
-            None if tan is None else tan[index]
-        uv = None if uv is None else uv[index]
+        pos, col, tan, uv = _taken(index, pos, col, tan, uv)
         crease_angle, source = angle, f"area-weighted, crease {angle:g}°"
     elif normals is None:
         nrm, source = _accumulate_normals(face_cross(pos, idx), idx, len(pos)), "area-weighted"
@@ -103,8 +101,7 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
             index, idx = mirror
             notes += (f"split {len(index) - len(pos)} vertices where mirrored texture "
                       "coordinates meet (one tangent frame per side, as MikkTSpace)",)
-            pos, nrm, uv = pos[index], nrm[index], uv[index]
-            col, tan = None if col is None else col[index], None if tan is None else tan[index]
+            pos, nrm, col, tan, uv = _taken(index, pos, nrm, col, tan, uv)
             source_index = index if source_index is None else source_index[index]
     if tan is not None:
         tan = checked_tangents(tan, nrm, used_vertices(idx, len(pos)))
@@ -113,6 +110,12 @@ def validate_mesh(positions: ArrayLike, faces: ArrayLike, normals: ArrayLike | N
             arr.setflags(write=False)
     return MeshArrays(pos, idx, nrm, col, matrix, crease_angle, notes, tan, source,
                       source_index, uv)
+
+
+def _taken(index: np.ndarray, *arrays: np.ndarray | None) -> tuple:
+    """Each of ``arrays`` (per-vertex, or None) at the vertices ``index`` names: the arrays
+    of a mesh whose vertices a split duplicated."""
+    return tuple(None if a is None else a[index] for a in arrays)
 
 
 @v.known_arguments

@@ -149,13 +149,20 @@ def obj_with(folder, mtl: str, usemtl: str = "tex", images=("t.png",)):
     return folder / "q.obj"
 
 
-def test_mtl_map_options_clamp_and_one_line_for_the_ignored_ones(tmp_path):
-    path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -clamp on -t 0.1 0 0 -s 2 2 3 t.png\n")
+def loaded_with_one_warning(path):
+    """(the one Mesh of ``path``, the one MeshWarning line its loading raised)."""
     with pytest.warns(gs.MeshWarning) as record:
         [mesh] = load_meshes(path)
     lines = messages(record)
-    assert len(lines) == 1 and "options -t 0.1 0 0, the w of -s (3; for 3D textures) " \
-        "ignored (glshade applies -clamp and the u and v of -s and -o)" in lines[0], lines
+    assert len(lines) == 1, lines
+    return mesh, lines[0]
+
+
+def test_mtl_map_options_clamp_and_one_line_for_the_ignored_ones(tmp_path):
+    path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -clamp on -t 0.1 0 0 -s 2 2 3 t.png\n")
+    mesh, line = loaded_with_one_warning(path)
+    assert "options -t 0.1 0 0, the w of -s (3; for 3D textures) " \
+        "ignored (glshade applies -clamp and the u and v of -s and -o)" in line, line
     texture = mesh.material.diffuse_map
     assert texture is not None and texture.wrap == "clamp" and texture.name == "t.png"
     # default-valued options and -clamp off say nothing
@@ -192,21 +199,16 @@ def test_mtl_scale_and_offset_transform_the_texture_coordinates(tmp_path, recwar
 @pytest.mark.parametrize("option", ["-s nan 1", "-o inf", "-s 1e300 1"])
 def test_a_scale_or_offset_that_is_not_a_sane_number_is_ignored_and_named(tmp_path, option):
     path = obj_with(tmp_path, f"newmtl tex\nKd 1 1 1\nmap_Kd {option} t.png\n")
-    with pytest.warns(gs.MeshWarning) as record:
-        [mesh] = load_meshes(path)
-    lines = messages(record)
-    assert len(lines) == 1 and f"options {option} (not numbers within ±1,000,000) ignored" \
-        in lines[0], lines
+    mesh, line = loaded_with_one_warning(path)
+    assert f"options {option} (not numbers within ±1,000,000) ignored" in line, line
     assert sorted(map(tuple, mesh.uvs.tolist())) == sorted(map(tuple, QUAD_UV))
 
 
 def test_maps_that_disagree_on_scale_and_offset_get_neither_and_say_so(tmp_path):
     path = obj_with(tmp_path, "newmtl tex\nKd 1 1 1\nmap_Kd -s 2 2 t.png\nmap_Ks t.png\n")
-    with pytest.warns(gs.MeshWarning) as record:
-        [mesh] = load_meshes(path)
-    lines = messages(record)
-    assert len(lines) == 1 and "its maps ask for different -s / -o (diffuse_map -s 2 2 -o 0 0, " \
-        "specular_map -s 1 1 -o 0 0)" in lines[0] and "none is applied" in lines[0], lines
+    mesh, line = loaded_with_one_warning(path)
+    assert "its maps ask for different -s / -o (diffuse_map -s 2 2 -o 0 0, " \
+        "specular_map -s 1 1 -o 0 0)" in line and "none is applied" in line, line
     assert sorted(map(tuple, mesh.uvs.tolist())) == sorted(map(tuple, QUAD_UV))
 
 
